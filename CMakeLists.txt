@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(crashlab VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------- options
+option(CRASHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CRASHLAB_BUILD_TESTS "Build the test suite" ON)
+option(CRASHLAB_BUILD_BENCH "Build the benchmarks" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# ---------------------------------------------------------------- dependencies (all in one place)
+find_package(PkgConfig REQUIRED)
+# Debian ships Bullet twice; the *-float64 libraries are its double-precision build.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco video objdetect tracking)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+if(CRASHLAB_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(CRASHLAB_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# ---------------------------------------------------------------- shared compile settings
+# One interface target carries warnings and sanitizers; every crashlab target links it PRIVATE.
+add_library(crashlab_build_flags INTERFACE)
+target_compile_options(crashlab_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(CRASHLAB_SANITIZE)
+  target_compile_options(crashlab_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(crashlab_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---------------------------------------------------------------- modules
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(video)
+add_subdirectory(estimation)
+add_subdirectory(cli)
+
+if(CRASHLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CRASHLAB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

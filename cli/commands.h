@@ -1,0 +1,12 @@
+// The crashlab subcommands. Each Add*Command registers its flags on the app
+// and the callback that runs it; the callbacks only parse, call the library
+// and print.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace crashlab::cli {
+
+void AddSimulateCommand(CLI::App& app);
+
+}  // namespace crashlab::cli

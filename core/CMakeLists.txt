@@ -1,0 +1,15 @@
+add_library(crashlab_core
+  atomic_file.cc
+  error.cc
+  events.cc
+  random.cc
+  scenario.cc
+  trajectory.cc
+  yaml_reader.cc
+)
+add_library(crashlab::core ALIAS crashlab_core)
+target_include_directories(crashlab_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(crashlab_core PUBLIC cxx_std_20)
+target_link_libraries(crashlab_core
+  PUBLIC yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE crashlab_build_flags)

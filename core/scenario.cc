@@ -1,0 +1,472 @@
+#include "core/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/yaml_reader.h"
+
+namespace crashlab::core {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+struct NamedController {
+  const char* name;
+  ControllerKind kind;
+};
+constexpr NamedController kControllers[] = {
+    {"love", ControllerKind::kLove},     {"fear", ControllerKind::kFear},
+    {"aggression", ControllerKind::kAggression}, {"explorer", ControllerKind::kExplorer},
+    {"none", ControllerKind::kNone},     {"custom", ControllerKind::kCustom},
+};
+
+// ------------------------------------------------------------------ parsing
+
+MotorSpec ParseMotor(MapReader& r) {
+  MotorSpec m;
+  m.supply_v = r.Number("supply_v", m.supply_v, Positive());
+  m.resistance_ohm = r.Number("resistance_ohm", m.resistance_ohm, Positive());
+  m.inductance_h = r.Number("inductance_h", m.inductance_h, Positive());
+  m.back_emf_v_s_per_rad = r.Number("back_emf_v_s_per_rad", m.back_emf_v_s_per_rad, Positive());
+  m.torque_nm_per_a = r.Number("torque_nm_per_a", m.torque_nm_per_a, Positive());
+  m.viscous_nm_s_per_rad = r.Number("viscous_nm_s_per_rad", m.viscous_nm_s_per_rad, NonNegative());
+  r.Finish();
+  return m;
+}
+
+WheelSpec ParseWheels(MapReader& r) {
+  WheelSpec w;
+  w.radius_m = r.Number("radius_m", w.radius_m, Positive());
+  w.track_m = r.Number("track_m", w.track_m, Positive());
+  w.axle_x_m = r.Number("axle_x_m", w.axle_x_m);
+  w.inertia_kg_m2 = r.Number("inertia_kg_m2", w.inertia_kg_m2, Positive());
+  w.rolling_resistance = r.Number("rolling_resistance", w.rolling_resistance, InRange(0.0, 1.0));
+  r.Finish();
+  return w;
+}
+
+CasterSpec ParseCaster(MapReader& r) {
+  CasterSpec c;
+  c.x_m = r.Number("x_m", c.x_m);
+  c.rolling_resistance = r.Number("rolling_resistance", c.rolling_resistance, InRange(0.0, 1.0));
+  r.Finish();
+  return c;
+}
+
+SensorSpec ParseSensors(MapReader& r) {
+  SensorSpec s;
+  s.x_m = r.Number("x_m", s.x_m);
+  s.y_m = r.Number("y_m", s.y_m, NonNegative());
+  s.z_m = r.Number("z_m", s.z_m, NonNegative());
+  s.angle_deg = r.Number("angle_deg", s.angle_deg, InRange(-90.0, 90.0));
+  s.response_exponent = r.Number("response_exponent", s.response_exponent, NonNegative());
+  s.gain_counts_m2 = r.Number("gain_counts_m2", s.gain_counts_m2, NonNegative());
+  s.noise_counts = r.Number("noise_counts", s.noise_counts, NonNegative());
+  if (r.Has("calibration")) {
+    const YAML::Node list = r.Child("calibration");
+    if (!list.IsSequence() || list.size() < 2) {
+      r.Fail("calibration", "expected a list of at least two {distance_m, reading} entries");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      MapReader e(list[i], r.file(), r.FieldPath("calibration") + "[" + std::to_string(i) + "]");
+      CalibrationPoint p;
+      p.distance_m = e.Number("distance_m", std::nullopt, Positive());
+      p.reading = e.Number("reading", std::nullopt, InRange(0.0, 1023.0));
+      e.Finish();
+      if (!s.calibration.empty() && p.distance_m <= s.calibration.back().distance_m) {
+        e.Fail("distance_m", "calibration distances must increase strictly");
+      }
+      s.calibration.push_back(p);
+    }
+  }
+  r.Finish();
+  return s;
+}
+
+ControllerSpec ParseController(MapReader& v) {
+  ControllerSpec c;
+  const std::string name = v.String("controller", std::string("love"));
+  bool found = false;
+  for (const auto& nc : kControllers) {
+    if (name == nc.name) {
+      c.kind = nc.kind;
+      found = true;
+    }
+  }
+  if (!found) {
+    v.Fail("controller", "unknown controller '" + name +
+                             "' (expected love, fear, aggression, explorer, none or custom)");
+  }
+  c.rate_hz = v.Number("control_rate_hz", c.rate_hz, Positive());
+  if (c.kind == ControllerKind::kNone) {
+    c.pwm = static_cast<int>(v.Integer("pwm", std::nullopt, 0, 255));
+  } else if (v.Has("pwm")) {
+    v.Fail("pwm", "pwm applies only to controller: none");
+  }
+  if (c.kind == ControllerKind::kCustom) {
+    const YAML::Node g = v.Child("gains");
+    if (!g.IsSequence() || g.size() != 2 || !g[0].IsSequence() || g[0].size() != 2 ||
+        !g[1].IsSequence() || g[1].size() != 2) {
+      v.Fail("gains", "expected a 2x2 matrix [[left_from_left, left_from_right], "
+                      "[right_from_left, right_from_right]] (PWM per count)");
+    }
+    const YAML::Node b = v.Child("bias");
+    if (!b.IsSequence() || b.size() != 2) v.Fail("bias", "expected [left, right] PWM");
+    try {
+      for (int i = 0; i < 2; ++i) {
+        for (int j = 0; j < 2; ++j) c.gains[i][j] = g[i][j].as<double>();
+        c.bias[i] = b[i].as<double>();
+      }
+    } catch (const YAML::Exception&) {
+      v.Fail("gains", "gains and bias must be numbers");
+    }
+  } else {
+    if (v.Has("gains")) v.Fail("gains", "gains apply only to controller: custom");
+    if (v.Has("bias")) v.Fail("bias", "bias applies only to controller: custom");
+  }
+  return c;
+}
+
+VehicleSpec ParseVehicle(MapReader& v) {
+  VehicleSpec spec;
+  spec.source_line = v.Line();
+  spec.name = v.String("name");
+  if (spec.name.empty()) v.Fail("name", "must not be empty");
+  for (char ch : spec.name) {
+    if (ch == ',' || ch == '"' || ch == '\n' || ch == '\r') {
+      v.Fail("name", "must not contain commas, quotes or line breaks (it is a CSV field)");
+    }
+  }
+  spec.mass_kg = v.Number("mass_kg", spec.mass_kg, Positive());
+  spec.length_m = v.Number("length_m", spec.length_m, Positive());
+  spec.width_m = v.Number("width_m", spec.width_m, Positive());
+  spec.height_m = v.Number("height_m", spec.height_m, Positive());
+  spec.controller = ParseController(v);
+  if (v.Has("motor")) {
+    MapReader r(v.Child("motor"), v.file(), v.FieldPath("motor"));
+    spec.motor = ParseMotor(r);
+  }
+  if (v.Has("wheels")) {
+    MapReader r(v.Child("wheels"), v.file(), v.FieldPath("wheels"));
+    spec.wheels = ParseWheels(r);
+  }
+  if (v.Has("caster")) {
+    MapReader r(v.Child("caster"), v.file(), v.FieldPath("caster"));
+    spec.caster = ParseCaster(r);
+  }
+  if (v.Has("sensors")) {
+    MapReader r(v.Child("sensors"), v.file(), v.FieldPath("sensors"));
+    spec.sensors = ParseSensors(r);
+  }
+  {
+    if (!v.Has("start")) v.Fail("start", "missing required map {x_m, y_m, heading_deg, speed_mps}");
+    MapReader r(v.Child("start"), v.file(), v.FieldPath("start"));
+    spec.start.x_m = r.Number("x_m");
+    spec.start.y_m = r.Number("y_m");
+    spec.start.heading_rad = r.Number("heading_deg") * kDegToRad;
+    spec.start.speed_mps = r.Number("speed_mps", 0.0, InRange(-5.0, 5.0));
+    r.Finish();
+  }
+  v.Finish();
+
+  // Geometry that must hold for the model to make sense.
+  const double half_l = 0.5 * spec.length_m;
+  if (std::abs(spec.wheels.axle_x_m) >= half_l || std::abs(spec.caster.x_m) >= half_l) {
+    v.Fail("wheels", "axle_x_m and caster.x_m must lie within the chassis length");
+  }
+  if (std::abs(spec.wheels.axle_x_m - spec.caster.x_m) < 1e-3 ||
+      (spec.wheels.axle_x_m > 0.0) == (spec.caster.x_m > 0.0)) {
+    v.Fail("caster", "the caster and the axle must lie on opposite sides of the centre of mass");
+  }
+  return spec;
+}
+
+// Corners of a vehicle's footprint at its start pose, in the world frame.
+std::array<std::array<double, 2>, 4> Footprint(const VehicleSpec& v) {
+  const double c = std::cos(v.start.heading_rad), s = std::sin(v.start.heading_rad);
+  const double hl = 0.5 * v.length_m, hw = 0.5 * v.width_m;
+  std::array<std::array<double, 2>, 4> corners;
+  const double local[4][2] = {{hl, hw}, {-hl, hw}, {-hl, -hw}, {hl, -hw}};
+  for (int i = 0; i < 4; ++i) {
+    corners[i] = {v.start.x_m + c * local[i][0] - s * local[i][1],
+                  v.start.y_m + s * local[i][0] + c * local[i][1]};
+  }
+  return corners;
+}
+
+// Separating-axis test for two convex quadrilaterals.
+bool Overlap(const std::array<std::array<double, 2>, 4>& a,
+             const std::array<std::array<double, 2>, 4>& b) {
+  for (const auto* poly : {&a, &b}) {
+    for (int i = 0; i < 4; ++i) {
+      const auto& p = (*poly)[i];
+      const auto& q = (*poly)[(i + 1) % 4];
+      const double nx = -(q[1] - p[1]), ny = q[0] - p[0];
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& c : a) {
+        const double d = nx * c[0] + ny * c[1];
+        amin = std::min(amin, d);
+        amax = std::max(amax, d);
+      }
+      for (const auto& c : b) {
+        const double d = nx * c[0] + ny * c[1];
+        bmin = std::min(bmin, d);
+        bmax = std::max(bmax, d);
+      }
+      if (amax <= bmin || bmax <= amin) return false;
+    }
+  }
+  return true;
+}
+
+bool InsideFootprint(const VehicleSpec& v, double x, double y) {
+  const double c = std::cos(v.start.heading_rad), s = std::sin(v.start.heading_rad);
+  const double dx = x - v.start.x_m, dy = y - v.start.y_m;
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+  return std::abs(lx) < 0.5 * v.length_m && std::abs(ly) < 0.5 * v.width_m;
+}
+
+// Shortest decimal text that reads back to the same double.
+std::string Num(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, res.ptr);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+
+// Degrees for a stored angle in radians, chosen so that reading it back
+// (deg * kDegToRad) gives exactly the same radians: the round trip is lossless.
+std::string Degrees(double rad) {
+  double deg = rad / kDegToRad;
+  for (int i = 0; i < 8 && deg * kDegToRad != rad; ++i) {
+    deg = std::nextafter(deg, deg * kDegToRad < rad ? HUGE_VAL : -HUGE_VAL);
+  }
+  return Num(deg);
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+const char* ControllerName(ControllerKind kind) {
+  for (const auto& nc : kControllers) {
+    if (nc.kind == kind) return nc.name;
+  }
+  return "?";
+}
+
+bool VehicleSpec::operator==(const VehicleSpec& o) const {
+  return name == o.name && mass_kg == o.mass_kg && length_m == o.length_m &&
+         width_m == o.width_m && height_m == o.height_m && controller == o.controller &&
+         motor == o.motor && wheels == o.wheels && caster == o.caster && sensors == o.sensors &&
+         start == o.start;
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source_name, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+  MapReader top(root, source_name, "");
+  Scenario sc;
+  sc.name = top.String("name", std::string("scenario"));
+  sc.duration_s = top.Number("duration_s", std::nullopt, Positive());
+  if (sc.duration_s > 3600.0) top.Fail("duration_s", "expected at most 3600 s");
+  sc.seed = static_cast<unsigned long long>(top.Integer("seed", 0, 0));
+  if (top.Has("physics")) {
+    MapReader r(top.Child("physics"), source_name, "physics");
+    sc.physics_rate_hz = r.Number("rate_hz", sc.physics_rate_hz, InRange(100.0, 100000.0));
+    r.Finish();
+  }
+  if (top.Has("output")) {
+    MapReader r(top.Child("output"), source_name, "output");
+    sc.output_rate_hz = r.Number("rate_hz", sc.output_rate_hz, Positive());
+    r.Finish();
+  }
+  if (sc.output_rate_hz > sc.physics_rate_hz) {
+    top.Fail("output", "output.rate_hz must not exceed physics.rate_hz");
+  }
+  if (top.Has("floor")) {
+    MapReader r(top.Child("floor"), source_name, "floor");
+    sc.floor_friction = r.Number("friction", sc.floor_friction, InRange(0.0, 2.0));
+    r.Finish();
+  }
+  if (top.Has("collision")) {
+    MapReader r(top.Child("collision"), source_name, "collision");
+    sc.collision_restitution = r.Number("restitution", sc.collision_restitution, InRange(0.0, 1.0));
+    sc.collision_friction = r.Number("friction", sc.collision_friction, InRange(0.0, 2.0));
+    r.Finish();
+  }
+  if (top.Has("walls")) {
+    MapReader r(top.Child("walls"), source_name, "walls");
+    sc.wall_restitution = r.Number("restitution", sc.wall_restitution, InRange(0.0, 1.0));
+    sc.wall_friction = r.Number("friction", sc.wall_friction, InRange(0.0, 2.0));
+    const YAML::Node segs = r.Child("segments");
+    if (segs.IsDefined() && !segs.IsNull()) {
+      if (!segs.IsSequence()) r.Fail("segments", "expected a list of {x1_m, y1_m, x2_m, y2_m}");
+      for (std::size_t i = 0; i < segs.size(); ++i) {
+        MapReader s(segs[i], source_name, "walls.segments[" + std::to_string(i) + "]");
+        WallSegment w;
+        w.x1_m = s.Number("x1_m");
+        w.y1_m = s.Number("y1_m");
+        w.x2_m = s.Number("x2_m");
+        w.y2_m = s.Number("y2_m");
+        s.Finish();
+        if (std::hypot(w.x2_m - w.x1_m, w.y2_m - w.y1_m) < 1e-3) {
+          s.Fail("x2_m", "a wall segment must be at least 1 mm long");
+        }
+        sc.walls.push_back(w);
+      }
+    }
+    r.Finish();
+  }
+  if (top.Has("lights")) {
+    const YAML::Node list = top.Child("lights");
+    if (!list.IsSequence()) top.Fail("lights", "expected a list of {x_m, y_m, z_m, intensity}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      MapReader r(list[i], source_name, "lights[" + std::to_string(i) + "]");
+      Light l;
+      l.x_m = r.Number("x_m");
+      l.y_m = r.Number("y_m");
+      l.z_m = r.Number("z_m", l.z_m, NonNegative());
+      l.intensity = r.Number("intensity", l.intensity, NonNegative());
+      r.Finish();
+      sc.lights.push_back(l);
+    }
+  }
+  {
+    const YAML::Node list = top.Child("vehicles");
+    if (!list.IsDefined() || !list.IsSequence() || list.size() == 0) {
+      top.Fail("vehicles", "expected a list of at least one vehicle");
+    }
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      MapReader r(list[i], source_name, "vehicles[" + std::to_string(i) + "]");
+      VehicleSpec v = ParseVehicle(r);
+      if (!names.insert(v.name).second) r.Fail("name", "duplicate vehicle name '" + v.name + "'");
+      sc.vehicles.push_back(std::move(v));
+    }
+  }
+  top.Finish();
+
+  // Cross-field checks.
+  for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+    const auto fi = Footprint(sc.vehicles[i]);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (Overlap(fi, Footprint(sc.vehicles[j]))) {
+        throw InputError(source_name, sc.vehicles[i].source_line,
+                         "vehicles[" + std::to_string(i) + "].start",
+                         "vehicle '" + sc.vehicles[i].name + "' overlaps vehicle '" +
+                             sc.vehicles[j].name + "' at the start");
+      }
+    }
+    for (std::size_t k = 0; k < sc.lights.size(); ++k) {
+      if (InsideFootprint(sc.vehicles[i], sc.lights[k].x_m, sc.lights[k].y_m) &&
+          sc.lights[k].z_m < sc.vehicles[i].height_m) {
+        throw InputError(source_name, NodeLine(root["lights"][k]),
+                         "lights[" + std::to_string(k) + "]",
+                         "light is inside vehicle '" + sc.vehicles[i].name + "' at the start");
+      }
+    }
+  }
+  return sc;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScenario(text.str(), path);
+}
+
+std::string ScenarioToYaml(const Scenario& sc) {
+  std::ostringstream y;
+  y << "# crashlab scenario, every default filled in (docs/scenario.md). Units in the field names.\n";
+  y << "name: " << Quote(sc.name) << "\n";
+  y << "duration_s: " << Num(sc.duration_s) << "\n";
+  y << "seed: " << sc.seed << "\n";
+  y << "physics: {rate_hz: " << Num(sc.physics_rate_hz) << "}\n";
+  y << "output: {rate_hz: " << Num(sc.output_rate_hz) << "}\n";
+  y << "floor: {friction: " << Num(sc.floor_friction) << "}\n";
+  y << "collision: {restitution: " << Num(sc.collision_restitution)
+    << ", friction: " << Num(sc.collision_friction) << "}\n";
+  y << "walls:\n  restitution: " << Num(sc.wall_restitution)
+    << "\n  friction: " << Num(sc.wall_friction) << "\n  segments:";
+  if (sc.walls.empty()) y << " []";
+  y << "\n";
+  for (const auto& w : sc.walls) {
+    y << "    - {x1_m: " << Num(w.x1_m) << ", y1_m: " << Num(w.y1_m) << ", x2_m: " << Num(w.x2_m)
+      << ", y2_m: " << Num(w.y2_m) << "}\n";
+  }
+  y << "lights:";
+  if (sc.lights.empty()) y << " []";
+  y << "\n";
+  for (const auto& l : sc.lights) {
+    y << "  - {x_m: " << Num(l.x_m) << ", y_m: " << Num(l.y_m) << ", z_m: " << Num(l.z_m)
+      << ", intensity: " << Num(l.intensity) << "}\n";
+  }
+  y << "vehicles:\n";
+  for (const auto& v : sc.vehicles) {
+    y << "  - name: " << Quote(v.name) << "\n";
+    y << "    controller: " << ControllerName(v.controller.kind) << "\n";
+    if (v.controller.kind == ControllerKind::kNone) y << "    pwm: " << v.controller.pwm << "\n";
+    if (v.controller.kind == ControllerKind::kCustom) {
+      const auto& g = v.controller.gains;
+      y << "    gains: [[" << Num(g[0][0]) << ", " << Num(g[0][1]) << "], [" << Num(g[1][0]) << ", "
+        << Num(g[1][1]) << "]]\n";
+      y << "    bias: [" << Num(v.controller.bias[0]) << ", " << Num(v.controller.bias[1]) << "]\n";
+    }
+    y << "    control_rate_hz: " << Num(v.controller.rate_hz) << "\n";
+    y << "    mass_kg: " << Num(v.mass_kg) << "\n";
+    y << "    length_m: " << Num(v.length_m) << "\n";
+    y << "    width_m: " << Num(v.width_m) << "\n";
+    y << "    height_m: " << Num(v.height_m) << "\n";
+    const auto& m = v.motor;
+    y << "    motor: {supply_v: " << Num(m.supply_v) << ", resistance_ohm: " << Num(m.resistance_ohm)
+      << ", inductance_h: " << Num(m.inductance_h)
+      << ", back_emf_v_s_per_rad: " << Num(m.back_emf_v_s_per_rad)
+      << ", torque_nm_per_a: " << Num(m.torque_nm_per_a)
+      << ", viscous_nm_s_per_rad: " << Num(m.viscous_nm_s_per_rad) << "}\n";
+    const auto& w = v.wheels;
+    y << "    wheels: {radius_m: " << Num(w.radius_m) << ", track_m: " << Num(w.track_m)
+      << ", axle_x_m: " << Num(w.axle_x_m) << ", inertia_kg_m2: " << Num(w.inertia_kg_m2)
+      << ", rolling_resistance: " << Num(w.rolling_resistance) << "}\n";
+    y << "    caster: {x_m: " << Num(v.caster.x_m)
+      << ", rolling_resistance: " << Num(v.caster.rolling_resistance) << "}\n";
+    const auto& s = v.sensors;
+    y << "    sensors:\n      x_m: " << Num(s.x_m) << "\n      y_m: " << Num(s.y_m)
+      << "\n      z_m: " << Num(s.z_m) << "\n      angle_deg: " << Num(s.angle_deg)
+      << "\n      response_exponent: " << Num(s.response_exponent)
+      << "\n      gain_counts_m2: " << Num(s.gain_counts_m2)
+      << "\n      noise_counts: " << Num(s.noise_counts) << "\n";
+    if (!s.calibration.empty()) {
+      y << "      calibration:\n";
+      for (const auto& p : s.calibration) {
+        y << "        - {distance_m: " << Num(p.distance_m) << ", reading: " << Num(p.reading) << "}\n";
+      }
+    }
+    y << "    start: {x_m: " << Num(v.start.x_m) << ", y_m: " << Num(v.start.y_m)
+      << ", heading_deg: " << Degrees(v.start.heading_rad)
+      << ", speed_mps: " << Num(v.start.speed_mps) << "}\n";
+  }
+  return y.str();
+}
+
+}  // namespace crashlab::core

@@ -1,0 +1,143 @@
+#include "core/yaml_reader.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace crashlab::core {
+
+int NodeLine(const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  const YAML::Mark mark = node.Mark();
+  return mark.line < 0 ? 0 : mark.line + 1;
+}
+
+MapReader::MapReader(const YAML::Node& node, const std::string& file, std::string path)
+    : node_(node), file_(file), path_(std::move(path)) {
+  if (!node_.IsMap()) {
+    throw InputError(file_, NodeLine(node_), path_.empty() ? "<top level>" : path_,
+                     "expected a map of fields (key: value)");
+  }
+}
+
+std::string MapReader::FieldPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+int MapReader::Line() const { return NodeLine(node_); }
+
+int MapReader::LineOf(const std::string& key) const {
+  const YAML::Node child = node_[key];
+  const int line = NodeLine(child);
+  return line > 0 ? line : Line();
+}
+
+void MapReader::Fail(const std::string& key, const std::string& message) const {
+  throw InputError(file_, LineOf(key), FieldPath(key), message);
+}
+
+bool MapReader::Has(const std::string& key) {
+  known_.insert(key);
+  const YAML::Node child = node_[key];
+  return child.IsDefined() && !child.IsNull();
+}
+
+YAML::Node MapReader::Child(const std::string& key) {
+  known_.insert(key);
+  return node_[key];
+}
+
+double MapReader::Number(const std::string& key, std::optional<double> fallback,
+                         const std::function<std::string(double)>& check) {
+  if (!Has(key)) {
+    if (fallback) return *fallback;
+    Fail(key, "missing required number");
+  }
+  const YAML::Node child = node_[key];
+  double value = 0.0;
+  bool ok = child.IsScalar();
+  if (ok) {
+    try {
+      value = child.as<double>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) Fail(key, "expected a number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
+  if (!std::isfinite(value)) Fail(key, "expected a finite number");
+  if (check) {
+    const std::string expected = check(value);
+    if (!expected.empty()) {
+      std::ostringstream text;
+      text << "expected " << expected << ", got " << child.Scalar();
+      Fail(key, text.str());
+    }
+  }
+  return value;
+}
+
+long long MapReader::Integer(const std::string& key, std::optional<long long> fallback,
+                             long long min, long long max) {
+  if (!Has(key)) {
+    if (fallback) return *fallback;
+    Fail(key, "missing required integer");
+  }
+  const YAML::Node child = node_[key];
+  long long value = 0;
+  bool ok = child.IsScalar();
+  if (ok) {
+    try {
+      value = child.as<long long>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) Fail(key, "expected a whole number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
+  if (value < min || value > max) {
+    Fail(key, "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                  "], got " + std::to_string(value));
+  }
+  return value;
+}
+
+std::string MapReader::String(const std::string& key, std::optional<std::string> fallback) {
+  if (!Has(key)) {
+    if (fallback) return *fallback;
+    Fail(key, "missing required text");
+  }
+  const YAML::Node child = node_[key];
+  if (!child.IsScalar()) Fail(key, "expected text, got a list or map");
+  return child.Scalar();
+}
+
+void MapReader::Finish() const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    if (known_.count(key) == 0) {
+      std::string expected;
+      for (const auto& k : known_) expected += (expected.empty() ? "" : ", ") + k;
+      throw InputError(file_, NodeLine(entry.first), FieldPath(key),
+                       "unknown key (expected one of: " + expected + ")");
+    }
+  }
+}
+
+std::function<std::string(double)> Positive() {
+  return [](double v) { return v > 0.0 ? std::string() : std::string("a number > 0"); };
+}
+
+std::function<std::string(double)> NonNegative() {
+  return [](double v) { return v >= 0.0 ? std::string() : std::string("a number >= 0"); };
+}
+
+std::function<std::string(double)> InRange(double lo, double hi) {
+  return [lo, hi](double v) {
+    if (v >= lo && v <= hi) return std::string();
+    std::ostringstream text;
+    text << "a number in [" << lo << ", " << hi << "]";
+    return text.str();
+  };
+}
+
+}  // namespace crashlab::core

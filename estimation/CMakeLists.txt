@@ -1,0 +1,2 @@
+# The estimation module (motion-model fits, impact and momentum analysis) lands
+# with the "Reconstruction" issue.

@@ -1,0 +1,32 @@
+#include "sim/drivetrain.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace crashlab::sim {
+
+double StepMotor(const core::MotorSpec& m, int pwm, double wheel_speed_radps, double dt_s,
+                 MotorState* state) {
+  double target_a = 0.0;
+  if (pwm > 0) {
+    const double voltage = m.supply_v * static_cast<double>(pwm) / 255.0;
+    target_a = (voltage - m.back_emf_v_s_per_rad * wheel_speed_radps) / m.resistance_ohm;
+  }
+  const double decay = std::exp(-dt_s * m.resistance_ohm / m.inductance_h);
+  state->current_a = target_a + (state->current_a - target_a) * decay;
+  return m.torque_nm_per_a * state->current_a - m.viscous_nm_s_per_rad * wheel_speed_radps;
+}
+
+double NoLoadWheelSpeed(const core::MotorSpec& m, int pwm) {
+  if (pwm <= 0) return 0.0;
+  const double voltage = m.supply_v * static_cast<double>(pwm) / 255.0;
+  // k_t i = b w  and  i = (V - k_e w) / R
+  return m.torque_nm_per_a * voltage /
+         (m.torque_nm_per_a * m.back_emf_v_s_per_rad + m.viscous_nm_s_per_rad * m.resistance_ohm);
+}
+
+double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps) {
+  return mu_times_normal_n / std::max(std::abs(slip_speed_mps), kSlipRegularisationMps);
+}
+
+}  // namespace crashlab::sim

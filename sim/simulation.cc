@@ -1,0 +1,603 @@
+#include "sim/simulation.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "core/error.h"
+#include "core/random.h"
+#include "sim/controller.h"
+#include "sim/drivetrain.h"
+#include "sim/light_sensor.h"
+
+static_assert(sizeof(btScalar) == sizeof(double), "crashlab needs Bullet's double-precision build");
+
+namespace crashlab::sim {
+namespace {
+
+constexpr double kGravityMps2 = 9.81;
+constexpr double kWallThicknessM = 0.02;
+constexpr double kWallHeightM = 0.10;
+// Collision margin of the chassis boxes. Bullet rounds box corners by the
+// margin; 1 mm keeps the footprint a sharp rectangle at the scale of a robot.
+constexpr double kChassisMarginM = 0.001;
+// Below this closing speed an impact gets no restitution (Bullet's default,
+// 0.2 m/s, is as fast as the robots themselves drive).
+constexpr double kRestitutionThresholdMps = 1e-3;
+// Contacts separated by less than this belong to one episode: vehicles that
+// push each other chatter in and out of contact from step to step.
+constexpr double kEpisodeGapS = 0.05;
+
+// User index of a collision object: a vehicle's index (>= 0) or -1 - wall index.
+int WallUserIndex(int wall) { return -1 - wall; }
+
+// Pairwise materials. Bullet combines per-object coefficients (product by
+// default); crashlab's scenario gives them per pair instead, so every object
+// points at this table and the combiner looks the pair up.
+struct PairMaterials {
+  double vehicle_restitution = 0.0;
+  double vehicle_friction = 0.0;
+  double wall_restitution = 0.0;
+  double wall_friction = 0.0;
+};
+
+const PairMaterials& MaterialsOf(const btCollisionObject* a) {
+  return *static_cast<const PairMaterials*>(a->getUserPointer());
+}
+
+bool IsWallPair(const btCollisionObject* a, const btCollisionObject* b) {
+  return a->getUserIndex() < 0 || b->getUserIndex() < 0;
+}
+
+btScalar CombinedRestitution(const btCollisionObject* a, const btCollisionObject* b) {
+  const PairMaterials& m = MaterialsOf(a);
+  return IsWallPair(a, b) ? m.wall_restitution : m.vehicle_restitution;
+}
+
+btScalar CombinedFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  const PairMaterials& m = MaterialsOf(a);
+  return IsWallPair(a, b) ? m.wall_friction : m.vehicle_friction;
+}
+
+// Nearest hit along a ray, ignoring one body (the sensor's own vehicle).
+struct RayIgnoringSelf : public btCollisionWorld::ClosestRayResultCallback {
+  RayIgnoringSelf(const btVector3& from, const btVector3& to, const btCollisionObject* self)
+      : ClosestRayResultCallback(from, to), self_(self) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (static_cast<const btCollisionObject*>(proxy->m_clientObject) == self_) return false;
+    return ClosestRayResultCallback::needsCollision(proxy);
+  }
+  const btCollisionObject* self_;
+};
+
+double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+struct Vehicle {
+  const core::VehicleSpec* spec = nullptr;
+  std::unique_ptr<btBoxShape> shape;
+  std::unique_ptr<btDefaultMotionState> motion;
+  std::unique_ptr<btRigidBody> body;
+  double inertia_z = 0.0;
+  double wheel_normal_n = 0.0;   // per wheel
+  double caster_normal_n = 0.0;
+  double wheel_speed_radps[2] = {0, 0};  // [left, right]
+  MotorState motor[2];
+  MotorCommand command;
+  int sensor[2] = {0, 0};
+  core::Rng noise[2] = {core::Rng(0, core::RandomStream::kSensorNoise),
+                        core::Rng(0, core::RandomStream::kSensorNoise)};
+  double heading_unwrapped = 0.0;
+};
+
+core::PlanarVelocity VelocityOf(const Vehicle& v) {
+  const btVector3& lin = v.body->getLinearVelocity();
+  return {lin.x(), lin.y(), v.body->getAngularVelocity().z()};
+}
+
+double HeadingOf(const btRigidBody& body) {
+  const btMatrix3x3& basis = body.getCenterOfMassTransform().getBasis();
+  return std::atan2(basis[1][0], basis[0][0]);
+}
+
+double KineticEnergy(double mass, double inertia, const core::PlanarVelocity& v) {
+  return 0.5 * mass * (v.vx_mps * v.vx_mps + v.vy_mps * v.vy_mps) +
+         0.5 * inertia * v.omega_radps * v.omega_radps;
+}
+
+// One contact episode in progress between a pair (b < 0: wall -1-b).
+struct Episode {
+  bool impact_open = true;
+  core::ContactEvent event;
+  double impulse[2] = {0, 0};       // on vehicles[0], impulsive phase
+  double point_weighted[2] = {0, 0};
+  double normal_weighted[2] = {0, 0};
+  double weight = 0.0;
+  std::vector<double> heading_before;
+  long last_step = 0;         // last step with contact
+  long last_step_impact = 0;  // last step of the impulsive phase
+};
+
+class World {
+ public:
+  explicit World(const core::Scenario& sc);
+  ~World();
+
+  SimResult Run(const SimOptions& options);
+
+ private:
+  void ReadSensorsAndControl(Vehicle& v);
+  void ApplyFloorForces(Vehicle& v);
+  void ScanContacts(long step);
+  void CloseEpisode(Episode& ep);
+  void Record(long step, std::vector<core::TrajectorySample>* out);
+
+  const core::Scenario& sc_;
+  double dt_ = 0.0;
+  PairMaterials materials_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<Vehicle> vehicles_;
+  std::vector<std::unique_ptr<btBoxShape>> wall_shapes_;
+  std::vector<std::unique_ptr<btCollisionObject>> walls_;
+  std::vector<core::PlanarVelocity> velocity_before_step_;
+  std::map<std::pair<int, int>, Episode> episodes_;
+  double impact_force_threshold_n_ = 0.0;  // per pair, see ScanContacts
+  std::vector<core::ContactEvent> collisions_;
+  std::vector<core::ContactEvent> wall_contacts_;
+};
+
+World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) {
+  materials_ = {sc.collision_restitution, sc.collision_friction, sc.wall_restitution,
+                sc.wall_friction};
+  // Stateless functions of the objects' own data: safe with concurrent worlds.
+  gCalculateCombinedRestitutionCallback = &CombinedRestitution;
+  gCalculateCombinedFrictionCallback = &CombinedFriction;
+
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                     solver_.get(), config_.get());
+  world_->setGravity(btVector3(0, 0, 0));  // weight enters through the normal loads
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_restitutionVelocityThreshold = kRestitutionThresholdMps;
+  info.m_splitImpulse = 1;  // position correction adds no kinetic energy
+
+  vehicles_.resize(sc.vehicles.size());
+  for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+    const core::VehicleSpec& spec = sc.vehicles[i];
+    Vehicle& v = vehicles_[i];
+    v.spec = &spec;
+    v.shape = std::make_unique<btBoxShape>(
+        btVector3(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m));
+    v.shape->setMargin(kChassisMarginM);
+    btVector3 inertia;
+    v.shape->calculateLocalInertia(spec.mass_kg, inertia);
+    v.inertia_z = inertia.z();
+    btTransform start;
+    start.setIdentity();
+    start.setOrigin(btVector3(spec.start.x_m, spec.start.y_m, 0.5 * spec.height_m));
+    start.setRotation(btQuaternion(btVector3(0, 0, 1), spec.start.heading_rad));
+    v.motion = std::make_unique<btDefaultMotionState>(start);
+    btRigidBody::btRigidBodyConstructionInfo ci(spec.mass_kg, v.motion.get(), v.shape.get(),
+                                                inertia);
+    ci.m_linearDamping = 0.0;
+    ci.m_angularDamping = 0.0;
+    v.body = std::make_unique<btRigidBody>(ci);
+    v.body->setLinearFactor(btVector3(1, 1, 0));
+    v.body->setAngularFactor(btVector3(0, 0, 1));
+    v.body->setActivationState(DISABLE_DEACTIVATION);
+    v.body->setUserIndex(static_cast<int>(i));
+    v.body->setUserPointer(&materials_);
+    // Only touching contacts are solved: Bullet's speculative contacts (solved
+    // while a gap remains) would apply restitution early and get it wrong.
+    v.body->setContactProcessingThreshold(0.0);
+    const double c = std::cos(spec.start.heading_rad), s = std::sin(spec.start.heading_rad);
+    v.body->setLinearVelocity(btVector3(spec.start.speed_mps * c, spec.start.speed_mps * s, 0));
+    world_->addRigidBody(v.body.get());
+
+    // Static normal loads: moment balance about the centre of mass.
+    const double weight = spec.mass_kg * kGravityMps2;
+    const double xa = spec.wheels.axle_x_m, xc = spec.caster.x_m;
+    const double axle_load = weight * xc / (xc - xa);
+    v.wheel_normal_n = 0.5 * axle_load;
+    v.caster_normal_n = weight - axle_load;
+    v.heading_unwrapped = spec.start.heading_rad;
+    for (int side = 0; side < 2; ++side) {
+      v.noise[side] = core::Rng(sc.seed, core::RandomStream::kSensorNoise, 2 * i + side);
+      v.wheel_speed_radps[side] = spec.start.speed_mps / spec.wheels.radius_m;
+    }
+  }
+
+  for (std::size_t w = 0; w < sc.walls.size(); ++w) {
+    const core::WallSegment& seg = sc.walls[w];
+    const double len = std::hypot(seg.x2_m - seg.x1_m, seg.y2_m - seg.y1_m);
+    auto shape = std::make_unique<btBoxShape>(
+        btVector3(0.5 * len, 0.5 * kWallThicknessM, 0.5 * kWallHeightM));
+    shape->setMargin(kChassisMarginM);
+    auto obj = std::make_unique<btCollisionObject>();
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(btVector3(0.5 * (seg.x1_m + seg.x2_m), 0.5 * (seg.y1_m + seg.y2_m),
+                          0.5 * kWallHeightM));
+    t.setRotation(btQuaternion(btVector3(0, 0, 1),
+                               std::atan2(seg.y2_m - seg.y1_m, seg.x2_m - seg.x1_m)));
+    obj->setWorldTransform(t);
+    obj->setCollisionShape(shape.get());
+    obj->setUserIndex(WallUserIndex(static_cast<int>(w)));
+    obj->setUserPointer(&materials_);
+    world_->addCollisionObject(obj.get());
+    wall_shapes_.push_back(std::move(shape));
+    walls_.push_back(std::move(obj));
+  }
+
+  // The impulsive phase of a contact ends when the contact force drops to what
+  // floor traction plus motors could push with: twice the vehicles' weight
+  // times the floor friction, a bound no motor-driven push exceeds.
+  double weight_sum = 0.0;
+  for (const auto& v : sc.vehicles) weight_sum += v.mass_kg * kGravityMps2;
+  impact_force_threshold_n_ = 2.0 * weight_sum * std::max(sc.floor_friction, 0.05);
+
+  // The Arduino has run once before t = 0: the motors are already driven, and
+  // the armature current is in steady state for the start speed.
+  for (Vehicle& v : vehicles_) {
+    ReadSensorsAndControl(v);
+    const int pwm[2] = {v.command.left, v.command.right};
+    for (int side = 0; side < 2; ++side) {
+      const core::MotorSpec& m = v.spec->motor;
+      v.motor[side].current_a =
+          pwm[side] > 0 ? (m.supply_v * pwm[side] / 255.0 -
+                           m.back_emf_v_s_per_rad * v.wheel_speed_radps[side]) /
+                              m.resistance_ohm
+                        : 0.0;
+    }
+  }
+}
+
+World::~World() {
+  for (auto& v : vehicles_) world_->removeRigidBody(v.body.get());
+  for (auto& w : walls_) world_->removeCollisionObject(w.get());
+}
+
+void World::ReadSensorsAndControl(Vehicle& v) {
+  const core::SensorSpec& s = v.spec->sensors;
+  const btTransform& tf = v.body->getCenterOfMassTransform();
+  const double heading = HeadingOf(*v.body);
+  const double fx = std::cos(heading), fy = std::sin(heading);
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;  // left sensor at +y
+    const double px = tf.getOrigin().x() + s.x_m * fx - sign * s.y_m * fy;
+    const double py = tf.getOrigin().y() + s.x_m * fy + sign * s.y_m * fx;
+    const double p[3] = {px, py, s.z_m};
+    const double a = heading + sign * s.angle_deg * M_PI / 180.0;
+    const double axis[3] = {std::cos(a), std::sin(a), 0.0};
+    double counts = 0.0;
+    for (const core::Light& light : sc_.lights) {
+      const double c = LightContribution(s, p, axis, light);
+      if (c <= 0.0) continue;
+      const btVector3 from(px, py, s.z_m), to(light.x_m, light.y_m, light.z_m);
+      RayIgnoringSelf ray(from, to, v.body.get());
+      world_->rayTest(from, to, ray);
+      if (!ray.hasHit()) counts += c;  // else the other vehicle (or a wall) shadows it
+    }
+    v.sensor[side] = Adc(counts, s.noise_counts > 0.0 ? s.noise_counts * v.noise[side].Normal() : 0.0);
+  }
+  v.command = ControllerStep(v.spec->controller, v.sensor[0], v.sensor[1]);
+}
+
+void World::ApplyFloorForces(Vehicle& v) {
+  const core::VehicleSpec& spec = *v.spec;
+  const double mu = sc_.floor_friction;
+  const btVector3& lin = v.body->getLinearVelocity();
+  const double omega = v.body->getAngularVelocity().z();
+  const double heading = HeadingOf(*v.body);
+  const double fx = std::cos(heading), fy = std::sin(heading);  // forward
+  const double lx = -fy, ly = fx;                                // left
+  double force_x = 0.0, force_y = 0.0, torque_z = 0.0;
+  auto apply_at = [&](double rx, double ry, double Fx, double Fy) {
+    force_x += Fx;
+    force_y += Fy;
+    torque_z += rx * Fy - ry * Fx;
+  };
+
+  const double r = spec.wheels.radius_m;
+  const double J = spec.wheels.inertia_kg_m2;
+  const int pwm[2] = {v.command.left, v.command.right};
+  for (int side = 0; side < 2; ++side) {
+    const double y = (side == 0 ? 0.5 : -0.5) * spec.wheels.track_m;
+    const double rx = spec.wheels.axle_x_m * fx + y * lx;
+    const double ry = spec.wheels.axle_x_m * fy + y * ly;
+    const double vpx = lin.x() - omega * ry, vpy = lin.y() + omega * rx;
+    const double v_long = vpx * fx + vpy * fy;
+    const double v_lat = vpx * lx + vpy * ly;
+    double& w = v.wheel_speed_radps[side];
+    const double tau = StepMotor(spec.motor, pwm[side], w, dt_, &v.motor[side]);
+    const double grip = mu * v.wheel_normal_n;
+    const double k = FrictionStiffness(grip, std::hypot(v_long - w * r, v_lat));
+    // Wheel spin, implicit in the tyre force: J dw/dt = tau - r F_long,
+    // F_long = k (w r - v_long).
+    w = (J * w + dt_ * (tau + k * r * v_long)) / (J + dt_ * k * r * r);
+    double f_long = k * (w * r - v_long);
+    double f_lat = -k * v_lat;
+    // Friction circle: the secant stiffness came from the slip before the
+    // update; never exceed mu N.
+    const double f_mag = std::hypot(f_long, f_lat);
+    if (f_mag > grip && f_mag > 0.0) {
+      f_long *= grip / f_mag;
+      f_lat *= grip / f_mag;
+    }
+    // Rolling resistance opposes rolling; a frictionless floor has none.
+    const double c_rr = std::min(spec.wheels.rolling_resistance, mu);
+    f_long -= c_rr * v.wheel_normal_n * v_long / std::max(std::abs(v_long), kSlipRegularisationMps);
+    apply_at(rx, ry, f_long * fx + f_lat * lx, f_long * fy + f_lat * ly);
+  }
+  {
+    const double rx = spec.caster.x_m * fx, ry = spec.caster.x_m * fy;
+    const double vpx = lin.x() - omega * ry, vpy = lin.y() + omega * rx;
+    const double speed = std::hypot(vpx, vpy);
+    const double c = std::min(spec.caster.rolling_resistance, mu) * v.caster_normal_n;
+    const double k = c / std::max(speed, kSlipRegularisationMps);
+    apply_at(rx, ry, -k * vpx, -k * vpy);
+  }
+  v.body->applyCentralForce(btVector3(force_x, force_y, 0));
+  v.body->applyTorque(btVector3(0, 0, torque_z));
+}
+
+void World::ScanContacts(long step) {
+  const double t_s = step * dt_;
+  const int n = dispatcher_->getNumManifolds();
+  // Impulses of this step, accumulated per pair before deciding episodes.
+  struct StepContact {
+    double impulse[2] = {0, 0};  // on the pair's first member
+    double point_weighted[2] = {0, 0};
+    double normal_weighted[2] = {0, 0};
+    double weight = 0.0;
+  };
+  std::map<std::pair<int, int>, StepContact> this_step;
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    const int ia = manifold->getBody0()->getUserIndex();
+    const int ib = manifold->getBody1()->getUserIndex();
+    if (ia < 0 && ib < 0) continue;
+    // Key: (lower vehicle, other vehicle) or (vehicle, -1 - wall). `flip` when
+    // Bullet's body 0 is not the key's first member.
+    std::pair<int, int> key;
+    bool flip = false;
+    if (ia >= 0 && ib >= 0) {
+      key = {std::min(ia, ib), std::max(ia, ib)};
+      flip = ia > ib;
+    } else {
+      key = ia >= 0 ? std::make_pair(ia, ib) : std::make_pair(ib, ia);
+      flip = ia < 0;
+    }
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = manifold->getContactPoint(p);
+      if (pt.getDistance() > 0.0 || pt.m_appliedImpulse <= 0.0) continue;
+      // Impulse on body 0: along normalWorldOnB, plus the friction impulses.
+      btVector3 j = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                    pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                    pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+      // Normal from the key's first member toward the second.
+      btVector3 normal = -pt.m_normalWorldOnB;
+      if (flip) {
+        j = -j;
+        normal = -normal;
+      }
+      StepContact& sc = this_step[key];
+      const btVector3 pos = 0.5 * (pt.getPositionWorldOnA() + pt.getPositionWorldOnB());
+      sc.impulse[0] += j.x();
+      sc.impulse[1] += j.y();
+      sc.point_weighted[0] += pt.m_appliedImpulse * pos.x();
+      sc.point_weighted[1] += pt.m_appliedImpulse * pos.y();
+      sc.normal_weighted[0] += pt.m_appliedImpulse * normal.x();
+      sc.normal_weighted[1] += pt.m_appliedImpulse * normal.y();
+      sc.weight += pt.m_appliedImpulse;
+    }
+  }
+
+  for (auto& [key, contact] : this_step) {
+    auto it = episodes_.find(key);
+    if (it == episodes_.end()) {
+      Episode ep;
+      ep.event.vehicles.push_back(key.first);
+      if (key.second >= 0) {
+        ep.event.vehicles.push_back(key.second);
+      } else {
+        ep.event.wall = -1 - key.second;
+      }
+      ep.event.t_s = t_s - dt_;  // contact began during this step
+      for (int v : ep.event.vehicles) {
+        ep.event.before.push_back(velocity_before_step_[v]);
+      }
+      it = episodes_.emplace(key, std::move(ep)).first;
+    }
+    Episode& ep = it->second;
+    if (ep.weight == 0.0) ep.last_step_impact = step - 1;
+    ep.last_step = step;
+    ep.event.contact_end_s = t_s;
+    const double impulse = std::hypot(contact.impulse[0], contact.impulse[1]);
+    const bool impulsive = impulse >= impact_force_threshold_n_ * dt_;
+    if (ep.impact_open && ep.last_step_impact + 1 >= step && (impulsive || ep.weight == 0.0)) {
+      ep.last_step_impact = step;
+      for (int c = 0; c < 2; ++c) {
+        ep.impulse[c] += contact.impulse[c];
+        ep.point_weighted[c] += contact.point_weighted[c];
+        ep.normal_weighted[c] += contact.normal_weighted[c];
+      }
+      ep.weight += contact.weight;
+      ep.event.after.clear();
+      for (int v : ep.event.vehicles) ep.event.after.push_back(VelocityOf(vehicles_[v]));
+      ep.event.impact_end_s = t_s;
+    } else {
+      ep.impact_open = false;
+    }
+  }
+  // Episodes without contact for longer than the gap have ended.
+  const long gap_steps = std::lround(kEpisodeGapS / dt_);
+  for (auto it = episodes_.begin(); it != episodes_.end();) {
+    if (step - it->second.last_step > gap_steps) {
+      CloseEpisode(it->second);
+      it = episodes_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void World::CloseEpisode(Episode& ep) {
+  core::ContactEvent& e = ep.event;
+  const std::size_t n = e.vehicles.size();
+  e.point_m[0] = ep.point_weighted[0] / ep.weight;
+  e.point_m[1] = ep.point_weighted[1] / ep.weight;
+  const double nn = std::hypot(ep.normal_weighted[0], ep.normal_weighted[1]);
+  e.normal[0] = ep.normal_weighted[0] / nn;
+  e.normal[1] = ep.normal_weighted[1] / nn;
+  e.impulse_ns = std::hypot(ep.impulse[0], ep.impulse[1]);
+
+  // Normal velocity of the contact point on each body (the wall is at rest).
+  auto normal_speed = [&](const std::vector<core::PlanarVelocity>& vel, std::size_t k) {
+    const btVector3 c = vehicles_[e.vehicles[k]].body->getCenterOfMassPosition();
+    const double rx = e.point_m[0] - c.x(), ry = e.point_m[1] - c.y();
+    const double px = vel[k].vx_mps - vel[k].omega_radps * ry;
+    const double py = vel[k].vy_mps + vel[k].omega_radps * rx;
+    return px * e.normal[0] + py * e.normal[1];
+  };
+  // Closing speed: first member's point velocity toward the second, minus the
+  // second's (zero for a wall).
+  auto closing = [&](const std::vector<core::PlanarVelocity>& vel) {
+    double c = normal_speed(vel, 0);
+    if (n == 2) c -= normal_speed(vel, 1);
+    return c;
+  };
+  const double closing_before = closing(e.before);
+  const double closing_after = closing(e.after);
+  e.restitution = closing_before > 1e-9 ? std::max(0.0, -closing_after / closing_before) : 0.0;
+
+  double ke_before = 0.0, ke_after = 0.0;
+  for (int c = 0; c < 2; ++c) e.momentum_before_ns[c] = e.momentum_after_ns[c] = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const core::VehicleSpec& spec = sc_.vehicles[e.vehicles[k]];
+    const Vehicle& veh = vehicles_[e.vehicles[k]];
+    ke_before += KineticEnergy(spec.mass_kg, veh.inertia_z, e.before[k]);
+    ke_after += KineticEnergy(spec.mass_kg, veh.inertia_z, e.after[k]);
+    e.momentum_before_ns[0] += spec.mass_kg * e.before[k].vx_mps;
+    e.momentum_before_ns[1] += spec.mass_kg * e.before[k].vy_mps;
+    e.momentum_after_ns[0] += spec.mass_kg * e.after[k].vx_mps;
+    e.momentum_after_ns[1] += spec.mass_kg * e.after[k].vy_mps;
+    const double dvx = e.after[k].vx_mps - e.before[k].vx_mps;
+    const double dvy = e.after[k].vy_mps - e.before[k].vy_mps;
+    e.delta_v_mps.push_back(std::hypot(dvx, dvy));
+    // The force on vehicle k: +impulse on the first member, -impulse on the second.
+    const double sign = k == 0 ? 1.0 : -1.0;
+    const double jx = sign * ep.impulse[0], jy = sign * ep.impulse[1];
+    // Heading at the start of the contact is what a reconstruction would use;
+    // the impulsive phase lasts a step or two, so the current heading serves.
+    const double heading = HeadingOf(*veh.body);
+    e.pdof_rad.push_back(WrapPi(std::atan2(-jy, -jx) - heading));
+  }
+  e.energy_lost_j = ke_before - ke_after;
+  (n == 2 ? collisions_ : wall_contacts_).push_back(e);
+}
+
+void World::Record(long step, std::vector<core::TrajectorySample>* out) {
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    const Vehicle& v = vehicles_[i];
+    const btVector3& p = v.body->getCenterOfMassPosition();
+    const core::PlanarVelocity vel = VelocityOf(v);
+    core::TrajectorySample s;
+    s.t_s = step * dt_;
+    s.vehicle = static_cast<int>(i);
+    s.x_m = p.x();
+    s.y_m = p.y();
+    s.heading_rad = v.heading_unwrapped;
+    s.vx_mps = vel.vx_mps;
+    s.vy_mps = vel.vy_mps;
+    s.omega_radps = vel.omega_radps;
+    s.pwm_left = v.command.left;
+    s.pwm_right = v.command.right;
+    s.sensor_left = v.sensor[0];
+    s.sensor_right = v.sensor[1];
+    out->push_back(s);
+  }
+}
+
+SimResult World::Run(const SimOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  SimResult result;
+  const long total_steps = std::lround(sc_.duration_s * sc_.physics_rate_hz);
+  const long output_every = std::max(1L, std::lround(sc_.physics_rate_hz / sc_.output_rate_hz));
+  std::vector<long> control_every(vehicles_.size());
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    control_every[i] =
+        std::max(1L, std::lround(sc_.physics_rate_hz / vehicles_[i].spec->controller.rate_hz));
+  }
+  if (options.record_trajectory) {
+    result.trajectory.reserve((total_steps / output_every + 2) * vehicles_.size());
+  }
+  velocity_before_step_.resize(vehicles_.size());
+
+  for (long step = 0; step < total_steps; ++step) {
+    if (options.record_trajectory && step % output_every == 0) Record(step, &result.trajectory);
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      Vehicle& v = vehicles_[i];
+      // step 0's controller pass ran in the constructor (before t = 0).
+      if (step > 0 && step % control_every[i] == 0) ReadSensorsAndControl(v);
+      velocity_before_step_[i] = VelocityOf(v);
+      ApplyFloorForces(v);
+    }
+    world_->stepSimulation(dt_, 0, dt_);
+    for (Vehicle& v : vehicles_) {
+      v.heading_unwrapped += WrapPi(HeadingOf(*v.body) - WrapPi(v.heading_unwrapped));
+    }
+    ScanContacts(step + 1);
+  }
+  if (options.record_trajectory && total_steps % output_every == 0) {
+    Record(total_steps, &result.trajectory);
+  }
+  for (auto& [key, ep] : episodes_) CloseEpisode(ep);  // still in contact at the end
+  episodes_.clear();
+  auto by_time = [](const core::ContactEvent& a, const core::ContactEvent& b) {
+    return a.t_s < b.t_s;
+  };
+  std::stable_sort(collisions_.begin(), collisions_.end(), by_time);
+  std::stable_sort(wall_contacts_.begin(), wall_contacts_.end(), by_time);
+  result.collisions = std::move(collisions_);
+  result.wall_contacts = std::move(wall_contacts_);
+  result.summary.steps = total_steps;
+  result.summary.simulated_s = total_steps * dt_;
+  result.summary.collisions = static_cast<int>(result.collisions.size());
+  result.summary.wall_contacts = static_cast<int>(result.wall_contacts.size());
+  result.summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace
+
+std::string SimSummary::BriefReport() const {
+  char text[256];
+  std::snprintf(text, sizeof(text),
+                "simulated %.3f s in %ld steps (%.1f ms, %.0fx real time); %d collision(s), "
+                "%d wall contact(s)",
+                simulated_s, steps, wall_s * 1e3, wall_s > 0 ? simulated_s / wall_s : 0.0,
+                collisions, wall_contacts);
+  return text;
+}
+
+SimResult Simulate(const core::Scenario& scenario, const SimOptions& options) {
+  const std::string problem = options.Check();
+  CRASHLAB_CHECK(problem.empty(), problem);
+  World world(scenario);
+  return world.Run(options);
+}
+
+}  // namespace crashlab::sim

@@ -1,0 +1,28 @@
+# One helper adds a test: crashlab_add_test(NAME SOURCES... LIBS...).
+# Tests run from the project root so they can find datasets/ and ../shared.
+include(GoogleTest)
+function(crashlab_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} crashlab_test_main crashlab_build_flags)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "CRASHLAB_BIN=$<TARGET_FILE:crashlab>"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_library(crashlab_test_main STATIC test_main.cc)
+target_link_libraries(crashlab_test_main PUBLIC GTest::gtest PRIVATE crashlab_build_flags)
+target_compile_features(crashlab_test_main PUBLIC cxx_std_20)
+
+crashlab_add_test(core_tests
+  SOURCES core/scenario_test.cc core/random_test.cc
+  LIBS crashlab::core)
+
+crashlab_add_test(sim_tests
+  SOURCES sim/controller_test.cc sim/drivetrain_test.cc sim/vehicle_test.cc sim/impact_test.cc
+  LIBS crashlab::sim)
+
+crashlab_add_test(e2e_tests
+  SOURCES e2e/simulate_cli_test.cc
+  LIBS crashlab::core)
+add_dependencies(e2e_tests crashlab)

@@ -1,0 +1,152 @@
+#include "core/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace crashlab::core {
+namespace {
+
+const char* kTBone = R"(name: t-bone
+duration_s: 4.0
+seed: 7
+physics: {rate_hz: 1000}
+floor: {friction: 0.8}
+collision: {restitution: 0.3, friction: 0.4}
+lights: [{x_m: 0.0, y_m: 0.6, intensity: 1.0}]
+vehicles:
+  - name: red
+    controller: love
+    mass_kg: 0.6
+    start: {x_m: -0.8, y_m: 0.0, heading_deg: 0, speed_mps: 0.25}
+  - name: blue
+    controller: none
+    pwm: 200
+    start: {x_m: 0.0, y_m: -0.8, heading_deg: 90, speed_mps: 0.2}
+)";
+
+// Parses `text` and returns the InputError it must throw.
+InputError ErrorOf(const std::string& text) {
+  try {
+    ParseScenario(text, "bad.yaml");
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+TEST(Scenario, ParsesTheIssueExample) {
+  const Scenario sc = ParseScenario(kTBone, "t-bone.yaml");
+  EXPECT_EQ(sc.name, "t-bone");
+  EXPECT_EQ(sc.duration_s, 4.0);
+  EXPECT_EQ(sc.seed, 7u);
+  ASSERT_EQ(sc.vehicles.size(), 2u);
+  EXPECT_EQ(sc.vehicles[0].controller.kind, ControllerKind::kLove);
+  EXPECT_EQ(sc.vehicles[1].controller.kind, ControllerKind::kNone);
+  EXPECT_EQ(sc.vehicles[1].controller.pwm, 200);
+  EXPECT_NEAR(sc.vehicles[1].start.heading_rad, M_PI / 2, 1e-15);
+  ASSERT_EQ(sc.lights.size(), 1u);
+  EXPECT_EQ(sc.lights[0].y_m, 0.6);
+}
+
+TEST(Scenario, DefaultsAreAPlausibleRobot) {
+  // The paper's robot class: 0.5-0.8 kg, 15-20 cm long, a few tenths of a m/s.
+  const VehicleSpec v;
+  EXPECT_GE(v.mass_kg, 0.5);
+  EXPECT_LE(v.mass_kg, 0.8);
+  EXPECT_GE(v.length_m, 0.15);
+  EXPECT_LE(v.length_m, 0.20);
+  const double top_speed = v.motor.supply_v / v.motor.back_emf_v_s_per_rad * v.wheels.radius_m;
+  EXPECT_GT(top_speed, 0.2);
+  EXPECT_LT(top_speed, 0.8);
+  // The defaults themselves pass validation.
+  EXPECT_NO_THROW(ScenarioToYaml(ParseScenario(kTBone, "t-bone.yaml")));
+}
+
+TEST(Scenario, ResolvedYamlRoundTripsExactly) {
+  const Scenario first = ParseScenario(kTBone, "t-bone.yaml");
+  const std::string yaml = ScenarioToYaml(first);
+  const Scenario second = ParseScenario(yaml, "resolved.yaml");
+  EXPECT_TRUE(first == second);
+  EXPECT_EQ(yaml, ScenarioToYaml(second));
+}
+
+TEST(Scenario, RoundTripKeepsOptionalParts) {
+  std::string text = Replace(kTBone, "    controller: love\n",
+                             "    controller: custom\n    gains: [[0.1, -0.2], [0.3, 0.05]]\n"
+                             "    bias: [100, 120.5]\n"
+                             "    sensors:\n      calibration:\n"
+                             "        - {distance_m: 0.05, reading: 900}\n"
+                             "        - {distance_m: 0.10, reading: 300}\n");
+  text += "walls:\n  restitution: 0.6\n  segments:\n    - {x1_m: -1, y1_m: 1, x2_m: 1, y2_m: 1}\n";
+  const Scenario first = ParseScenario(text, "custom.yaml");
+  EXPECT_EQ(first.vehicles[0].controller.gains[0][1], -0.2);
+  ASSERT_EQ(first.vehicles[0].sensors.calibration.size(), 2u);
+  ASSERT_EQ(first.walls.size(), 1u);
+  const Scenario second = ParseScenario(ScenarioToYaml(first), "resolved.yaml");
+  EXPECT_TRUE(first == second);
+}
+
+TEST(Scenario, AwkwardHeadingsRoundTripBitExactly) {
+  for (double deg : {0.1, 33.3, -179.99, 1e-7, 123.456789012345}) {
+    std::string text = Replace(kTBone, "heading_deg: 0,", "heading_deg: " + std::to_string(deg) + ",");
+    const Scenario first = ParseScenario(text, "h.yaml");
+    const Scenario second = ParseScenario(ScenarioToYaml(first), "resolved.yaml");
+    EXPECT_EQ(first.vehicles[0].start.heading_rad, second.vehicles[0].start.heading_rad) << deg;
+  }
+}
+
+struct BadCase {
+  const char* what;
+  std::string text;
+  int line;
+  const char* field;
+  const char* says;
+};
+
+TEST(Scenario, BadInputNamesFileLineAndField) {
+  const BadCase cases[] = {
+      {"unknown key", Replace(kTBone, "    mass_kg: 0.6\n", "    mass_kg: 0.6\n    colour: red\n"),
+       11, "vehicles[0].colour", "unknown key"},
+      {"wrong type", Replace(kTBone, "mass_kg: 0.6", "mass_kg: heavy"), 10, "vehicles[0].mass_kg",
+       "expected a number"},
+      {"missing field", Replace(kTBone, "duration_s: 4.0\n", ""), 1, "duration_s", "missing"},
+      {"negative mass", Replace(kTBone, "mass_kg: 0.6", "mass_kg: -1"), 10, "vehicles[0].mass_kg",
+       "> 0"},
+      {"zero duration", Replace(kTBone, "duration_s: 4.0", "duration_s: 0"), 2, "duration_s",
+       "> 0"},
+      {"overlap", Replace(kTBone, "{x_m: 0.0, y_m: -0.8", "{x_m: -0.75, y_m: 0.05"), 13,
+       "vehicles[1].start", "overlaps"},
+      {"light inside", Replace(kTBone, "{x_m: 0.0, y_m: 0.6,", "{x_m: -0.78, y_m: 0.01,"), 7,
+       "lights[0]", "inside vehicle"},
+      {"pwm out of range", Replace(kTBone, "pwm: 200", "pwm: 300"), 15, "vehicles[1].pwm",
+       "[0, 255]"},
+      {"unknown controller", Replace(kTBone, "controller: love", "controller: hate"), 9,
+       "vehicles[0].controller", "unknown controller"},
+      {"not yaml", "name: [unclosed\n", 2, "", "not valid YAML"},
+  };
+  for (const BadCase& c : cases) {
+    const InputError e = ErrorOf(c.text);
+    EXPECT_EQ(e.file(), "bad.yaml") << c.what;
+    EXPECT_EQ(e.line(), c.line) << c.what << ": " << e.what();
+    EXPECT_EQ(e.field(), c.field) << c.what << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.what << ": " << e.what();
+  }
+}
+
+TEST(Scenario, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace crashlab::core

@@ -1,0 +1,2 @@
+# The video module (camera model, renderer, calibration, tracking) lands with
+# the "Footage" issue.
