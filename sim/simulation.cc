@@ -117,7 +117,8 @@ struct Episode {
   double point_weighted[2] = {0, 0};
   double normal_weighted[2] = {0, 0};
   double weight = 0.0;
-  std::vector<double> heading_before;
+  std::vector<double> heading_at_start;   // per vehicle of the event
+  std::vector<btVector3> centre_at_start;  // centre of mass when contact began
   long last_step = 0;         // last step with contact
   long last_step_impact = 0;  // last step of the impulsive phase
 };
@@ -170,7 +171,12 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
   world_->setGravity(btVector3(0, 0, 0));  // weight enters through the normal loads
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_restitutionVelocityThreshold = kRestitutionThresholdMps;
-  info.m_splitImpulse = 1;  // position correction adds no kinetic energy
+  // Penetration is always corrected by split impulses, which move the bodies
+  // apart without changing their velocities. Bullet's default uses them only
+  // for penetrations deeper than 4 cm and otherwise feeds the correction into
+  // the velocities (Baumgarte), which adds energy and inflates restitution.
+  info.m_splitImpulse = 1;
+  info.m_splitImpulsePenetrationThreshold = 1.0;
 
   vehicles_.resize(sc.vehicles.size());
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
@@ -417,6 +423,8 @@ void World::ScanContacts(long step) {
       ep.event.t_s = t_s - dt_;  // contact began during this step
       for (int v : ep.event.vehicles) {
         ep.event.before.push_back(velocity_before_step_[v]);
+        ep.heading_at_start.push_back(HeadingOf(*vehicles_[v].body));
+        ep.centre_at_start.push_back(vehicles_[v].body->getCenterOfMassPosition());
       }
       it = episodes_.emplace(key, std::move(ep)).first;
     }
@@ -465,7 +473,7 @@ void World::CloseEpisode(Episode& ep) {
 
   // Normal velocity of the contact point on each body (the wall is at rest).
   auto normal_speed = [&](const std::vector<core::PlanarVelocity>& vel, std::size_t k) {
-    const btVector3 c = vehicles_[e.vehicles[k]].body->getCenterOfMassPosition();
+    const btVector3& c = ep.centre_at_start[k];
     const double rx = e.point_m[0] - c.x(), ry = e.point_m[1] - c.y();
     const double px = vel[k].vx_mps - vel[k].omega_radps * ry;
     const double py = vel[k].vy_mps + vel[k].omega_radps * rx;
@@ -499,10 +507,7 @@ void World::CloseEpisode(Episode& ep) {
     // The force on vehicle k: +impulse on the first member, -impulse on the second.
     const double sign = k == 0 ? 1.0 : -1.0;
     const double jx = sign * ep.impulse[0], jy = sign * ep.impulse[1];
-    // Heading at the start of the contact is what a reconstruction would use;
-    // the impulsive phase lasts a step or two, so the current heading serves.
-    const double heading = HeadingOf(*veh.body);
-    e.pdof_rad.push_back(WrapPi(std::atan2(-jy, -jx) - heading));
+    e.pdof_rad.push_back(WrapPi(std::atan2(-jy, -jx) - ep.heading_at_start[k]));
   }
   e.energy_lost_j = ke_before - ke_after;
   (n == 2 ? collisions_ : wall_contacts_).push_back(e);

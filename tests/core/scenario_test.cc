@@ -117,11 +117,11 @@ struct BadCase {
 TEST(Scenario, BadInputNamesFileLineAndField) {
   const BadCase cases[] = {
       {"unknown key", Replace(kTBone, "    mass_kg: 0.6\n", "    mass_kg: 0.6\n    colour: red\n"),
-       11, "vehicles[0].colour", "unknown key"},
-      {"wrong type", Replace(kTBone, "mass_kg: 0.6", "mass_kg: heavy"), 10, "vehicles[0].mass_kg",
+       12, "vehicles[0].colour", "unknown key"},
+      {"wrong type", Replace(kTBone, "mass_kg: 0.6", "mass_kg: heavy"), 11, "vehicles[0].mass_kg",
        "expected a number"},
       {"missing field", Replace(kTBone, "duration_s: 4.0\n", ""), 1, "duration_s", "missing"},
-      {"negative mass", Replace(kTBone, "mass_kg: 0.6", "mass_kg: -1"), 10, "vehicles[0].mass_kg",
+      {"negative mass", Replace(kTBone, "mass_kg: 0.6", "mass_kg: -1"), 11, "vehicles[0].mass_kg",
        "> 0"},
       {"zero duration", Replace(kTBone, "duration_s: 4.0", "duration_s: 0"), 2, "duration_s",
        "> 0"},
@@ -131,7 +131,7 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
        "lights[0]", "inside vehicle"},
       {"pwm out of range", Replace(kTBone, "pwm: 200", "pwm: 300"), 15, "vehicles[1].pwm",
        "[0, 255]"},
-      {"unknown controller", Replace(kTBone, "controller: love", "controller: hate"), 9,
+      {"unknown controller", Replace(kTBone, "controller: love", "controller: hate"), 10,
        "vehicles[0].controller", "unknown controller"},
       {"not yaml", "name: [unclosed\n", 2, "", "not valid YAML"},
   };

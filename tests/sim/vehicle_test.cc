@@ -63,8 +63,9 @@ TEST(Vehicle, LoveTurnsTowardALampAndSlowsNearIt) {
   EXPECT_LT(std::abs(b1), std::abs(b0));
   const auto& end = r.trajectory.back();
   const double d0 = std::hypot(0.6, 0.35), d1 = std::hypot(end.x_m - 0.6, end.y_m - 0.35);
-  EXPECT_LT(d1, 0.4 * d0);                     // it came close
-  EXPECT_LT(Speed(end), 0.5 * Speed(At(r, 0.2)));  // and slowed down there
+  EXPECT_LT(d1, 0.5 * d0);  // it came close (it stops where both sensors saturate, ~0.3 m)
+  EXPECT_LT(std::abs(Bearing(end.x_m, end.y_m, end.heading_rad, 0.6, 0.35)), 5 * M_PI / 180);
+  EXPECT_LT(Speed(end), 0.05 * Speed(At(r, 0.2)));  // and it has all but stopped, facing it
 }
 
 TEST(Vehicle, FearTurnsAwayFromALamp) {
