@@ -133,7 +133,18 @@ ControllerSpec ParseController(MapReader& v) {
   return c;
 }
 
-VehicleSpec ParseVehicle(MapReader& v) {
+MarkerSpec ParseMarker(MapReader& r) {
+  MarkerSpec m;
+  m.aruco_id = static_cast<int>(r.Integer("aruco_id", -1, -1, 49));
+  m.color = r.String("color", std::string());
+  r.Finish();
+  if (m.aruco_id >= 0 && !m.color.empty()) {
+    r.Fail("color", "a marker is an ArUco tag or a colour, not both");
+  }
+  return m;
+}
+
+VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
   VehicleSpec spec;
   spec.source_line = v.Line();
   spec.name = v.String("name");
@@ -147,6 +158,10 @@ VehicleSpec ParseVehicle(MapReader& v) {
   spec.length_m = v.Number("length_m", spec.length_m, Positive());
   spec.width_m = v.Number("width_m", spec.width_m, Positive());
   spec.height_m = v.Number("height_m", spec.height_m, Positive());
+  if (v.Has("marker")) {
+    MapReader r(v.Child("marker"), v.file(), v.FieldPath("marker"));
+    spec.marker = ParseMarker(r);
+  }
   spec.controller = ParseController(v);
   if (v.Has("motor")) {
     MapReader r(v.Child("motor"), v.file(), v.FieldPath("motor"));
@@ -164,7 +179,7 @@ VehicleSpec ParseVehicle(MapReader& v) {
     MapReader r(v.Child("sensors"), v.file(), v.FieldPath("sensors"));
     spec.sensors = ParseSensors(r);
   }
-  {
+  if (require_start || v.Has("start")) {
     if (!v.Has("start")) v.Fail("start", "missing required map {x_m, y_m, heading_deg, speed_mps}");
     MapReader r(v.Child("start"), v.file(), v.FieldPath("start"));
     spec.start.x_m = r.Number("x_m");
@@ -270,7 +285,7 @@ const char* ControllerName(ControllerKind kind) {
 }
 
 bool VehicleSpec::operator==(const VehicleSpec& o) const {
-  return name == o.name && mass_kg == o.mass_kg && length_m == o.length_m &&
+  return name == o.name && marker == o.marker && mass_kg == o.mass_kg && length_m == o.length_m &&
          width_m == o.width_m && height_m == o.height_m && controller == o.controller &&
          motor == o.motor && wheels == o.wheels && caster == o.caster && sensors == o.sensors &&
          start == o.start;
@@ -388,12 +403,47 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   return sc;
 }
 
-Scenario LoadScenario(const std::string& path) {
+namespace {
+
+std::string ReadText(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open scenario file");
+  if (!in) throw InputError(path, 0, "", std::string("cannot open ") + what);
   std::ostringstream text;
   text << in.rdbuf();
-  return ParseScenario(text.str(), path);
+  return text.str();
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path) {
+  return ParseScenario(ReadText(path, "scenario file"), path);
+}
+
+std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
+  const std::string text = ReadText(path, "vehicles file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+  if (root.IsMap() && root["duration_s"]) return ParseScenario(text, path).vehicles;
+  MapReader top(root, path, "");
+  top.String("name", std::string());
+  const YAML::Node list = top.Child("vehicles");
+  if (!list.IsDefined() || !list.IsSequence() || list.size() == 0) {
+    top.Fail("vehicles", "expected a list of at least one vehicle");
+  }
+  top.Finish();
+  std::vector<VehicleSpec> vehicles;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader r(list[i], path, "vehicles[" + std::to_string(i) + "]");
+    VehicleSpec v = ParseVehicle(r, /*require_start=*/false);
+    if (!names.insert(v.name).second) r.Fail("name", "duplicate vehicle name '" + v.name + "'");
+    vehicles.push_back(std::move(v));
+  }
+  return vehicles;
 }
 
 std::string ScenarioToYaml(const Scenario& sc) {
@@ -425,6 +475,8 @@ std::string ScenarioToYaml(const Scenario& sc) {
   y << "vehicles:\n";
   for (const auto& v : sc.vehicles) {
     y << "  - name: " << Quote(v.name) << "\n";
+    if (v.marker.aruco_id >= 0) y << "    marker: {aruco_id: " << v.marker.aruco_id << "}\n";
+    if (!v.marker.color.empty()) y << "    marker: {color: " << Quote(v.marker.color) << "}\n";
     y << "    controller: " << ControllerName(v.controller.kind) << "\n";
     if (v.controller.kind == ControllerKind::kNone) y << "    pwm: " << v.controller.pwm << "\n";
     if (v.controller.kind == ControllerKind::kCustom) {

@@ -102,8 +102,17 @@ struct ControllerSpec {
   bool operator==(const ControllerSpec&) const = default;
 };
 
+// How footage shows the vehicle from above: an ArUco tag (OpenCV's 4x4_50
+// dictionary) or a coloured cap. Both unset: unmarked (motion tracking only).
+struct MarkerSpec {
+  int aruco_id = -1;   // -1: none
+  std::string color;   // "red", "blue", ...; empty: none
+  bool operator==(const MarkerSpec&) const = default;
+};
+
 struct VehicleSpec {
   std::string name;
+  MarkerSpec marker;
   double mass_kg = 0.6;
   double length_m = 0.18;
   double width_m = 0.12;
@@ -158,6 +167,12 @@ Scenario LoadScenario(const std::string& path);
 
 // The same from text; `source_name` is used in error messages.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name);
+
+// The vehicles of a scenario file, or of a vehicles-only file (the same
+// `vehicles:` list, where `start` may be left out: footage of anything that
+// collides on a plane, pucks or carts, needs names, masses, sizes and markers
+// but no start pose). Throws InputError like LoadScenario.
+std::vector<VehicleSpec> LoadVehicles(const std::string& path);
 
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
 // equal Scenario.

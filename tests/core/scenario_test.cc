@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "core/error.h"
@@ -146,6 +147,43 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
 
 TEST(Scenario, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadScenario("/nonexistent/scenario.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace crashlab::core
+
+namespace crashlab::core {
+namespace {
+
+TEST(Vehicles, LoadsAVehiclesOnlyFileWithoutStartPoses) {
+  const std::string path = ::testing::TempDir() + "/pucks.yaml";
+  {
+    std::ofstream f(path);
+    f << "vehicles:\n  - {name: blue, mass_kg: 0.05, marker: {color: blue}}\n"
+         "  - {name: red, mass_kg: 0.05, marker: {color: red}}\n";
+  }
+  const std::vector<VehicleSpec> v = LoadVehicles(path);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].name, "blue");
+  EXPECT_EQ(v[0].marker.color, "blue");
+  EXPECT_EQ(v[1].mass_kg, 0.05);
+}
+
+TEST(Vehicles, LoadsTheVehiclesOfAScenario) {
+  const std::vector<VehicleSpec> v = LoadVehicles("datasets/scenarios/t-bone.yaml");
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].name, "red");
+}
+
+TEST(Vehicles, MarkerRoundTripsAndRejectsBoth) {
+  std::string text = kTBone;
+  text.replace(text.find("    controller: love\n"), 21,
+               "    marker: {aruco_id: 3}\n    controller: love\n");
+  const Scenario sc = ParseScenario(text, "m.yaml");
+  EXPECT_EQ(sc.vehicles[0].marker.aruco_id, 3);
+  EXPECT_TRUE(ParseScenario(ScenarioToYaml(sc), "r.yaml") == sc);
+  text.replace(text.find("{aruco_id: 3}"), 13, "{aruco_id: 3, color: red}");
+  EXPECT_THROW(ParseScenario(text, "m.yaml"), InputError);
 }
 
 }  // namespace
