@@ -12,8 +12,11 @@ double StepMotor(const core::MotorSpec& m, int pwm, double wheel_speed_radps, do
     const double voltage = m.supply_v * static_cast<double>(pwm) / 255.0;
     target_a = (voltage - m.back_emf_v_s_per_rad * wheel_speed_radps) / m.resistance_ohm;
   }
-  const double decay = std::exp(-dt_s * m.resistance_ohm / m.inductance_h);
-  state->current_a = target_a + (state->current_a - target_a) * decay;
+  if (state->decay_dt_s != dt_s) {
+    state->decay = std::exp(-dt_s * m.resistance_ohm / m.inductance_h);
+    state->decay_dt_s = dt_s;
+  }
+  state->current_a = target_a + (state->current_a - target_a) * state->decay;
   return m.torque_nm_per_a * state->current_a - m.viscous_nm_s_per_rad * wheel_speed_radps;
 }
 

@@ -8,6 +8,9 @@ namespace crashlab::sim {
 
 struct MotorState {
   double current_a = 0.0;
+  // exp(-dt R / L) for the last dt seen: the step is fixed, so it is computed once.
+  double decay_dt_s = -1.0;
+  double decay = 0.0;
 };
 
 // Advances the armature current over dt with the wheel speed held fixed and

@@ -1,5 +1,6 @@
 #include "sim/simulation.h"
 
+#include <LinearMath/btAabbUtil2.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -54,28 +55,31 @@ bool IsWallPair(const btCollisionObject* a, const btCollisionObject* b) {
   return a->getUserIndex() < 0 || b->getUserIndex() < 0;
 }
 
+// Objects that are not crashlab's (no materials table) combine as Bullet does
+// by default, so other Bullet worlds in the same process behave as usual.
 btScalar CombinedRestitution(const btCollisionObject* a, const btCollisionObject* b) {
+  if (a->getUserPointer() == nullptr || b->getUserPointer() == nullptr) {
+    return a->getRestitution() * b->getRestitution();
+  }
   const PairMaterials& m = MaterialsOf(a);
   return IsWallPair(a, b) ? m.wall_restitution : m.vehicle_restitution;
 }
 
 btScalar CombinedFriction(const btCollisionObject* a, const btCollisionObject* b) {
+  if (a->getUserPointer() == nullptr || b->getUserPointer() == nullptr) {
+    return std::clamp(a->getFriction() * b->getFriction(), btScalar(-10), btScalar(10));
+  }
   const PairMaterials& m = MaterialsOf(a);
   return IsWallPair(a, b) ? m.wall_friction : m.vehicle_friction;
 }
 
-// Nearest hit along a ray, ignoring one body (the sensor's own vehicle).
-struct RayIgnoringSelf : public btCollisionWorld::ClosestRayResultCallback {
-  RayIgnoringSelf(const btVector3& from, const btVector3& to, const btCollisionObject* self)
-      : ClosestRayResultCallback(from, to), self_(self) {}
-  bool needsCollision(btBroadphaseProxy* proxy) const override {
-    if (static_cast<const btCollisionObject*>(proxy->m_clientObject) == self_) return false;
-    return ClosestRayResultCallback::needsCollision(proxy);
-  }
-  const btCollisionObject* self_;
-};
 
-double WrapPi(double a) { return std::remainder(a, 2.0 * M_PI); }
+// Into (-pi, pi]; a loop, as the angles met here are at most a few turns off.
+double WrapPi(double a) {
+  while (a > M_PI) a -= 2.0 * M_PI;
+  while (a <= -M_PI) a += 2.0 * M_PI;
+  return a;
+}
 
 struct Vehicle {
   const core::VehicleSpec* spec = nullptr;
@@ -92,6 +96,8 @@ struct Vehicle {
   core::Rng noise[2] = {core::Rng(0, core::RandomStream::kSensorNoise),
                         core::Rng(0, core::RandomStream::kSensorNoise)};
   double heading_unwrapped = 0.0;
+  double sensor_axis_cos = 1.0;  // of the sensors' outward angle
+  double sensor_axis_sin = 0.0;
 };
 
 core::PlanarVelocity VelocityOf(const Vehicle& v) {
@@ -123,6 +129,14 @@ struct Episode {
   long last_step_impact = 0;  // last step of the impulsive phase
 };
 
+// Contact impulses of one step for one pair, before deciding episodes.
+struct StepContact {
+  double impulse[2] = {0, 0};  // on the pair's first member
+  double point_weighted[2] = {0, 0};
+  double normal_weighted[2] = {0, 0};
+  double weight = 0.0;
+};
+
 class World {
  public:
   explicit World(const core::Scenario& sc);
@@ -132,7 +146,8 @@ class World {
 
  private:
   void ReadSensorsAndControl(Vehicle& v);
-  void ApplyFloorForces(Vehicle& v);
+  bool Shadowed(const Vehicle& self, const btVector3& p, const core::Light& light) const;
+  std::array<double, 3> ApplyFloorForces(Vehicle& v);
   void ScanContacts(long step);
   void CloseEpisode(Episode& ep);
   void Record(long step, std::vector<core::TrajectorySample>* out);
@@ -150,12 +165,17 @@ class World {
   std::vector<std::unique_ptr<btCollisionObject>> walls_;
   std::vector<core::PlanarVelocity> velocity_before_step_;
   std::map<std::pair<int, int>, Episode> episodes_;
+  std::vector<std::pair<std::pair<int, int>, StepContact>> this_step_;  // reused every step
   double impact_force_threshold_n_ = 0.0;  // per pair, see ScanContacts
+  long episode_gap_steps_ = 0;
   std::vector<core::ContactEvent> collisions_;
   std::vector<core::ContactEvent> wall_contacts_;
 };
 
-World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) {
+World::World(const core::Scenario& sc)
+    : sc_(sc),
+      dt_(1.0 / sc.physics_rate_hz),
+      episode_gap_steps_(std::lround(kEpisodeGapS * sc.physics_rate_hz)) {
   materials_ = {sc.collision_restitution, sc.collision_friction, sc.wall_restitution,
                 sc.wall_friction};
   // Stateless functions of the objects' own data: safe with concurrent worlds.
@@ -183,6 +203,8 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
     const core::VehicleSpec& spec = sc.vehicles[i];
     Vehicle& v = vehicles_[i];
     v.spec = &spec;
+    v.sensor_axis_cos = std::cos(spec.sensors.angle_deg * M_PI / 180.0);
+    v.sensor_axis_sin = std::sin(spec.sensors.angle_deg * M_PI / 180.0);
     v.shape = std::make_unique<btBoxShape>(
         btVector3(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m));
     v.shape->setMargin(kChassisMarginM);
@@ -274,40 +296,58 @@ World::~World() {
   for (auto& w : walls_) world_->removeCollisionObject(w.get());
 }
 
+// Is the light shadowed for a sensor at p? Bullet's ray-box test (btRayAabb)
+// against every other body, each in its own frame, where it is an exact box.
+bool World::Shadowed(const Vehicle& self, const btVector3& p, const core::Light& light) const {
+  const btVector3 to(light.x_m, light.y_m, light.z_m);
+  auto blocks = [&](const btCollisionObject& obj) {
+    const btTransform& t = obj.getWorldTransform();
+    const btVector3 half =
+        static_cast<const btBoxShape*>(obj.getCollisionShape())->getHalfExtentsWithMargin();
+    btScalar param = 1.0;
+    btVector3 normal;
+    return btRayAabb(t.invXform(p), t.invXform(to), -half, half, param, normal);
+  };
+  for (const Vehicle& other : vehicles_) {
+    if (&other != &self && blocks(*other.body)) return true;
+  }
+  for (const auto& wall : walls_) {
+    if (blocks(*wall)) return true;
+  }
+  return false;
+}
+
 void World::ReadSensorsAndControl(Vehicle& v) {
   const core::SensorSpec& s = v.spec->sensors;
   const btTransform& tf = v.body->getCenterOfMassTransform();
-  const double heading = HeadingOf(*v.body);
-  const double fx = std::cos(heading), fy = std::sin(heading);
+  const double fx = tf.getBasis()[0][0], fy = tf.getBasis()[1][0];  // forward
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 0 ? 1.0 : -1.0;  // left sensor at +y
-    const double px = tf.getOrigin().x() + s.x_m * fx - sign * s.y_m * fy;
-    const double py = tf.getOrigin().y() + s.x_m * fy + sign * s.y_m * fx;
-    const double p[3] = {px, py, s.z_m};
-    const double a = heading + sign * s.angle_deg * M_PI / 180.0;
-    const double axis[3] = {std::cos(a), std::sin(a), 0.0};
+    const btVector3 p(tf.getOrigin().x() + s.x_m * fx - sign * s.y_m * fy,
+                      tf.getOrigin().y() + s.x_m * fy + sign * s.y_m * fx, s.z_m);
+    // The sensor axis: forward turned outward by angle_deg.
+    const double ca = v.sensor_axis_cos, sa = sign * v.sensor_axis_sin;
+    const double axis[3] = {ca * fx - sa * fy, sa * fx + ca * fy, 0.0};
+    const double pos[3] = {p.x(), p.y(), p.z()};
     double counts = 0.0;
     for (const core::Light& light : sc_.lights) {
-      const double c = LightContribution(s, p, axis, light);
-      if (c <= 0.0) continue;
-      const btVector3 from(px, py, s.z_m), to(light.x_m, light.y_m, light.z_m);
-      RayIgnoringSelf ray(from, to, v.body.get());
-      world_->rayTest(from, to, ray);
-      if (!ray.hasHit()) counts += c;  // else the other vehicle (or a wall) shadows it
+      const double c = LightContribution(s, pos, axis, light);
+      if (c > 0.0 && !Shadowed(v, p, light)) counts += c;
     }
-    v.sensor[side] = Adc(counts, s.noise_counts > 0.0 ? s.noise_counts * v.noise[side].Normal() : 0.0);
+    v.sensor[side] =
+        Adc(counts, s.noise_counts > 0.0 ? s.noise_counts * v.noise[side].Normal() : 0.0);
   }
   v.command = ControllerStep(v.spec->controller, v.sensor[0], v.sensor[1]);
 }
 
-void World::ApplyFloorForces(Vehicle& v) {
+std::array<double, 3> World::ApplyFloorForces(Vehicle& v) {
   const core::VehicleSpec& spec = *v.spec;
   const double mu = sc_.floor_friction;
   const btVector3& lin = v.body->getLinearVelocity();
   const double omega = v.body->getAngularVelocity().z();
-  const double heading = HeadingOf(*v.body);
-  const double fx = std::cos(heading), fy = std::sin(heading);  // forward
-  const double lx = -fy, ly = fx;                                // left
+  const btMatrix3x3& basis = v.body->getCenterOfMassTransform().getBasis();
+  const double fx = basis[0][0], fy = basis[1][0];  // forward (unit: planar rotation)
+  const double lx = -fy, ly = fx;                   // left
   double force_x = 0.0, force_y = 0.0, torque_z = 0.0;
   auto apply_at = [&](double rx, double ry, double Fx, double Fy) {
     force_x += Fx;
@@ -328,7 +368,8 @@ void World::ApplyFloorForces(Vehicle& v) {
     double& w = v.wheel_speed_radps[side];
     const double tau = StepMotor(spec.motor, pwm[side], w, dt_, &v.motor[side]);
     const double grip = mu * v.wheel_normal_n;
-    const double k = FrictionStiffness(grip, std::hypot(v_long - w * r, v_lat));
+    const double slip_long = v_long - w * r;
+    const double k = FrictionStiffness(grip, std::sqrt(slip_long * slip_long + v_lat * v_lat));
     // Wheel spin, implicit in the tyre force: J dw/dt = tau - r F_long,
     // F_long = k (w r - v_long).
     w = (J * w + dt_ * (tau + k * r * v_long)) / (J + dt_ * k * r * r);
@@ -336,7 +377,7 @@ void World::ApplyFloorForces(Vehicle& v) {
     double f_lat = -k * v_lat;
     // Friction circle: the secant stiffness came from the slip before the
     // update; never exceed mu N.
-    const double f_mag = std::hypot(f_long, f_lat);
+    const double f_mag = std::sqrt(f_long * f_long + f_lat * f_lat);
     if (f_mag > grip && f_mag > 0.0) {
       f_long *= grip / f_mag;
       f_lat *= grip / f_mag;
@@ -349,26 +390,20 @@ void World::ApplyFloorForces(Vehicle& v) {
   {
     const double rx = spec.caster.x_m * fx, ry = spec.caster.x_m * fy;
     const double vpx = lin.x() - omega * ry, vpy = lin.y() + omega * rx;
-    const double speed = std::hypot(vpx, vpy);
+    const double speed = std::sqrt(vpx * vpx + vpy * vpy);
     const double c = std::min(spec.caster.rolling_resistance, mu) * v.caster_normal_n;
     const double k = c / std::max(speed, kSlipRegularisationMps);
     apply_at(rx, ry, -k * vpx, -k * vpy);
   }
   v.body->applyCentralForce(btVector3(force_x, force_y, 0));
   v.body->applyTorque(btVector3(0, 0, torque_z));
+  return {force_x, force_y, torque_z};
 }
 
 void World::ScanContacts(long step) {
   const double t_s = step * dt_;
   const int n = dispatcher_->getNumManifolds();
-  // Impulses of this step, accumulated per pair before deciding episodes.
-  struct StepContact {
-    double impulse[2] = {0, 0};  // on the pair's first member
-    double point_weighted[2] = {0, 0};
-    double normal_weighted[2] = {0, 0};
-    double weight = 0.0;
-  };
-  std::map<std::pair<int, int>, StepContact> this_step;
+  this_step_.clear();
   for (int m = 0; m < n; ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
     const int ia = manifold->getBody0()->getUserIndex();
@@ -398,7 +433,13 @@ void World::ScanContacts(long step) {
         j = -j;
         normal = -normal;
       }
-      StepContact& sc = this_step[key];
+      auto found = std::find_if(this_step_.begin(), this_step_.end(),
+                                [&](const auto& entry) { return entry.first == key; });
+      if (found == this_step_.end()) {
+        this_step_.emplace_back(key, StepContact{});
+        found = this_step_.end() - 1;
+      }
+      StepContact& sc = found->second;
       const btVector3 pos = 0.5 * (pt.getPositionWorldOnA() + pt.getPositionWorldOnB());
       sc.impulse[0] += j.x();
       sc.impulse[1] += j.y();
@@ -410,7 +451,7 @@ void World::ScanContacts(long step) {
     }
   }
 
-  for (auto& [key, contact] : this_step) {
+  for (auto& [key, contact] : this_step_) {
     auto it = episodes_.find(key);
     if (it == episodes_.end()) {
       Episode ep;
@@ -450,9 +491,8 @@ void World::ScanContacts(long step) {
     }
   }
   // Episodes without contact for longer than the gap have ended.
-  const long gap_steps = std::lround(kEpisodeGapS / dt_);
   for (auto it = episodes_.begin(); it != episodes_.end();) {
-    if (step - it->second.last_step > gap_steps) {
+    if (step - it->second.last_step > episode_gap_steps_) {
       CloseEpisode(it->second);
       it = episodes_.erase(it);
     } else {
@@ -515,7 +555,10 @@ void World::CloseEpisode(Episode& ep) {
 
 void World::Record(long step, std::vector<core::TrajectorySample>* out) {
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-    const Vehicle& v = vehicles_[i];
+    Vehicle& v = vehicles_[i];
+    // Unwrapped here, at the output rate: a vehicle turns far less than half a
+    // turn between two samples.
+    v.heading_unwrapped += WrapPi(HeadingOf(*v.body) - WrapPi(v.heading_unwrapped));
     const btVector3& p = v.body->getCenterOfMassPosition();
     const core::PlanarVelocity vel = VelocityOf(v);
     core::TrajectorySample s;
@@ -557,12 +600,10 @@ SimResult World::Run(const SimOptions& options) {
       // step 0's controller pass ran in the constructor (before t = 0).
       if (step > 0 && step % control_every[i] == 0) ReadSensorsAndControl(v);
       velocity_before_step_[i] = VelocityOf(v);
-      ApplyFloorForces(v);
+      const std::array<double, 3> f = ApplyFloorForces(v);
+      if (options.record_floor_forces) result.floor_forces.push_back(f);
     }
     world_->stepSimulation(dt_, 0, dt_);
-    for (Vehicle& v : vehicles_) {
-      v.heading_unwrapped += WrapPi(HeadingOf(*v.body) - WrapPi(v.heading_unwrapped));
-    }
     ScanContacts(step + 1);
   }
   if (options.record_trajectory && total_steps % output_every == 0) {

@@ -16,6 +16,7 @@
 //    vehicle able to shadow a light: a Bullet ray test) and writing PWM.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct SimOptions {
   // Collect trajectory samples at the scenario's output rate. Off for callers
   // that only want the contact events (it is cheap either way).
   bool record_trajectory = true;
+
+  // Record the floor's force and torque on every vehicle at every physics step
+  // (SimResult::floor_forces). For replaying a run in bare Bullet, as the
+  // simulation benchmark does to compare like with like.
+  bool record_floor_forces = false;
 
   // Empty if the options are valid, else what is wrong.
   std::string Check() const { return {}; }
@@ -48,6 +54,8 @@ struct SimResult {
   std::vector<core::TrajectorySample> trajectory;  // time-major, vehicles in scenario order
   std::vector<core::ContactEvent> collisions;      // vehicle-vehicle, in time order
   std::vector<core::ContactEvent> wall_contacts;   // vehicle-wall, in time order
+  // With SimOptions::record_floor_forces: per step, per vehicle, {fx_n, fy_n, torque_nm}.
+  std::vector<std::array<double, 3>> floor_forces;
   SimSummary summary;
 };
 

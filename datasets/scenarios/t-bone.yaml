@@ -1,12 +1,12 @@
-# T-bone: red drives east toward a lamp it loves; blue, motors at PWM 200,
-# drives north into red's side.
+# T-bone: red, a light lover, drives east toward a distant lamp; blue, motors
+# at a constant PWM 200, drives north into red's right side.
 name: t-bone
 duration_s: 4.0
 seed: 7
 physics: {rate_hz: 1000}
 floor: {friction: 0.8}
 collision: {restitution: 0.3, friction: 0.4}   # between the two vehicles
-lights: [{x_m: 0.0, y_m: 0.6, intensity: 1.0}]
+lights: [{x_m: 1.5, y_m: 0.1, intensity: 1.0}]
 vehicles:
   - name: red
     controller: love
@@ -15,4 +15,4 @@ vehicles:
   - name: blue
     controller: none
     pwm: 200
-    start: {x_m: 0.0, y_m: -0.8, heading_deg: 90, speed_mps: 0.2}
+    start: {x_m: 0.0, y_m: -0.78, heading_deg: 90, speed_mps: 0.2}
