@@ -80,8 +80,8 @@ TEST(SimulateCli, BadInputExitsTwoAndWritesNothing) {
       {"missing field", "duration_s: 4.0\n", "", "duration_s: missing required number"},
       {"negative mass", "mass_kg: 0.6", "mass_kg: -0.6", "vehicles[0].mass_kg: expected a number > 0"},
       {"zero duration", "duration_s: 4.0", "duration_s: 0", "duration_s: expected a number > 0"},
-      {"overlap", "{x_m: 0.0, y_m: -0.8,", "{x_m: -0.8, y_m: 0.05,", "overlaps vehicle 'red'"},
-      {"light inside", "[{x_m: 0.0, y_m: 0.6,", "[{x_m: -0.8, y_m: 0.0,", "inside vehicle 'red'"},
+      {"overlap", "{x_m: 0.0, y_m: -0.78,", "{x_m: -0.8, y_m: 0.05,", "overlaps vehicle 'red'"},
+      {"light inside", "[{x_m: 1.5, y_m: 0.1,", "[{x_m: -0.8, y_m: 0.0,", "inside vehicle 'red'"},
   };
   for (const BadInput& c : cases) {
     std::string text = good;
