@@ -365,6 +365,36 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
       sc.lights.push_back(l);
     }
   }
+  if (top.Has("camera")) {
+    MapReader r(top.Child("camera"), source_name, "camera");
+    CameraSpec c;
+    c.width_px = static_cast<int>(r.Integer("width_px", c.width_px, 16, 8192));
+    c.height_px = static_cast<int>(r.Integer("height_px", c.height_px, 16, 8192));
+    c.fps = r.Number("fps", c.fps, InRange(1.0, 1000.0));
+    c.height_m = r.Number("height_m", c.height_m, InRange(0.0, 100.0));
+    c.tilt_deg = r.Number("tilt_deg", c.tilt_deg, InRange(0.0, 80.0));
+    c.fov_deg = r.Number("fov_deg", c.fov_deg, InRange(5.0, 150.0));
+    if (r.Has("distortion")) {
+      const YAML::Node d = r.Child("distortion");
+      if (!d.IsSequence() || (d.size() != 4 && d.size() != 5)) {
+        r.Fail("distortion", "expected OpenCV's [k1, k2, p1, p2] or [k1, k2, p1, p2, k3]");
+      }
+      for (const auto& k : d) {
+        try {
+          c.distortion.push_back(k.as<double>());
+        } catch (const YAML::Exception&) {
+          r.Fail("distortion", "expected numbers");
+        }
+      }
+    }
+    if (r.Has("look_at")) {
+      MapReader l(r.Child("look_at"), source_name, "camera.look_at");
+      c.look_at_m = std::array<double, 2>{l.Number("x_m"), l.Number("y_m")};
+      l.Finish();
+    }
+    r.Finish();
+    sc.camera = c;
+  }
   {
     const YAML::Node list = top.Child("vehicles");
     if (!list.IsDefined() || !list.IsSequence() || list.size() == 0) {
@@ -471,6 +501,23 @@ std::string ScenarioToYaml(const Scenario& sc) {
   for (const auto& l : sc.lights) {
     y << "  - {x_m: " << Num(l.x_m) << ", y_m: " << Num(l.y_m) << ", z_m: " << Num(l.z_m)
       << ", intensity: " << Num(l.intensity) << "}\n";
+  }
+  if (sc.camera) {
+    const CameraSpec& c = *sc.camera;
+    y << "camera:\n  width_px: " << c.width_px << "\n  height_px: " << c.height_px
+      << "\n  fps: " << Num(c.fps) << "\n  height_m: " << Num(c.height_m)
+      << "\n  tilt_deg: " << Num(c.tilt_deg) << "\n  fov_deg: " << Num(c.fov_deg) << "\n";
+    if (!c.distortion.empty()) {
+      y << "  distortion: [";
+      for (std::size_t i = 0; i < c.distortion.size(); ++i) {
+        y << (i ? ", " : "") << Num(c.distortion[i]);
+      }
+      y << "]\n";
+    }
+    if (c.look_at_m) {
+      y << "  look_at: {x_m: " << Num((*c.look_at_m)[0]) << ", y_m: " << Num((*c.look_at_m)[1])
+        << "}\n";
+    }
   }
   y << "vehicles:\n";
   for (const auto& v : sc.vehicles) {

@@ -141,6 +141,22 @@ struct WallSegment {
   bool operator==(const WallSegment&) const = default;
 };
 
+// How a staged crash is filmed (crashlab render). The camera looks at
+// `look_at` from `height_m` above the floor; tilted by `tilt_deg` it stands
+// south of that point and pitches north toward it, as a hand-held phone does.
+struct CameraSpec {
+  int width_px = 1280;
+  int height_px = 720;
+  double fps = 30.0;
+  double height_m = 0.0;   // 0: chosen to frame every vehicle's whole path
+  double tilt_deg = 0.0;   // 0: straight down; < 80
+  double fov_deg = 70.0;   // horizontal field of view
+  std::vector<double> distortion;  // OpenCV k1, k2, p1, p2[, k3]; empty: none
+  std::optional<std::array<double, 2>> look_at_m;  // unset: the centre of the paths
+
+  bool operator==(const CameraSpec&) const = default;
+};
+
 struct Scenario {
   std::string name = "scenario";
   double duration_s = 0.0;       // required, > 0
@@ -155,6 +171,7 @@ struct Scenario {
   std::vector<WallSegment> walls;
   std::vector<Light> lights;
   std::vector<VehicleSpec> vehicles;
+  std::optional<CameraSpec> camera;  // only where the scenario says how it is filmed
 
   bool operator==(const Scenario&) const = default;
 };

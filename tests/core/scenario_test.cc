@@ -90,10 +90,15 @@ TEST(Scenario, RoundTripKeepsOptionalParts) {
                              "        - {distance_m: 0.05, reading: 900}\n"
                              "        - {distance_m: 0.10, reading: 300}\n");
   text += "walls:\n  restitution: 0.6\n  segments:\n    - {x1_m: -1, y1_m: 1, x2_m: 1, y2_m: 1}\n";
+  text += "camera: {fps: 29.97, tilt_deg: 35, distortion: [-0.1, 0.01, 0, 0], look_at: {x_m: 0.1, y_m: -0.2}}\n";
   const Scenario first = ParseScenario(text, "custom.yaml");
   EXPECT_EQ(first.vehicles[0].controller.gains[0][1], -0.2);
   ASSERT_EQ(first.vehicles[0].sensors.calibration.size(), 2u);
   ASSERT_EQ(first.walls.size(), 1u);
+  ASSERT_TRUE(first.camera.has_value());
+  EXPECT_EQ(first.camera->tilt_deg, 35.0);
+  EXPECT_EQ(first.camera->width_px, 1280);
+  ASSERT_EQ(first.camera->distortion.size(), 4u);
   const Scenario second = ParseScenario(ScenarioToYaml(first), "resolved.yaml");
   EXPECT_TRUE(first == second);
 }
