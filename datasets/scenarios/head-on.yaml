@@ -5,11 +5,13 @@ seed: 1
 collision: {restitution: 0.3, friction: 0.4}
 vehicles:
   - name: red
+    marker: {color: red}
     controller: none
     pwm: 180
     mass_kg: 0.6
     start: {x_m: -0.5, y_m: 0.0, heading_deg: 0, speed_mps: 0.3}
   - name: blue
+    marker: {color: blue}
     controller: none
     pwm: 150
     mass_kg: 0.75

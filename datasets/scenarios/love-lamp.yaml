@@ -6,8 +6,10 @@ collision: {restitution: 0.3, friction: 0.4}
 lights: [{x_m: 0.0, y_m: 0.8, intensity: 0.3}]
 vehicles:
   - name: red
+    marker: {color: red}
     controller: love
     start: {x_m: -0.5, y_m: -0.1, heading_deg: 60, speed_mps: 0.3}
   - name: blue
+    marker: {color: blue}
     controller: love
     start: {x_m: 0.5, y_m: -0.1, heading_deg: 120, speed_mps: 0.3}

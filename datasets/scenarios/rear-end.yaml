@@ -5,10 +5,12 @@ seed: 2
 collision: {restitution: 0.3, friction: 0.4}
 vehicles:
   - name: red
+    marker: {color: red}
     controller: none
     pwm: 255
     start: {x_m: -0.6, y_m: 0.0, heading_deg: 0, speed_mps: 0.4}
   - name: blue
+    marker: {color: blue}
     controller: none
     pwm: 90
     start: {x_m: -0.1, y_m: 0.0, heading_deg: 0, speed_mps: 0.15}

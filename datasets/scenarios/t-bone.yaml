@@ -9,10 +9,12 @@ collision: {restitution: 0.3, friction: 0.4}   # between the two vehicles
 lights: [{x_m: 1.5, y_m: 0.1, intensity: 1.0}]
 vehicles:
   - name: red
+    marker: {color: red}
     controller: love
     mass_kg: 0.6
     start: {x_m: -0.8, y_m: 0.0, heading_deg: 0, speed_mps: 0.25}
   - name: blue
+    marker: {color: blue}
     controller: none
     pwm: 200
     start: {x_m: 0.0, y_m: -0.78, heading_deg: 90, speed_mps: 0.2}
