@@ -8,5 +8,9 @@
 namespace crashlab::cli {
 
 void AddSimulateCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
+void AddTrackCommand(CLI::App& app);
+void AddMomentumCommand(CLI::App& app);
+void AddFitCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
       "Run 'crashlab COMMAND --help' for a command's options."};
   app.require_subcommand(1);
   crashlab::cli::AddSimulateCommand(app);
+  crashlab::cli::AddRenderCommand(app);
+  crashlab::cli::AddTrackCommand(app);
+  crashlab::cli::AddMomentumCommand(app);
+  crashlab::cli::AddFitCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,2 +1,13 @@
-# The estimation module (motion-model fits, impact and momentum analysis) lands
-# with the "Reconstruction" issue.
+# Estimation: momentum problems, motion-model fits, impact analysis. Ceres stays
+# in the .cc files (no Ceres type in a public header).
+add_library(crashlab_estimation
+  momentum.cc
+  motion_fit.cc
+  reconstruction.cc
+  sim_fit.cc
+)
+add_library(crashlab::estimation ALIAS crashlab_estimation)
+target_compile_features(crashlab_estimation PUBLIC cxx_std_20)
+target_link_libraries(crashlab_estimation
+  PUBLIC crashlab::core
+  PRIVATE crashlab::sim Ceres::ceres Eigen3::Eigen crashlab_build_flags)

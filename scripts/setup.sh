@@ -9,6 +9,7 @@ packages=(
   libbullet-dev libbullet-extras-dev   # Bullet, with its double-precision (-float64) build
   libceres-dev libeigen3-dev
   libopencv-dev libopencv-contrib-dev ffmpeg
+  libavformat-dev libavcodec-dev libavutil-dev   # video/: the container's frame timestamps
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -26,3 +26,22 @@ crashlab_add_test(e2e_tests
   SOURCES e2e/simulate_cli_test.cc
   LIBS crashlab::core)
 add_dependencies(e2e_tests crashlab)
+
+# video: Tracker projects, camera model, tracking (real footage from ../shared when present).
+crashlab_add_test(video_tests
+  SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
+  LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking)
+add_dependencies(video_tests crashlab)
+
+# estimation: momentum problems, motion-model fits (and their CLI commands).
+crashlab_add_test(estimation_tests
+  SOURCES estimation/momentum_test.cc estimation/momentum_cli_test.cc
+          estimation/motion_fit_test.cc estimation/reconstruction_test.cc
+          estimation/fit_cli_test.cc
+  LIBS crashlab::estimation Ceres::ceres)
+add_dependencies(estimation_tests crashlab)
+
+# Simulation in the loop (estimation on top of sim).
+crashlab_add_test(sim_fit_tests
+  SOURCES estimation/sim_fit_test.cc
+  LIBS crashlab::estimation crashlab::sim)

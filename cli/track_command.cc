@@ -1,0 +1,171 @@
+// crashlab track: follow the vehicles through footage, write tracks.csv in
+// floor metres (and overlay.mp4 with --overlay).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/progress.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/scenario.h"
+#include "video/camera.h"
+#include "video/tracker.h"
+#include "video/trk.h"
+
+namespace crashlab::cli {
+namespace {
+
+struct TrackArgs {
+  std::string video;
+  std::string camera;
+  std::string trk;
+  std::string trk_unit;
+  std::string vehicles;
+  std::string mode = "color";
+  int count = 0;  // 0: as many as vehicles
+  std::string out;
+  bool overlay = false;
+  bool quiet = false;
+};
+
+// The vehicles to follow, from a scenario or a vehicles-only file.
+std::vector<video::VehicleToTrack> LoadVehiclesToTrack(const std::string& path, bool need_colors) {
+  const std::vector<core::VehicleSpec> specs = core::LoadVehicles(path);
+  std::vector<video::VehicleToTrack> out;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const core::VehicleSpec& v = specs[i];
+    const std::string field = "vehicles[" + std::to_string(i) + "].marker.color";
+    video::VehicleToTrack t;
+    t.name = v.name;
+    if (!v.marker.color.empty()) {
+      t.color = video::ParseMarkerColor(v.marker.color);
+      if (!t.color) {
+        throw core::InputError(
+            path, v.source_line, field,
+            "unknown colour '" + v.marker.color +
+                "'; expected red, orange, yellow, green, cyan, blue, purple, magenta or "
+                "hsv(H1-H2, S1-S2, V1-V2) (hue in degrees, saturation and value 0-1)");
+      }
+    } else if (need_colors) {
+      throw core::InputError(path, v.source_line, field,
+                             "vehicle '" + v.name +
+                                 "' has no marker colour; --mode color needs one per vehicle "
+                                 "(or use --mode motion)");
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+void RunTrack(const TrackArgs& args) {
+  // Everything is validated before the video is decoded.
+  if (args.camera.empty() == args.trk.empty()) {
+    throw core::InputError("", 0, "--camera/--trk",
+                           "give exactly one of --camera camera.yaml or --trk FILE.trk");
+  }
+  if (!args.trk_unit.empty() && args.trk.empty()) {
+    throw core::InputError("", 0, "--trk-unit", "applies only with --trk");
+  }
+  video::TrackerOptions options;
+  options.mode = args.mode == "motion" ? video::TrackMode::kMotion : video::TrackMode::kColor;
+  const std::vector<video::VehicleToTrack> vehicles =
+      LoadVehiclesToTrack(args.vehicles, options.mode == video::TrackMode::kColor);
+  options.count = args.count > 0 ? args.count : static_cast<int>(vehicles.size());
+  if (options.mode == video::TrackMode::kMotion &&
+      options.count != static_cast<int>(vehicles.size())) {
+    throw core::InputError(args.vehicles, 0, "vehicles",
+                           "--count " + std::to_string(options.count) + " but the file lists " +
+                               std::to_string(vehicles.size()) +
+                               " vehicles; name one vehicle per object");
+  }
+  std::optional<video::Camera> camera;
+  std::optional<video::TrkProject> trk;
+  if (!args.camera.empty()) {
+    camera = video::LoadCamera(args.camera);
+  } else {
+    video::TrkOptions trk_options;
+    trk_options.length_unit = args.trk_unit;
+    trk = video::LoadTrk(args.trk, trk_options);
+  }
+  const std::filesystem::path out(args.out);
+  if (args.overlay) options.overlay_path = (out / "overlay.mp4").string();
+  options.Check();
+
+  video::TrackResult result;
+  {
+    ProgressBar bar("tracking");
+    result = video::TrackVideo(args.video, vehicles, options, [&](int done, int total) {
+      if (!args.quiet) bar.Update(done, total);
+    });
+  }
+  if (camera) {
+    if (camera->width_px != result.summary.width_px ||
+        camera->height_px != result.summary.height_px) {
+      throw core::InputError(args.camera, 0, "image_width",
+                             "the camera is for " + std::to_string(camera->width_px) + "x" +
+                                 std::to_string(camera->height_px) + " images but the video is " +
+                                 std::to_string(result.summary.width_px) + "x" +
+                                 std::to_string(result.summary.height_px));
+    }
+    video::MapTracksToFloor(*camera, options.min_speed_for_heading_mps, result);
+  } else {
+    video::MapTracksToFloor(*trk, options.min_speed_for_heading_mps, result);
+  }
+  std::vector<std::string> names;
+  for (const auto& v : vehicles) names.push_back(v.name);
+  core::WriteFileAtomically(out / "tracks.csv", video::TracksCsv(names, result));
+
+  // Gaps are reported, never filled.
+  for (const video::TrackGap& g : result.summary.gaps) {
+    std::fprintf(stderr,
+                 "crashlab: warning: vehicle '%s' not found in frames %d-%d (t=%.3f-%.3f s): gap "
+                 "rows in tracks.csv\n",
+                 names[g.vehicle].c_str(), g.first_frame, g.last_frame, g.first_t_s, g.last_t_s);
+  }
+  if (!args.quiet) {
+    std::printf("%s: %s\n", args.video.c_str(), result.summary.BriefReport().c_str());
+    std::printf("wrote %s/tracks.csv%s\n", out.string().c_str(),
+                args.overlay ? " and overlay.mp4" : "");
+  }
+  if (result.summary.truncated) {
+    throw core::InputError(args.video, 0, "",
+                           result.summary.truncation + "; the tracks up to the failure are in " +
+                               (out / "tracks.csv").string() + ", flagged 'truncated'");
+  }
+}
+
+}  // namespace
+
+void AddTrackCommand(CLI::App& app) {
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* cmd = app.add_subcommand("track",
+                                     "Track the vehicles in footage; write tracks.csv (floor "
+                                     "metres) and, with --overlay, overlay.mp4");
+  cmd->add_option("video", args->video, "Video file (time from its container timestamps)")
+      ->required();
+  cmd->add_option("--camera", args->camera, "Camera model (OpenCV FileStorage YAML, camera.yaml)");
+  cmd->add_option("--trk", args->trk,
+                  "Tracker project (.trk) whose calibration maps pixels to the floor");
+  cmd->add_option(
+      "--trk-unit", args->trk_unit,
+      "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
+  cmd->add_option("--vehicles", args->vehicles,
+                  "Scenario or vehicles-only YAML: names and marker colours")
+      ->required();
+  cmd->add_option("--mode", args->mode,
+                  "color: a marker colour per vehicle; motion: unmarked moving objects")
+      ->check(CLI::IsMember({"color", "motion"}));
+  cmd->add_option("--count", args->count,
+                  "Motion mode: number of moving objects (default: the vehicles' count)")
+      ->check(CLI::Range(1, 6));
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
+  cmd->add_flag("--overlay", args->overlay, "Also write overlay.mp4 with the detections drawn");
+  cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
+  cmd->callback([args] { RunTrack(*args); });
+}
+
+}  // namespace crashlab::cli

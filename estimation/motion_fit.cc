@@ -1,0 +1,339 @@
+#include "estimation/motion_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "core/error.h"
+#include "estimation/motion_costs.h"
+
+namespace crashlab::estimation {
+namespace {
+
+using core::InputError;
+
+std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c, d);
+  return buf;
+}
+
+int ParameterCount(MotionModel model) { return model == MotionModel::kConstantVelocity ? 4 : 6; }
+
+// One robust solve of `model`. sigma[i] is point i's 1-sigma; huber_scale is
+// in whitened units (0: plain least squares).
+MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
+                const std::vector<double>& sigma, double t_ref_s, double huber_scale,
+                const MotionFitOptions& options) {
+  MotionFit fit;
+  fit.model = model;
+  fit.fitted = true;
+  fit.t_ref_s = t_ref_s;
+  fit.t_first_s = track.front().t_s;
+  fit.t_last_s = track.back().t_s;
+  fit.points = static_cast<int>(track.size());
+  fit.parameters = ParameterCount(model);
+
+  // A rough start (the problem is convex): mean position, end-to-end velocity.
+  double p0[2] = {0.0, 0.0}, v[2], a[2] = {0.0, 0.0};
+  for (const auto& p : track) {
+    p0[0] += p.x_m / static_cast<double>(track.size());
+    p0[1] += p.y_m / static_cast<double>(track.size());
+  }
+  const double span = track.back().t_s - track.front().t_s;
+  v[0] = (track.back().x_m - track.front().x_m) / span;
+  v[1] = (track.back().y_m - track.front().y_m) / span;
+
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const TrackPoint& p = track[i];
+    ceres::LossFunction* loss = huber_scale > 0.0 ? new ceres::HuberLoss(huber_scale) : nullptr;
+    const double tau = p.t_s - t_ref_s;
+    if (model == MotionModel::kConstantVelocity) {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<internal::ConstantVelocityResidual, 2, 2, 2>(
+              new internal::ConstantVelocityResidual{tau, p.x_m, p.y_m, 1.0 / sigma[i]}),
+          loss, p0, v);
+    } else {
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<internal::ConstantAccelerationResidual, 2, 2, 2, 2>(
+              new internal::ConstantAccelerationResidual{tau, p.x_m, p.y_m, 1.0 / sigma[i]}),
+          loss, p0, v, a);
+    }
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  fit.state = {p0[0], p0[1], v[0], v[1], a[0], a[1]};
+  fit.chi2 = 2.0 * summary.final_cost;
+  fit.bic = fit.chi2 + fit.parameters * std::log(2.0 * static_cast<double>(track.size()));
+
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const double tau = track[i].t_s - t_ref_s;
+    const double ex = p0[0] + v[0] * tau + 0.5 * a[0] * tau * tau - track[i].x_m;
+    const double ey = p0[1] + v[1] * tau + 0.5 * a[1] * tau * tau - track[i].y_m;
+    sum_sq += ex * ex + ey * ey;
+    if (huber_scale > 0.0 && std::max(std::abs(ex), std::abs(ey)) > huber_scale * sigma[i]) {
+      ++fit.outliers;
+    }
+  }
+  fit.rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(track.size())));
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<const double*> blocks = {p0, v};
+  if (model == MotionModel::kConstantAcceleration) blocks.push_back(a);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const double* b1 : blocks) {
+    for (const double* b2 : blocks) pairs.emplace_back(b1, b2);
+  }
+  const int n = fit.parameters;
+  std::vector<double> c(static_cast<std::size_t>(n * n), 0.0);
+  fit.covariance_ok = 2 * fit.points >= n && covariance.Compute(pairs, &problem) &&
+                      covariance.GetCovarianceMatrix(blocks, c.data());
+  if (fit.covariance_ok) {
+    for (int r = 0; r < n; ++r) {
+      for (int k = 0; k < n; ++k) {
+        fit.covariance[static_cast<std::size_t>(6 * r + k)] =
+            c[static_cast<std::size_t>(n * r + k)];
+      }
+    }
+  }
+  return fit;
+}
+
+}  // namespace
+
+double TwoSidedZ(double confidence) {
+  CRASHLAB_CHECK(confidence > 0.0 && confidence < 1.0, "confidence must be in (0, 1)");
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erf(mid / std::numbers::sqrt2) < confidence ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+const char* MotionModelName(MotionModel model) {
+  return model == MotionModel::kConstantVelocity ? "constant_velocity" : "constant_acceleration";
+}
+
+std::string MotionFitOptions::Check() const {
+  if (!(noise_sigma_m >= 0.0) || !std::isfinite(noise_sigma_m)) return "noise_sigma_m must be >= 0";
+  if (!(huber_sigmas > 0.0)) return "huber_sigmas must be > 0";
+  if (!(confidence > 0.0 && confidence < 1.0)) return "confidence must be in (0, 1)";
+  if (!(stationary_sigmas >= 0.0)) return "stationary_sigmas must be >= 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(extrapolation_warning_s >= 0.0)) return "extrapolation_warning_s must be >= 0";
+  return {};
+}
+
+MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
+                          const MotionFitOptions& options) {
+  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  if (track.size() < 2) {
+    throw InputError(source, track.empty() ? 0 : track.front().line, "",
+                     "a motion fit needs at least 2 points, got " + std::to_string(track.size()));
+  }
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const TrackPoint& p = track[i];
+    if (!std::isfinite(p.t_s)) throw InputError(source, p.line, "t_s", "expected a finite time");
+    if (!std::isfinite(p.x_m))
+      throw InputError(source, p.line, "x_m", "expected a finite position");
+    if (!std::isfinite(p.y_m))
+      throw InputError(source, p.line, "y_m", "expected a finite position");
+    if (!std::isfinite(p.sigma_m) || p.sigma_m < 0.0) {
+      throw InputError(source, p.line, "sigma_m", "expected a finite sigma >= 0");
+    }
+    if (i > 0 && !(p.t_s > track[i - 1].t_s)) {
+      throw InputError(
+          source, p.line, "t_s",
+          Format("time must increase: %.6f s follows %.6f s", p.t_s, track[i - 1].t_s));
+    }
+  }
+  MotionFitResult result;
+  const int n = static_cast<int>(track.size());
+  double t_ref = 0.0;
+  for (const auto& p : track) t_ref += p.t_s / n;
+
+  // Per-point sigma: the point's own, else the option, else estimated.
+  std::vector<double> sigma(track.size());
+  bool estimate = false;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    sigma[i] = track[i].sigma_m > 0.0 ? track[i].sigma_m : options.noise_sigma_m;
+    if (sigma[i] == 0.0) estimate = true;
+  }
+  double noise = options.noise_sigma_m;
+  bool noise_ok = true;
+  if (estimate) {
+    // RSS / dof of a plain least-squares fit of the richest model that leaves
+    // residual degrees of freedom; unbiased whichever model is true, since CA
+    // contains CV.
+    const MotionModel richest =
+        n >= 4 ? MotionModel::kConstantAcceleration : MotionModel::kConstantVelocity;
+    const int dof = 2 * n - ParameterCount(richest);
+    if (dof > 0) {
+      // Unit weights: chi2 is then the residual sum of squares [m^2].
+      const std::vector<double> unit(track.size(), 1.0);
+      const MotionFit plain = Solve(richest, track, unit, t_ref, 0.0, options);
+      noise = std::max(std::sqrt(plain.chi2 / dof), 1e-12);
+    } else {
+      noise_ok = false;
+      noise = 1.0;
+      result.warnings.push_back(
+          "2 points and no noise sigma: the noise cannot be estimated, so no uncertainty is "
+          "reported (give sigma_m or MotionFitOptions::noise_sigma_m)");
+    }
+    for (std::size_t i = 0; i < track.size(); ++i) {
+      if (track[i].sigma_m == 0.0) sigma[i] = noise;
+    }
+  }
+  if (n < 3) {
+    result.warnings.push_back(
+        "fewer than 3 points: the constant-velocity fit passes exactly through them; speed and "
+        "heading have no redundancy to check them and acceleration is not observable");
+  }
+
+  auto finish = [&](MotionFit fit) {
+    fit.noise_sigma_m = noise;
+    fit.noise_estimated = estimate;
+    if (!noise_ok) fit.covariance_ok = false;
+    if (!fit.covariance_ok) fit.covariance.fill(0.0);
+    return fit;
+  };
+  result.constant_velocity = finish(
+      Solve(MotionModel::kConstantVelocity, track, sigma, t_ref, options.huber_sigmas, options));
+  if (!result.constant_velocity.covariance_ok && noise_ok) {
+    result.warnings.push_back(
+        "constant velocity: covariance is rank-deficient (degenerate window)");
+  }
+  result.constant_acceleration.model = MotionModel::kConstantAcceleration;
+  if (n >= 4) {
+    result.constant_acceleration = finish(Solve(MotionModel::kConstantAcceleration, track, sigma,
+                                                t_ref, options.huber_sigmas, options));
+  }
+
+  // BIC rather than AIC: for these nested models BIC is consistent (it picks
+  // the true model with probability -> 1 as points accumulate), while AIC's
+  // fixed penalty of 2 per parameter picks a spurious acceleration on ~14% of
+  // constant-velocity tracks (P(chi2_2 > 4)). A reconstruction should claim
+  // acceleration only when the data demand it.
+  const MotionFit& cv = result.constant_velocity;
+  const MotionFit& ca = result.constant_acceleration;
+  if (!ca.fitted) {
+    result.selected = MotionModel::kConstantVelocity;
+    result.selection_reason =
+        "constant_velocity: fewer than 4 points, constant acceleration was not fitted";
+  } else {
+    result.selected =
+        ca.bic < cv.bic ? MotionModel::kConstantAcceleration : MotionModel::kConstantVelocity;
+    const double penalty = 2.0 * std::log(2.0 * n);
+    result.selection_reason =
+        std::string(MotionModelName(result.selected)) + ": by BIC = chi2 + k ln(2N) " +
+        "(consistent for nested models, so acceleration is claimed only when the data need it; "
+        "AIC would pick a spurious acceleration on ~14% of constant-velocity tracks). " +
+        Format(
+            "chi2 falls from %.2f (CV) to %.2f (CA) for 2 more parameters, against a "
+            "penalty of %.2f",
+            cv.chi2, ca.chi2, penalty) +
+        Format("; BIC %.2f (CV) vs %.2f (CA)", cv.bic, ca.bic);
+  }
+  const MotionFit& chosen = result.Selected();
+  if (chosen.outliers > 0) {
+    result.warnings.push_back(std::to_string(chosen.outliers) + " of " + std::to_string(n) +
+                              " points lie beyond the Huber scale and were down-weighted");
+  }
+  return result;
+}
+
+MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& options) {
+  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  MotionState s;
+  s.t_s = t_s;
+  s.confidence = options.confidence;
+  if (!fit.fitted) {
+    s.warnings.push_back(std::string(MotionModelName(fit.model)) + " was not fitted");
+    s.heading_defined = false;
+    return s;
+  }
+  const double tau = t_s - fit.t_ref_s;
+  const auto& st = fit.state;
+  const double vx = st[2] + st[4] * tau, vy = st[3] + st[5] * tau;
+  const double speed = std::hypot(vx, vy);
+  const double z = TwoSidedZ(options.confidence);
+  auto set = [z](Estimate& e, double value, std::optional<double> sigma) {
+    e.value = value;
+    e.sigma = sigma;
+    e.lower = sigma ? value - z * *sigma : value;
+    e.upper = sigma ? value + z * *sigma : value;
+  };
+  std::optional<double> sx, sy, svx, svy, sspeed, sheading;
+  if (fit.covariance_ok) {
+    // (x, y, vx, vy) at t = J state, J = [[I, tau I, tau^2/2 I], [0, I, tau I]].
+    Eigen::Matrix<double, 4, 6> j = Eigen::Matrix<double, 4, 6>::Zero();
+    j.block<2, 2>(0, 0).setIdentity();
+    j.block<2, 2>(0, 2) = tau * Eigen::Matrix2d::Identity();
+    j.block<2, 2>(0, 4) = 0.5 * tau * tau * Eigen::Matrix2d::Identity();
+    j.block<2, 2>(2, 2).setIdentity();
+    j.block<2, 2>(2, 4) = tau * Eigen::Matrix2d::Identity();
+    const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> c(fit.covariance.data());
+    const Eigen::Matrix4d ct = j * c * j.transpose();
+    sx = std::sqrt(std::max(0.0, ct(0, 0)));
+    sy = std::sqrt(std::max(0.0, ct(1, 1)));
+    svx = std::sqrt(std::max(0.0, ct(2, 2)));
+    svy = std::sqrt(std::max(0.0, ct(3, 3)));
+    const Eigen::Matrix2d cv = ct.block<2, 2>(2, 2);
+    s.velocity_covariance = {cv(0, 0), cv(0, 1), cv(1, 0), cv(1, 1)};
+    if (speed > 0.0) {
+      // d|v|/dv = u, d(atan2)/dv = w / |v| with u = v/|v|, w = u turned 90 deg.
+      const Eigen::Vector2d u(vx / speed, vy / speed), w(-vy / speed, vx / speed);
+      sspeed = std::sqrt(std::max(0.0, u.dot(cv * u)));
+      sheading = std::sqrt(std::max(0.0, w.dot(cv * w))) / speed;
+    } else {
+      sspeed = std::sqrt(std::max(0.0, cv.trace()));
+    }
+  } else {
+    s.warnings.push_back("no valid covariance: uncertainties are not reported");
+  }
+  set(s.x_m, st[0] + st[2] * tau + 0.5 * st[4] * tau * tau, sx);
+  set(s.y_m, st[1] + st[3] * tau + 0.5 * st[5] * tau * tau, sy);
+  set(s.vx_mps, vx, svx);
+  set(s.vy_mps, vy, svy);
+  set(s.speed_mps, speed, sspeed);
+  set(s.heading_rad, std::atan2(vy, vx), sheading);
+  const double speed_sigma = sspeed.value_or(0.0);
+  if (speed == 0.0 || speed < options.stationary_sigmas * speed_sigma) {
+    s.heading_defined = false;
+    s.heading_rad.sigma.reset();
+    s.heading_rad.lower = s.heading_rad.upper = s.heading_rad.value;
+    s.warnings.push_back(Format(
+        "stationary: speed %.4g +- %.2g m/s is not significantly above 0, heading is undefined",
+        speed, speed_sigma));
+  }
+  if (fit.points < 3) {
+    s.warnings.push_back("fewer than 3 points: speed and heading are not over-determined");
+  }
+  const double margin = 1e-9 * std::max(1.0, std::abs(t_s));
+  const double gap = t_s < fit.t_first_s ? fit.t_first_s - t_s : t_s - fit.t_last_s;
+  if (gap > margin + options.extrapolation_warning_s) {
+    s.warnings.push_back(Format("extrapolating %.3f s beyond the observed window [%.3f, %.3f] s",
+                                gap, fit.t_first_s, fit.t_last_s));
+  }
+  return s;
+}
+
+}  // namespace crashlab::estimation

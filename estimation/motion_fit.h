@@ -1,0 +1,122 @@
+// Per-vehicle trajectory fits: constant-velocity and constant-acceleration
+// models fitted to one vehicle's observed positions (robust least squares),
+// with covariances, evaluation at any time with 1-sigma and confidence
+// intervals, and model selection by BIC.
+//
+// Frames and units: world floor frame (x east, y north), SI inside: t [s],
+// positions [m], velocities [m/s], headings [rad] counter-clockwise from +x.
+//
+// The fits are linear in their parameters, but they are solved with a Huber
+// loss (scale `huber_sigmas` times the noise sigma) so that a few mistracked
+// points do not drag the result; covariances come from the robustified
+// Jacobian at the solution (Ceres, dense SVD).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace crashlab::estimation {
+
+// One observed position.
+struct TrackPoint {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double sigma_m = 0.0;  // 1-sigma per axis [m]; 0: not given (see MotionFitOptions)
+  int line = 0;          // line in the source file, for error messages (0: none)
+};
+
+enum class MotionModel { kConstantVelocity, kConstantAcceleration };
+
+// "constant_velocity" / "constant_acceleration".
+const char* MotionModelName(MotionModel model);
+
+struct MotionFitOptions {
+  // Position noise for points without their own sigma_m [m]. 0: estimate it
+  // from the residuals (the richest model that leaves degrees of freedom).
+  double noise_sigma_m = 0.0;
+  // Huber loss scale in units of the noise sigma [-]. 2 keeps ~99% of least
+  // squares' efficiency on Gaussian noise while bounding an outlier's pull.
+  double huber_sigmas = 2.0;
+  double confidence = 0.95;  // level of the reported intervals [-], in (0, 1)
+  // Heading is reported as undefined when speed < stationary_sigmas * sigma(speed) [-].
+  double stationary_sigmas = 3.0;
+  int max_iterations = 50;  // Ceres iterations per solve [-]
+  // StateAt warns when extrapolating more than this beyond the window [s].
+  double extrapolation_warning_s = 0.0;
+
+  // Empty if the options are valid, else what is wrong.
+  std::string Check() const;
+};
+
+// One fitted model.
+struct MotionFit {
+  MotionModel model = MotionModel::kConstantVelocity;
+  bool fitted = false;   // false when there were too few points for this model
+  double t_ref_s = 0.0;  // reference time of `state` (mean observation time)
+  double t_first_s = 0.0, t_last_s = 0.0;
+  int points = 0;
+  int parameters = 0;  // 4 (CV) or 6 (CA)
+  // x, y [m], vx, vy [m/s], ax, ay [m/s^2] at t_ref_s (ax = ay = 0 for CV).
+  std::array<double, 6> state{};
+  // Covariance of `state`, row-major (CV: acceleration rows and columns 0).
+  std::array<double, 36> covariance{};
+  bool covariance_ok = false;  // false: rank-deficient (see warnings)
+  double noise_sigma_m = 0.0;  // the sigma used for points without one
+  bool noise_estimated = false;
+  double chi2 = 0.0;  // 2 x robust cost (sum of squared whitened residuals)
+  double bic = 0.0;   // chi2 + parameters * ln(2 * points)
+  double rms_residual_m = 0.0;
+  int outliers = 0;  // points beyond the Huber scale
+};
+
+// A value with its 1-sigma and confidence interval (value +- z sigma). sigma
+// is unset when the fit has no valid covariance.
+struct Estimate {
+  double value = 0.0;
+  std::optional<double> sigma;
+  double lower = 0.0, upper = 0.0;  // = value when sigma is unset
+};
+
+// The fitted motion at one time.
+struct MotionState {
+  double t_s = 0.0;
+  Estimate x_m, y_m, vx_mps, vy_mps, speed_mps, heading_rad;
+  bool heading_defined = true;  // false for a (statistically) stationary vehicle
+  // Covariance of (vx, vy), row-major [m^2/s^2]; zero when not available.
+  std::array<double, 4> velocity_covariance{};
+  double confidence = 0.95;
+  std::vector<std::string> warnings;  // not observable, extrapolating, ...
+};
+
+struct MotionFitResult {
+  MotionFit constant_velocity;
+  MotionFit constant_acceleration;  // fitted = false with fewer than 4 points
+  MotionModel selected = MotionModel::kConstantVelocity;
+  std::string selection_reason;  // which criterion and the numbers that decided
+  std::vector<std::string> warnings;
+
+  const MotionFit& Selected() const {
+    return selected == MotionModel::kConstantVelocity ? constant_velocity : constant_acceleration;
+  }
+};
+
+// Fits both models to `track` (in time order). Throws core::InputError naming
+// `source` and the point's line for fewer than 2 points, a non-finite value,
+// a negative sigma or time not strictly increasing. CHECK-fails on invalid
+// options. Fewer than 3 points, or a noise sigma that cannot be estimated,
+// give warnings (and covariance_ok = false where it applies).
+MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
+                          const MotionFitOptions& options = {});
+
+// z such that P(|N(0, 1)| <= z) = confidence (1.96 for 0.95).
+double TwoSidedZ(double confidence);
+
+// The fitted motion at `t_s` (any time; outside the observed window the
+// result is an extrapolation and says so). Speed and heading sigmas are
+// propagated from the velocity covariance through their Jacobians.
+MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& options = {});
+
+}  // namespace crashlab::estimation

@@ -1,0 +1,564 @@
+#include "estimation/reconstruction.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace crashlab::estimation {
+namespace {
+
+using core::InputError;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegPerRad = 180.0 / kPi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0,
+                   double e = 0.0) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c, d, e);
+  return buf;
+}
+
+double WrapPi(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    fields.push_back(
+        Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+double ParseNumber(const std::string& text, const std::string& source, int line,
+                   const std::string& column) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw InputError(source, line, column, "expected a number, got '" + text + "'");
+  }
+  if (!std::isfinite(v))
+    throw InputError(source, line, column, "expected a finite number, got '" + text + "'");
+  return v;
+}
+
+}  // namespace
+
+TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
+  TracksFile file;
+  file.source = source;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> header;
+  std::map<std::string, int> column;
+  std::map<std::string, std::size_t> index_of_vehicle;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const auto fields = SplitCsv(line);
+    if (header.empty()) {
+      header = fields;
+      for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = static_cast<int>(i);
+      for (const char* required : {"t_s", "vehicle", "x_m", "y_m"}) {
+        if (column.count(required) == 0) {
+          throw InputError(source, line_no, required,
+                           "missing column (the header needs t_s, vehicle, x_m, y_m)");
+        }
+      }
+      continue;
+    }
+    if (fields.size() != header.size()) {
+      throw InputError(source, line_no, "",
+                       "expected " + std::to_string(header.size()) +
+                           " fields as in the header, got " + std::to_string(fields.size()));
+    }
+    auto field = [&](const char* name) -> const std::string& {
+      return fields[static_cast<std::size_t>(column.at(name))];
+    };
+    const std::string& name = field("vehicle");
+    if (name.empty()) throw InputError(source, line_no, "vehicle", "expected a vehicle name");
+    if (field("x_m").empty() || field("y_m").empty()) {
+      ++file.skipped_rows;  // the vehicle was not found in this frame
+      continue;
+    }
+    TrackPoint p;
+    p.line = line_no;
+    p.t_s = ParseNumber(field("t_s"), source, line_no, "t_s");
+    p.x_m = ParseNumber(field("x_m"), source, line_no, "x_m");
+    p.y_m = ParseNumber(field("y_m"), source, line_no, "y_m");
+    if (column.count("sigma_m") && !field("sigma_m").empty()) {
+      p.sigma_m = ParseNumber(field("sigma_m"), source, line_no, "sigma_m");
+      if (p.sigma_m < 0.0) throw InputError(source, line_no, "sigma_m", "expected a sigma >= 0");
+    }
+    double heading = kNaN;
+    if (column.count("heading_deg") && !field("heading_deg").empty()) {
+      heading = ParseNumber(field("heading_deg"), source, line_no, "heading_deg") / kDegPerRad;
+    }
+    auto [it, inserted] = index_of_vehicle.emplace(name, file.vehicles.size());
+    if (inserted) file.vehicles.push_back(VehicleTrack{name, {}, {}});
+    VehicleTrack& track = file.vehicles[it->second];
+    if (!track.points.empty() && !(p.t_s > track.points.back().t_s)) {
+      throw InputError(source, line_no, "t_s",
+                       Format("time must increase for each vehicle: %.6f s follows %.6f s (line ",
+                              p.t_s, track.points.back().t_s) +
+                           std::to_string(track.points.back().line) + ") for '" + name + "'");
+    }
+    track.points.push_back(p);
+    track.heading_rad.push_back(heading);
+  }
+  if (header.empty()) throw InputError(source, 0, "", "empty file: expected a CSV header");
+  return file;
+}
+
+TracksFile LoadTracksCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the tracks file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseTracksCsv(text.str(), path);
+}
+
+std::string ReconstructionOptions::Check() const {
+  if (const std::string e = fit.Check(); !e.empty()) return "fit: " + e;
+  for (const auto& [name, v] : {std::pair{"initial_window_s", initial_window_s},
+                                {"pre_window_s", pre_window_s},
+                                {"post_window_s", post_window_s}}) {
+    if (!(v > 0.0)) return std::string(name) + " must be > 0";
+  }
+  if (!(exclude_s >= 0.0)) return "exclude_s must be >= 0";
+  if (!(search_before_s >= 0.0) || !(search_after_s > 0.0)) {
+    return "search_before_s must be >= 0 and search_after_s > 0";
+  }
+  if (!(detect_window_s > 0.0)) return "detect_window_s must be > 0";
+  if (min_points < 3) return "min_points must be >= 3";
+  return {};
+}
+
+namespace {
+
+// Position of a track at time t by linear interpolation (t inside its span).
+std::array<double, 2> Interpolate(const VehicleTrack& track, double t) {
+  const auto& p = track.points;
+  const auto it = std::lower_bound(p.begin(), p.end(), t,
+                                   [](const TrackPoint& a, double time) { return a.t_s < time; });
+  if (it == p.begin()) return {p.front().x_m, p.front().y_m};
+  if (it == p.end()) return {p.back().x_m, p.back().y_m};
+  const TrackPoint& b = *it;
+  const TrackPoint& a = *(it - 1);
+  const double w = (t - a.t_s) / (b.t_s - a.t_s);
+  return {a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m)};
+}
+
+std::vector<TrackPoint> Window(const VehicleTrack& track, double from_s, double to_s,
+                               bool include_from, bool include_to) {
+  std::vector<TrackPoint> out;
+  for (const auto& p : track.points) {
+    const bool after_from = include_from ? p.t_s >= from_s : p.t_s > from_s;
+    const bool before_to = include_to ? p.t_s <= to_s : p.t_s < to_s;
+    if (after_from && before_to) out.push_back(p);
+  }
+  return out;
+}
+
+// Velocity of a plain least-squares straight-line fit (both axes); for the
+// impact search only.
+std::array<double, 2> LineVelocity(const std::vector<TrackPoint>& pts) {
+  double mt = 0.0, mx = 0.0, my = 0.0;
+  for (const auto& p : pts) {
+    mt += p.t_s;
+    mx += p.x_m;
+    my += p.y_m;
+  }
+  const double n = static_cast<double>(pts.size());
+  mt /= n;
+  mx /= n;
+  my /= n;
+  double stt = 0.0, stx = 0.0, sty = 0.0;
+  for (const auto& p : pts) {
+    stt += (p.t_s - mt) * (p.t_s - mt);
+    stx += (p.t_s - mt) * (p.x_m - mx);
+    sty += (p.t_s - mt) * (p.y_m - my);
+  }
+  return {stx / stt, sty / stt};
+}
+
+double MedianSpacing(const VehicleTrack& track) {
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < track.points.size(); ++i) {
+    dt.push_back(track.points[i].t_s - track.points[i - 1].t_s);
+  }
+  if (dt.empty()) return 0.0;
+  std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
+void AddWarnings(std::vector<std::string>& out, const std::string& prefix,
+                 const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) out.push_back(prefix + w);
+}
+
+}  // namespace
+
+Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
+                           const std::string& vehicles_source,
+                           const ReconstructionOptions& options) {
+  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  const std::string& source = tracks.source;
+  // Every tracked vehicle must be defined; exactly two are reconstructed.
+  std::vector<const core::VehicleSpec*> spec;
+  for (const auto& track : tracks.vehicles) {
+    const auto it = std::find_if(vehicles.begin(), vehicles.end(),
+                                 [&](const core::VehicleSpec& v) { return v.name == track.name; });
+    if (it == vehicles.end()) {
+      std::string names;
+      for (const auto& v : vehicles) names += (names.empty() ? "" : ", ") + v.name;
+      throw InputError(source, track.points.empty() ? 0 : track.points.front().line, "vehicle",
+                       "no vehicle named '" + track.name + "' in " + vehicles_source +
+                           " (vehicles: " + names + ")");
+    }
+    spec.push_back(&*it);
+  }
+  if (tracks.vehicles.size() != 2) {
+    throw InputError(source, 0, "vehicle",
+                     "a reconstruction needs the tracks of exactly two vehicles, found " +
+                         std::to_string(tracks.vehicles.size()));
+  }
+  const VehicleTrack& a = tracks.vehicles[0];
+  const VehicleTrack& b = tracks.vehicles[1];
+  for (const auto* track : {&a, &b}) {
+    if (static_cast<int>(track->points.size()) < 2 * options.min_points) {
+      throw InputError(source, track->points.empty() ? 0 : track->points.back().line, "vehicle",
+                       "too few points for '" + track->name +
+                           "': " + std::to_string(track->points.size()) + ", need at least " +
+                           std::to_string(2 * options.min_points));
+    }
+  }
+
+  // 1. First possible contact: centres closer than the sum of half-diagonals.
+  const double contact_m = 0.5 * (std::hypot(spec[0]->length_m, spec[0]->width_m) +
+                                  std::hypot(spec[1]->length_m, spec[1]->width_m));
+  const double t_lo = std::max(a.points.front().t_s, b.points.front().t_s);
+  const double t_hi = std::min(a.points.back().t_s, b.points.back().t_s);
+  double t_contact = kNaN, closest = std::numeric_limits<double>::infinity(), t_closest = 0.0;
+  for (const auto& p : a.points) {
+    if (p.t_s < t_lo || p.t_s > t_hi) continue;
+    const auto q = Interpolate(b, p.t_s);
+    const double d = std::hypot(q[0] - p.x_m, q[1] - p.y_m);
+    if (d < closest) {
+      closest = d;
+      t_closest = p.t_s;
+    }
+    if (d <= contact_m && std::isnan(t_contact)) t_contact = p.t_s;
+  }
+  if (std::isnan(t_contact)) {
+    throw InputError(source, 0, "",
+                     Format("the vehicles never come within contact distance: closest %.3f m at "
+                            "t = %.3f s, contact needs <= %.3f m (sum of half-diagonals)",
+                            closest, t_closest, contact_m));
+  }
+
+  // 2. The impact: the split time at which short straight-line fits before
+  // and after it show the largest momentum change, summed over both vehicles
+  // (sum of m |v_after - v_before|). Away from the impact both windows see
+  // smooth motion and the change is small; straddling it, a window is
+  // contaminated and the change is less than the full jump.
+  double best_score = -1.0, t_impact = kNaN;
+  const double search_from = t_contact - options.search_before_s;
+  const double search_to = t_contact + options.search_after_s;
+  for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
+    const double s = 0.5 * (a.points[k].t_s + a.points[k + 1].t_s);
+    if (s < search_from || s > search_to) continue;
+    double score = 0.0;
+    bool feasible = true;
+    for (std::size_t i = 0; i < 2 && feasible; ++i) {
+      const VehicleTrack& track = tracks.vehicles[i];
+      const auto pre = Window(track, s - options.detect_window_s, s, true, false);
+      const auto post = Window(track, s, s + options.detect_window_s, false, true);
+      if (pre.size() < 2 || post.size() < 2) {
+        feasible = false;
+        break;
+      }
+      const auto v0 = LineVelocity(pre), v1 = LineVelocity(post);
+      score += spec[i]->mass_kg * std::hypot(v1[0] - v0[0], v1[1] - v0[1]);
+    }
+    if (feasible && score > best_score) {
+      best_score = score;
+      t_impact = s;
+    }
+  }
+  if (std::isnan(t_impact)) {
+    throw InputError(source, 0, "",
+                     Format("too few points around the possible contact at t = %.3f s to find the "
+                            "impact (need 2 within %.3f s on each side)",
+                            t_contact, options.detect_window_s));
+  }
+
+  Reconstruction rec;
+  ImpactEstimate& impact = rec.impact;
+  impact.t_s = t_impact;
+  impact.detection = Format(
+      "largest momentum change between straight-line fits %.3f s either side: at t = %.4f s "
+      "(searched %.3f..%.3f s around the first possible contact at %.3f s",
+      options.detect_window_s, t_impact, search_from, search_to, t_contact);
+  impact.detection +=
+      Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact_m, best_score);
+
+  // 3. Fits before and after, and the initial state.
+  for (std::size_t i = 0; i < 2; ++i) {
+    const VehicleTrack& track = tracks.vehicles[i];
+    VehicleReconstruction v;
+    v.name = track.name;
+    v.mass_kg = spec[i]->mass_kg;
+    MotionFitOptions state_options = options.fit;
+    state_options.extrapolation_warning_s = options.exclude_s + 2.0 * MedianSpacing(track);
+    const double t0 = track.points.front().t_s;
+    struct Piece {
+      const char* what;
+      std::vector<TrackPoint> pts;
+      double from, to;
+    };
+    const double pre_from = t_impact - options.pre_window_s;
+    const double cut_before = t_impact - options.exclude_s;
+    const double cut_after = t_impact + options.exclude_s;
+    const double post_to = t_impact + options.post_window_s;
+    const double initial_to = std::min(t0 + options.initial_window_s, cut_before);
+    Piece pieces[3] = {
+        {"initial", Window(track, t0, initial_to, true, false), t0, initial_to},
+        {"pre-impact", Window(track, pre_from, cut_before, true, false), pre_from, cut_before},
+        {"post-impact", Window(track, cut_after, post_to, false, true), cut_after, post_to},
+    };
+    for (const Piece& piece : pieces) {
+      if (static_cast<int>(piece.pts.size()) < options.min_points) {
+        const int line = piece.pts.empty() ? track.points.front().line : piece.pts.front().line;
+        throw InputError(source, line, "vehicle",
+                         "'" + track.name + "': " + std::to_string(piece.pts.size()) +
+                             " points in the " + piece.what +
+                             Format(" window [%.3f, %.3f] s", piece.from, piece.to) +
+                             ", need at least " + std::to_string(options.min_points));
+      }
+    }
+    v.initial_fit = FitMotion(pieces[0].pts, source, options.fit);
+    v.pre_fit = FitMotion(pieces[1].pts, source, options.fit);
+    v.post_fit = FitMotion(pieces[2].pts, source, options.fit);
+    v.initial = StateAt(v.initial_fit.Selected(), t0, state_options);
+    v.pre_impact = StateAt(v.pre_fit.Selected(), t_impact, state_options);
+    v.post_impact = StateAt(v.post_fit.Selected(), t_impact, state_options);
+    AddWarnings(rec.warnings, v.name + " initial fit: ", v.initial_fit.warnings);
+    AddWarnings(rec.warnings, v.name + " pre-impact fit: ", v.pre_fit.warnings);
+    AddWarnings(rec.warnings, v.name + " post-impact fit: ", v.post_fit.warnings);
+    AddWarnings(rec.warnings, v.name + " initial: ", v.initial.warnings);
+    AddWarnings(rec.warnings, v.name + " pre-impact: ", v.pre_impact.warnings);
+    AddWarnings(rec.warnings, v.name + " post-impact: ", v.post_impact.warnings);
+    // Heading at the impact: the last observed heading before it, else the
+    // direction of travel (a pushed vehicle can slide sideways: less good).
+    v.heading_at_impact_rad = v.pre_impact.heading_rad.value;
+    bool from_column = false;
+    for (std::size_t k = track.points.size(); k-- > 0;) {
+      if (track.points[k].t_s < t_impact && !std::isnan(track.heading_rad[k])) {
+        v.heading_at_impact_rad = WrapPi(track.heading_rad[k]);
+        from_column = true;
+        break;
+      }
+      if (track.points[k].t_s < t_impact - options.pre_window_s) break;
+    }
+    if (!from_column) {
+      rec.warnings.push_back(v.name +
+                             ": no heading_deg column near the impact; pdof uses the direction "
+                             "of travel before the impact as the vehicle's heading");
+    }
+    rec.vehicles.push_back(std::move(v));
+  }
+
+  // 4. Impact quantities from the four velocities at the impact time.
+  const VehicleReconstruction& ra = rec.vehicles[0];
+  const VehicleReconstruction& rb = rec.vehicles[1];
+  const double pa[2] = {ra.pre_impact.x_m.value, ra.pre_impact.y_m.value};
+  const double pb[2] = {rb.pre_impact.x_m.value, rb.pre_impact.y_m.value};
+  const double centres = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
+  impact.point_m = {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])};
+  impact.normal = {(pb[0] - pa[0]) / centres, (pb[1] - pa[1]) / centres};
+  const double ma = ra.mass_kg, mb = rb.mass_kg;
+  const auto n = impact.normal;
+  // v = [va, vb, va', vb'] -> [dv_a, dv_b, restitution, energy lost, impulse].
+  auto quantities = [&](const std::array<double, 8>& v) {
+    const double dax = v[4] - v[0], day = v[5] - v[1], dbx = v[6] - v[2], dby = v[7] - v[3];
+    const double closing_before = (v[0] - v[2]) * n[0] + (v[1] - v[3]) * n[1];
+    const double closing_after = (v[4] - v[6]) * n[0] + (v[5] - v[7]) * n[1];
+    const double ke_before =
+        0.5 * ma * (v[0] * v[0] + v[1] * v[1]) + 0.5 * mb * (v[2] * v[2] + v[3] * v[3]);
+    const double ke_after =
+        0.5 * ma * (v[4] * v[4] + v[5] * v[5]) + 0.5 * mb * (v[6] * v[6] + v[7] * v[7]);
+    return std::array<double, 5>{std::hypot(dax, day), std::hypot(dbx, dby),
+                                 -closing_after / closing_before, ke_before - ke_after,
+                                 0.5 * std::hypot(ma * dax - mb * dbx, ma * day - mb * dby)};
+  };
+  const std::array<const MotionState*, 4> states = {&ra.pre_impact, &rb.pre_impact, &ra.post_impact,
+                                                    &rb.post_impact};
+  std::array<double, 8> v{};
+  bool have_cov = true;
+  Eigen::Matrix<double, 8, 8> cov = Eigen::Matrix<double, 8, 8>::Zero();
+  for (std::size_t k = 0; k < 4; ++k) {
+    v[2 * k] = states[k]->vx_mps.value;
+    v[2 * k + 1] = states[k]->vy_mps.value;
+    have_cov = have_cov && states[k]->vx_mps.sigma.has_value();
+    const auto& c = states[k]->velocity_covariance;
+    cov.block<2, 2>(static_cast<int>(2 * k), static_cast<int>(2 * k)) << c[0], c[1], c[2], c[3];
+  }
+  const auto q = quantities(v);
+  std::array<std::optional<double>, 5> sigma;
+  if (have_cov) {
+    // The four fits use disjoint points: their velocities are independent.
+    Eigen::Matrix<double, 5, 8> j;
+    for (int k = 0; k < 8; ++k) {
+      auto vp = v, vm = v;
+      const double h = 1e-7;
+      vp[static_cast<std::size_t>(k)] += h;
+      vm[static_cast<std::size_t>(k)] -= h;
+      const auto qp = quantities(vp), qm = quantities(vm);
+      for (int r = 0; r < 5; ++r)
+        j(r, k) = (qp[static_cast<std::size_t>(r)] - qm[static_cast<std::size_t>(r)]) / (2.0 * h);
+    }
+    const Eigen::Matrix<double, 5, 5> cq = j * cov * j.transpose();
+    for (int r = 0; r < 5; ++r)
+      sigma[static_cast<std::size_t>(r)] = std::sqrt(std::max(0.0, cq(r, r)));
+  }
+  const double z = TwoSidedZ(options.fit.confidence);
+  auto estimate = [z](double value, std::optional<double> s) {
+    Estimate e;
+    e.value = value;
+    e.sigma = s;
+    e.lower = s ? value - z * *s : value;
+    e.upper = s ? value + z * *s : value;
+    return e;
+  };
+  impact.delta_v_mps = {estimate(q[0], sigma[0]), estimate(q[1], sigma[1])};
+  const double closing_before = (v[0] - v[2]) * n[0] + (v[1] - v[3]) * n[1];
+  if (closing_before > 0.0) {
+    impact.restitution = estimate(q[2], sigma[2]);
+  } else {
+    impact.restitution = estimate(kNaN, std::nullopt);
+    rec.warnings.push_back(
+        "the vehicles were not closing along the line of centres: restitution is undefined");
+  }
+  impact.energy_lost_j = estimate(q[3], sigma[3]);
+  impact.impulse_ns = estimate(q[4], sigma[4]);
+  const double jax = ma * (v[4] - v[0]), jay = ma * (v[5] - v[1]);
+  const double jbx = mb * (v[6] - v[2]), jby = mb * (v[7] - v[3]);
+  impact.momentum_residual_ns = std::hypot(jax + jbx, jay + jby);
+  impact.momentum_residual_relative = impact.momentum_residual_ns / std::max(q[4], 1e-300);
+  impact.pdof_rad = {WrapPi(std::atan2(-jay, -jax) - ra.heading_at_impact_rad),
+                     WrapPi(std::atan2(-jby, -jbx) - rb.heading_at_impact_rad)};
+  rec.warnings.push_back(
+      "energy_lost_J is translational only: rotation is not fitted from positions");
+  return rec;
+}
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json Value(const std::optional<double>& v, double scale = 1.0) {
+  return v && std::isfinite(*v) ? Json(*v * scale) : Json(nullptr);
+}
+
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json StateJson(const MotionFit& fit, const MotionState& s) {
+  Json j;
+  j["model"] = MotionModelName(fit.model);
+  j["t_s"] = s.t_s;
+  j["x_m"] = s.x_m.value;
+  j["y_m"] = s.y_m.value;
+  j["speed_mps"] = s.speed_mps.value;
+  j["heading_deg"] = s.heading_defined ? Json(s.heading_rad.value * kDegPerRad) : Json(nullptr);
+  j["sigma"] = {{"x_m", Value(s.x_m.sigma)},
+                {"y_m", Value(s.y_m.sigma)},
+                {"speed_mps", Value(s.speed_mps.sigma)},
+                {"heading_deg", Value(s.heading_rad.sigma, kDegPerRad)}};
+  Json interval;
+  interval["confidence"] = s.confidence;
+  if (s.speed_mps.sigma) interval["speed_mps"] = {s.speed_mps.lower, s.speed_mps.upper};
+  if (s.heading_rad.sigma) {
+    interval["heading_deg"] = {s.heading_rad.lower * kDegPerRad, s.heading_rad.upper * kDegPerRad};
+  }
+  j["interval"] = interval;
+  j["vx_mps"] = s.vx_mps.value;
+  j["vy_mps"] = s.vy_mps.value;
+  j["points"] = fit.points;
+  j["noise_sigma_m"] = fit.noise_sigma_m;
+  return j;
+}
+
+}  // namespace
+
+std::string ReconstructionJson(const Reconstruction& rec) {
+  Json j;
+  Json vehicles = Json::object();
+  for (const auto& v : rec.vehicles) {
+    Json jv;
+    jv["model"] = MotionModelName(v.pre_fit.selected);
+    jv["mass_kg"] = v.mass_kg;
+    jv["initial"] = StateJson(v.initial_fit.Selected(), v.initial);
+    jv["pre_impact"] = StateJson(v.pre_fit.Selected(), v.pre_impact);
+    jv["post_impact"] = StateJson(v.post_fit.Selected(), v.post_impact);
+    jv["model_selection"] = {{"initial", v.initial_fit.selection_reason},
+                             {"pre_impact", v.pre_fit.selection_reason},
+                             {"post_impact", v.post_fit.selection_reason}};
+    vehicles[v.name] = jv;
+  }
+  j["vehicles"] = vehicles;
+  const ImpactEstimate& im = rec.impact;
+  Json ji;
+  ji["t_s"] = im.t_s;
+  ji["point_m"] = {im.point_m[0], im.point_m[1]};
+  ji["normal"] = {im.normal[0], im.normal[1]};
+  Json dv, pdof, dv_sigma;
+  for (std::size_t i = 0; i < rec.vehicles.size(); ++i) {
+    dv[rec.vehicles[i].name] = im.delta_v_mps[i].value;
+    dv_sigma[rec.vehicles[i].name] = Value(im.delta_v_mps[i].sigma);
+    pdof[rec.vehicles[i].name] = im.pdof_rad[i] * kDegPerRad;
+  }
+  ji["delta_v_mps"] = dv;
+  ji["pdof_deg"] = pdof;
+  ji["restitution"] = Number(im.restitution.value);
+  ji["energy_lost_J"] = im.energy_lost_j.value;
+  ji["impulse_Ns"] = im.impulse_ns.value;
+  ji["momentum_residual"] = im.momentum_residual_ns;
+  ji["momentum_residual_relative"] = im.momentum_residual_relative;
+  ji["sigma"] = {{"delta_v_mps", dv_sigma},
+                 {"restitution", Value(im.restitution.sigma)},
+                 {"energy_lost_J", Value(im.energy_lost_j.sigma)},
+                 {"impulse_Ns", Value(im.impulse_ns.sigma)}};
+  ji["detection"] = im.detection;
+  j["impact"] = ji;
+  j["warnings"] = rec.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace crashlab::estimation

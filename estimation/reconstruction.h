@@ -1,0 +1,102 @@
+// Reconstruction of a two-vehicle collision from observed tracks: find the
+// impact, fit each vehicle's motion before and after it, and derive the
+// impact quantities (delta-v, impulse, principal direction of force,
+// restitution along the line of centres, energy lost, momentum residual) with
+// 1-sigma uncertainties.
+//
+// Tracks come from a CSV read by header name (docs/reconstruction.md): the
+// simulator's trajectory.csv and the trackers' tracks.csv both work. Masses
+// and sizes come from core::VehicleSpec (core::LoadVehicles).
+//
+// World floor frame, SI inside; degrees only in the JSON.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+#include "estimation/motion_fit.h"
+
+namespace crashlab::estimation {
+
+struct VehicleTrack {
+  std::string name;
+  std::vector<TrackPoint> points;   // strictly increasing t_s
+  std::vector<double> heading_rad;  // parallel to points; NaN where the file has none
+};
+
+struct TracksFile {
+  std::string source;
+  std::vector<VehicleTrack> vehicles;  // in order of first appearance
+  int skipped_rows = 0;                // rows without a position (vehicle not found)
+};
+
+// Reads a tracks CSV. Required columns: t_s, vehicle, x_m, y_m; optional:
+// heading_deg, sigma_m; any others are ignored. Rows with empty x_m or y_m are
+// skipped (counted). Throws core::InputError naming the file, line and column
+// for a missing column, a field that is not a number (NaN and inf included),
+// a wrong number of fields, or time not increasing for a vehicle.
+TracksFile ParseTracksCsv(const std::string& text, const std::string& source);
+TracksFile LoadTracksCsv(const std::string& path);
+
+struct ReconstructionOptions {
+  MotionFitOptions fit;           // for every window's fit
+  double initial_window_s = 0.5;  // fit window from each vehicle's first observation [s]
+  double pre_window_s = 0.5;      // fit window ending at the impact [s]
+  double post_window_s = 0.15;    // fit window starting at the impact [s]; short, because
+                                  // the vehicles keep pushing each other afterwards
+  double exclude_s = 0.0;         // points closer than this to the impact are left out [s]
+  double search_before_s = 0.1;   // impact search: from this long before first possible
+  double search_after_s = 1.0;    // contact to this long after it [s]
+  double detect_window_s = 0.1;   // straight-line fits either side of a candidate impact [s]
+  int min_points = 4;             // per fit window [-]
+
+  // Empty if valid, else what is wrong.
+  std::string Check() const;
+};
+
+struct VehicleReconstruction {
+  std::string name;
+  double mass_kg = 0.0;
+  MotionFitResult initial_fit, pre_fit, post_fit;
+  MotionState initial;                 // at the first observation
+  MotionState pre_impact;              // at the impact time, from the fit before it
+  MotionState post_impact;             // at the impact time, from the fit after it
+  double heading_at_impact_rad = 0.0;  // from the heading column, else the direction of travel
+};
+
+struct ImpactEstimate {
+  double t_s = 0.0;
+  std::array<double, 2> point_m{};          // midpoint of the two centres at the impact
+  std::array<double, 2> normal{};           // line of centres, unit, from vehicle 0 to vehicle 1
+  std::array<Estimate, 2> delta_v_mps;      // |v_after - v_before| per vehicle
+  std::array<double, 2> pdof_rad{};         // direction the force comes from, vehicle frame
+                                            // (0 frontal, +90 deg from the left), as events.json
+  Estimate impulse_ns;                      // |impulse|, mean of the two vehicles' momentum changes
+  Estimate restitution;                     // -(closing speed after) / (before) along the normal
+  Estimate energy_lost_j;                   // translational kinetic energy before - after
+  double momentum_residual_ns = 0.0;        // |m0 dv0 + m1 dv1|
+  double momentum_residual_relative = 0.0;  // / impulse
+  std::string detection;                    // how the impact time was found
+};
+
+struct Reconstruction {
+  std::vector<VehicleReconstruction> vehicles;  // two, in the tracks file's order
+  ImpactEstimate impact;
+  std::vector<std::string> warnings;
+};
+
+// Reconstructs the collision. Throws core::InputError (naming the tracks file,
+// and the line where there is one) for a vehicle name the vehicles file does
+// not define, a number of vehicles other than two, vehicles that never come
+// within contact distance, or a fit window with fewer than min_points points.
+// CHECK-fails on invalid options.
+Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
+                           const std::string& vehicles_source,
+                           const ReconstructionOptions& options = {});
+
+// reconstruction.json (docs/reconstruction.md).
+std::string ReconstructionJson(const Reconstruction& reconstruction);
+
+}  // namespace crashlab::estimation

@@ -1,0 +1,368 @@
+#include "estimation/sim_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numeric>
+
+#include "core/error.h"
+#include "core/random.h"
+#include "sim/simulation.h"
+
+namespace crashlab::estimation {
+namespace {
+
+constexpr int kVehicleParams = 4;  // x, y, heading, speed
+
+struct Observation {
+  int vehicle;
+  double tau_s;  // since the first observation
+  double x_m, y_m, sigma_m;
+};
+
+// The simulated trajectory at the observations, as whitened residuals.
+class SimResidual {
+ public:
+  SimResidual(const core::Scenario& base, std::vector<Observation> obs, bool friction,
+              bool restitution, int* counter)
+      : base_(base), obs_(std::move(obs)), friction_(friction), restitution_(restitution),
+        counter_(counter) {
+    base_.output_rate_hz = base_.physics_rate_hz;  // every step, for interpolation
+  }
+
+  int NumResiduals() const { return 2 * static_cast<int>(obs_.size()); }
+
+  core::Scenario ScenarioFor(double const* const* p) const {
+    core::Scenario sc = base_;
+    for (std::size_t v = 0; v < sc.vehicles.size(); ++v) {
+      core::StartState& s = sc.vehicles[v].start;
+      s.x_m = p[v][0];
+      s.y_m = p[v][1];
+      s.heading_rad = p[v][2];
+      s.speed_mps = p[v][3];
+    }
+    int k = static_cast<int>(sc.vehicles.size());
+    if (friction_) sc.floor_friction = std::clamp(p[k++][0], 0.0, 2.0);
+    if (restitution_) sc.collision_restitution = std::clamp(p[k++][0], 0.0, 1.0);
+    return sc;
+  }
+
+  bool operator()(double const* const* p, double* residuals) const {
+    const core::Scenario sc = ScenarioFor(p);
+    sim::SimResult r;
+    try {
+      r = sim::Simulate(sc);
+    } catch (...) {
+      return false;
+    }
+    ++*counter_;
+    const std::size_t n = sc.vehicles.size();
+    const long last = static_cast<long>(r.trajectory.size() / n) - 1;
+    const double rate = sc.physics_rate_hz;
+    for (std::size_t i = 0; i < obs_.size(); ++i) {
+      const Observation& o = obs_[i];
+      const double s = std::clamp(o.tau_s * rate, 0.0, static_cast<double>(last));
+      const long i0 = std::min(static_cast<long>(std::floor(s)), last);
+      const long i1 = std::min(i0 + 1, last);
+      const double f = s - i0;
+      const auto& a = r.trajectory[i0 * n + o.vehicle];
+      const auto& b = r.trajectory[i1 * n + o.vehicle];
+      residuals[2 * i] = (a.x_m + f * (b.x_m - a.x_m) - o.x_m) / o.sigma_m;
+      residuals[2 * i + 1] = (a.y_m + f * (b.y_m - a.y_m) - o.y_m) / o.sigma_m;
+    }
+    return true;
+  }
+
+ private:
+  core::Scenario base_;
+  std::vector<Observation> obs_;
+  bool friction_, restitution_;
+  int* counter_;
+};
+
+Estimate MakeEstimate(double value, std::optional<double> sigma, double z) {
+  Estimate e;
+  e.value = value;
+  e.sigma = sigma;
+  e.lower = sigma ? value - z * *sigma : value;
+  e.upper = sigma ? value + z * *sigma : value;
+  return e;
+}
+
+}  // namespace
+
+std::string SimFitOptions::Check() const {
+  if (starts < 1) return "starts must be >= 1";
+  if (!(initial_window_s > 0.0)) return "initial_window_s must be > 0";
+  if (!(position_sigma_m > 0.0)) return "position_sigma_m must be > 0";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(relative_step > 0.0 && relative_step < 0.1)) return "relative_step must be in (0, 0.1)";
+  return {};
+}
+
+SimFitResult FitBySimulation(const core::Scenario& scenario,
+                             const std::vector<VehicleTrack>& tracks, const std::string& source,
+                             const SimFitOptions& options) {
+  const std::string invalid = options.Check();
+  CRASHLAB_CHECK(invalid.empty(), invalid);
+  const std::size_t n = scenario.vehicles.size();
+
+  // Match tracks to vehicles by name.
+  std::vector<const VehicleTrack*> track_of(n, nullptr);
+  for (const VehicleTrack& t : tracks) {
+    bool found = false;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (scenario.vehicles[v].name == t.name) {
+        track_of[v] = &t;
+        found = true;
+      }
+    }
+    if (!found) {
+      throw core::InputError(source, t.points.empty() ? 0 : t.points.front().line, "vehicle",
+                             "track of '" + t.name + "', which the scenario does not name");
+    }
+  }
+  double t0 = 1e300, t1 = -1e300;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (track_of[v] == nullptr || track_of[v]->points.size() < 3) {
+      throw core::InputError(source, 0, "vehicle",
+                             "no track (or fewer than 3 points) for vehicle '" +
+                                 scenario.vehicles[v].name + "'");
+    }
+    t0 = std::min(t0, track_of[v]->points.front().t_s);
+    t1 = std::max(t1, track_of[v]->points.back().t_s);
+  }
+
+  SimFitResult result;
+  result.t0_s = t0;
+  std::vector<Observation> obs;
+  for (std::size_t v = 0; v < n; ++v) {
+    for (const TrackPoint& p : track_of[v]->points) {
+      obs.push_back({static_cast<int>(v), p.t_s - t0, p.x_m, p.y_m,
+                     p.sigma_m > 0.0 ? p.sigma_m : options.position_sigma_m});
+    }
+  }
+  result.observations = static_cast<int>(obs.size());
+
+  // Initial guess: a constant-velocity fit of each track's opening window,
+  // evaluated at t0.
+  std::vector<std::array<double, kVehicleParams>> guess(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    std::vector<TrackPoint> window;
+    for (const TrackPoint& p : track_of[v]->points) {
+      if (p.t_s - track_of[v]->points.front().t_s <= options.initial_window_s) window.push_back(p);
+    }
+    if (window.size() < 3) window.assign(track_of[v]->points.begin(), track_of[v]->points.begin() + 3);
+    MotionFitOptions fo;
+    fo.noise_sigma_m = options.position_sigma_m;
+    // Constant acceleration where the window allows: the motors take a robot
+    // from its start speed to its cruising speed within a tenth of a second,
+    // so a straight-line fit would report the cruising speed.
+    const MotionFitResult fit = FitMotion(window, source, fo);
+    const MotionState s = StateAt(
+        fit.constant_acceleration.fitted ? fit.constant_acceleration : fit.constant_velocity, t0, fo);
+    guess[v] = {s.x_m.value, s.y_m.value, std::atan2(s.vy_mps.value, s.vx_mps.value),
+                s.speed_mps.value};
+    // A vehicle at rest has no direction of travel: keep the scenario's heading.
+    if (!s.heading_defined) guess[v][2] = scenario.vehicles[v].start.heading_rad;
+    if (options.guess_from_scenario) {
+      const core::StartState& st = scenario.vehicles[v].start;
+      guess[v] = {st.x_m, st.y_m, st.heading_rad, st.speed_mps};
+    }
+  }
+
+  core::Scenario base = scenario;
+  base.duration_s = (t1 - t0) + 2.0 / scenario.physics_rate_hz;
+  core::Rng rng(options.seed, core::RandomStream::kMonteCarlo);
+  const double z = TwoSidedZ(0.95);
+
+  // One Levenberg-Marquardt solve from `params` (updated in place) against
+  // `observations`; returns Ceres' final cost. The problem is kept for the
+  // covariance of the best solution.
+  struct Solve {
+    std::unique_ptr<ceres::Problem> problem;
+    std::vector<double*> blocks;
+    SimResidual* functor = nullptr;
+    ceres::Solver::Summary summary;
+  };
+  auto solve = [&](const std::vector<Observation>& observations,
+                   std::vector<std::vector<double>>& params, double duration_s) {
+    Solve out;
+    core::Scenario sc = base;
+    sc.duration_s = duration_s;
+    out.functor = new SimResidual(sc, observations, options.fit_floor_friction,
+                                  options.fit_restitution, &result.simulations);
+    ceres::NumericDiffOptions nd;
+    nd.relative_step_size = options.relative_step;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
+        out.functor, ceres::TAKE_OWNERSHIP, nd);
+    for (auto& p : params) cost->AddParameterBlock(static_cast<int>(p.size()));
+    cost->SetNumResiduals(out.functor->NumResiduals());
+    out.problem = std::make_unique<ceres::Problem>();
+    for (auto& p : params) out.blocks.push_back(p.data());
+    out.problem->AddResidualBlock(cost, nullptr, out.blocks);
+    std::size_t k = n;
+    if (options.fit_floor_friction) {
+      out.problem->SetParameterLowerBound(out.blocks[k], 0, 0.0);
+      out.problem->SetParameterUpperBound(out.blocks[k++], 0, 2.0);
+    }
+    if (options.fit_restitution) {
+      out.problem->SetParameterLowerBound(out.blocks[k], 0, 0.0);
+      out.problem->SetParameterUpperBound(out.blocks[k++], 0, 1.0);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solve(so, out.problem.get(), &out.summary);
+    return out;
+  };
+
+  // Stage 1, before any contact is possible (the tracks' centres farther apart
+  // than the vehicles' half-diagonals): the motion is smooth there, and the
+  // start speed, which the motors forget within a tenth of a second, is found
+  // without the impact's rough cost landscape. Several start speeds, since a
+  // straight-line guess reports the cruising speed.
+  double t_contact = t1;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double reach = 0.5 * std::hypot(scenario.vehicles[a].length_m, scenario.vehicles[a].width_m) +
+                           0.5 * std::hypot(scenario.vehicles[b].length_m, scenario.vehicles[b].width_m) + 0.02;
+      for (const TrackPoint& p : track_of[a]->points) {
+        for (const TrackPoint& q : track_of[b]->points) {
+          if (std::abs(p.t_s - q.t_s) < 1e-6 && std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) < reach) {
+            t_contact = std::min(t_contact, p.t_s);
+          }
+        }
+      }
+    }
+  }
+  std::vector<Observation> early;
+  for (const Observation& o : obs) {
+    if (o.tau_s + t0 < t_contact) early.push_back(o);
+  }
+  std::vector<std::vector<double>> seed_params;
+  for (std::size_t v = 0; v < n; ++v) seed_params.emplace_back(guess[v].begin(), guess[v].end());
+  if (options.fit_floor_friction) seed_params.push_back({scenario.floor_friction});
+  if (options.fit_restitution) seed_params.push_back({scenario.collision_restitution});
+  if (early.size() >= 6 * n) {
+    double best_early = 1e300;
+    std::vector<std::vector<double>> best = seed_params;
+    for (double factor : {1.0, 0.75, 0.5}) {
+      auto p = seed_params;
+      for (std::size_t v = 0; v < n; ++v) p[v][3] *= factor;
+      const Solve s = solve(early, p, (t_contact - t0) + 2.0 / scenario.physics_rate_hz);
+      if (s.summary.final_cost < best_early) {
+        best_early = s.summary.final_cost;
+        best = p;
+      }
+    }
+    seed_params = best;
+  } else {
+    result.warnings.push_back("contact may begin almost at once: no pre-contact stage");
+  }
+
+  // Stage 2: every observation, from the stage-1 result and perturbations of it.
+  double best_cost = 1e300;
+  Solve best_solve;
+  std::vector<std::vector<double>> best_params;
+  for (int start = 0; start < options.starts; ++start) {
+    auto params = seed_params;
+    if (start > 0) {  // perturbed starts: 5 mm, 2 degrees, 5 % of speed
+      for (std::size_t v = 0; v < n; ++v) {
+        params[v][0] += 0.005 * rng.Normal();
+        params[v][1] += 0.005 * rng.Normal();
+        params[v][2] += 2.0 * M_PI / 180.0 * rng.Normal();
+        params[v][3] *= 1.0 + 0.05 * rng.Normal();
+      }
+    }
+    Solve s = solve(obs, params, base.duration_s);
+    const double rms =
+        options.position_sigma_m * std::sqrt(2.0 * s.summary.final_cost / (2.0 * obs.size()));
+    result.start_rms_m.push_back(rms);
+    if (s.summary.final_cost < best_cost) {
+      best_cost = s.summary.final_cost;
+      best_params = params;
+      result.best_start = start;
+      result.rms_residual_m = rms;
+      result.termination = s.summary.BriefReport();
+      best_solve = std::move(s);
+    }
+  }
+  // The blocks of best_solve point into the `params` of its start, which went
+  // out of scope: point them at best_params (same values) for the covariance.
+  std::vector<double*> blocks;
+  for (auto& p : best_params) blocks.push_back(p.data());
+  {
+    // Rebuild the problem at the best solution for the covariance.
+    Solve s;
+    core::Scenario sc = base;
+    s.functor = new SimResidual(sc, obs, options.fit_floor_friction, options.fit_restitution,
+                                &result.simulations);
+    // A secant ten times wider than the solver's: the covariance needs the
+    // slope of the cost valley, not of its step-to-step roughness.
+    ceres::NumericDiffOptions nd;
+    nd.relative_step_size = 10.0 * options.relative_step;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
+        s.functor, ceres::TAKE_OWNERSHIP, nd);
+    for (auto& p : best_params) cost->AddParameterBlock(static_cast<int>(p.size()));
+    cost->SetNumResiduals(s.functor->NumResiduals());
+    ceres::Problem problem;
+    problem.AddResidualBlock(cost, nullptr, blocks);
+
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (double* b : blocks) pairs.emplace_back(b, b);
+    std::size_t nparams = 0;
+    for (const auto& p : best_params) nparams += p.size();
+    const int dof = 2 * static_cast<int>(obs.size()) - static_cast<int>(nparams);
+    const double reduced_chi2 = dof > 0 ? 2.0 * best_cost / dof : 1.0;
+    const double scale = std::sqrt(std::max(1.0, reduced_chi2));
+    const bool have_cov = covariance.Compute(pairs, &problem);
+    result.fitted = s.functor->ScenarioFor(blocks.data());
+    result.fitted.duration_s = scenario.duration_s;
+    result.vehicles.clear();
+    for (std::size_t v = 0; v < n; ++v) {
+      double cov[kVehicleParams * kVehicleParams] = {};
+      const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[v], blocks[v], cov);
+      auto sigma = [&](int i) -> std::optional<double> {
+        if (!ok || !(cov[i * kVehicleParams + i] >= 0.0)) return std::nullopt;
+        return scale * std::sqrt(cov[i * kVehicleParams + i]);
+      };
+      SimFitVehicle fv;
+      fv.name = scenario.vehicles[v].name;
+      fv.x_m = MakeEstimate(best_params[v][0], sigma(0), z);
+      fv.y_m = MakeEstimate(best_params[v][1], sigma(1), z);
+      fv.heading_rad = MakeEstimate(std::remainder(best_params[v][2], 2 * M_PI), sigma(2), z);
+      fv.speed_mps = MakeEstimate(best_params[v][3], sigma(3), z);
+      result.vehicles.push_back(fv);
+    }
+    std::size_t k = n;
+    auto scalar = [&](std::size_t b) {
+      double c = 0.0;
+      const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[b], blocks[b], &c);
+      return MakeEstimate(best_params[b][0],
+                          ok ? std::optional<double>(scale * std::sqrt(c)) : std::nullopt, z);
+    };
+    if (options.fit_floor_friction) result.floor_friction = scalar(k++);
+    if (options.fit_restitution) result.restitution = scalar(k++);
+    if (!have_cov) {
+      result.warnings.push_back("covariance not available: a parameter is not observable");
+    }
+    if (reduced_chi2 > 4.0) {
+      result.warnings.push_back("the fit is poor (reduced chi-square " +
+                                std::to_string(reduced_chi2) +
+                                "): the model or the noise level does not match the tracks");
+    }
+  }
+  return result;
+}
+
+}  // namespace crashlab::estimation

@@ -1,0 +1,76 @@
+// Simulation in the loop: refine every vehicle's initial pose, speed and
+// heading (optionally the floor friction and the restitution between the
+// vehicles) so that the Bullet simulation of the scenario reproduces the whole
+// observed trajectories, through the impact and after it.
+//
+// Ceres minimises the position residuals (simulated minus observed, over the
+// position noise) by Levenberg-Marquardt with numeric derivatives (each
+// residual evaluation is one simulation), from several starts against local
+// minima. The initial guess comes from constant-velocity fits of each track's
+// first observations. Uncertainties: Ceres' covariance at the solution, scaled
+// by the reduced chi-square when that exceeds 1.
+//
+// Time: the simulation's t = 0 is the first observation's time.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+#include "estimation/motion_fit.h"
+#include "estimation/reconstruction.h"
+
+namespace crashlab::estimation {
+
+struct SimFitOptions {
+  bool fit_floor_friction = false;  // also fit scenario.floor_friction
+  bool fit_restitution = false;     // also fit scenario.collision_restitution
+  int starts = 3;                   // the initial guess and starts-1 perturbations of it
+  double initial_window_s = 0.3;    // observations used for the initial guess [s]
+  // Position noise for points without their own sigma [m].
+  double position_sigma_m = 0.002;
+  int max_iterations = 30;          // Levenberg-Marquardt iterations per start
+  // Numeric differentiation step, relative to each parameter (with a floor of
+  // the same size in absolute units). Larger than machine precision because
+  // the simulation is piecewise smooth: integer ADC readings and PWM, and
+  // contacts that begin on whole physics steps.
+  double relative_step = 1e-3;
+  unsigned long long seed = 1;      // perturbations of the starts
+  // Start from the scenario's own start states instead of guessing them from
+  // the tracks (for a user who knows roughly how the crash was staged).
+  bool guess_from_scenario = false;
+
+  // Empty if valid, else what is wrong.
+  std::string Check() const;
+};
+
+struct SimFitVehicle {
+  std::string name;
+  Estimate x_m, y_m, heading_rad, speed_mps;  // at the first observation
+};
+
+struct SimFitResult {
+  double t0_s = 0.0;                   // time of the first observation (simulation t = 0)
+  std::vector<SimFitVehicle> vehicles;  // in scenario order
+  std::optional<Estimate> floor_friction;
+  std::optional<Estimate> restitution;
+  core::Scenario fitted;               // the scenario with the fitted values
+  double rms_residual_m = 0.0;         // of the best start, over all observations
+  int observations = 0;
+  int simulations = 0;                 // simulator runs in all
+  int best_start = 0;
+  std::vector<double> start_rms_m;     // final RMS residual of each start
+  std::string termination;             // Ceres' report for the best start
+  std::vector<std::string> warnings;
+};
+
+// Fits `scenario`'s vehicle starts (and optionally friction and restitution)
+// to `tracks`, matched to the scenario's vehicles by name. Throws
+// core::InputError (naming `source`) for a track of an unknown vehicle, a
+// vehicle without a track, or too few points for the initial guess.
+SimFitResult FitBySimulation(const core::Scenario& scenario,
+                             const std::vector<VehicleTrack>& tracks, const std::string& source,
+                             const SimFitOptions& options = {});
+
+}  // namespace crashlab::estimation

@@ -1,0 +1,76 @@
+// `crashlab fit` end to end on a simulated crash: the reconstruction against
+// the simulator's own impact report (events.json).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../e2e/e2e_util.h"
+
+namespace crashlab::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(FitCli, ReconstructsTheSimulatedTBone) {
+  const fs::path sim = TempDir("fit_sim"), out = TempDir("fit_out");
+  ASSERT_EQ(
+      RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + sim.string()).exit_code, 0);
+  const RunResult r =
+      RunCrashlab("fit " + (sim / "trajectory.csv").string() +
+                  " --vehicles datasets/scenarios/t-bone.yaml --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rec = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  const auto events = nlohmann::json::parse(ReadFile(sim / "events.json"));
+  ASSERT_FALSE(events["collisions"].empty());
+  const auto& truth = events["collisions"][0];
+  const auto& impact = rec["impact"];
+  std::printf(
+      "t-bone: impact %.4f s (simulator %.4f s); delta-v red %.3f blue %.3f m/s "
+      "(simulator, impulsive phase only: %.3f / %.3f); restitution %.3f (simulator %.3f); "
+      "momentum residual %.1f%% of the impulse\n",
+      impact["t_s"].get<double>(), truth["t_s"].get<double>(),
+      impact["delta_v_mps"]["red"].get<double>(), impact["delta_v_mps"]["blue"].get<double>(),
+      truth["delta_v_mps"]["red"].get<double>(), truth["delta_v_mps"]["blue"].get<double>(),
+      impact["restitution"].get<double>(), truth["restitution"].get<double>(),
+      100.0 * impact["momentum_residual_relative"].get<double>());
+  // The impact time to one output sample (10 ms).
+  EXPECT_NEAR(impact["t_s"].get<double>(), truth["t_s"].get<double>(), 0.011);
+  // Velocities just before the impact: the simulator's centre-of-mass velocity.
+  for (const char* name : {"red", "blue"}) {
+    const auto& pre = rec["vehicles"][name]["pre_impact"];
+    const auto& before = truth["before"][name];
+    EXPECT_NEAR(pre["vx_mps"].get<double>(), before["vx_mps"].get<double>(), 0.005) << name;
+    EXPECT_NEAR(pre["vy_mps"].get<double>(), before["vy_mps"].get<double>(), 0.005) << name;
+    EXPECT_NEAR(rec["vehicles"][name]["initial"]["t_s"].get<double>(), 0.0, 1e-9);
+  }
+  // The start pose. (Not the start speed: the motors take red from 0.25 to
+  // 0.40 m/s within ~0.1 s, faster than any polynomial over the 0.5 s window
+  // can follow, so "initial" speed is the early cruising speed.)
+  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["x_m"].get<double>(), -0.8, 0.01);
+  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["y_m"].get<double>(), -0.78, 0.01);
+  // The positions see the whole contact episode (the vehicles keep pushing),
+  // so only a broad agreement of delta-v with the impulsive phase is expected.
+  EXPECT_GT(impact["delta_v_mps"]["red"].get<double>(),
+            0.5 * truth["delta_v_mps"]["red"].get<double>());
+  EXPECT_LT(impact["delta_v_mps"]["red"].get<double>(),
+            2.0 * truth["delta_v_mps"]["red"].get<double>());
+}
+
+TEST(FitCli, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = TempDir("fit_bad");
+  WriteFile(dir / "tracks.csv", "t_s,vehicle,x_m,y_m\n0,red,0,0\n0.1,purple,0,0\n");
+  const RunResult r =
+      RunCrashlab("fit " + (dir / "tracks.csv").string() +
+                  " --vehicles datasets/scenarios/t-bone.yaml --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("tracks.csv:3: vehicle: no vehicle named 'purple'"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
+}
+
+}  // namespace
+}  // namespace crashlab::e2e

@@ -1,0 +1,56 @@
+// `crashlab momentum`, end to end: JSON on stdout, --out, exit code 2 on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "../e2e/e2e_util.h"
+
+namespace crashlab::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kProblem = R"(bodies:
+  - name: car1
+    mass_kg: 1200
+    before: {speed_mps: 8.0, heading_deg: -90}
+    after: {joined: car2}
+  - name: car2
+    mass_kg: 850
+    before: {speed_mps: 17.0, heading_deg: 180, speed_sigma_mps: 0.5}
+    after: {speed_mps: unknown, heading_deg: unknown}
+)";
+
+TEST(MomentumCli, PrintsAndWritesTheSolution) {
+  const fs::path dir = TempDir("momentum");
+  WriteFile(dir / "problem.yaml", kProblem);
+  const RunResult r = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
+                                  (dir / "solution.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string json = ReadFile(dir / "solution.json");
+  EXPECT_NE(r.output.find(json), std::string::npos);  // same JSON on stdout
+  EXPECT_NE(json.find("\"speed_mps\": 8.46257"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"heading_deg\": -146.40"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"speed_sigma_mps\""), std::string::npos) << json;
+  const RunResult again = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
+                                      (dir / "again.json").string());
+  EXPECT_EQ(ReadFile(dir / "again.json"), json);
+}
+
+TEST(MomentumCli, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = TempDir("momentum_bad");
+  std::string text = kProblem;
+  text.replace(text.find("joined: car2"), 12, "joined: car9");
+  WriteFile(dir / "problem.yaml", text);
+  const RunResult r = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
+                                  (dir / "solution.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("problem.yaml:5: bodies[0].after.joined: no body named 'car9'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "solution.json"));
+}
+
+}  // namespace
+}  // namespace crashlab::e2e

@@ -1,0 +1,177 @@
+// Collision reconstruction from tracks: a synthetic impact with a closed-form
+// answer, the CSV reader, and bad input.
+#include "estimation/reconstruction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "core/random.h"
+
+namespace crashlab::estimation {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+core::VehicleSpec Vehicle(const std::string& name, double mass_kg) {
+  core::VehicleSpec v;
+  v.name = name;
+  v.mass_kg = mass_kg;  // 0.18 m x 0.12 m by default
+  return v;
+}
+
+// Two vehicles on the x axis, both drifting north at 0.02 m/s, collide at
+// t_i = 1.003 s with their centres 0.15 m apart; frictionless, restitution
+// e = 0.5 along the line of centres (x). 1D closed form with m_a = 0.6 kg,
+// m_b = 0.9 kg, v_a = 0.3, v_b = -0.1 m/s:
+//   v_a' = (m_a v_a + m_b v_b - m_b e (v_a - v_b)) / (m_a + m_b) = -0.06 m/s
+//   v_b' = (m_a v_a + m_b v_b + m_a e (v_a - v_b)) / (m_a + m_b) = +0.14 m/s
+// so delta-v 0.36 and 0.24 m/s, impulse 0.216 N s, energy lost 0.0216 J.
+// Sampled at 100 Hz for 2 s with 1 mm noise per axis.
+std::string SyntheticCsv(std::uint64_t seed) {
+  const double ti = 1.003, vy = 0.02;
+  const double va = 0.3, vb = -0.1, vap = -0.06, vbp = 0.14;
+  core::Rng rng(seed, core::RandomStream::kMonteCarlo, 0);
+  std::ostringstream csv;
+  csv << "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality\n";  // tracker layout
+  char row[256];
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.01 * k, tau = t - ti;
+    const double xa = -0.075 + (tau < 0 ? va : vap) * tau;
+    const double xb = 0.075 + (tau < 0 ? vb : vbp) * tau;
+    const double y = vy * t;
+    std::snprintf(row, sizeof row, "%.4f,%d,red,%.7f,%.7f,,,,0.9\n", t, k,
+                  xa + 0.001 * rng.Normal(), y + 0.001 * rng.Normal());
+    csv << row;
+    std::snprintf(row, sizeof row, "%.4f,%d,blue,%.7f,%.7f,,,,0.9\n", t, k,
+                  xb + 0.001 * rng.Normal(), y + 0.001 * rng.Normal());
+    csv << row;
+  }
+  return csv.str();
+}
+
+TEST(Reconstruction, DefaultOptionsAreValid) { EXPECT_EQ(ReconstructionOptions{}.Check(), ""); }
+
+TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
+  const TracksFile tracks = ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
+  const Reconstruction r =
+      Reconstruct(tracks, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
+  const ImpactEstimate& im = r.impact;
+  std::printf(
+      "synthetic impact: t %.4f s, dv red %.4f +- %.4f, blue %.4f +- %.4f m/s, "
+      "restitution %.4f +- %.4f, energy lost %.5f +- %.5f J, impulse %.4f N s, momentum "
+      "residual %.2e N s, pdof %.1f / %.1f deg\n",
+      im.t_s, im.delta_v_mps[0].value, *im.delta_v_mps[0].sigma, im.delta_v_mps[1].value,
+      *im.delta_v_mps[1].sigma, im.restitution.value, *im.restitution.sigma, im.energy_lost_j.value,
+      *im.energy_lost_j.sigma, im.impulse_ns.value, im.momentum_residual_ns, im.pdof_rad[0] / kDeg,
+      im.pdof_rad[1] / kDeg);
+  EXPECT_NEAR(im.t_s, 1.003, 0.005);  // between the samples at 1.00 and 1.01
+  ASSERT_TRUE(im.delta_v_mps[0].sigma && im.restitution.sigma && im.energy_lost_j.sigma);
+  // Within 4 sigma of the closed form, and the sigmas themselves small.
+  EXPECT_NEAR(im.delta_v_mps[0].value, 0.36, 4.0 * *im.delta_v_mps[0].sigma);
+  EXPECT_NEAR(im.delta_v_mps[1].value, 0.24, 4.0 * *im.delta_v_mps[1].sigma);
+  EXPECT_NEAR(im.restitution.value, 0.5, 4.0 * *im.restitution.sigma);
+  EXPECT_NEAR(im.energy_lost_j.value, 0.0216, 4.0 * *im.energy_lost_j.sigma);
+  EXPECT_NEAR(im.impulse_ns.value, 0.216, 4.0 * *im.impulse_ns.sigma);
+  EXPECT_LT(*im.delta_v_mps[0].sigma, 0.02);
+  EXPECT_LT(*im.restitution.sigma, 0.05);
+  EXPECT_LT(im.momentum_residual_relative, 0.1);
+  // Line of centres along +x, contact point midway.
+  EXPECT_NEAR(im.normal[0], 1.0, 1e-3);
+  EXPECT_NEAR(im.point_m[0], 0.0, 0.005);
+  // Head-on for both: the force comes from the front (no heading column: the
+  // direction of travel, 3.8 deg and 168.7 deg, stands in for the heading).
+  EXPECT_NEAR(im.pdof_rad[0] / kDeg, -std::atan2(0.02, 0.3) / kDeg, 3.0);
+  EXPECT_NEAR(im.pdof_rad[1] / kDeg, 180.0 - std::atan2(0.02, -0.1) / kDeg, 3.0);
+  // Pre-impact speeds and the initial state.
+  ASSERT_EQ(r.vehicles.size(), 2u);
+  EXPECT_NEAR(r.vehicles[0].pre_impact.speed_mps.value, std::hypot(0.3, 0.02), 0.005);
+  EXPECT_NEAR(r.vehicles[1].post_impact.speed_mps.value, std::hypot(0.14, 0.02), 0.02);
+  EXPECT_NEAR(r.vehicles[0].initial.x_m.value, -0.075 - 0.3 * 1.003, 0.003);
+  EXPECT_EQ(r.vehicles[0].pre_fit.selected, MotionModel::kConstantVelocity)
+      << r.vehicles[0].pre_fit.selection_reason;
+
+  const std::string json = ReconstructionJson(r);
+  for (const char* key :
+       {"\"vehicles\"", "\"red\"", "\"model\"", "\"initial\"", "\"pre_impact\"", "\"post_impact\"",
+        "\"sigma\"", "\"impact\"", "\"point_m\"", "\"delta_v_mps\"", "\"pdof_deg\"",
+        "\"restitution\"", "\"energy_lost_J\"", "\"momentum_residual\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(json, ReconstructionJson(Reconstruct(ParseTracksCsv(SyntheticCsv(42), "synthetic.csv"),
+                                                 {Vehicle("red", 0.6), Vehicle("blue", 0.9)},
+                                                 "vehicles.yaml")));
+}
+
+TEST(Reconstruction, CsvColumnsAreReadByName) {
+  const TracksFile f = ParseTracksCsv(
+      "vehicle,y_m,x_m,t_s,sigma_m\nred,2.0,1.0,0.0,0.01\nred,,,0.1,\nred,2.5,1.5,0.2,\n", "t.csv");
+  ASSERT_EQ(f.vehicles.size(), 1u);
+  ASSERT_EQ(f.vehicles[0].points.size(), 2u);
+  EXPECT_EQ(f.skipped_rows, 1);
+  EXPECT_DOUBLE_EQ(f.vehicles[0].points[1].x_m, 1.5);
+  EXPECT_DOUBLE_EQ(f.vehicles[0].points[1].y_m, 2.5);
+  EXPECT_DOUBLE_EQ(f.vehicles[0].points[0].sigma_m, 0.01);
+  EXPECT_EQ(f.vehicles[0].points[1].line, 4);
+  EXPECT_TRUE(std::isnan(f.vehicles[0].heading_rad[0]));
+}
+
+void ExpectCsvError(const std::string& csv, int line, const std::string& field,
+                    const std::string& part) {
+  try {
+    const TracksFile f = ParseTracksCsv(csv, "tracks.csv");
+    Reconstruct(f, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
+    ADD_FAILURE() << "no InputError: " << part;
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), "tracks.csv") << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(Reconstruction, BadInputNamesFileLineAndColumn) {
+  const std::string good = SyntheticCsv(1);
+  auto with_line = [&](int line_no, const std::string& replacement) {
+    std::istringstream in(good);
+    std::string line, out;
+    for (int n = 1; std::getline(in, line); ++n) out += (n == line_no ? replacement : line) + "\n";
+    return out;
+  };
+  ExpectCsvError("t_s,vehicle,x_m\n0,red,1\n", 1, "y_m", "missing column");
+  ExpectCsvError(with_line(5, "0.0200,2,red,nan,0.0,,,,0.9"), 5, "x_m", "finite");
+  ExpectCsvError(with_line(5, "0.0200,2,red,abc,0.0,,,,0.9"), 5, "x_m", "expected a number");
+  ExpectCsvError(with_line(7, "0.0100,3,red,-0.37,0.0,,,,0.9"), 7, "t_s", "time must increase");
+  ExpectCsvError(with_line(3, "0.0000,0,green,0.07,0.0,,,,0.9"), 3, "vehicle",
+                 "no vehicle named 'green'");
+  ExpectCsvError(with_line(4, "0.0100,1,red,0.1"), 4, "", "expected 9 fields");
+  // Too few points: only the first 5 rows.
+  std::istringstream in(good);
+  std::string line, shortcsv;
+  for (int n = 0; n < 6 && std::getline(in, line); ++n) shortcsv += line + "\n";
+  ExpectCsvError(shortcsv, 6, "vehicle", "too few points");  // red's last row
+}
+
+TEST(Reconstruction, VehiclesThatNeverMeetAreAnError) {
+  std::ostringstream csv;
+  csv << "t_s,vehicle,x_m,y_m\n";
+  for (int k = 0; k < 50; ++k) {
+    csv << 0.02 * k << ",red," << 0.01 * k << ",0\n" << 0.02 * k << ",blue," << 0.01 * k << ",1\n";
+  }
+  try {
+    Reconstruct(ParseTracksCsv(csv.str(), "apart.csv"), {Vehicle("red", 0.6), Vehicle("blue", 0.9)},
+                "vehicles.yaml");
+    ADD_FAILURE() << "no InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("never come within contact distance"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace crashlab::estimation

@@ -1,0 +1,194 @@
+// `crashlab track` end to end: outputs, and bad input giving exit code 2 with
+// a message that names the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/e2e/e2e_util.h"
+#include "tests/video/video_test_util.h"
+
+namespace crashlab::video {
+namespace {
+
+using e2e::ReadFile;
+using e2e::RunCrashlab;
+using e2e::TempDir;
+using e2e::WriteFile;
+using testing::kPucksTrk;
+using testing::kPucksVideo;
+
+const char* kPucksVehicles =
+    "vehicles:\n"
+    "  - {name: blue, mass_kg: 0.05, marker: {color: blue}}\n"
+    "  - {name: red, mass_kg: 0.05, marker: {color: red}}\n";
+
+std::string Abs(const std::filesystem::path& p) { return std::filesystem::absolute(p).string(); }
+
+int CountLinesWith(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos;
+       pos = text.find(needle, pos + 1))
+    ++n;
+  return n;
+}
+
+TEST(TrackCliTest, PucksWithTrkCalibrationAndOverlay) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
+                             " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                             " --mode color --out " + (dir / "out").string() + " --overlay");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = ReadFile(dir / "out" / "tracks.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality");
+  EXPECT_EQ(CountLinesWith(csv, "\n"), 1 + 33 * 2);
+  // The title card at the end: reported on stderr and in the file.
+  EXPECT_NE(r.output.find("vehicle 'red' not found in frames 32-32"), std::string::npos)
+      << r.output;
+  EXPECT_NE(csv.find("1.067734,32,red,,,,,,gap"), std::string::npos) << csv;
+  EXPECT_GT(std::filesystem::file_size(dir / "out" / "overlay.mp4"), 1000u);
+  // No temporary files left behind.
+  for (const auto& e : std::filesystem::directory_iterator(dir / "out")) {
+    EXPECT_TRUE(e.path().filename() == "tracks.csv" || e.path().filename() == "overlay.mp4")
+        << e.path();
+  }
+  // Rerun: byte-identical tracks.
+  const auto again = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
+                                 " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                                 " --out " + (dir / "again").string() + " -q");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ReadFile(dir / "again" / "tracks.csv"), csv);
+}
+
+TEST(TrackCliTest, TrkWithoutUnitIsAnError) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r =
+      RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) + " --vehicles " +
+                  (dir / "pucks.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--trk-unit"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+}
+
+TEST(TrackCliTest, NeedsExactlyOneCalibration) {
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r = RunCrashlab("track clip.mp4 --vehicles " + (dir / "pucks.yaml").string() +
+                             " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("exactly one of --camera"), std::string::npos) << r.output;
+}
+
+TEST(TrackCliTest, UnknownColourNamesFileAndField) {
+  const auto dir = TempDir("track");
+  WriteFile(
+      dir / "v.yaml",
+      "vehicles:\n  - {name: a, marker: {color: blue}}\n  - {name: b, marker: {color: teal}}\n");
+  WriteFile(dir / "camera.yaml", "");
+  const auto r =
+      RunCrashlab("track clip.mp4 --camera " + (dir / "camera.yaml").string() + " --vehicles " +
+                  (dir / "v.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("v.yaml:3: vehicles[1].marker.color: unknown colour 'teal'"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(TrackCliTest, MissingVideo) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r = RunCrashlab("track " + (dir / "nope.mp4").string() + " --trk " + Abs(kPucksTrk) +
+                             " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                             " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("nope.mp4: no such video file"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+}
+
+TEST(TrackCliTest, NotAVideo) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r = RunCrashlab("track " + Abs(kPucksTrk) + " --trk " + Abs(kPucksTrk) +
+                             " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                             " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot decode"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+}
+
+// A copy of the clip cut to 25 kB of its 38.8 kB (the index is at the front,
+// so the first half still decodes): the frames up to the cut are tracked and
+// kept, the cut is flagged in the file, and the exit code says it failed.
+TEST(TrackCliTest, TruncatedVideoKeepsTracksAndFails) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const std::string bytes = ReadFile(kPucksVideo);
+  ASSERT_EQ(bytes.size(), 38811u);
+  WriteFile(dir / "cut.mp4", bytes.substr(0, 25000));
+  const auto r = RunCrashlab("track " + (dir / "cut.mp4").string() + " --trk " + Abs(kPucksTrk) +
+                             " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                             " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cut short or damaged"), std::string::npos) << r.output;
+  const std::string csv = ReadFile(dir / "out" / "tracks.csv");
+  EXPECT_EQ(CountLinesWith(csv, ",truncated\n"), 2) << csv;
+  EXPECT_GE(CountLinesWith(csv, ",ok\n"), 20) << csv;
+  // Cut in the middle of the header: nothing decodes at all.
+  WriteFile(dir / "stub.mp4", bytes.substr(0, 1000));
+  const auto stub =
+      RunCrashlab("track " + (dir / "stub.mp4").string() + " --trk " + Abs(kPucksTrk) +
+                  " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() + " --out " +
+                  (dir / "out2").string());
+  EXPECT_EQ(stub.exit_code, 2) << stub.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2" / "tracks.csv"));
+}
+
+TEST(TrackCliTest, VehicleNeverFoundIsNamedAndNothingWritten) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "v.yaml",
+            "vehicles:\n  - {name: blue, marker: {color: blue}}\n  - {name: plum, marker: {color: "
+            "purple}}\n");
+  const auto r = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
+                             " --trk-unit cm --vehicles " + (dir / "v.yaml").string() + " --out " +
+                             (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("vehicle 'plum' was never found"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+}
+
+TEST(TrackCliTest, CameraFileCalibration) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  // A camera that does not match the video's size is refused.
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  WriteFile(dir / "camera.yaml",
+            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., "
+            "0., 319.5, 0., "
+            "500., 239.5, 0., 0., 1. ]\n"
+            "camera_from_world_rotation: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   "
+            "data: [ 1., 0., 0., "
+            "0., -1., 0., 0., 0., -1. ]\n"
+            "camera_from_world_translation_m: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n  "
+            " data: [ 0., 0., "
+            "1. ]\n");
+  const auto r = RunCrashlab(
+      "track " + Abs(kPucksVideo) + " --camera " + (dir / "camera.yaml").string() + " --vehicles " +
+      (dir / "pucks.yaml").string() + " --mode motion --count 2 --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("the camera is for 640x480 images but the video is 320x240"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace crashlab::video

@@ -1,0 +1,272 @@
+#include "video/camera.h"
+
+#include <cmath>
+#include <fstream>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/core/persistence.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "video/trk.h"
+
+namespace crashlab::video {
+namespace {
+
+cv::Matx33d Intrinsics(const Camera& c) {
+  return {c.fx_px, 0.0, c.cx_px, 0.0, c.fy_px, c.cy_px, 0.0, 0.0, 1.0};
+}
+
+cv::Matx33d Rotation(const Camera& c) {
+  const auto& r = c.rotation_camera_from_world;
+  return {r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8]};
+}
+
+cv::Vec3d Translation(const Camera& c) {
+  const auto& t = c.translation_camera_from_world_m;
+  return {t[0], t[1], t[2]};
+}
+
+cv::Mat Distortion(const Camera& c) {
+  if (c.distortion.empty()) return cv::Mat();
+  return cv::Mat(c.distortion, true).reshape(1, 1);
+}
+
+bool ValidDistortionSize(std::size_t n) {
+  return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
+}
+
+[[noreturn]] void Bad(const std::string& source, const std::string& field,
+                      const std::string& what) {
+  throw core::InputError(source, 0, field, what);
+}
+
+void CheckAs(const Camera& c, const std::string& source) {
+  if (c.width_px <= 0) Bad(source, "image_width", "expected > 0");
+  if (c.height_px <= 0) Bad(source, "image_height", "expected > 0");
+  const double k[] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px};
+  for (double v : k) {
+    if (!std::isfinite(v)) Bad(source, "camera_matrix", "expected finite numbers");
+  }
+  if (!(c.fx_px > 0.0) || !(c.fy_px > 0.0)) Bad(source, "camera_matrix", "expected fx, fy > 0");
+  if (!ValidDistortionSize(c.distortion.size())) {
+    Bad(source, "distortion_coefficients",
+        "expected 0, 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(c.distortion.size()));
+  }
+  for (double v : c.distortion) {
+    if (!std::isfinite(v)) Bad(source, "distortion_coefficients", "expected finite numbers");
+  }
+  const cv::Matx33d r = Rotation(c);
+  const cv::Matx33d should_be_identity = r * r.t();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (!(std::fabs(should_be_identity(i, j) - (i == j ? 1.0 : 0.0)) < 1e-6)) {
+        Bad(source, "camera_from_world_rotation", "expected an orthonormal matrix");
+      }
+    }
+  }
+  if (!(cv::determinant(r) > 0.0))
+    Bad(source, "camera_from_world_rotation", "expected determinant +1");
+  const cv::Vec3d t = Translation(c);
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(t[i]))
+      Bad(source, "camera_from_world_translation_m", "expected finite numbers");
+  }
+  if (!(c.CentreInWorld()[2] > 0.0)) {
+    Bad(source, "camera_from_world_translation_m", "expected the camera above the floor (z > 0)");
+  }
+}
+
+}  // namespace
+
+void Camera::Check() const { CheckAs(*this, "camera"); }
+
+std::array<double, 3> Camera::CentreInWorld() const {
+  const cv::Vec3d c = -(Rotation(*this).t() * Translation(*this));
+  return {c[0], c[1], c[2]};
+}
+
+Point2 ImageFromFloor(const Camera& camera, Point2 floor_m) {
+  const cv::Vec3d pc =
+      Rotation(camera) * cv::Vec3d(floor_m.x, floor_m.y, 0.0) + Translation(camera);
+  if (camera.distortion.empty()) {
+    return {camera.fx_px * pc[0] / pc[2] + camera.cx_px,
+            camera.fy_px * pc[1] / pc[2] + camera.cy_px};
+  }
+  const std::vector<cv::Point3d> object{{pc[0], pc[1], pc[2]}};
+  std::vector<cv::Point2d> image;
+  cv::projectPoints(object, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), Intrinsics(camera),
+                    Distortion(camera), image);
+  return {image[0].x, image[0].y};
+}
+
+std::optional<Point2> FloorFromImage(const Camera& camera, Point2 image_px) {
+  cv::Vec3d ray_camera;
+  if (camera.distortion.empty()) {
+    ray_camera = {(image_px.x - camera.cx_px) / camera.fx_px,
+                  (image_px.y - camera.cy_px) / camera.fy_px, 1.0};
+  } else {
+    const std::vector<cv::Point2d> distorted{{image_px.x, image_px.y}};
+    std::vector<cv::Point2d> normalized;
+    cv::undistortPoints(
+        distorted, normalized, Intrinsics(camera), Distortion(camera), cv::noArray(), cv::noArray(),
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+    ray_camera = {normalized[0].x, normalized[0].y, 1.0};
+  }
+  const cv::Matx33d world_from_camera = Rotation(camera).t();
+  const cv::Vec3d ray = world_from_camera * ray_camera;
+  const auto centre = camera.CentreInWorld();
+  if (!(ray[2] < 0.0)) return std::nullopt;  // parallel to or away from the floor
+  const double s = -centre[2] / ray[2];
+  return Point2{centre[0] + s * ray[0], centre[1] + s * ray[1]};
+}
+
+std::array<double, 9> ImageFromFloorHomography(const Camera& camera) {
+  const cv::Matx33d r = Rotation(camera);
+  const cv::Vec3d t = Translation(camera);
+  const cv::Matx33d rt(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1], r(2, 0), r(2, 1), t[2]);
+  const cv::Matx33d h = Intrinsics(camera) * rt;
+  return {h(0, 0), h(0, 1), h(0, 2), h(1, 0), h(1, 1), h(1, 2), h(2, 0), h(2, 1), h(2, 2)};
+}
+
+Camera CameraFromTrk(const TrkProject& project, int frame, int width_px, int height_px,
+                     double height_m) {
+  const TrkCoords& c = project.CoordsAt(frame);
+  const double kx = c.xscale_px_per_unit / project.metres_per_unit;  // px per m
+  const double ky = c.yscale_px_per_unit / project.metres_per_unit;
+  const double sn = std::sin(c.angle_rad);
+  const double cs = std::cos(c.angle_rad);
+  const bool rotated = std::fabs(sn * cs) > 1e-12;
+  if (rotated && std::fabs(kx - ky) > 1e-9 * kx) {
+    throw core::InputError(project.source, c.line, "coords.framedata.xscale",
+                           "unequal x and y scales with a rotated axis are not a camera looking "
+                           "straight down; crashlab cannot represent this calibration");
+  }
+  if (!(height_m > 0.0)) throw core::InputError("", 0, "height_m", "expected > 0");
+  Camera cam;
+  cam.width_px = width_px;
+  cam.height_px = height_px;
+  cam.cx_px = (width_px - 1) / 2.0;
+  cam.cy_px = (height_px - 1) / 2.0;
+  // image - origin = R(-angle) diag(kx, -ky) floor. Looking down, camera z is
+  // world -z, and the 2x2 block M = R(-angle) diag(1, -1) (determinant -1)
+  // turns floor (x, y) into camera (x, y); diag(fx, fy) / height scales it.
+  // With unequal scales the angle is a multiple of 90 degrees, where the
+  // scales commute with the rotation up to a swap.
+  const bool swapped = std::fabs(sn) > std::fabs(cs);
+  cam.fx_px = (swapped ? ky : kx) * height_m;
+  cam.fy_px = (swapped ? kx : ky) * height_m;
+  // R(-a) = [[cs, sn], [-sn, cs]]; times diag(1, -1):
+  const double m00 = cs, m01 = -sn, m10 = -sn, m11 = -cs;
+  cam.rotation_camera_from_world = {m00, m01, 0.0, m10, m11, 0.0, 0.0, 0.0, -1.0};
+  // u = fx * x_c / h + cx must equal origin_opencv + ... at the floor origin.
+  const double ou = c.xorigin_px - kTrackerPixelOffsetPx;
+  const double ov = c.yorigin_px - kTrackerPixelOffsetPx;
+  cam.translation_camera_from_world_m = {(ou - cam.cx_px) / cam.fx_px * height_m,
+                                         (ov - cam.cy_px) / cam.fy_px * height_m, height_m};
+  CheckAs(cam, project.source);
+  return cam;
+}
+
+std::string CameraToYaml(const Camera& camera) {
+  camera.Check();
+  cv::FileStorage fs(
+      ".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  fs.writeComment(
+      "crashlab camera: pinhole + OpenCV distortion; pose camera_from_world (floor z = 0, x east, "
+      "y north, z up; metres)");
+  fs << "image_width" << camera.width_px;
+  fs << "image_height" << camera.height_px;
+  fs << "camera_matrix" << cv::Mat(Intrinsics(camera));
+  // No distortion is written as five zeros, which every OpenCV tool reads.
+  fs << "distortion_coefficients"
+     << (camera.distortion.empty() ? cv::Mat(cv::Mat::zeros(1, 5, CV_64F)) : Distortion(camera));
+  fs << "camera_from_world_rotation" << cv::Mat(Rotation(camera));
+  fs << "camera_from_world_translation_m" << cv::Mat(Translation(camera));
+  return fs.releaseAndGetString();
+}
+
+void SaveCamera(const std::filesystem::path& path, const Camera& camera) {
+  core::WriteFileAtomically(path, CameraToYaml(camera));
+}
+
+Camera LoadCamera(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError(path.string(), 0, "", "cannot open the camera file for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return ParseCamera(s.str(), path.string());
+}
+
+Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
+  cv::FileStorage fs;
+  try {
+    if (yaml_text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      Bad(source_name, "", "empty file; expected an OpenCV FileStorage YAML camera");
+    }
+    if (!fs.open(yaml_text,
+                 cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
+      Bad(source_name, "", "not an OpenCV FileStorage YAML file");
+    }
+  } catch (const cv::Exception& e) {
+    Bad(source_name, "", "not an OpenCV FileStorage YAML file (" + e.msg + ")");
+  }
+  auto matrix = [&](const char* key, int rows, int cols) {
+    const cv::FileNode n = fs[key];
+    if (n.empty()) Bad(source_name, key, "missing");
+    cv::Mat m;
+    try {
+      n >> m;
+    } catch (const cv::Exception&) {
+      Bad(source_name, key, "expected an opencv-matrix");
+    }
+    if (m.empty() && rows * cols != 0) Bad(source_name, key, "expected an opencv-matrix");
+    if (rows >= 0 && (m.rows != rows || m.cols != cols)) {
+      Bad(source_name, key,
+          "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " +
+              std::to_string(m.rows) + "x" + std::to_string(m.cols));
+    }
+    cv::Mat d;
+    if (!m.empty()) m.convertTo(d, CV_64F);
+    return d;
+  };
+  auto integer = [&](const char* key) {
+    const cv::FileNode n = fs[key];
+    if (n.empty()) Bad(source_name, key, "missing");
+    if (!n.isInt()) Bad(source_name, key, "expected an integer");
+    return static_cast<int>(n);
+  };
+  Camera c;
+  c.width_px = integer("image_width");
+  c.height_px = integer("image_height");
+  const cv::Mat k = matrix("camera_matrix", 3, 3);
+  if (k.at<double>(0, 1) != 0.0 || k.at<double>(1, 0) != 0.0 || k.at<double>(2, 0) != 0.0 ||
+      k.at<double>(2, 1) != 0.0 || k.at<double>(2, 2) != 1.0) {
+    Bad(source_name, "camera_matrix", "expected [fx 0 cx; 0 fy cy; 0 0 1] (no skew)");
+  }
+  c.fx_px = k.at<double>(0, 0);
+  c.fy_px = k.at<double>(1, 1);
+  c.cx_px = k.at<double>(0, 2);
+  c.cy_px = k.at<double>(1, 2);
+  c.distortion.clear();
+  if (!fs["distortion_coefficients"].empty()) {
+    const cv::Mat d = matrix("distortion_coefficients", -1, -1);
+    if (!d.empty() && d.rows != 1 && d.cols != 1) {
+      Bad(source_name, "distortion_coefficients", "expected a row or column vector");
+    }
+    for (int i = 0; i < static_cast<int>(d.total()); ++i) c.distortion.push_back(d.at<double>(i));
+    // All-zero coefficients are the same camera as none.
+    bool all_zero = true;
+    for (double v : c.distortion) all_zero = all_zero && v == 0.0;
+    if (all_zero && ValidDistortionSize(c.distortion.size())) c.distortion.clear();
+  }
+  const cv::Mat r = matrix("camera_from_world_rotation", 3, 3);
+  for (int i = 0; i < 9; ++i) c.rotation_camera_from_world[i] = r.at<double>(i / 3, i % 3);
+  const cv::Mat t = matrix("camera_from_world_translation_m", 3, 1);
+  for (int i = 0; i < 3; ++i) c.translation_camera_from_world_m[i] = t.at<double>(i);
+  CheckAs(c, source_name);
+  return c;
+}
+
+}  // namespace crashlab::video

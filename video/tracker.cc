@@ -1,0 +1,1016 @@
+#include "video/tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "video/container_time.h"
+#include "video/trk.h"
+
+namespace crashlab::video {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Colour mode: two vehicles share a silhouette only if the weaker marker has
+// at least this fraction of the stronger one's pixels.
+constexpr double kMinShareOfStrongestMarker = 0.25;
+
+// --------------------------------------------------------------- colours
+
+struct NamedColor {
+  const char* name;
+  ColorRange range;
+};
+
+// Hue bands in degrees; saturation and value floors low enough for the washed
+// out colours of compressed footage, high enough to exclude grey and black.
+constexpr double kSatMin = 0.18;
+constexpr double kValMin = 0.15;
+const NamedColor kNamedColors[] = {
+    {"red", {0.0, 300, 60, kSatMin, 1, kValMin, 1}},
+    {"orange", {30.0, 330, 90, kSatMin, 1, kValMin, 1}},
+    {"yellow", {60.0, 0, 120, kSatMin, 1, kValMin, 1}},
+    {"green", {120.0, 60, 180, kSatMin, 1, kValMin, 1}},
+    {"cyan", {180.0, 120, 240, kSatMin, 1, kValMin, 1}},
+    {"blue", {225.0, 165, 285, kSatMin, 1, kValMin, 1}},
+    {"purple", {275.0, 215, 335, kSatMin, 1, kValMin, 1}},
+    {"magenta", {310.0, 250, 10, kSatMin, 1, kValMin, 1}},
+};
+
+bool ParseRange(const std::string& text, double lo_limit, double hi_limit, double& lo, double& hi) {
+  const auto dash = text.find('-', 1);
+  if (dash == std::string::npos) return false;
+  try {
+    std::size_t n1 = 0, n2 = 0;
+    const std::string a = text.substr(0, dash), b = text.substr(dash + 1);
+    lo = std::stod(a, &n1);
+    hi = std::stod(b, &n2);
+    if (a.find_first_not_of(" ", n1) != std::string::npos ||
+        b.find_first_not_of(" ", n2) != std::string::npos) {
+      return false;
+    }
+  } catch (const std::exception&) {
+    return false;
+  }
+  return lo >= lo_limit && lo <= hi_limit && hi >= lo_limit && hi <= hi_limit;
+}
+
+// OpenCV HSV: H 0-180 (degrees / 2), S and V 0-255.
+cv::Mat ColorMask(const cv::Mat& hsv, const ColorRange& r) {
+  const double s0 = r.saturation_min * 255.0, s1 = r.saturation_max * 255.0;
+  const double v0 = r.value_min * 255.0, v1 = r.value_max * 255.0;
+  const double h0 = r.hue_min_deg / 2.0, h1 = r.hue_max_deg / 2.0;
+  cv::Mat mask;
+  if (h0 <= h1) {
+    cv::inRange(hsv, cv::Scalar(h0, s0, v0), cv::Scalar(h1, s1, v1), mask);
+  } else {
+    cv::Mat upper;
+    cv::inRange(hsv, cv::Scalar(h0, s0, v0), cv::Scalar(180, s1, v1), mask);
+    cv::inRange(hsv, cv::Scalar(0, s0, v0), cv::Scalar(h1, s1, v1), upper);
+    mask |= upper;
+  }
+  return mask;
+}
+
+double HueDistance(double a, double b) {
+  const double d = std::fmod(std::fabs(a - b), 360.0);
+  return std::min(d, 360.0 - d);
+}
+
+// Colour masks for all vehicles at once: explicit ranges literally, named
+// colours by the nearest named hue among the vehicles (a lookup table over
+// OpenCV's 180 hue values).
+std::vector<cv::Mat> MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles,
+                                 double max_hue_distance_deg) {
+  std::vector<cv::Mat> masks(vehicles.size());
+  cv::Mat owner_lut(1, 256, CV_8U, cv::Scalar(255));
+  bool any_named = false;
+  for (int h = 0; h < 180; ++h) {
+    double best = max_hue_distance_deg;
+    for (std::size_t k = 0; k < vehicles.size(); ++k) {
+      const auto& c = *vehicles[k].color;
+      if (!c.hue_center_deg) continue;
+      any_named = true;
+      const double d = HueDistance(2.0 * h, *c.hue_center_deg);
+      if (d <= best) {
+        best = d;
+        owner_lut.at<uchar>(h) = static_cast<uchar>(k);
+      }
+    }
+  }
+  cv::Mat owner;
+  if (any_named) {
+    std::vector<cv::Mat> ch;
+    cv::split(hsv, ch);
+    cv::LUT(ch[0], owner_lut, owner);
+  }
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    const ColorRange& c = *vehicles[k].color;
+    if (!c.hue_center_deg) {
+      masks[k] = ColorMask(hsv, c);
+      continue;
+    }
+    cv::Mat sv;
+    cv::inRange(hsv, cv::Scalar(0, c.saturation_min * 255.0, c.value_min * 255.0),
+                cv::Scalar(180, c.saturation_max * 255.0, c.value_max * 255.0), sv);
+    masks[k] = (owner == static_cast<int>(k)) & sv;
+  }
+  return masks;
+}
+
+// --------------------------------------------------------------- silhouettes
+
+struct Blob {
+  int label = 0;         // in the label image
+  double area = 0.0;     // filled pixel count
+  cv::Point2d centroid;  // image moments of the filled region
+  cv::Rect box;
+  bool touches_border = false;
+};
+
+// Per-channel median of a BGR frame: the floor's colour when the floor covers
+// most of the view (as it does filmed from above).
+cv::Scalar MedianColor(const cv::Mat& bgr) {
+  cv::Scalar out;
+  std::vector<cv::Mat> channels;
+  cv::split(bgr, channels);
+  for (int c = 0; c < 3; ++c) {
+    int hist[256] = {};
+    for (int y = 0; y < bgr.rows; ++y) {
+      const uchar* p = channels[c].ptr<uchar>(y);
+      for (int x = 0; x < bgr.cols; ++x) ++hist[p[x]];
+    }
+    const long half = static_cast<long>(bgr.total()) / 2;
+    long seen = 0;
+    int v = 0;
+    for (; v < 256; ++v) {
+      seen += hist[v];
+      if (seen > half) break;
+    }
+    out[c] = v;
+  }
+  return out;
+}
+
+// Pixels differing from the reference (a colour or an image) in some channel.
+cv::Mat Foreground(const cv::Mat& bgr, const cv::Mat& reference, double threshold) {
+  cv::Mat diff;
+  cv::absdiff(bgr, reference, diff);
+  std::vector<cv::Mat> ch;
+  cv::split(diff, ch);
+  cv::Mat m = cv::max(cv::max(ch[0], ch[1]), ch[2]);
+  cv::Mat mask = m > threshold;
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k5);
+  return mask;
+}
+
+// Outer contours filled (holes such as a marker's white pattern belong to
+// the vehicle), labelled 1..n in `labels`.
+std::vector<Blob> FindBlobs(const cv::Mat& mask, double min_area, cv::Mat& labels) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  labels = cv::Mat::zeros(mask.size(), CV_32S);
+  std::vector<Blob> blobs;
+  // Deterministic order: by the contour's first point (OpenCV scans rows).
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    const cv::Rect box = cv::boundingRect(contours[i]);
+    if (box.area() < min_area) continue;
+    const int label = static_cast<int>(blobs.size()) + 1;
+    cv::drawContours(labels, contours, static_cast<int>(i), cv::Scalar(label), cv::FILLED);
+    const cv::Mat region = labels(box) == label;
+    const cv::Moments m = cv::moments(region, true);
+    if (m.m00 < min_area) {
+      labels(box).setTo(0, region);
+      continue;
+    }
+    Blob b;
+    b.label = label;
+    b.area = m.m00;
+    b.centroid = {box.x + m.m10 / m.m00, box.y + m.m01 / m.m00};
+    b.box = box;
+    b.touches_border = box.x == 0 || box.y == 0 || box.x + box.width == mask.cols ||
+                       box.y + box.height == mask.rows;
+    blobs.push_back(b);
+  }
+  return blobs;
+}
+
+// Splits the pixels of one blob between `seeds.size()` vehicles: Lloyd's
+// k-means on pixel positions from the given seeds (deterministic: no random
+// start). Returns each cluster's centroid and pixel count.
+std::vector<std::pair<cv::Point2d, double>> SplitBlob(const cv::Mat& labels, const Blob& blob,
+                                                      std::vector<cv::Point2d> seeds) {
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(labels(blob.box) == blob.label, pixels);
+  const std::size_t k = seeds.size();
+  std::vector<cv::Point2d> sums(k);
+  std::vector<double> counts(k);
+  for (int iter = 0; iter < 30; ++iter) {
+    std::fill(sums.begin(), sums.end(), cv::Point2d(0, 0));
+    std::fill(counts.begin(), counts.end(), 0.0);
+    for (const cv::Point& p : pixels) {
+      const cv::Point2d q(p.x + blob.box.x, p.y + blob.box.y);
+      std::size_t best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < k; ++j) {
+        const cv::Point2d d = q - seeds[j];
+        const double dd = d.dot(d);
+        if (dd < best_d) {
+          best_d = dd;
+          best = j;
+        }
+      }
+      sums[best] += q;
+      counts[best] += 1.0;
+    }
+    double moved = 0.0;
+    for (std::size_t j = 0; j < k; ++j) {
+      if (counts[j] == 0.0) continue;  // keeps its seed
+      const cv::Point2d c = sums[j] / counts[j];
+      moved = std::max(moved, cv::norm(c - seeds[j]));
+      seeds[j] = c;
+    }
+    if (moved < 1e-4) break;
+  }
+  std::vector<std::pair<cv::Point2d, double>> out;
+  for (std::size_t j = 0; j < k; ++j) out.emplace_back(seeds[j], counts[j]);
+  return out;
+}
+
+// Colour mode: the part of `blob` within `grow_px` of the marker colour,
+// holes filled.
+Blob MarkerRegion(const cv::Mat& labels, const Blob& blob, const cv::Mat& marker, double grow_px) {
+  const int g = static_cast<int>(std::ceil(grow_px));
+  const cv::Rect box = (blob.box + cv::Size(2 * g, 2 * g) - cv::Point(g, g)) &
+                       cv::Rect(0, 0, labels.cols, labels.rows);
+  const cv::Mat inside = labels(box) == blob.label;
+  cv::Mat grown = marker(box) & inside;
+  if (g > 0) {
+    cv::dilate(grown, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * g + 1, 2 * g + 1}));
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(grown.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::Mat filled = cv::Mat::zeros(grown.size(), CV_8U);
+  cv::drawContours(filled, contours, -1, cv::Scalar(255), cv::FILLED);
+  filled &= inside;
+  Blob out;
+  const cv::Moments m = cv::moments(filled, true);
+  if (m.m00 <= 0) return out;
+  out.area = m.m00;
+  out.centroid = {box.x + m.m10 / m.m00, box.y + m.m01 / m.m00};
+  const cv::Rect r = cv::boundingRect(filled) + box.tl();
+  out.box = r;
+  out.touches_border =
+      r.x == 0 || r.y == 0 || r.x + r.width == labels.cols || r.y + r.height == labels.rows;
+  return out;
+}
+
+// --------------------------------------------------------------- prediction
+
+// Constant velocity in the image, in pixels per second of container time.
+struct Predictor {
+  bool seen = false;
+  cv::Point2d position;
+  cv::Point2d velocity_px_per_s{0, 0};
+  double t_s = 0.0;
+  int frame = -1;
+  int updates = 0;
+  double area_px2 = 0.0;  // running silhouette area (unmerged detections)
+
+  cv::Point2d At(double t) const { return position + velocity_px_per_s * (t - t_s); }
+
+  void Update(cv::Point2d p, double t, int f) {
+    if (seen && t > t_s) {
+      const cv::Point2d v = (p - position) / (t - t_s);
+      // Smoothed a little: centroids of merged blobs are noisier.
+      velocity_px_per_s = updates == 0 ? v : 0.3 * velocity_px_per_s + 0.7 * v;
+      ++updates;
+    }
+    seen = true;
+    position = p;
+    t_s = t;
+    frame = f;
+  }
+};
+
+// Minimum total distance assignment of vehicles to blobs (each blob at most
+// once; "none" costs the gate). Exhaustive: the vehicle counts here are small.
+void AssignRecursive(const std::vector<std::vector<double>>& cost, double none_cost,
+                     std::size_t vehicle, std::vector<int>& current, std::vector<bool>& used,
+                     double total, double& best_total, std::vector<int>& best) {
+  if (total >= best_total) return;
+  if (vehicle == cost.size()) {
+    best_total = total;
+    best = current;
+    return;
+  }
+  for (std::size_t b = 0; b < used.size(); ++b) {
+    if (used[b] || !std::isfinite(cost[vehicle][b])) continue;
+    used[b] = true;
+    current[vehicle] = static_cast<int>(b);
+    AssignRecursive(cost, none_cost, vehicle + 1, current, used, total + cost[vehicle][b],
+                    best_total, best);
+    used[b] = false;
+  }
+  current[vehicle] = -1;
+  AssignRecursive(cost, none_cost, vehicle + 1, current, used, total + none_cost, best_total, best);
+}
+
+std::vector<int> Assign(const std::vector<std::vector<double>>& cost, double none_cost,
+                        std::size_t blobs) {
+  std::vector<int> current(cost.size(), -1), best(cost.size(), -1);
+  std::vector<bool> used(blobs, false);
+  double best_total = std::numeric_limits<double>::infinity();
+  AssignRecursive(cost, none_cost, 0, current, used, 0.0, best_total, best);
+  return best;
+}
+
+// --------------------------------------------------------------- video
+
+struct Decoded {
+  cv::Mat bgr;
+  double t_s = 0.0;
+};
+
+cv::VideoCapture OpenVideo(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw core::InputError(path, 0, "", "no such video file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw core::InputError(path, 0, "", "not a regular file");
+  cv::VideoCapture cap;
+  try {
+    cap.open(path, cv::CAP_FFMPEG);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(path, 0, "", "cannot decode the video: " + e.msg);
+  }
+  if (!cap.isOpened()) {
+    throw core::InputError(path, 0, "",
+                           "cannot decode: not a video, or its header is damaged or missing (a "
+                           "truncated file whose index is at the end cannot be read at all)");
+  }
+  return cap;
+}
+
+bool ReadFrame(cv::VideoCapture& cap, Decoded& out) {
+  bool ok = false;
+  try {
+    ok = cap.read(out.bgr);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || out.bgr.empty()) return false;
+  if (out.bgr.channels() == 1) cv::cvtColor(out.bgr, out.bgr, cv::COLOR_GRAY2BGR);
+  out.t_s = cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+  return true;
+}
+
+// Median of sampled frames: the background that unmarked moving objects
+// stand out from.
+cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_container) {
+  cv::VideoCapture cap = OpenVideo(path);
+  int stride =
+      frames_in_container > 0 ? std::max(1, (frames_in_container + samples - 1) / samples) : 1;
+  std::vector<cv::Mat> kept;
+  Decoded d;
+  for (int i = 0; ReadFrame(cap, d); ++i) {
+    if (i % stride != 0) continue;
+    kept.push_back(d.bgr.clone());
+    if (static_cast<int>(kept.size()) > 2 * samples) {  // unknown length: thin out
+      std::vector<cv::Mat> thinned;
+      for (std::size_t j = 0; j < kept.size(); j += 2) thinned.push_back(kept[j]);
+      kept.swap(thinned);
+      stride *= 2;
+    }
+  }
+  if (kept.empty()) throw core::InputError(path, 0, "", "the video has no decodable frame");
+  cv::Mat bg(kept[0].size(), CV_8UC3);
+  std::vector<uchar> values(kept.size());
+  const std::size_t mid = kept.size() / 2;
+  for (int y = 0; y < bg.rows; ++y) {
+    for (int x = 0; x < bg.cols * 3; ++x) {
+      for (std::size_t j = 0; j < kept.size(); ++j) values[j] = kept[j].ptr<uchar>(y)[x];
+      std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
+      bg.ptr<uchar>(y)[x] = values[mid];
+    }
+  }
+  return bg;
+}
+
+std::string ColorText(const ColorRange& r) {
+  char buf[128];
+  if (r.hue_center_deg) {
+    std::snprintf(buf, sizeof buf, "(hue %g deg, saturation >= %g, value >= %g)", *r.hue_center_deg,
+                  r.saturation_min, r.value_min);
+    return buf;
+  }
+  std::snprintf(buf, sizeof buf, "hsv(%g-%g, %g-%g, %g-%g)", r.hue_min_deg, r.hue_max_deg,
+                r.saturation_min, r.saturation_max, r.value_min, r.value_max);
+  return buf;
+}
+
+// --------------------------------------------------------------- overlay
+
+class Overlay {
+ public:
+  Overlay(const std::string& path, double fps, cv::Size size) : path_(path) {
+    if (path.empty()) return;
+    const std::filesystem::path p(path);
+    std::error_code ec;
+    if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
+    // Same directory, same extension (the writer picks the container from it).
+    tmp_ = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string()))
+               .string();
+    writer_.open(tmp_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps > 0 ? fps : 30.0, size);
+    if (!writer_.isOpened()) throw core::InputError(path, 0, "", "cannot write the overlay video");
+  }
+  ~Overlay() {
+    if (!tmp_.empty()) {
+      writer_.release();
+      std::error_code ec;
+      std::filesystem::remove(tmp_, ec);
+    }
+  }
+  bool enabled() const { return !path_.empty(); }
+  void Write(const cv::Mat& frame) { writer_.write(frame); }
+  void Commit() {
+    if (path_.empty()) return;
+    writer_.release();
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec)
+      throw core::InputError(path_, 0, "",
+                             "cannot move the overlay video into place: " + ec.message());
+    tmp_.clear();
+  }
+
+ private:
+  std::string path_, tmp_;
+  cv::VideoWriter writer_;
+};
+
+const cv::Scalar kPalette[] = {{255, 128, 0}, {0, 0, 255},   {0, 200, 0},
+                               {0, 220, 255}, {255, 0, 255}, {255, 255, 0}};
+
+void Draw(cv::Mat& frame, const std::vector<TrackPoint>& rows,
+          const std::vector<VehicleToTrack>& vehicles, const std::vector<Predictor>& predictors,
+          double t_s, int frame_index) {
+  for (const TrackPoint& p : rows) {
+    const cv::Scalar col = kPalette[p.vehicle % 6];
+    const std::string& name = vehicles[p.vehicle].name;
+    if (p.found()) {
+      const cv::Point c(cvRound(p.u_px), cvRound(p.v_px));
+      const int r = std::max(4, cvRound(std::sqrt(p.area_px2 / M_PI)));
+      cv::circle(frame, c, r, col, 1, cv::LINE_AA);
+      cv::drawMarker(frame, c, col, cv::MARKER_CROSS, 6, 1);
+      std::string label = name;
+      if (p.quality != TrackQuality::kOk)
+        label += std::string(" (") + TrackQualityName(p.quality) + ")";
+      cv::putText(frame, label, c + cv::Point(r + 2, -r), cv::FONT_HERSHEY_SIMPLEX, 0.35, col, 1,
+                  cv::LINE_AA);
+    } else if (predictors[p.vehicle].seen) {
+      const cv::Point2d q = predictors[p.vehicle].At(t_s);
+      cv::drawMarker(frame, cv::Point(cvRound(q.x), cvRound(q.y)), col, cv::MARKER_TILTED_CROSS, 8,
+                     1);
+      cv::putText(frame, name + " (gap)", cv::Point(cvRound(q.x) + 6, cvRound(q.y)),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.35, col, 1, cv::LINE_AA);
+    }
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "frame %d  t=%.3f s", frame_index, t_s);
+  cv::putText(frame, buf, cv::Point(4, frame.rows - 6), cv::FONT_HERSHEY_SIMPLEX, 0.35,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ public
+
+std::optional<ColorRange> ParseMarkerColor(const std::string& text) {
+  for (const auto& c : kNamedColors) {
+    if (text == c.name) return c.range;
+  }
+  if (text.rfind("hsv(", 0) == 0 && text.size() > 5 && text.back() == ')') {
+    std::vector<std::string> parts;
+    std::stringstream s(text.substr(4, text.size() - 5));
+    std::string part;
+    while (std::getline(s, part, ',')) {
+      const auto first = part.find_first_not_of(' ');
+      const auto last = part.find_last_not_of(' ');
+      parts.push_back(first == std::string::npos ? "" : part.substr(first, last - first + 1));
+    }
+    if (parts.size() != 3) return std::nullopt;
+    ColorRange r;
+    if (!ParseRange(parts[0], 0, 360, r.hue_min_deg, r.hue_max_deg)) return std::nullopt;
+    if (!ParseRange(parts[1], 0, 1, r.saturation_min, r.saturation_max) ||
+        r.saturation_min > r.saturation_max) {
+      return std::nullopt;
+    }
+    if (!ParseRange(parts[2], 0, 1, r.value_min, r.value_max) || r.value_min > r.value_max)
+      return std::nullopt;
+    return r;
+  }
+  return std::nullopt;
+}
+
+const char* TrackQualityName(TrackQuality quality) {
+  switch (quality) {
+    case TrackQuality::kOk:
+      return "ok";
+    case TrackQuality::kBorder:
+      return "border";
+    case TrackQuality::kMerged:
+      return "merged";
+    case TrackQuality::kGap:
+      return "gap";
+    case TrackQuality::kTruncated:
+      return "truncated";
+  }
+  return "?";
+}
+
+void TrackerOptions::Check() const {
+  auto bad = [](const char* field, const std::string& what) {
+    throw core::InputError("", 0, field, what);
+  };
+  if (count < 1 || count > 6) bad("count", "expected 1 to 6 objects");
+  if (!(foreground_threshold > 0 && foreground_threshold < 255))
+    bad("foreground_threshold", "expected 0 < t < 255");
+  if (!(min_area_px2 >= 1)) bad("min_area_px2", "expected >= 1");
+  if (!(min_marker_area_px2 >= 1)) bad("min_marker_area_px2", "expected >= 1");
+  if (!(max_hue_distance_deg > 0 && max_hue_distance_deg <= 180))
+    bad("max_hue_distance_deg", "expected 0 < d <= 180");
+  if (!(marker_grow_px >= 0 && marker_grow_px <= 50)) bad("marker_grow_px", "expected 0 to 50 px");
+  if (!(gate_px > 0)) bad("gate_px", "expected > 0");
+  if (!(max_area_ratio > 1)) bad("max_area_ratio", "expected > 1");
+  if (background_samples < 3) bad("background_samples", "expected >= 3");
+  if (!(min_speed_for_heading_mps >= 0)) bad("min_speed_for_heading_mps", "expected >= 0");
+}
+
+std::string TrackSummary::BriefReport() const {
+  std::ostringstream s;
+  s << frames_read << " frames";
+  if (frames_in_container >= 0) s << " of " << frames_in_container;
+  s << " (" << width_px << "x" << height_px << ") in " << seconds << " s";
+  if (seconds > 0) s << " (" << static_cast<int>(frames_read / seconds) << " frames/s)";
+  s << "; found per vehicle:";
+  for (std::size_t i = 0; i < found_frames.size(); ++i) {
+    s << " " << found_frames[i];
+    if (i < merged_frames.size() && merged_frames[i] > 0)
+      s << " (" << merged_frames[i] << " merged)";
+  }
+  s << "; " << gaps.size() << " gap(s)";
+  if (truncated) s << "; TRUNCATED: " << truncation;
+  return s.str();
+}
+
+TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
+                       const TrackerOptions& options,
+                       const std::function<void(int, int)>& progress) {
+  options.Check();
+  const auto started = std::chrono::steady_clock::now();
+  if (vehicles.empty()) throw core::InputError(video_path, 0, "vehicles", "no vehicles to track");
+  const bool color_mode = options.mode == TrackMode::kColor;
+  if (color_mode) {
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      if (!vehicles[i].color) {
+        throw core::InputError(
+            "", 0, "vehicles[" + std::to_string(i) + "].marker.color",
+            "vehicle '" + vehicles[i].name + "' has no marker colour; colour mode needs one");
+      }
+    }
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (*vehicles[i].color == *vehicles[j].color) {
+          throw core::InputError(
+              "", 0, "vehicles[" + std::to_string(i) + "].marker.color",
+              "vehicles '" + vehicles[j].name + "' and '" + vehicles[i].name +
+                  "' have the same marker colour; colour mode cannot tell them apart "
+                  "(use --mode motion)");
+        }
+      }
+    }
+  } else if (static_cast<int>(vehicles.size()) != options.count) {
+    throw core::InputError("", 0, "count",
+                           "motion mode follows --count " + std::to_string(options.count) +
+                               " objects but " + std::to_string(vehicles.size()) +
+                               " vehicles were given");
+  }
+
+  cv::VideoCapture cap = OpenVideo(video_path);
+  const std::vector<double> container_times = ContainerFrameTimes(video_path);
+  const double count_prop = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  TrackResult result;
+  TrackSummary& summary = result.summary;
+  summary.frames_in_container = count_prop > 0 ? static_cast<int>(std::lround(count_prop)) : -1;
+  const double nominal_fps = cap.get(cv::CAP_PROP_FPS);  // playback rate of the overlay only
+  const std::size_t n = vehicles.size();
+  summary.found_frames.assign(n, 0);
+  summary.merged_frames.assign(n, 0);
+
+  cv::Mat background;
+  if (!color_mode)
+    background =
+        MedianBackground(video_path, options.background_samples, summary.frames_in_container);
+
+  std::vector<Predictor> predictors(n);
+  std::vector<std::optional<TrackGap>> open_gaps(n);
+  std::unique_ptr<Overlay> overlay;
+  Decoded d;
+  int frame_index = 0;
+  double last_t = 0.0;
+  for (; ReadFrame(cap, d); ++frame_index) {
+    const cv::Mat& bgr = d.bgr;
+    if (frame_index == 0) {
+      summary.width_px = bgr.cols;
+      summary.height_px = bgr.rows;
+      overlay = std::make_unique<Overlay>(options.overlay_path, nominal_fps, bgr.size());
+    } else if (bgr.cols != summary.width_px || bgr.rows != summary.height_px) {
+      summary.truncation = "frame " + std::to_string(frame_index) + " changes the image size";
+      break;
+    }
+    // The container's presentation time; OpenCV's own value where it has one
+    // (it is 0 for the frames drained from the decoder at the end).
+    const bool decoder_time_valid = frame_index == 0 || d.t_s > last_t;
+    double t = d.t_s;
+    if (static_cast<std::size_t>(frame_index) < container_times.size()) {
+      const double ct = container_times[static_cast<std::size_t>(frame_index)];
+      if (!decoder_time_valid || std::fabs(ct - d.t_s) < 1e-3) t = ct;
+    } else if (!decoder_time_valid) {
+      summary.truncation = "frame " + std::to_string(frame_index) + " has no timestamp";
+      break;
+    }
+    last_t = t;
+    const cv::Mat reference =
+        color_mode ? cv::Mat(bgr.size(), CV_8UC3, MedianColor(bgr)) : background;
+    if (reference.size() != bgr.size()) {
+      summary.truncation =
+          "frame " + std::to_string(frame_index) + " differs in size from the background";
+      break;
+    }
+    const cv::Mat fg = Foreground(bgr, reference, options.foreground_threshold);
+    cv::Mat labels;
+    const std::vector<Blob> blobs = FindBlobs(fg, options.min_area_px2, labels);
+
+    // For each vehicle: the blob it is in (-1 none) and the seed for a split.
+    std::vector<int> chosen(n, -1);
+    std::vector<cv::Point2d> seed(n);
+    std::vector<cv::Point2d> predicted(n);
+    for (std::size_t k = 0; k < n; ++k) predicted[k] = predictors[k].At(t);
+    auto gated = [&](std::size_t k, cv::Point2d p) {
+      // After a long gap the prediction means little: re-acquire anywhere.
+      const bool recent = predictors[k].seen && frame_index - predictors[k].frame <= 5;
+      return !recent || cv::norm(p - predicted[k]) <= options.gate_px;
+    };
+
+    std::vector<cv::Mat> markers;
+    std::vector<double> marker_count(n, 0.0);
+    if (color_mode) {
+      cv::Mat hsv;
+      cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+      // Which silhouette is a vehicle's is decided on the core of its hue
+      // band (half the distance): bright structures of a neighbouring hue (a
+      // yellowish scale bar beside a red marker) must not win on pixel count.
+      // Its region then takes in the whole band.
+      markers = MarkerMasks(hsv, vehicles, options.max_hue_distance_deg);
+      const std::vector<cv::Mat> cores =
+          MarkerMasks(hsv, vehicles, options.max_hue_distance_deg / 2);
+      for (std::size_t k = 0; k < n; ++k) {
+        const cv::Mat& marker = cores[k];
+        std::vector<cv::Point> px;
+        cv::findNonZero(marker, px);
+        std::vector<double> count(blobs.size() + 1, 0.0);
+        std::vector<cv::Point2d> sum(blobs.size() + 1, cv::Point2d(0, 0));
+        for (const cv::Point& p : px) {
+          const int l = labels.at<int>(p);
+          count[l] += 1.0;
+          sum[l] += cv::Point2d(p.x, p.y);
+        }
+        double best = options.min_marker_area_px2 - 0.5;
+        for (std::size_t b = 0; b < blobs.size(); ++b) {
+          const int l = blobs[b].label;
+          if (count[l] <= best) continue;
+          const cv::Point2d marker_centre = sum[l] / count[l];
+          if (!gated(k, marker_centre)) continue;
+          best = count[l];
+          marker_count[k] = count[l];
+          chosen[k] = static_cast<int>(b);
+          seed[k] = marker_centre;
+        }
+      }
+    } else if (!predictors[0].seen) {
+      // Unmarked objects are named in the order found (left to right) at the
+      // first frame that shows exactly that many silhouettes: all of them
+      // apart and nothing else moving (not a cut or a fade).
+      if (blobs.size() == n) {
+        std::vector<int> order(blobs.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int a, int b) { return blobs[a].area > blobs[b].area; });
+        order.resize(n);
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+          return blobs[a].centroid.x < blobs[b].centroid.x ||
+                 (blobs[a].centroid.x == blobs[b].centroid.x &&
+                  blobs[a].centroid.y < blobs[b].centroid.y);
+        });
+        for (std::size_t k = 0; k < n; ++k) chosen[k] = order[k];
+      }
+    } else {
+      // Assignment by distance to the predictions, among the largest blobs.
+      std::vector<int> candidates(blobs.size());
+      std::iota(candidates.begin(), candidates.end(), 0);
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [&](int a, int b) { return blobs[a].area > blobs[b].area; });
+      if (candidates.size() > 2 * n + 2) candidates.resize(2 * n + 2);
+      std::vector<std::vector<double>> cost(n, std::vector<double>(candidates.size()));
+      for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+          const cv::Point2d p = blobs[candidates[c]].centroid;
+          const double dist = cv::norm(p - predicted[k]);
+          const bool recent = frame_index - predictors[k].frame <= 5;
+          // A silhouette far from the vehicle's size is something else (a cut,
+          // a title, a hand); twice the size is allowed: a merged pair.
+          const double ratio =
+              predictors[k].area_px2 > 0 ? blobs[candidates[c]].area / predictors[k].area_px2 : 1.0;
+          if (ratio > options.max_area_ratio || ratio < 1.0 / options.max_area_ratio) {
+            cost[k][c] = std::numeric_limits<double>::infinity();
+            continue;
+          }
+          // Lost for a while: any blob is better than none, nearer ones first.
+          cost[k][c] =
+              recent ? (dist <= options.gate_px ? dist : std::numeric_limits<double>::infinity())
+                     : options.gate_px * dist / (dist + options.gate_px);
+        }
+      }
+      const std::vector<int> a = Assign(cost, options.gate_px, candidates.size());
+      for (std::size_t k = 0; k < n; ++k) {
+        if (a[k] >= 0) chosen[k] = candidates[a[k]];
+        seed[k] = predicted[k];
+      }
+      // A vehicle left without a blob whose prediction lies on another
+      // vehicle's blob: the two have merged.
+      for (std::size_t k = 0; k < n; ++k) {
+        if (chosen[k] >= 0) continue;
+        const cv::Point q(cvRound(predicted[k].x), cvRound(predicted[k].y));
+        int hit = -1;
+        if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows &&
+            labels.at<int>(q) > 0) {
+          for (std::size_t b = 0; b < blobs.size(); ++b) {
+            if (blobs[b].label == labels.at<int>(q)) hit = static_cast<int>(b);
+          }
+        }
+        if (hit >= 0 && std::count(chosen.begin(), chosen.end(), hit) > 0) chosen[k] = hit;
+      }
+    }
+
+    // Positions: the blob's centroid, or a share of a merged blob.
+    std::vector<TrackPoint> rows(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      rows[k].t_s = t;
+      rows[k].frame = frame_index;
+      rows[k].vehicle = static_cast<int>(k);
+      rows[k].quality = TrackQuality::kGap;
+    }
+    std::map<int, std::vector<std::size_t>> by_blob;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (chosen[k] >= 0) by_blob[chosen[k]].push_back(k);
+    }
+    if (color_mode) {
+      // A few stray pixels of a neighbouring hue on another vehicle's
+      // silhouette are no claim to it: a vehicle shares a silhouette only with
+      // a marker of comparable size (two touching vehicles).
+      for (auto& [b, members] : by_blob) {
+        double strongest = 0.0;
+        for (std::size_t k : members) strongest = std::max(strongest, marker_count[k]);
+        std::vector<std::size_t> kept;
+        for (std::size_t k : members) {
+          if (marker_count[k] >= kMinShareOfStrongestMarker * strongest) {
+            kept.push_back(k);
+          } else {
+            chosen[k] = -1;
+          }
+        }
+        members.swap(kept);
+      }
+    }
+    for (const auto& [b, members] : by_blob) {
+      const Blob& blob = blobs[b];
+      if (color_mode && members.size() == 1) {
+        // The vehicle: its marker's pixels in the silhouette, grown to take in
+        // the uncoloured rim and pattern, clipped to the silhouette (so a
+        // neighbouring static structure merged into the silhouette stays out).
+        // Touching vehicles are split by k-means below: compression ringing
+        // sprinkles stray marker-coloured pixels over a neighbour, which a
+        // grown region would take in.
+        for (std::size_t k : members) {
+          TrackPoint& r = rows[k];
+          const auto region = MarkerRegion(labels, blob, markers[k], options.marker_grow_px);
+          if (region.area <= 0) continue;
+          r.u_px = region.centroid.x;
+          r.v_px = region.centroid.y;
+          r.area_px2 = region.area;
+          r.quality = members.size() > 1      ? TrackQuality::kMerged
+                      : region.touches_border ? TrackQuality::kBorder
+                                              : TrackQuality::kOk;
+          if (members.size() > 1) ++summary.merged_frames[k];
+        }
+        continue;
+      }
+      if (members.size() == 1) {
+        TrackPoint& r = rows[members[0]];
+        r.u_px = blob.centroid.x;
+        r.v_px = blob.centroid.y;
+        r.area_px2 = blob.area;
+        r.quality = blob.touches_border ? TrackQuality::kBorder : TrackQuality::kOk;
+        continue;
+      }
+      std::vector<cv::Point2d> seeds;
+      for (std::size_t k : members) seeds.push_back(seed[k]);
+      const auto parts = SplitBlob(labels, blob, seeds);
+      for (std::size_t j = 0; j < members.size(); ++j) {
+        TrackPoint& r = rows[members[j]];
+        if (parts[j].second <= 0) continue;  // stays a gap
+        r.u_px = parts[j].first.x;
+        r.v_px = parts[j].first.y;
+        r.area_px2 = parts[j].second;
+        r.quality = TrackQuality::kMerged;
+        ++summary.merged_frames[members[j]];
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      TrackPoint& r = rows[k];
+      if (r.found()) {
+        predictors[k].Update({r.u_px, r.v_px}, t, frame_index);
+        if (r.quality != TrackQuality::kMerged) {
+          double& a = predictors[k].area_px2;
+          a = a > 0 ? 0.8 * a + 0.2 * r.area_px2 : r.area_px2;
+        }
+        ++summary.found_frames[k];
+        if (open_gaps[k]) {
+          summary.gaps.push_back(*open_gaps[k]);
+          open_gaps[k].reset();
+        }
+      } else {
+        r.u_px = r.v_px = kNaN;
+        if (!open_gaps[k]) {
+          open_gaps[k] = TrackGap{static_cast<int>(k), frame_index, frame_index, t, t};
+        } else {
+          open_gaps[k]->last_frame = frame_index;
+          open_gaps[k]->last_t_s = t;
+        }
+      }
+    }
+    if (overlay && overlay->enabled()) {
+      cv::Mat drawn = bgr.clone();
+      Draw(drawn, rows, vehicles, predictors, t, frame_index);
+      overlay->Write(drawn);
+    }
+    result.points.insert(result.points.end(), rows.begin(), rows.end());
+    if (progress) progress(frame_index + 1, summary.frames_in_container);
+  }
+  summary.frames_read = frame_index;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (open_gaps[k]) summary.gaps.push_back(*open_gaps[k]);
+  }
+  std::stable_sort(summary.gaps.begin(), summary.gaps.end(),
+                   [](const TrackGap& a, const TrackGap& b) {
+                     return a.first_frame < b.first_frame ||
+                            (a.first_frame == b.first_frame && a.vehicle < b.vehicle);
+                   });
+  if (frame_index == 0)
+    throw core::InputError(video_path, 0, "", "the video has no decodable frame");
+  if (!summary.truncation.empty() ||
+      (summary.frames_in_container > 0 && frame_index < summary.frames_in_container)) {
+    summary.truncated = true;
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "decoding stopped after %d of the %d frames the container announces (last good "
+                  "t=%.6f s)%s%s; "
+                  "the file is cut short or damaged",
+                  frame_index, summary.frames_in_container, last_t,
+                  summary.truncation.empty() ? "" : ": ", summary.truncation.c_str());
+    summary.truncation = buf;
+    for (std::size_t k = 0; k < n; ++k) {
+      TrackPoint r;
+      r.t_s = kNaN;
+      r.frame = frame_index;
+      r.vehicle = static_cast<int>(k);
+      r.quality = TrackQuality::kTruncated;
+      r.u_px = r.v_px = kNaN;
+      result.points.push_back(r);
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (summary.found_frames[k] == 0) {
+      const std::string how =
+          color_mode ? "no silhouette holding its marker colour " + ColorText(*vehicles[k].color) +
+                           " in any frame"
+                     : "fewer than " + std::to_string(n) + " moving objects in every frame";
+      throw core::InputError(video_path, 0, "vehicles[" + std::to_string(k) + "]",
+                             "vehicle '" + vehicles[k].name + "' was never found in " +
+                                 std::to_string(frame_index) + " frames: " + how);
+    }
+  }
+  if (overlay) overlay->Commit();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+namespace {
+
+void Headings(double min_speed, TrackResult& result) {
+  std::map<int, std::vector<TrackPoint*>> by_vehicle;
+  for (TrackPoint& p : result.points) {
+    if (p.found() && p.floor_m) by_vehicle[p.vehicle].push_back(&p);
+  }
+  for (auto& [v, pts] : by_vehicle) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const TrackPoint* a = pts[i];
+      const TrackPoint* b = pts[i];
+      if (i > 0 && pts[i]->frame - pts[i - 1]->frame <= 2) a = pts[i - 1];
+      if (i + 1 < pts.size() && pts[i + 1]->frame - pts[i]->frame <= 2) b = pts[i + 1];
+      const double dt = b->t_s - a->t_s;
+      if (a == b || !(dt > 0)) continue;
+      const double vx = (b->floor_m->x - a->floor_m->x) / dt;
+      const double vy = (b->floor_m->y - a->floor_m->y) / dt;
+      if (std::hypot(vx, vy) >= min_speed && std::hypot(vx, vy) > 0)
+        pts[i]->heading_rad = std::atan2(vy, vx);
+    }
+  }
+}
+
+}  // namespace
+
+void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result) {
+  for (TrackPoint& p : result.points) {
+    p.floor_m.reset();
+    p.heading_rad.reset();
+    if (p.found()) p.floor_m = FloorFromImage(camera, {p.u_px, p.v_px});
+  }
+  Headings(min_speed_for_heading_mps, result);
+}
+
+void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
+                      TrackResult& result) {
+  for (TrackPoint& p : result.points) {
+    p.floor_m.reset();
+    p.heading_rad.reset();
+    if (p.found()) {
+      p.floor_m = project.FloorFromImage(
+          p.frame, {p.u_px + kTrackerPixelOffsetPx, p.v_px + kTrackerPixelOffsetPx});
+    }
+  }
+  Headings(min_speed_for_heading_mps, result);
+}
+
+std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result) {
+  std::string out = "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality\n";
+  char buf[256];
+  for (const TrackPoint& p : result.points) {
+    CRASHLAB_CHECK(p.vehicle >= 0 && p.vehicle < static_cast<int>(vehicle_names.size()),
+                   "vehicle index");
+    std::string t =
+        std::isfinite(p.t_s) ? (std::snprintf(buf, sizeof buf, "%.6f", p.t_s), buf) : "";
+    out += t;
+    std::snprintf(buf, sizeof buf, ",%d,", p.frame);
+    out += buf;
+    out += vehicle_names[p.vehicle];
+    if (p.floor_m) {
+      std::snprintf(buf, sizeof buf, ",%.6f,%.6f", p.floor_m->x, p.floor_m->y);
+      out += buf;
+    } else {
+      out += ",,";
+    }
+    if (p.heading_rad) {
+      std::snprintf(buf, sizeof buf, ",%.3f", *p.heading_rad * 180.0 / M_PI);
+      out += buf;
+    } else {
+      out += ",";
+    }
+    if (p.found()) {
+      std::snprintf(buf, sizeof buf, ",%.3f,%.3f", p.u_px, p.v_px);
+      out += buf;
+    } else {
+      out += ",,";
+    }
+    out += ",";
+    out += TrackQualityName(p.quality);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace crashlab::video

@@ -1,0 +1,190 @@
+// Tracking vehicles in footage: colour markers or motion against the
+// background, identities kept by a constant-velocity predictor per vehicle
+// and an assignment step, merged blobs split, gaps reported, never filled.
+//
+// Pixel tracking (TrackVideo) is separate from geometry (MapTracksToFloor):
+// first image positions, then floor metres through a Camera or a Tracker
+// calibration. Time is the container's presentation timestamp of each frame
+// (read with libavformat; OpenCV's CAP_PROP_POS_MSEC where it agrees), never
+// frame index over a nominal rate.
+//
+// Silhouettes: connected regions that differ from the floor, holes filled.
+// The floor is the frame's median colour in colour mode (the floor fills most
+// of an overhead view; a vehicle at rest stays visible) and the clip's median
+// background in motion mode (a vehicle at rest for most of the clip fades
+// into it: use colour mode for those).
+//
+// Position of a vehicle (image moments, sub-pixel):
+//  - colour mode: the silhouette holding most of its marker colour; within it,
+//    the marker's pixels grown by marker_grow_px (to take in an uncoloured rim
+//    or pattern) and clipped to the silhouette, so static structures merged
+//    into the silhouette (a scale bar) stay out;
+//  - motion mode: the silhouette assigned to it (minimum total distance to the
+//    predictions, exhaustive over the few vehicles; size-gated);
+//  - touching vehicles (one silhouette claimed by several): the silhouette's
+//    pixels split by k-means seeded with each vehicle's marker centroid
+//    (colour) or predicted position (motion); quality "merged".
+// Named marker colours are relative: each pixel goes to the nearest named hue
+// among the vehicles tracked, so two vehicles need clearly different hues
+// (blue next to cyan splits a bluish-cyan marker; use explicit hsv() ranges).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "video/camera.h"
+#include "video/geometry.h"
+
+namespace crashlab::video {
+
+struct TrkProject;
+
+// A marker colour in HSV: hue in degrees, saturation and value as fractions
+// 0..1.
+//
+// A named colour is a hue centre: a pixel (saturated and bright enough) is the
+// marker of the vehicle whose named hue is nearest to its own among the
+// vehicles being tracked, within TrackerOptions::max_hue_distance_deg. So a
+// dim, compressed red that drifts towards orange is still "red" next to a
+// "blue", and is split from an "orange" halfway. An explicit range is taken
+// literally (hue wrapping through 0 when hue_min_deg > hue_max_deg).
+struct ColorRange {
+  std::optional<double> hue_center_deg;  // named colours only
+  double hue_min_deg = 0.0;
+  double hue_max_deg = 360.0;
+  double saturation_min = 0.0;
+  double saturation_max = 1.0;
+  double value_min = 0.0;
+  double value_max = 1.0;
+  bool operator==(const ColorRange&) const = default;
+};
+
+// A marker colour: a name ("red" 0, "orange" 30, "yellow" 60, "green" 120,
+// "cyan" 180, "blue" 225, "purple" 275, "magenta" 310 degrees) or an explicit
+// range "hsv(200-250, 0.2-1, 0.15-1)" (hue degrees, saturation, value).
+// nullopt for anything else.
+std::optional<ColorRange> ParseMarkerColor(const std::string& text);
+
+// One vehicle to track.
+struct VehicleToTrack {
+  std::string name;
+  std::optional<ColorRange> color;  // colour mode: required
+};
+
+enum class TrackMode { kColor, kMotion };
+
+struct TrackerOptions {
+  TrackMode mode = TrackMode::kColor;
+  // Motion mode: how many moving objects to follow (the vehicles' count).
+  int count = 2;
+  // A pixel belongs to a silhouette when some channel differs from the floor
+  // (colour mode: the frame's median colour; motion mode: the clip's median
+  // background) by more than this [0-255 grey levels].
+  double foreground_threshold = 35.0;
+  // Silhouettes smaller than this are noise [px^2].
+  double min_area_px2 = 40.0;
+  // Colour mode: a silhouette is a vehicle's when it holds at least this many
+  // pixels of the vehicle's colour [px^2].
+  double min_marker_area_px2 = 20.0;
+  // Colour mode, named colours: the farthest a pixel's hue may be from its
+  // vehicle's named hue [deg]. Which silhouette is the vehicle's is decided on
+  // the pixels within half of it.
+  double max_hue_distance_deg = 60.0;
+  // Colour mode: a vehicle's region is its marker colour grown by this much
+  // (taking in an uncoloured rim or pattern), clipped to the silhouette [px].
+  double marker_grow_px = 5.0;
+  // A detection farther than this from the vehicle's predicted position is
+  // not the vehicle [px].
+  double gate_px = 80.0;
+  // Motion mode: a silhouette more than this many times larger or smaller
+  // than the vehicle's running size is not the vehicle (two touching vehicles
+  // make one of twice the size, so keep it above 2) [-].
+  double max_area_ratio = 2.6;
+  // Motion mode: at most this many frames sampled for the median background.
+  int background_samples = 64;
+  // Moving slower than this, heading_deg is left empty: a blob's direction of
+  // travel is undefined at rest [m/s].
+  double min_speed_for_heading_mps = 0.02;
+  // Write the detections drawn on the footage here (empty: none).
+  std::string overlay_path;
+
+  // Throws core::InputError (field named) for a value out of range.
+  void Check() const;
+};
+
+// How a row was obtained. A gap row has no position.
+enum class TrackQuality { kOk, kBorder, kMerged, kGap, kTruncated };
+// "ok", "border" (silhouette touches the image edge: centroid biased inward),
+// "merged" (split from a merged silhouette), "gap", "truncated".
+const char* TrackQualityName(TrackQuality quality);
+
+struct TrackPoint {
+  double t_s = 0.0;  // container timestamp [s]
+  int frame = 0;     // 0-based decoded frame index
+  int vehicle = 0;   // index into the vehicles
+  TrackQuality quality = TrackQuality::kOk;
+  double u_px = 0.0, v_px = 0.0;  // image position (OpenCV: pixel centres at integers)
+  double area_px2 = 0.0;          // silhouette area
+  // Filled by MapTracksToFloor:
+  std::optional<Point2> floor_m;      // floor position [m]
+  std::optional<double> heading_rad;  // direction of travel, from +x counter-clockwise
+
+  bool found() const {
+    return quality != TrackQuality::kGap && quality != TrackQuality::kTruncated;
+  }
+};
+
+// A run of frames in which a vehicle was not found.
+struct TrackGap {
+  int vehicle = 0;
+  int first_frame = 0, last_frame = 0;
+  double first_t_s = 0.0, last_t_s = 0.0;
+};
+
+struct TrackSummary {
+  int frames_read = 0;
+  int frames_in_container = -1;  // as the container claims; -1 unknown
+  bool truncated = false;        // decoding stopped before the container's end
+  std::string truncation;        // what happened, when truncated
+  int width_px = 0, height_px = 0;
+  std::vector<int> found_frames;   // per vehicle
+  std::vector<int> merged_frames;  // per vehicle
+  std::vector<TrackGap> gaps;
+  double seconds = 0.0;  // wall-clock time of the run
+  std::string BriefReport() const;
+};
+
+struct TrackResult {
+  std::vector<TrackPoint> points;  // frame-major, then by vehicle; one row per (frame, vehicle)
+  TrackSummary summary;
+};
+
+// Tracks `vehicles` through the video at `video_path`. `progress` (may be
+// empty) is called after every frame with (frames done, frames expected or -1).
+// Throws core::InputError naming the video for a missing or unreadable file, a
+// file that is not a video, a video without a decodable frame, a colour-mode
+// vehicle without a colour, and a vehicle never found (naming it). A video cut
+// short is not thrown: the frames up to the failure are tracked, a
+// "truncated" row per vehicle marks the failure, and summary.truncated is set.
+TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
+                       const TrackerOptions& options,
+                       const std::function<void(int, int)>& progress = {});
+
+// Floor positions through a camera (or a Tracker calibration, frame by frame),
+// then heading from the direction of travel (central differences over the
+// neighbouring found rows; empty below `min_speed_for_heading_mps`).
+void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result);
+void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
+                      TrackResult& result);
+
+// tracks.csv text: header t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality, one row
+// per (frame, vehicle), vehicle by name; empty fields where there is no value
+// (gap and truncated rows; heading at rest; x/y of a pixel whose ray misses
+// the floor; t_s of the truncated row, which has no frame). heading_deg is the
+// direction of travel in (-180, 180], not unwrapped. Fixed decimals: t 1 us,
+// x/y 1 um, heading 0.001 deg, u/v 0.001 px.
+std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result);
+
+}  // namespace crashlab::video
