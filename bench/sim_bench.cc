@@ -138,9 +138,10 @@ int main(int argc, char** argv) {
   }
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\n%s at %.0f Hz: crashlab %.0fx real time, bare Bullet %.0fx; ratio %.3f "
-              "(target >= 0.9, and crashlab >= 200x)\n",
-              g_scenario.name.c_str(), g_scenario.physics_rate_hz, reporter.crashlab_,
-              reporter.bare_, reporter.bare_ > 0 ? reporter.crashlab_ / reporter.bare_ : 0.0);
+  std::printf(
+      "\n%s at %.0f Hz: crashlab %.0fx real time, bare Bullet %.0fx; ratio %.3f "
+      "(target >= 0.9, and crashlab >= 200x)\n",
+      g_scenario.name.c_str(), g_scenario.physics_rate_hz, reporter.crashlab_, reporter.bare_,
+      reporter.bare_ > 0 ? reporter.crashlab_ / reporter.bare_ : 0.0);
   return 0;
 }

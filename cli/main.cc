@@ -1,8 +1,7 @@
 // crashlab: forensic analysis of robot car crashes. See README.md.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "core/error.h"

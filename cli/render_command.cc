@@ -78,9 +78,9 @@ void RunRender(const RenderArgs& a) {
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
   ProgressBar bar("render");
-  const video::RenderResult rendered = video::RenderFootage(
-      scenario, fine_result.trajectory, camera, options, out / "footage.mp4",
-      [&bar](int done, int total) { bar.Update(done, total); });
+  const video::RenderResult rendered =
+      video::RenderFootage(scenario, fine_result.trajectory, camera, options, out / "footage.mp4",
+                           [&bar](int done, int total) { bar.Update(done, total); });
   video::SaveCamera(out / "camera.yaml", camera);
   core::WriteFileAtomically(out / "truth.csv", video::TruthCsv(names, rendered.truth));
   core::WriteFileAtomically(out / "trajectory.csv", core::TrajectoryCsv(names, result.trajectory));
@@ -90,9 +90,10 @@ void RunRender(const RenderArgs& a) {
   if (a.quiet) return;
   std::printf("%s: %s; %s\n", scenario.name.c_str(), result.summary.BriefReport().c_str(),
               rendered.summary.BriefReport().c_str());
-  std::printf("wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
-              "scenario.resolved.yaml}\n",
-              out.string().c_str());
+  std::printf(
+      "wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
+      "scenario.resolved.yaml}\n",
+      out.string().c_str());
 }
 
 }  // namespace
@@ -103,9 +104,11 @@ void AddRenderCommand(CLI::App& app) {
       "render",
       "Simulate a scenario and render it to realistic footage: footage.mp4 (H.264), camera.yaml "
       "(OpenCV FileStorage) and truth.csv, plus the simulation's trajectory.csv and events.json");
-  cmd->add_option("scenario", a->scenario, "Scenario file (YAML, see docs/scenario.md)")->required();
+  cmd->add_option("scenario", a->scenario, "Scenario file (YAML, see docs/scenario.md)")
+      ->required();
   cmd->add_option("--out", a->out, "Output directory (created if missing)")->required();
-  cmd->add_option("--width", a->width, "Image width [px] (default: scenario camera block, else 1280)");
+  cmd->add_option("--width", a->width,
+                  "Image width [px] (default: scenario camera block, else 1280)");
   cmd->add_option("--height", a->height, "Image height [px] (default 720)");
   cmd->add_option("--fps", a->fps, "Frames per second (default 30)");
   cmd->add_option("--tilt-deg", a->tilt_deg, "Camera tilt from straight down [deg] (default 0)");
@@ -114,12 +117,17 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--fov-deg", a->fov_deg, "Horizontal field of view [deg] (default 70)");
   cmd->add_option("--distortion", a->distortion, "Lens distortion k1,k2,p1,p2[,k3] (OpenCV)")
       ->delimiter(',');
-  cmd->add_option("--exposure-ms", a->exposure_ms, "Exposure time for motion blur [ms]")->capture_default_str();
-  cmd->add_option("--subframes", a->subframes, "Sub-frames integrated per exposure")->capture_default_str();
-  cmd->add_option("--noise", a->noise, "Sensor noise, 1 sigma [grey levels]")->capture_default_str();
-  cmd->add_option("--vignetting", a->vignetting, "Darkening at the image corners, 0..1")->capture_default_str();
+  cmd->add_option("--exposure-ms", a->exposure_ms, "Exposure time for motion blur [ms]")
+      ->capture_default_str();
+  cmd->add_option("--subframes", a->subframes, "Sub-frames integrated per exposure")
+      ->capture_default_str();
+  cmd->add_option("--noise", a->noise, "Sensor noise, 1 sigma [grey levels]")
+      ->capture_default_str();
+  cmd->add_option("--vignetting", a->vignetting, "Darkening at the image corners, 0..1")
+      ->capture_default_str();
   cmd->add_option("--jpeg-quality", a->jpeg_quality,
-                  "Extra compression: JPEG round trip per frame at this quality (0: off)")->capture_default_str();
+                  "Extra compression: JPEG round trip per frame at this quality (0: off)")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
   cmd->callback([a] { RunRender(*a); });
 }

@@ -57,10 +57,10 @@ void RunSimulate(const SimulateArgs& args) {
 
 void AddSimulateCommand(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "simulate",
-      "Simulate a scenario with Bullet; write trajectory.csv, events.json and "
-      "scenario.resolved.yaml");
+  CLI::App* cmd =
+      app.add_subcommand("simulate",
+                         "Simulate a scenario with Bullet; write trajectory.csv, events.json and "
+                         "scenario.resolved.yaml");
   cmd->add_option("scenario", args->scenario, "Scenario file (YAML, see docs/scenario.md)")
       ->required();
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();

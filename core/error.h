@@ -38,9 +38,9 @@ inline constexpr int kExitBadInput = 2;
 }  // namespace crashlab::core
 
 // Always-on invariant check: aborts with the condition, location and message.
-#define CRASHLAB_CHECK(condition, message)                                   \
-  do {                                                                      \
-    if (!(condition)) {                                                     \
-      ::crashlab::core::CheckFailed(#condition, __FILE__, __LINE__, (message));   \
-    }                                                                       \
+#define CRASHLAB_CHECK(condition, message)                                      \
+  do {                                                                          \
+    if (!(condition)) {                                                         \
+      ::crashlab::core::CheckFailed(#condition, __FILE__, __LINE__, (message)); \
+    }                                                                           \
   } while (false)

@@ -17,7 +17,8 @@ double R(double v, int decimals = 6) {
 }
 
 Json Velocity(const PlanarVelocity& v) {
-  return Json{{"vx_mps", R(v.vx_mps)}, {"vy_mps", R(v.vy_mps)},
+  return Json{{"vx_mps", R(v.vx_mps)},
+              {"vy_mps", R(v.vy_mps)},
               {"omega_dps", R(v.omega_radps * kRadToDeg, 4)}};
 }
 

@@ -23,22 +23,22 @@ struct PlanarVelocity {
 // impulsive phase. Everything after that (vehicles pushing each other with their
 // motors) is contact, not impact.
 struct ContactEvent {
-  std::vector<int> vehicles;   // one (wall contact) or two (a, b) vehicle indices
-  int wall = -1;               // wall segment index for a wall contact, else -1
-  double t_s = 0.0;            // start of contact
-  double impact_end_s = 0.0;   // end of the impulsive phase
-  double contact_end_s = 0.0;  // last step with contact
+  std::vector<int> vehicles;           // one (wall contact) or two (a, b) vehicle indices
+  int wall = -1;                       // wall segment index for a wall contact, else -1
+  double t_s = 0.0;                    // start of contact
+  double impact_end_s = 0.0;           // end of the impulsive phase
+  double contact_end_s = 0.0;          // last step with contact
   std::vector<PlanarVelocity> before;  // per entry of `vehicles`
   std::vector<PlanarVelocity> after;
-  std::vector<double> delta_v_mps;     // |v_after - v_before| of the centre of mass
-  std::vector<double> pdof_rad;        // principal direction of force, vehicle frame:
-                                       // direction the force comes from, 0 = frontal,
-                                       // +90 deg = from the left, counter-clockwise
-  double restitution = 0.0;    // -(normal closing speed after)/(before) at the contact point
-  double impulse_ns = 0.0;     // |impulse| on the first vehicle over the impulsive phase
-  double energy_lost_j = 0.0;  // kinetic energy (translation + rotation) before - after
-  double point_m[2] = {0, 0};  // impulse-weighted contact point
-  double normal[2] = {0, 0};   // unit normal, from vehicles[0] toward vehicles[1] (or the wall)
+  std::vector<double> delta_v_mps;  // |v_after - v_before| of the centre of mass
+  std::vector<double> pdof_rad;     // principal direction of force, vehicle frame:
+                                    // direction the force comes from, 0 = frontal,
+                                    // +90 deg = from the left, counter-clockwise
+  double restitution = 0.0;         // -(normal closing speed after)/(before) at the contact point
+  double impulse_ns = 0.0;          // |impulse| on the first vehicle over the impulsive phase
+  double energy_lost_j = 0.0;       // kinetic energy (translation + rotation) before - after
+  double point_m[2] = {0, 0};       // impulse-weighted contact point
+  double normal[2] = {0, 0};  // unit normal, from vehicles[0] toward vehicles[1] (or the wall)
   double momentum_before_ns[2] = {0, 0};  // total linear momentum of the vehicles involved
   double momentum_after_ns[2] = {0, 0};
 };

@@ -21,9 +21,12 @@ struct NamedController {
   ControllerKind kind;
 };
 constexpr NamedController kControllers[] = {
-    {"love", ControllerKind::kLove},     {"fear", ControllerKind::kFear},
-    {"aggression", ControllerKind::kAggression}, {"explorer", ControllerKind::kExplorer},
-    {"none", ControllerKind::kNone},     {"custom", ControllerKind::kCustom},
+    {"love", ControllerKind::kLove},
+    {"fear", ControllerKind::kFear},
+    {"aggression", ControllerKind::kAggression},
+    {"explorer", ControllerKind::kExplorer},
+    {"none", ControllerKind::kNone},
+    {"custom", ControllerKind::kCustom},
 };
 
 // ------------------------------------------------------------------ parsing
@@ -113,8 +116,9 @@ ControllerSpec ParseController(MapReader& v) {
     const YAML::Node g = v.Child("gains");
     if (!g.IsSequence() || g.size() != 2 || !g[0].IsSequence() || g[0].size() != 2 ||
         !g[1].IsSequence() || g[1].size() != 2) {
-      v.Fail("gains", "expected a 2x2 matrix [[left_from_left, left_from_right], "
-                      "[right_from_left, right_from_right]] (PWM per count)");
+      v.Fail("gains",
+             "expected a 2x2 matrix [[left_from_left, left_from_right], "
+             "[right_from_left, right_from_right]] (PWM per count)");
     }
     const YAML::Node b = v.Child("bias");
     if (!b.IsSequence() || b.size() != 2) v.Fail("bias", "expected [left, right] PWM");
@@ -478,7 +482,8 @@ std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
 
 std::string ScenarioToYaml(const Scenario& sc) {
   std::ostringstream y;
-  y << "# crashlab scenario, every default filled in (docs/scenario.md). Units in the field names.\n";
+  y << "# crashlab scenario, every default filled in (docs/scenario.md). Units in the field "
+       "names.\n";
   y << "name: " << Quote(sc.name) << "\n";
   y << "duration_s: " << Num(sc.duration_s) << "\n";
   y << "seed: " << sc.seed << "\n";
@@ -538,8 +543,8 @@ std::string ScenarioToYaml(const Scenario& sc) {
     y << "    width_m: " << Num(v.width_m) << "\n";
     y << "    height_m: " << Num(v.height_m) << "\n";
     const auto& m = v.motor;
-    y << "    motor: {supply_v: " << Num(m.supply_v) << ", resistance_ohm: " << Num(m.resistance_ohm)
-      << ", inductance_h: " << Num(m.inductance_h)
+    y << "    motor: {supply_v: " << Num(m.supply_v)
+      << ", resistance_ohm: " << Num(m.resistance_ohm) << ", inductance_h: " << Num(m.inductance_h)
       << ", back_emf_v_s_per_rad: " << Num(m.back_emf_v_s_per_rad)
       << ", torque_nm_per_a: " << Num(m.torque_nm_per_a)
       << ", viscous_nm_s_per_rad: " << Num(m.viscous_nm_s_per_rad) << "}\n";
@@ -558,7 +563,8 @@ std::string ScenarioToYaml(const Scenario& sc) {
     if (!s.calibration.empty()) {
       y << "      calibration:\n";
       for (const auto& p : s.calibration) {
-        y << "        - {distance_m: " << Num(p.distance_m) << ", reading: " << Num(p.reading) << "}\n";
+        y << "        - {distance_m: " << Num(p.distance_m) << ", reading: " << Num(p.reading)
+          << "}\n";
       }
     }
     y << "    start: {x_m: " << Num(v.start.x_m) << ", y_m: " << Num(v.start.y_m)

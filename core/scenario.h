@@ -54,24 +54,24 @@ struct CalibrationPoint {
 // quantised and clamped to 0..1023. With a calibration table, the on-axis
 // reading(d) is interpolated from the table instead of gain/d^2.
 struct SensorSpec {
-  double x_m = 0.085;                // forward of the chassis centre [m]
-  double y_m = 0.04;                 // left sensor at +y_m, right at -y_m [m]
-  double z_m = 0.05;                 // height above the floor [m]
-  double angle_deg = 30.0;           // axis turned outward from forward [deg]
-  double response_exponent = 2.0;    // cos^n angular response [-]
-  double gain_counts_m2 = 92.0;      // counts per (intensity unit / m^2); 1.0 saturates at 0.32 m
-  double noise_counts = 2.0;         // 1-sigma ADC noise [counts]
+  double x_m = 0.085;              // forward of the chassis centre [m]
+  double y_m = 0.04;               // left sensor at +y_m, right at -y_m [m]
+  double z_m = 0.05;               // height above the floor [m]
+  double angle_deg = 30.0;         // axis turned outward from forward [deg]
+  double response_exponent = 2.0;  // cos^n angular response [-]
+  double gain_counts_m2 = 92.0;    // counts per (intensity unit / m^2); 1.0 saturates at 0.32 m
+  double noise_counts = 2.0;       // 1-sigma ADC noise [counts]
   std::vector<CalibrationPoint> calibration;  // optional; distances strictly increasing
 
   bool operator==(const SensorSpec&) const = default;
 };
 
 struct WheelSpec {
-  double radius_m = 0.0325;          // 65 mm wheel [m]
-  double track_m = 0.13;             // distance between the two wheels' contact points [m]
-  double axle_x_m = 0.03;            // axle position forward of the chassis centre [m]
-  double inertia_kg_m2 = 2.0e-4;     // wheel plus gearbox and rotor, referred to the wheel [kg m^2]
-  double rolling_resistance = 0.015; // rolling resistance coefficient [-]
+  double radius_m = 0.0325;       // 65 mm wheel [m]
+  double track_m = 0.13;          // distance between the two wheels' contact points [m]
+  double axle_x_m = 0.03;         // axle position forward of the chassis centre [m]
+  double inertia_kg_m2 = 2.0e-4;  // wheel plus gearbox and rotor, referred to the wheel [kg m^2]
+  double rolling_resistance = 0.015;  // rolling resistance coefficient [-]
 
   bool operator==(const WheelSpec&) const = default;
 };
@@ -87,17 +87,17 @@ struct CasterSpec {
 struct StartState {
   double x_m = 0.0;
   double y_m = 0.0;
-  double heading_rad = 0.0;   // forward axis from +x, counter-clockwise
-  double speed_mps = 0.0;     // along the heading at t = 0
+  double heading_rad = 0.0;  // forward axis from +x, counter-clockwise
+  double speed_mps = 0.0;    // along the heading at t = 0
   bool operator==(const StartState&) const = default;
 };
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kLove;
-  int pwm = 0;                               // kNone only: constant PWM, 0-255
+  int pwm = 0;                                   // kNone only: constant PWM, 0-255
   std::array<std::array<double, 2>, 2> gains{};  // kCustom only: pwm = gains * sensors + bias
-  std::array<double, 2> bias{};              // kCustom only: [left, right]
-  double rate_hz = 200.0;                    // Arduino loop rate [Hz]
+  std::array<double, 2> bias{};                  // kCustom only: [left, right]
+  double rate_hz = 200.0;                        // Arduino loop rate [Hz]
 
   bool operator==(const ControllerSpec&) const = default;
 };
@@ -105,8 +105,8 @@ struct ControllerSpec {
 // How footage shows the vehicle from above: an ArUco tag (OpenCV's 4x4_50
 // dictionary) or a coloured cap. Both unset: unmarked (motion tracking only).
 struct MarkerSpec {
-  int aruco_id = -1;   // -1: none
-  std::string color;   // "red", "blue", ...; empty: none
+  int aruco_id = -1;  // -1: none
+  std::string color;  // "red", "blue", ...; empty: none
   bool operator==(const MarkerSpec&) const = default;
 };
 
@@ -131,8 +131,8 @@ struct VehicleSpec {
 struct Light {
   double x_m = 0.0;
   double y_m = 0.0;
-  double z_m = 0.05;      // a lamp at sensor height: the other vehicle can shadow it
-  double intensity = 1.0; // relative intensity [-]
+  double z_m = 0.05;       // a lamp at sensor height: the other vehicle can shadow it
+  double intensity = 1.0;  // relative intensity [-]
   bool operator==(const Light&) const = default;
 };
 
@@ -148,10 +148,10 @@ struct CameraSpec {
   int width_px = 1280;
   int height_px = 720;
   double fps = 30.0;
-  double height_m = 0.0;   // 0: chosen to frame every vehicle's whole path
-  double tilt_deg = 0.0;   // 0: straight down; < 80
-  double fov_deg = 70.0;   // horizontal field of view
-  std::vector<double> distortion;  // OpenCV k1, k2, p1, p2[, k3]; empty: none
+  double height_m = 0.0;                           // 0: chosen to frame every vehicle's whole path
+  double tilt_deg = 0.0;                           // 0: straight down; < 80
+  double fov_deg = 70.0;                           // horizontal field of view
+  std::vector<double> distortion;                  // OpenCV k1, k2, p1, p2[, k3]; empty: none
   std::optional<std::array<double, 2>> look_at_m;  // unset: the centre of the paths
 
   bool operator==(const CameraSpec&) const = default;
@@ -159,11 +159,11 @@ struct CameraSpec {
 
 struct Scenario {
   std::string name = "scenario";
-  double duration_s = 0.0;       // required, > 0
-  unsigned long long seed = 0;   // seeds every random stream of the run
+  double duration_s = 0.0;      // required, > 0
+  unsigned long long seed = 0;  // seeds every random stream of the run
   double physics_rate_hz = 1000.0;
-  double output_rate_hz = 100.0; // trajectory.csv rows per second per vehicle
-  double floor_friction = 0.8;   // tyre-floor friction coefficient
+  double output_rate_hz = 100.0;       // trajectory.csv rows per second per vehicle
+  double floor_friction = 0.8;         // tyre-floor friction coefficient
   double collision_restitution = 0.3;  // vehicle-vehicle
   double collision_friction = 0.4;     // vehicle-vehicle
   double wall_restitution = 0.5;

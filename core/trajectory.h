@@ -10,16 +10,16 @@ namespace crashlab::core {
 // One vehicle's state at one instant, world frame, SI.
 struct TrajectorySample {
   double t_s = 0.0;
-  int vehicle = 0;            // index into the scenario's vehicles
+  int vehicle = 0;  // index into the scenario's vehicles
   double x_m = 0.0;
   double y_m = 0.0;
-  double heading_rad = 0.0;   // unwrapped: continuous through +-180 degrees
+  double heading_rad = 0.0;  // unwrapped: continuous through +-180 degrees
   double vx_mps = 0.0;
   double vy_mps = 0.0;
-  double omega_radps = 0.0;   // yaw rate, counter-clockwise positive
-  int pwm_left = 0;           // last command sent to each motor, 0-255
+  double omega_radps = 0.0;  // yaw rate, counter-clockwise positive
+  int pwm_left = 0;          // last command sent to each motor, 0-255
   int pwm_right = 0;
-  int sensor_left = 0;        // last ADC reading, 0-1023
+  int sensor_left = 0;  // last ADC reading, 0-1023
   int sensor_right = 0;
 };
 

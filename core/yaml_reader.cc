@@ -64,7 +64,9 @@ double MapReader::Number(const std::string& key, std::optional<double> fallback,
       ok = false;
     }
   }
-  if (!ok) Fail(key, "expected a number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
+  if (!ok)
+    Fail(key,
+         "expected a number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
   if (!std::isfinite(value)) Fail(key, "expected a finite number");
   if (check) {
     const std::string expected = check(value);
@@ -93,7 +95,9 @@ long long MapReader::Integer(const std::string& key, std::optional<long long> fa
       ok = false;
     }
   }
-  if (!ok) Fail(key, "expected a whole number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
+  if (!ok)
+    Fail(key, "expected a whole number, got '" +
+                  (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
   if (value < min || value > max) {
     Fail(key, "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) +
                   "], got " + std::to_string(value));

@@ -34,7 +34,7 @@ class MapReader {
 
   // "vehicles[0].start" + ".x_m"
   std::string FieldPath(const std::string& key) const;
-  int Line() const;  // 1-based line of the map itself
+  int Line() const;                          // 1-based line of the map itself
   int LineOf(const std::string& key) const;  // line of a key's value, else the map's
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }

@@ -28,7 +28,10 @@ class SimResidual {
  public:
   SimResidual(const core::Scenario& base, std::vector<Observation> obs, bool friction,
               bool restitution, int* counter)
-      : base_(base), obs_(std::move(obs)), friction_(friction), restitution_(restitution),
+      : base_(base),
+        obs_(std::move(obs)),
+        friction_(friction),
+        restitution_(restitution),
         counter_(counter) {
     base_.output_rate_hz = base_.physics_rate_hz;  // every step, for interpolation
   }
@@ -128,9 +131,9 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   double t0 = 1e300, t1 = -1e300;
   for (std::size_t v = 0; v < n; ++v) {
     if (track_of[v] == nullptr || track_of[v]->points.size() < 3) {
-      throw core::InputError(source, 0, "vehicle",
-                             "no track (or fewer than 3 points) for vehicle '" +
-                                 scenario.vehicles[v].name + "'");
+      throw core::InputError(
+          source, 0, "vehicle",
+          "no track (or fewer than 3 points) for vehicle '" + scenario.vehicles[v].name + "'");
     }
     t0 = std::min(t0, track_of[v]->points.front().t_s);
     t1 = std::max(t1, track_of[v]->points.back().t_s);
@@ -155,7 +158,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     for (const TrackPoint& p : track_of[v]->points) {
       if (p.t_s - track_of[v]->points.front().t_s <= options.initial_window_s) window.push_back(p);
     }
-    if (window.size() < 3) window.assign(track_of[v]->points.begin(), track_of[v]->points.begin() + 3);
+    if (window.size() < 3)
+      window.assign(track_of[v]->points.begin(), track_of[v]->points.begin() + 3);
     MotionFitOptions fo;
     fo.noise_sigma_m = options.position_sigma_m;
     // Constant acceleration where the window allows: the motors take a robot
@@ -163,7 +167,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     // so a straight-line fit would report the cruising speed.
     const MotionFitResult fit = FitMotion(window, source, fo);
     const MotionState s = StateAt(
-        fit.constant_acceleration.fitted ? fit.constant_acceleration : fit.constant_velocity, t0, fo);
+        fit.constant_acceleration.fitted ? fit.constant_acceleration : fit.constant_velocity, t0,
+        fo);
     guess[v] = {s.x_m.value, s.y_m.value, std::atan2(s.vy_mps.value, s.vx_mps.value),
                 s.speed_mps.value};
     // A vehicle at rest has no direction of travel: keep the scenario's heading.
@@ -230,8 +235,9 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   double t_contact = t1;
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = a + 1; b < n; ++b) {
-      const double reach = 0.5 * std::hypot(scenario.vehicles[a].length_m, scenario.vehicles[a].width_m) +
-                           0.5 * std::hypot(scenario.vehicles[b].length_m, scenario.vehicles[b].width_m) + 0.02;
+      const double reach =
+          0.5 * std::hypot(scenario.vehicles[a].length_m, scenario.vehicles[a].width_m) +
+          0.5 * std::hypot(scenario.vehicles[b].length_m, scenario.vehicles[b].width_m) + 0.02;
       for (const TrackPoint& p : track_of[a]->points) {
         for (const TrackPoint& q : track_of[b]->points) {
           if (std::abs(p.t_s - q.t_s) < 1e-6 && std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) < reach) {

@@ -30,13 +30,13 @@ struct SimFitOptions {
   double initial_window_s = 0.3;    // observations used for the initial guess [s]
   // Position noise for points without their own sigma [m].
   double position_sigma_m = 0.002;
-  int max_iterations = 30;          // Levenberg-Marquardt iterations per start
+  int max_iterations = 30;  // Levenberg-Marquardt iterations per start
   // Numeric differentiation step, relative to each parameter (with a floor of
   // the same size in absolute units). Larger than machine precision because
   // the simulation is piecewise smooth: integer ADC readings and PWM, and
   // contacts that begin on whole physics steps.
   double relative_step = 1e-3;
-  unsigned long long seed = 1;      // perturbations of the starts
+  unsigned long long seed = 1;  // perturbations of the starts
   // Start from the scenario's own start states instead of guessing them from
   // the tracks (for a user who knows roughly how the crash was staged).
   bool guess_from_scenario = false;
@@ -51,17 +51,17 @@ struct SimFitVehicle {
 };
 
 struct SimFitResult {
-  double t0_s = 0.0;                   // time of the first observation (simulation t = 0)
+  double t0_s = 0.0;                    // time of the first observation (simulation t = 0)
   std::vector<SimFitVehicle> vehicles;  // in scenario order
   std::optional<Estimate> floor_friction;
   std::optional<Estimate> restitution;
-  core::Scenario fitted;               // the scenario with the fitted values
-  double rms_residual_m = 0.0;         // of the best start, over all observations
+  core::Scenario fitted;        // the scenario with the fitted values
+  double rms_residual_m = 0.0;  // of the best start, over all observations
   int observations = 0;
-  int simulations = 0;                 // simulator runs in all
+  int simulations = 0;  // simulator runs in all
   int best_start = 0;
-  std::vector<double> start_rms_m;     // final RMS residual of each start
-  std::string termination;             // Ceres' report for the best start
+  std::vector<double> start_rms_m;  // final RMS residual of each start
+  std::string termination;          // Ceres' report for the best start
   std::vector<std::string> warnings;
 };
 

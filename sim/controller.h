@@ -15,7 +15,7 @@ long ArduinoMap(long x, long in_min, long in_max, long out_min, long out_max);
 int ClampPwm(long pwm);
 
 struct MotorCommand {
-  int left = 0;   // PWM 0-255
+  int left = 0;  // PWM 0-255
   int right = 0;
 };
 

@@ -30,8 +30,9 @@ double LightContribution(const core::SensorSpec& spec, const double p[3], const 
   const double d = std::sqrt(d2);
   const double cos_theta = (dx * axis[0] + dy * axis[1] + dz * axis[2]) / d;
   if (cos_theta <= 0.0) return 0.0;
-  const double response = spec.response_exponent == 2.0 ? cos_theta * cos_theta
-                                                         : std::pow(cos_theta, spec.response_exponent);
+  const double response = spec.response_exponent == 2.0
+                              ? cos_theta * cos_theta
+                              : std::pow(cos_theta, spec.response_exponent);
   const double on_axis = spec.calibration.empty()
                              ? spec.gain_counts_m2 * light.intensity / d2
                              : light.intensity * CalibratedOnAxis(spec.calibration, d);

@@ -73,7 +73,6 @@ btScalar CombinedFriction(const btCollisionObject* a, const btCollisionObject* b
   return IsWallPair(a, b) ? m.wall_friction : m.vehicle_friction;
 }
 
-
 // Into (-pi, pi]; a loop, as the angles met here are at most a few turns off.
 double WrapPi(double a) {
   while (a > M_PI) a -= 2.0 * M_PI;
@@ -87,7 +86,7 @@ struct Vehicle {
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
   double inertia_z = 0.0;
-  double wheel_normal_n = 0.0;   // per wheel
+  double wheel_normal_n = 0.0;  // per wheel
   double caster_normal_n = 0.0;
   double wheel_speed_radps[2] = {0, 0};  // [left, right]
   MotorState motor[2];
@@ -119,14 +118,14 @@ double KineticEnergy(double mass, double inertia, const core::PlanarVelocity& v)
 struct Episode {
   bool impact_open = true;
   core::ContactEvent event;
-  double impulse[2] = {0, 0};       // on vehicles[0], impulsive phase
+  double impulse[2] = {0, 0};  // on vehicles[0], impulsive phase
   double point_weighted[2] = {0, 0};
   double normal_weighted[2] = {0, 0};
   double weight = 0.0;
-  std::vector<double> heading_at_start;   // per vehicle of the event
+  std::vector<double> heading_at_start;    // per vehicle of the event
   std::vector<btVector3> centre_at_start;  // centre of mass when contact began
-  long last_step = 0;         // last step with contact
-  long last_step_impact = 0;  // last step of the impulsive phase
+  long last_step = 0;                      // last step with contact
+  long last_step_impact = 0;               // last step of the impulsive phase
 };
 
 // Contact impulses of one step for one pair, before deciding episodes.
@@ -255,10 +254,10 @@ World::World(const core::Scenario& sc)
     auto obj = std::make_unique<btCollisionObject>();
     btTransform t;
     t.setIdentity();
-    t.setOrigin(btVector3(0.5 * (seg.x1_m + seg.x2_m), 0.5 * (seg.y1_m + seg.y2_m),
-                          0.5 * kWallHeightM));
-    t.setRotation(btQuaternion(btVector3(0, 0, 1),
-                               std::atan2(seg.y2_m - seg.y1_m, seg.x2_m - seg.x1_m)));
+    t.setOrigin(
+        btVector3(0.5 * (seg.x1_m + seg.x2_m), 0.5 * (seg.y1_m + seg.y2_m), 0.5 * kWallHeightM));
+    t.setRotation(
+        btQuaternion(btVector3(0, 0, 1), std::atan2(seg.y2_m - seg.y1_m, seg.x2_m - seg.x1_m)));
     obj->setWorldTransform(t);
     obj->setCollisionShape(shape.get());
     obj->setUserIndex(WallUserIndex(static_cast<int>(w)));
@@ -282,11 +281,11 @@ World::World(const core::Scenario& sc)
     const int pwm[2] = {v.command.left, v.command.right};
     for (int side = 0; side < 2; ++side) {
       const core::MotorSpec& m = v.spec->motor;
-      v.motor[side].current_a =
-          pwm[side] > 0 ? (m.supply_v * pwm[side] / 255.0 -
-                           m.back_emf_v_s_per_rad * v.wheel_speed_radps[side]) /
-                              m.resistance_ohm
-                        : 0.0;
+      v.motor[side].current_a = pwm[side] > 0
+                                    ? (m.supply_v * pwm[side] / 255.0 -
+                                       m.back_emf_v_s_per_rad * v.wheel_speed_radps[side]) /
+                                          m.resistance_ohm
+                                    : 0.0;
     }
   }
 }

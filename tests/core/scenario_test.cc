@@ -90,7 +90,9 @@ TEST(Scenario, RoundTripKeepsOptionalParts) {
                              "        - {distance_m: 0.05, reading: 900}\n"
                              "        - {distance_m: 0.10, reading: 300}\n");
   text += "walls:\n  restitution: 0.6\n  segments:\n    - {x1_m: -1, y1_m: 1, x2_m: 1, y2_m: 1}\n";
-  text += "camera: {fps: 29.97, tilt_deg: 35, distortion: [-0.1, 0.01, 0, 0], look_at: {x_m: 0.1, y_m: -0.2}}\n";
+  text +=
+      "camera: {fps: 29.97, tilt_deg: 35, distortion: [-0.1, 0.01, 0, 0], look_at: {x_m: 0.1, y_m: "
+      "-0.2}}\n";
   const Scenario first = ParseScenario(text, "custom.yaml");
   EXPECT_EQ(first.vehicles[0].controller.gains[0][1], -0.2);
   ASSERT_EQ(first.vehicles[0].sensors.calibration.size(), 2u);
@@ -105,7 +107,8 @@ TEST(Scenario, RoundTripKeepsOptionalParts) {
 
 TEST(Scenario, AwkwardHeadingsRoundTripBitExactly) {
   for (double deg : {0.1, 33.3, -179.99, 1e-7, 123.456789012345}) {
-    std::string text = Replace(kTBone, "heading_deg: 0,", "heading_deg: " + std::to_string(deg) + ",");
+    std::string text =
+        Replace(kTBone, "heading_deg: 0,", "heading_deg: " + std::to_string(deg) + ",");
     const Scenario first = ParseScenario(text, "h.yaml");
     const Scenario second = ParseScenario(ScenarioToYaml(first), "resolved.yaml");
     EXPECT_EQ(first.vehicles[0].start.heading_rad, second.vehicles[0].start.heading_rad) << deg;

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -10,9 +12,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace crashlab::e2e {
 
@@ -55,10 +54,10 @@ inline void WriteFile(const std::filesystem::path& p, const std::string& text) {
 inline std::filesystem::path TempDir(const std::string& stem) {
   static int counter = 0;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("crashlab_" + std::string(info ? info->name() : "test") + "_" +
-                               stem + "_" + std::to_string(::getpid()) + "_" +
-                               std::to_string(counter++));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("crashlab_" + std::string(info ? info->name() : "test") + "_" + stem + "_" +
+       std::to_string(::getpid()) + "_" + std::to_string(counter++));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

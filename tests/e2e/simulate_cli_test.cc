@@ -24,9 +24,9 @@ TEST(SimulateCli, WritesTheThreeOutputsWithTheDocumentedColumns) {
             "t_s,vehicle,x_m,y_m,heading_deg,vx_mps,vy_mps,omega_dps,pwm_left,pwm_right,"
             "sensor_left,sensor_right");
   const std::string events = ReadFile(out / "events.json");
-  for (const char* key : {"\"collisions\"", "\"before\"", "\"after\"", "\"delta_v_mps\"",
-                          "\"pdof_deg\"", "\"restitution\"", "\"impulse_Ns\"", "\"energy_lost_J\"",
-                          "\"point_m\"", "\"normal\""}) {
+  for (const char* key :
+       {"\"collisions\"", "\"before\"", "\"after\"", "\"delta_v_mps\"", "\"pdof_deg\"",
+        "\"restitution\"", "\"impulse_Ns\"", "\"energy_lost_J\"", "\"point_m\"", "\"normal\""}) {
     EXPECT_NE(events.find(key), std::string::npos) << key;
   }
   EXPECT_TRUE(fs::exists(out / "scenario.resolved.yaml"));
@@ -34,8 +34,10 @@ TEST(SimulateCli, WritesTheThreeOutputsWithTheDocumentedColumns) {
 
 TEST(SimulateCli, RerunIsByteIdentical) {
   const fs::path a = TempDir("sim_a"), b = TempDir("sim_b");
-  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + a.string()).exit_code, 0);
-  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + b.string()).exit_code, 0);
+  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + a.string()).exit_code,
+            0);
+  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + b.string()).exit_code,
+            0);
   for (const char* f : {"trajectory.csv", "events.json", "scenario.resolved.yaml"}) {
     EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
   }
@@ -43,11 +45,12 @@ TEST(SimulateCli, RerunIsByteIdentical) {
 
 TEST(SimulateCli, ResolvedScenarioReproducesTheRun) {
   const fs::path a = TempDir("sim_r1"), b = TempDir("sim_r2");
-  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + a.string()).exit_code, 0);
-  ASSERT_EQ(RunCrashlab("simulate " + (a / "scenario.resolved.yaml").string() + " -q --out " +
-                        b.string())
-                .exit_code,
+  ASSERT_EQ(RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + a.string()).exit_code,
             0);
+  ASSERT_EQ(
+      RunCrashlab("simulate " + (a / "scenario.resolved.yaml").string() + " -q --out " + b.string())
+          .exit_code,
+      0);
   for (const char* f : {"trajectory.csv", "events.json", "scenario.resolved.yaml"}) {
     EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
   }
@@ -78,7 +81,8 @@ TEST(SimulateCli, BadInputExitsTwoAndWritesNothing) {
        "vehicles[0].wheelz: unknown key"},
       {"wrong type", "duration_s: 4.0", "duration_s: four", "duration_s: expected a number"},
       {"missing field", "duration_s: 4.0\n", "", "duration_s: missing required number"},
-      {"negative mass", "mass_kg: 0.6", "mass_kg: -0.6", "vehicles[0].mass_kg: expected a number > 0"},
+      {"negative mass", "mass_kg: 0.6", "mass_kg: -0.6",
+       "vehicles[0].mass_kg: expected a number > 0"},
       {"zero duration", "duration_s: 4.0", "duration_s: 0", "duration_s: expected a number > 0"},
       {"overlap", "{x_m: 0.0, y_m: -0.78,", "{x_m: -0.8, y_m: 0.05,", "overlaps vehicle 'red'"},
       {"light inside", "[{x_m: 1.5, y_m: 0.1,", "[{x_m: -0.8, y_m: 0.0,", "inside vehicle 'red'"},
@@ -94,7 +98,8 @@ TEST(SimulateCli, BadInputExitsTwoAndWritesNothing) {
     const fs::path out = dir / "out";
     const RunResult r = RunCrashlab("simulate " + scenario.string() + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << c.what << "\n" << r.output;
-    EXPECT_NE(r.output.find(scenario.string() + ":"), std::string::npos) << c.what << "\n" << r.output;
+    EXPECT_NE(r.output.find(scenario.string() + ":"), std::string::npos) << c.what << "\n"
+                                                                         << r.output;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.what << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out)) << c.what << ": output written";
   }

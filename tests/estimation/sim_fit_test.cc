@@ -52,11 +52,12 @@ void ExpectRecovers(const char* path) {
     const double speed_err = std::abs(f.speed_mps.value - t.speed_mps) / t.speed_mps;
     const double heading_err_deg =
         std::abs(std::remainder(f.heading_rad.value - t.heading_rad, 2 * M_PI)) * 180 / M_PI;
-    std::printf("%s %s: speed %.4f (true %.4f, err %.3f %%, sigma %.4f), heading %.3f deg "
-                "(true %.3f, err %.3f deg)\n",
-                path, f.name.c_str(), f.speed_mps.value, t.speed_mps, 100 * speed_err,
-                f.speed_mps.sigma.value_or(-1), f.heading_rad.value * 180 / M_PI,
-                t.heading_rad * 180 / M_PI, heading_err_deg);
+    std::printf(
+        "%s %s: speed %.4f (true %.4f, err %.3f %%, sigma %.4f), heading %.3f deg "
+        "(true %.3f, err %.3f deg)\n",
+        path, f.name.c_str(), f.speed_mps.value, t.speed_mps, 100 * speed_err,
+        f.speed_mps.sigma.value_or(-1), f.heading_rad.value * 180 / M_PI,
+        t.heading_rad * 180 / M_PI, heading_err_deg);
     EXPECT_LT(heading_err_deg, 0.5) << f.name;
     // The start speed is weakly observable: the motors take a robot to its
     // cruising speed within about 0.1 s (three frames), and only that transient

@@ -28,8 +28,8 @@ TEST(ArduinoMap, KnownValues) {
   EXPECT_EQ(ArduinoMap(512, 0, 1023, 255, 0), 128);
   EXPECT_EQ(ArduinoMap(0, 0, 1023, 255, 0), 255);
   EXPECT_EQ(ArduinoMap(1023, 0, 1023, 255, 0), 0);
-  EXPECT_EQ(ArduinoMap(1, 0, 1023, 255, 0), 255);   // -0.249 -> 0
-  EXPECT_EQ(ArduinoMap(5, 0, 1023, 255, 0), 254);   // -1.246 -> -1
+  EXPECT_EQ(ArduinoMap(1, 0, 1023, 255, 0), 255);  // -0.249 -> 0
+  EXPECT_EQ(ArduinoMap(5, 0, 1023, 255, 0), 254);  // -1.246 -> -1
   EXPECT_EQ(ArduinoMap(1022, 0, 1023, 0, 255), 254);
   // Outside the input range map() extrapolates; analogWrite clamps.
   EXPECT_EQ(ArduinoMap(2046, 0, 1023, 0, 255), 510);

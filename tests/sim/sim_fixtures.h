@@ -8,7 +8,8 @@
 namespace crashlab::sim::testing {
 
 inline core::VehicleSpec Vehicle(const char* name, double x, double y, double heading_deg,
-                                 double speed, core::ControllerKind kind = core::ControllerKind::kNone,
+                                 double speed,
+                                 core::ControllerKind kind = core::ControllerKind::kNone,
                                  int pwm = 0) {
   core::VehicleSpec v;
   v.name = name;

@@ -35,9 +35,9 @@ TEST(Vehicle, NoneDrivesAStraightLineAtTheClosedFormSpeed) {
                         v.caster.rolling_resistance * (weight - axle_load) / 2;
   const auto& m = v.motor;
   const double voltage = m.supply_v * 200 / 255.0;
-  const double w = (m.torque_nm_per_a * voltage / m.resistance_ohm - v.wheels.radius_m * resist) /
-                   (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm +
-                    m.viscous_nm_s_per_rad);
+  const double w =
+      (m.torque_nm_per_a * voltage / m.resistance_ohm - v.wheels.radius_m * resist) /
+      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
   const double expected = w * v.wheels.radius_m;
   // Slip at this load is ~0.1 % of the speed; 0.5 % covers it.
   EXPECT_NEAR(Speed(At(r, 2.0)), expected, 0.005 * expected);
