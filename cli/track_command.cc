@@ -91,6 +91,16 @@ void RunTrack(const TrackArgs& args) {
     trk_options.length_unit = args.trk_unit;
     trk = video::LoadTrk(args.trk, trk_options);
   }
+  if (camera) {
+    const video::VideoInfo info = video::ProbeVideo(args.video);
+    if (camera->width_px != info.width_px || camera->height_px != info.height_px) {
+      throw core::InputError(args.camera, 0, "image_width",
+                             "the camera is for " + std::to_string(camera->width_px) + "x" +
+                                 std::to_string(camera->height_px) + " images but the video is " +
+                                 std::to_string(info.width_px) + "x" +
+                                 std::to_string(info.height_px));
+    }
+  }
   const std::filesystem::path out(args.out);
   if (args.overlay) options.overlay_path = (out / "overlay.mp4").string();
   options.Check();
@@ -103,14 +113,6 @@ void RunTrack(const TrackArgs& args) {
     });
   }
   if (camera) {
-    if (camera->width_px != result.summary.width_px ||
-        camera->height_px != result.summary.height_px) {
-      throw core::InputError(args.camera, 0, "image_width",
-                             "the camera is for " + std::to_string(camera->width_px) + "x" +
-                                 std::to_string(camera->height_px) + " images but the video is " +
-                                 std::to_string(result.summary.width_px) + "x" +
-                                 std::to_string(result.summary.height_px));
-    }
     video::MapTracksToFloor(*camera, options.min_speed_for_heading_mps, result);
   } else {
     video::MapTracksToFloor(*trk, options.min_speed_for_heading_mps, result);

@@ -576,6 +576,19 @@ std::string TrackSummary::BriefReport() const {
   return s.str();
 }
 
+VideoInfo ProbeVideo(const std::string& video_path) {
+  cv::VideoCapture cap = OpenVideo(video_path);
+  VideoInfo info;
+  info.width_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
+  info.height_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
+  const double frames = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  info.frames = frames > 0 ? static_cast<int>(std::lround(frames)) : -1;
+  if (info.width_px <= 0 || info.height_px <= 0) {
+    throw core::InputError(video_path, 0, "", "the video names no image size");
+  }
+  return info;
+}
+
 TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
                        const TrackerOptions& options,
                        const std::function<void(int, int)>& progress) {

@@ -161,6 +161,16 @@ struct TrackResult {
   TrackSummary summary;
 };
 
+// What the container says about a video, without decoding it all.
+struct VideoInfo {
+  int width_px = 0;
+  int height_px = 0;
+  int frames = -1;  // as the container announces; -1 unknown
+};
+// Throws core::InputError like TrackVideo for a missing, unreadable or
+// undecodable file.
+VideoInfo ProbeVideo(const std::string& video_path);
+
 // Tracks `vehicles` through the video at `video_path`. `progress` (may be
 // empty) is called after every frame with (frames done, frames expected or -1).
 // Throws core::InputError naming the video for a missing or unreadable file, a

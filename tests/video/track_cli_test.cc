@@ -4,9 +4,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "tests/e2e/e2e_util.h"
 #include "tests/video/video_test_util.h"
+#include "video/camera.h"
+#include "video/trk.h"
 
 namespace crashlab::video {
 namespace {
@@ -188,6 +191,39 @@ TEST(TrackCliTest, CameraFileCalibration) {
   EXPECT_NE(r.output.find("the camera is for 640x480 images but the video is 320x240"),
             std::string::npos)
       << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+
+  // The camera built from the .trk calibration, through camera.yaml, gives the
+  // same floor positions as the .trk itself.
+  TrkOptions o;
+  o.length_unit = "cm";
+  SaveCamera(dir / "trk_camera.yaml", CameraFromTrk(LoadTrk(kPucksTrk.string(), o), 3, 320, 240));
+  const std::string common =
+      Abs(kPucksVideo) + " --vehicles " + (dir / "pucks.yaml").string() + " -q --out ";
+  const auto via_camera = RunCrashlab("track " + common + (dir / "cam").string() + " --camera " +
+                                      (dir / "trk_camera.yaml").string());
+  const auto via_trk = RunCrashlab("track " + common + (dir / "trk").string() + " --trk " +
+                                   Abs(kPucksTrk) + " --trk-unit cm");
+  ASSERT_EQ(via_camera.exit_code, 0) << via_camera.output;
+  ASSERT_EQ(via_trk.exit_code, 0) << via_trk.output;
+  std::istringstream a(ReadFile(dir / "cam" / "tracks.csv")),
+      b(ReadFile(dir / "trk" / "tracks.csv"));
+  std::string la, lb;
+  int rows = 0;
+  auto field = [](const std::string& line, int i) {
+    std::istringstream s(line);
+    std::string f;
+    for (int k = 0; k <= i; ++k) std::getline(s, f, ',');
+    return std::stod(f);
+  };
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    ++rows;
+    if (rows == 1 || la.find(",ok") == std::string::npos) continue;
+    // t_s,frame,vehicle,x_m,y_m,...: x_m and y_m agree to the 1 um they are written with.
+    EXPECT_NEAR(field(la, 3), field(lb, 3), 1.5e-6) << la << " vs " << lb;
+    EXPECT_NEAR(field(la, 4), field(lb, 4), 1.5e-6) << la << " vs " << lb;
+  }
+  EXPECT_EQ(rows, 1 + 33 * 2);
 }
 
 }  // namespace

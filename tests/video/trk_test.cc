@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "core/error.h"
 #include "tests/video/video_test_util.h"
@@ -237,6 +239,36 @@ TEST(TrkRealTest, TwoCartsNamesItsUnits) {
   TrkOptions conflicting;
   conflicting.length_unit = "cm";
   EXPECT_THROW(LoadTrk(kCartsTrk.string(), conflicting), core::InputError);
+}
+
+}  // namespace
+}  // namespace crashlab::video
+
+namespace crashlab::video {
+namespace {
+
+// Cut the real project anywhere: every prefix is either an InputError or (the
+// whole file) a project; never a crash or a silently partial project.
+TEST(TrkRealTest, EveryPrefixFailsCleanly) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  std::ifstream in(testing::kPucksTrk, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 1000u);
+  TrkOptions o;
+  o.length_unit = "cm";
+  const std::size_t end = text.find_last_not_of(" \r\n") + 1;  // the closing tag's last byte
+  int errors = 0;
+  for (std::size_t cut = 0; cut < end; cut += 37) {
+    try {
+      ParseTrk(text.substr(0, cut), "cut.trk", o);
+      ADD_FAILURE() << "a prefix of " << cut << " bytes parsed";
+    } catch (const core::InputError& e) {
+      ++errors;
+      EXPECT_EQ(e.file(), "cut.trk");
+    }
+  }
+  EXPECT_GT(errors, 700);
+  EXPECT_EQ(ParseTrk(text, "whole.trk", o).tracks.size(), 2u);
 }
 
 }  // namespace
