@@ -189,7 +189,12 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
     spec.start.x_m = r.Number("x_m");
     spec.start.y_m = r.Number("y_m");
     spec.start.heading_rad = r.Number("heading_deg") * kDegToRad;
-    spec.start.speed_mps = r.Number("speed_mps", 0.0, InRange(-5.0, 5.0));
+    if (r.Has("speed_mps") && r.Child("speed_mps").IsScalar() &&
+        r.Child("speed_mps").Scalar() == "cruise") {
+      spec.start.cruising = true;
+    } else {
+      spec.start.speed_mps = r.Number("speed_mps", 0.0, InRange(-5.0, 5.0));
+    }
     r.Finish();
   }
   v.Finish();
@@ -569,7 +574,8 @@ std::string ScenarioToYaml(const Scenario& sc) {
     }
     y << "    start: {x_m: " << Num(v.start.x_m) << ", y_m: " << Num(v.start.y_m)
       << ", heading_deg: " << Degrees(v.start.heading_rad)
-      << ", speed_mps: " << Num(v.start.speed_mps) << "}\n";
+      << ", speed_mps: " << (v.start.cruising ? std::string("cruise") : Num(v.start.speed_mps))
+      << "}\n";
   }
   return y.str();
 }

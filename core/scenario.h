@@ -88,7 +88,10 @@ struct StartState {
   double x_m = 0.0;
   double y_m = 0.0;
   double heading_rad = 0.0;  // forward axis from +x, counter-clockwise
-  double speed_mps = 0.0;    // along the heading at t = 0
+  double speed_mps = 0.0;    // along the heading at t = 0 (unused when cruising)
+  // `speed_mps: cruise` in the file: the robot is already running at the
+  // steady speed its motors hold at the controller's first command.
+  bool cruising = false;
   bool operator==(const StartState&) const = default;
 };
 

@@ -26,10 +26,11 @@ struct Observation {
 // The simulated trajectory at the observations, as whitened residuals.
 class SimResidual {
  public:
-  SimResidual(const core::Scenario& base, std::vector<Observation> obs, bool friction,
-              bool restitution, int* counter)
+  SimResidual(const core::Scenario& base, std::vector<Observation> obs, bool cruising,
+              bool friction, bool restitution, int* counter)
       : base_(base),
         obs_(std::move(obs)),
+        cruising_(cruising),
         friction_(friction),
         restitution_(restitution),
         counter_(counter) {
@@ -45,7 +46,13 @@ class SimResidual {
       s.x_m = p[v][0];
       s.y_m = p[v][1];
       s.heading_rad = p[v][2];
-      s.speed_mps = p[v][3];
+      if (cruising_) {
+        s.cruising = true;
+        sc.vehicles[v].motor.supply_v = std::max(0.1, p[v][3]);
+      } else {
+        s.cruising = false;
+        s.speed_mps = p[v][3];
+      }
     }
     int k = static_cast<int>(sc.vehicles.size());
     if (friction_) sc.floor_friction = std::clamp(p[k++][0], 0.0, 2.0);
@@ -82,7 +89,7 @@ class SimResidual {
  private:
   core::Scenario base_;
   std::vector<Observation> obs_;
-  bool friction_, restitution_;
+  bool cruising_, friction_, restitution_;
   int* counter_;
 };
 
@@ -179,6 +186,21 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     }
   }
 
+  const bool cruising = options.start_speed == StartSpeedModel::kCruising;
+  if (cruising) {
+    // The fourth parameter is the motor voltage, guessed from the scenario's
+    // motor scaled by the observed over the nominal cruising speed.
+    for (std::size_t v = 0; v < n; ++v) {
+      core::Scenario probe = scenario;
+      probe.duration_s = 2.0 / scenario.physics_rate_hz;
+      probe.vehicles[v].start = {guess[v][0], guess[v][1], guess[v][2], 0.0, true};
+      const sim::SimResult r = sim::Simulate(probe);
+      const auto& s0 = r.trajectory[v];
+      const double nominal = std::hypot(s0.vx_mps, s0.vy_mps);
+      const double supply = scenario.vehicles[v].motor.supply_v;
+      guess[v][3] = nominal > 1e-3 ? supply * std::clamp(guess[v][3] / nominal, 0.3, 3.0) : supply;
+    }
+  }
   core::Scenario base = scenario;
   base.duration_s = (t1 - t0) + 2.0 / scenario.physics_rate_hz;
   core::Rng rng(options.seed, core::RandomStream::kMonteCarlo);
@@ -198,7 +220,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     Solve out;
     core::Scenario sc = base;
     sc.duration_s = duration_s;
-    out.functor = new SimResidual(sc, observations, options.fit_floor_friction,
+    out.functor = new SimResidual(sc, observations, cruising, options.fit_floor_friction,
                                   options.fit_restitution, &result.simulations);
     ceres::NumericDiffOptions nd;
     nd.relative_step_size = options.relative_step;
@@ -258,7 +280,9 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   if (early.size() >= 6 * n) {
     double best_early = 1e300;
     std::vector<std::vector<double>> best = seed_params;
-    for (double factor : {1.0, 0.75, 0.5}) {
+    const std::vector<double> factors =
+        cruising ? std::vector<double>{1.0} : std::vector<double>{1.0, 0.75, 0.5};
+    for (double factor : factors) {
       auto p = seed_params;
       for (std::size_t v = 0; v < n; ++v) p[v][3] *= factor;
       const Solve s = solve(early, p, (t_contact - t0) + 2.0 / scenario.physics_rate_hz);
@@ -307,8 +331,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     // Rebuild the problem at the best solution for the covariance.
     Solve s;
     core::Scenario sc = base;
-    s.functor = new SimResidual(sc, obs, options.fit_floor_friction, options.fit_restitution,
-                                &result.simulations);
+    s.functor = new SimResidual(sc, obs, cruising, options.fit_floor_friction,
+                                options.fit_restitution, &result.simulations);
     // A secant ten times wider than the solver's: the covariance needs the
     // slope of the cost valley, not of its step-to-step roughness.
     ceres::NumericDiffOptions nd;
@@ -347,7 +371,26 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       fv.x_m = MakeEstimate(best_params[v][0], sigma(0), z);
       fv.y_m = MakeEstimate(best_params[v][1], sigma(1), z);
       fv.heading_rad = MakeEstimate(std::remainder(best_params[v][2], 2 * M_PI), sigma(2), z);
-      fv.speed_mps = MakeEstimate(best_params[v][3], sigma(3), z);
+      if (cruising) {
+        // The start speed the fitted voltage gives, and its sigma through
+        // d(speed)/d(voltage), both from the simulator.
+        fv.supply_v = MakeEstimate(best_params[v][3], sigma(3), z);
+        auto speed_at_start = [&](double supply_v) {
+          core::Scenario probe = result.fitted;
+          probe.duration_s = 2.0 / scenario.physics_rate_hz;
+          probe.vehicles[v].motor.supply_v = supply_v;
+          const auto& s0 = sim::Simulate(probe).trajectory[v];
+          return std::hypot(s0.vx_mps, s0.vy_mps);
+        };
+        const double vs = best_params[v][3];
+        const double speed = speed_at_start(vs);
+        const double slope = (speed_at_start(vs * 1.01) - speed_at_start(vs * 0.99)) / (0.02 * vs);
+        const auto sv = sigma(3);
+        fv.speed_mps = MakeEstimate(
+            speed, sv ? std::optional<double>(std::abs(slope) * *sv) : std::nullopt, z);
+      } else {
+        fv.speed_mps = MakeEstimate(best_params[v][3], sigma(3), z);
+      }
       result.vehicles.push_back(fv);
     }
     std::size_t k = n;

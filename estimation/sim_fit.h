@@ -23,7 +23,20 @@
 
 namespace crashlab::estimation {
 
+// What the fit takes the start speed to be.
+enum class StartSpeedModel {
+  // A free parameter. Only the motors' transient (about 0.1 s) tells it apart
+  // from a shift of the start position, so it is weakly determined.
+  kFree,
+  // The robot is already cruising: its start speed is the steady speed of its
+  // motors at the first command, and what is fitted is each robot's motor
+  // supply voltage (battery charge is the usual unknown). Every observation
+  // before the impact then informs the speed.
+  kCruising,
+};
+
 struct SimFitOptions {
+  StartSpeedModel start_speed = StartSpeedModel::kFree;
   bool fit_floor_friction = false;  // also fit scenario.floor_friction
   bool fit_restitution = false;     // also fit scenario.collision_restitution
   int starts = 3;                   // the initial guess and starts-1 perturbations of it
@@ -48,6 +61,7 @@ struct SimFitOptions {
 struct SimFitVehicle {
   std::string name;
   Estimate x_m, y_m, heading_rad, speed_mps;  // at the first observation
+  std::optional<Estimate> supply_v;           // kCruising: the fitted motor voltage
 };
 
 struct SimFitResult {

@@ -28,6 +28,21 @@ double NoLoadWheelSpeed(const core::MotorSpec& m, int pwm) {
          (m.torque_nm_per_a * m.back_emf_v_s_per_rad + m.viscous_nm_s_per_rad * m.resistance_ohm);
 }
 
+double CruisingWheelSpeed(const core::VehicleSpec& v, int pwm, double floor_friction) {
+  if (pwm <= 0) return 0.0;
+  const double weight = v.mass_kg * 9.81;
+  const double axle_load = weight * v.caster.x_m / (v.caster.x_m - v.wheels.axle_x_m);
+  const double resist =
+      std::min(v.wheels.rolling_resistance, floor_friction) * 0.5 * axle_load +
+      std::min(v.caster.rolling_resistance, floor_friction) * 0.5 * (weight - axle_load);
+  const core::MotorSpec& m = v.motor;
+  const double voltage = m.supply_v * static_cast<double>(pwm) / 255.0;
+  const double w =
+      (m.torque_nm_per_a * voltage / m.resistance_ohm - v.wheels.radius_m * resist) /
+      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
+  return std::max(0.0, w);
+}
+
 double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps) {
   return mu_times_normal_n / std::max(std::abs(slip_speed_mps), kSlipRegularisationMps);
 }

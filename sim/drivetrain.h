@@ -25,6 +25,12 @@ double StepMotor(const core::MotorSpec& motor, int pwm, double wheel_speed_radps
 // Steady-state wheel speed of an unloaded motor at a PWM [rad/s].
 double NoLoadWheelSpeed(const core::MotorSpec& motor, int pwm);
 
+// Steady-state wheel speed of a vehicle driving straight at a PWM on a floor
+// of the given friction: motor torque balances rolling resistance (the wheels'
+// and half the caster's per wheel; none on a frictionless floor) [rad/s].
+// The tyre slip this load needs (~0.1 % of the speed) is neglected.
+double CruisingWheelSpeed(const core::VehicleSpec& vehicle, int pwm, double floor_friction);
+
 // Regularised Coulomb friction of a tyre (or caster) contact: force opposing
 // the slip velocity, magnitude mu * N once the slip exceeds kSlipRegularisation,
 // rising linearly below it (a stiff linear tyre at small slip, which also keeps

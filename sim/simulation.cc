@@ -275,9 +275,22 @@ World::World(const core::Scenario& sc)
   impact_force_threshold_n_ = 2.0 * weight_sum * std::max(sc.floor_friction, 0.05);
 
   // The Arduino has run once before t = 0: the motors are already driven, and
-  // the armature current is in steady state for the start speed.
+  // the armature current is in steady state for the start speed. A cruising
+  // robot starts at the steady speed of that first command (turning if the
+  // two sides differ).
   for (Vehicle& v : vehicles_) {
     ReadSensorsAndControl(v);
+    if (v.spec->start.cruising) {
+      const double r = v.spec->wheels.radius_m;
+      const double wl = CruisingWheelSpeed(*v.spec, v.command.left, sc.floor_friction);
+      const double wr = CruisingWheelSpeed(*v.spec, v.command.right, sc.floor_friction);
+      v.wheel_speed_radps[0] = wl;
+      v.wheel_speed_radps[1] = wr;
+      const double speed = 0.5 * r * (wl + wr);
+      const double h = v.spec->start.heading_rad;
+      v.body->setLinearVelocity(btVector3(speed * std::cos(h), speed * std::sin(h), 0));
+      v.body->setAngularVelocity(btVector3(0, 0, r * (wr - wl) / v.spec->wheels.track_m));
+    }
     const int pwm[2] = {v.command.left, v.command.right};
     for (int side = 0; side < 2; ++side) {
       const core::MotorSpec& m = v.spec->motor;

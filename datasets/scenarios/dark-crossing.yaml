@@ -8,8 +8,8 @@ vehicles:
   - name: red
     marker: {color: red}
     controller: love
-    start: {x_m: -0.6, y_m: 0.0, heading_deg: 0, speed_mps: 0.43}
+    start: {x_m: -0.6, y_m: 0.0, heading_deg: 0, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: love
-    start: {x_m: 0.0, y_m: -0.66, heading_deg: 90, speed_mps: 0.43}
+    start: {x_m: 0.0, y_m: -0.66, heading_deg: 90, speed_mps: cruise}

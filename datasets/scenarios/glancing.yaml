@@ -9,9 +9,9 @@ vehicles:
     marker: {color: red}
     controller: none
     pwm: 200
-    start: {x_m: -0.5, y_m: 0.0, heading_deg: 0, speed_mps: 0.336}
+    start: {x_m: -0.5, y_m: 0.0, heading_deg: 0, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: none
     pwm: 200
-    start: {x_m: 0.5, y_m: 0.1, heading_deg: 180, speed_mps: 0.336}
+    start: {x_m: 0.5, y_m: 0.1, heading_deg: 180, speed_mps: cruise}

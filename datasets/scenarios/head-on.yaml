@@ -9,10 +9,10 @@ vehicles:
     controller: none
     pwm: 180
     mass_kg: 0.6
-    start: {x_m: -0.5, y_m: 0.0, heading_deg: 0, speed_mps: 0.3}
+    start: {x_m: -0.5, y_m: 0.0, heading_deg: 0, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: none
     pwm: 150
     mass_kg: 0.75
-    start: {x_m: 0.5, y_m: 0.0, heading_deg: 180, speed_mps: 0.25}
+    start: {x_m: 0.5, y_m: 0.0, heading_deg: 180, speed_mps: cruise}

@@ -8,8 +8,8 @@ vehicles:
   - name: red
     marker: {color: red}
     controller: love
-    start: {x_m: -0.5, y_m: -0.1, heading_deg: 60, speed_mps: 0.42}
+    start: {x_m: -0.5, y_m: -0.1, heading_deg: 60, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: love
-    start: {x_m: 0.5, y_m: -0.1, heading_deg: 120, speed_mps: 0.42}
+    start: {x_m: 0.5, y_m: -0.1, heading_deg: 120, speed_mps: cruise}

@@ -8,9 +8,9 @@ vehicles:
     marker: {color: red}
     controller: none
     pwm: 255
-    start: {x_m: -0.6, y_m: 0.0, heading_deg: 0, speed_mps: 0.43}
+    start: {x_m: -0.6, y_m: 0.0, heading_deg: 0, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: none
     pwm: 90
-    start: {x_m: -0.1, y_m: 0.0, heading_deg: 0, speed_mps: 0.148}
+    start: {x_m: -0.1, y_m: 0.0, heading_deg: 0, speed_mps: cruise}

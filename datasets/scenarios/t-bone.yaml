@@ -12,9 +12,9 @@ vehicles:
     marker: {color: red}
     controller: love
     mass_kg: 0.6
-    start: {x_m: -0.8, y_m: 0.0, heading_deg: 0, speed_mps: 0.42}
+    start: {x_m: -0.8, y_m: 0.0, heading_deg: 0, speed_mps: cruise}
   - name: blue
     marker: {color: blue}
     controller: none
     pwm: 200
-    start: {x_m: 0.0, y_m: -0.78, heading_deg: 90, speed_mps: 0.336}
+    start: {x_m: 0.0, y_m: -0.78, heading_deg: 90, speed_mps: cruise}

@@ -105,6 +105,14 @@ TEST(Scenario, RoundTripKeepsOptionalParts) {
   EXPECT_TRUE(first == second);
 }
 
+TEST(Scenario, CruisingStartRoundTrips) {
+  const Scenario sc =
+      ParseScenario(Replace(kTBone, "speed_mps: 0.25}", "speed_mps: cruise}"), "c.yaml");
+  EXPECT_TRUE(sc.vehicles[0].start.cruising);
+  EXPECT_FALSE(sc.vehicles[1].start.cruising);
+  EXPECT_TRUE(ParseScenario(ScenarioToYaml(sc), "r.yaml") == sc);
+}
+
 TEST(Scenario, AwkwardHeadingsRoundTripBitExactly) {
   for (double deg : {0.1, 33.3, -179.99, 1e-7, 123.456789012345}) {
     std::string text =

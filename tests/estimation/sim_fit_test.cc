@@ -37,14 +37,29 @@ std::vector<VehicleTrack> SyntheticTracks(const core::Scenario& sc, double fps, 
   return tracks;
 }
 
-void ExpectRecovers(const char* path) {
-  const core::Scenario truth = core::LoadScenario(path);
+void ExpectRecovers(const char* path, StartSpeedModel model) {
+  core::Scenario truth = core::LoadScenario(path);
+  // The truth's start speeds, as the simulator ran them.
+  if (model == StartSpeedModel::kCruising) {
+    for (auto& v : truth.vehicles) v.start.cruising = true;
+  }
+  {
+    core::Scenario probe = truth;
+    probe.duration_s = 0.002;
+    const auto r = sim::Simulate(probe);
+    for (std::size_t v = 0; v < truth.vehicles.size(); ++v) {
+      truth.vehicles[v].start.speed_mps =
+          std::hypot(r.trajectory[v].vx_mps, r.trajectory[v].vy_mps);
+    }
+  }
   const auto tracks = SyntheticTracks(truth, 30.0, 0.002);
   // The fitter is handed the scenario with its starts scrambled: it must find
   // them from the tracks.
   core::Scenario blind = truth;
   for (auto& v : blind.vehicles) v.start = {0.0, 0.0, 0.0, 0.0};
-  const SimFitResult fit = FitBySimulation(blind, tracks, path);
+  SimFitOptions options;
+  options.start_speed = model;
+  const SimFitResult fit = FitBySimulation(blind, tracks, path, options);
   ASSERT_EQ(fit.vehicles.size(), truth.vehicles.size());
   for (std::size_t v = 0; v < truth.vehicles.size(); ++v) {
     const auto& t = truth.vehicles[v].start;
@@ -59,25 +74,35 @@ void ExpectRecovers(const char* path) {
         f.speed_mps.sigma.value_or(-1), f.heading_rad.value * 180 / M_PI,
         t.heading_rad * 180 / M_PI, heading_err_deg);
     EXPECT_LT(heading_err_deg, 0.5) << f.name;
-    // The start speed is weakly observable: the motors take a robot to its
-    // cruising speed within about 0.1 s (three frames), and only that transient
-    // tells the start speed apart from a shift of the start position. Measured:
-    // errors of 10-23 % on the T-bone and glancing scenarios, with reported
-    // sigmas of 5-10 % (too small for red in the T-bone, whose light-driven
-    // controller makes the cost rough). The 1 % is NOT reached; this
-    // bound only catches a fit that has gone wrong altogether.
     ASSERT_TRUE(f.speed_mps.sigma.has_value());
-    EXPECT_LT(speed_err, 0.3) << f.name;
+    if (model == StartSpeedModel::kCruising) {
+      // Cruising robots: every frame before the impact informs the speed.
+      EXPECT_LT(speed_err, 0.01) << f.name;
+      EXPECT_LT(std::abs(f.speed_mps.value - t.speed_mps), 4.0 * *f.speed_mps.sigma) << f.name;
+    } else {
+      // A free start speed is weakly observable: the motors take a robot to
+      // its cruising speed within about 0.1 s (three frames), and only that
+      // transient tells the start speed apart from a shift of the start
+      // position. Measured: errors of 9-18 % with sigmas of 5-10 %. This bound
+      // only catches a fit that has gone wrong altogether.
+      EXPECT_LT(speed_err, 0.3) << f.name;
+    }
   }
   std::printf("%s: rms residual %.2f mm over %d observations, %d simulations, best start %d\n",
               path, 1e3 * fit.rms_residual_m, fit.observations, fit.simulations, fit.best_start);
   EXPECT_LT(fit.rms_residual_m, 0.0025);  // the noise is 2 mm: the fit reaches it
 }
 
-TEST(SimFit, RecoversTBoneStartsFromTracks) { ExpectRecovers("datasets/scenarios/t-bone.yaml"); }
+TEST(SimFit, RecoversCruisingTBoneFromTracks) {
+  ExpectRecovers("datasets/scenarios/t-bone.yaml", StartSpeedModel::kCruising);
+}
 
-TEST(SimFit, RecoversGlancingStartsFromTracks) {
-  ExpectRecovers("datasets/scenarios/glancing.yaml");
+TEST(SimFit, RecoversCruisingGlancingFromTracks) {
+  ExpectRecovers("datasets/scenarios/glancing.yaml", StartSpeedModel::kCruising);
+}
+
+TEST(SimFit, FreeStartSpeedIsWeaklyDetermined) {
+  ExpectRecovers("datasets/scenarios/t-bone.yaml", StartSpeedModel::kFree);
 }
 
 TEST(SimFit, UnknownVehicleIsAnInputError) {

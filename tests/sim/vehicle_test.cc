@@ -50,6 +50,16 @@ TEST(Vehicle, NoneDrivesAStraightLineAtTheClosedFormSpeed) {
   }
 }
 
+TEST(Vehicle, ACruisingStartHasNoTransient) {
+  core::Scenario sc = Scene(1.0);
+  sc.vehicles.push_back(Vehicle("v", 0, 0, 0, 0.0, ControllerKind::kNone, 150));
+  sc.vehicles[0].start.cruising = true;
+  const SimResult r = Simulate(sc);
+  const double v0 = Speed(r.trajectory.front());
+  EXPECT_GT(v0, 0.2);
+  for (const auto& s : r.trajectory) ASSERT_NEAR(Speed(s), v0, 0.002 * v0) << s.t_s;
+}
+
 TEST(Vehicle, LoveTurnsTowardALampAndSlowsNearIt) {
   core::Scenario sc = Scene(8.0);
   sc.lights.push_back({0.6, 0.35, 0.05, 1.0});
