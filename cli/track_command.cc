@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/tracking.h"
 #include "cli/progress.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -19,18 +20,6 @@
 namespace crashlab::cli {
 namespace {
 
-struct TrackArgs {
-  std::string video;
-  std::string camera;
-  std::string trk;
-  std::string trk_unit;
-  std::string vehicles;
-  std::string mode = "color";
-  int count = 0;  // 0: as many as vehicles
-  std::string out;
-  bool overlay = false;
-  bool quiet = false;
-};
 
 // The vehicles to follow, from a scenario or a vehicles-only file.
 std::vector<video::VehicleToTrack> LoadVehiclesToTrack(const std::string& path, bool need_colors) {
@@ -61,7 +50,9 @@ std::vector<video::VehicleToTrack> LoadVehiclesToTrack(const std::string& path, 
   return out;
 }
 
-void RunTrack(const TrackArgs& args) {
+}  // namespace
+
+TrackingOutput RunTracking(const TrackArgs& args) {
   // Everything is validated before the video is decoded.
   if (args.camera.empty() == args.trk.empty()) {
     throw core::InputError("", 0, "--camera/--trk",
@@ -138,36 +129,39 @@ void RunTrack(const TrackArgs& args) {
                            result.summary.truncation + "; the tracks up to the failure are in " +
                                (out / "tracks.csv").string() + ", flagged 'truncated'");
   }
+  return {names, std::move(result)};
 }
 
-}  // namespace
+void AddTrackOptions(CLI::App* cmd, TrackArgs& args) {
+  cmd->add_option("video", args.video, "Video file (time from its container timestamps)")
+      ->required();
+  cmd->add_option("--camera", args.camera, "Camera model (OpenCV FileStorage YAML, camera.yaml)");
+  cmd->add_option("--trk", args.trk,
+                  "Tracker project (.trk) whose calibration maps pixels to the floor");
+  cmd->add_option(
+      "--trk-unit", args.trk_unit,
+      "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
+  cmd->add_option("--vehicles", args.vehicles,
+                  "Scenario or vehicles-only YAML: names and marker colours")
+      ->required();
+  cmd->add_option("--mode", args.mode,
+                  "color: a marker colour per vehicle; motion: unmarked moving objects")
+      ->check(CLI::IsMember({"color", "motion"}));
+  cmd->add_option("--count", args.count,
+                  "Motion mode: number of moving objects (default: the vehicles' count)")
+      ->check(CLI::Range(1, 6));
+  cmd->add_option("--out", args.out, "Output directory (created if missing)")->required();
+  cmd->add_flag("--overlay", args.overlay, "Also write overlay.mp4 with the detections drawn");
+  cmd->add_flag("--quiet,-q", args.quiet, "Print nothing on success");
+}
 
 void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
   CLI::App* cmd = app.add_subcommand("track",
                                      "Track the vehicles in footage; write tracks.csv (floor "
                                      "metres) and, with --overlay, overlay.mp4");
-  cmd->add_option("video", args->video, "Video file (time from its container timestamps)")
-      ->required();
-  cmd->add_option("--camera", args->camera, "Camera model (OpenCV FileStorage YAML, camera.yaml)");
-  cmd->add_option("--trk", args->trk,
-                  "Tracker project (.trk) whose calibration maps pixels to the floor");
-  cmd->add_option(
-      "--trk-unit", args->trk_unit,
-      "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
-  cmd->add_option("--vehicles", args->vehicles,
-                  "Scenario or vehicles-only YAML: names and marker colours")
-      ->required();
-  cmd->add_option("--mode", args->mode,
-                  "color: a marker colour per vehicle; motion: unmarked moving objects")
-      ->check(CLI::IsMember({"color", "motion"}));
-  cmd->add_option("--count", args->count,
-                  "Motion mode: number of moving objects (default: the vehicles' count)")
-      ->check(CLI::Range(1, 6));
-  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  cmd->add_flag("--overlay", args->overlay, "Also write overlay.mp4 with the detections drawn");
-  cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
-  cmd->callback([args] { RunTrack(*args); });
+  AddTrackOptions(cmd, *args);
+  cmd->callback([args] { RunTracking(*args); });
 }
 
 }  // namespace crashlab::cli
