@@ -5,6 +5,8 @@ add_executable(crashlab
   track_command.cc
   momentum_command.cc
   fit_command.cc
+  reconstruct_command.cc
+  demo_command.cc
 )
 target_link_libraries(crashlab PRIVATE
   crashlab::core crashlab::sim crashlab::video crashlab::estimation

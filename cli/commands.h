@@ -12,5 +12,7 @@ void AddRenderCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddMomentumCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
+void AddReconstructCommand(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

@@ -4,6 +4,8 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/fitting.h"
+#include "core/error.h"
 #include "core/atomic_file.h"
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
@@ -22,13 +24,40 @@ struct FitArgs {
 void RunFit(const FitArgs& args) {
   // Everything is read and computed before anything is written.
   const estimation::TracksFile tracks = estimation::LoadTracksCsv(args.tracks);
-  const std::vector<core::VehicleSpec> vehicles = core::LoadVehicles(args.vehicles);
+  RunFitting(tracks, args.vehicles, args.options, args.out, args.quiet);
+}
+
+}  // namespace
+
+void AddFitOptions(CLI::App* cmd, estimation::ReconstructionOptions& o) {
+  cmd->add_option("--pre-window-s", o.pre_window_s, "Fit window before the impact [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--post-window-s", o.post_window_s, "Fit window after the impact [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--exclude-s", o.exclude_s,
+                  "Leave out points this close to the impact (blurred frames) [s]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--noise-sigma-m", o.fit.noise_sigma_m,
+                  "Position noise per axis [m]; 0 estimates it from the residuals")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+estimation::Reconstruction RunFitting(const estimation::TracksFile& tracks,
+                                      const std::string& vehicles_path,
+                                      const estimation::ReconstructionOptions& options,
+                                      const std::filesystem::path& out, bool quiet) {
+  if (const std::string e = options.Check(); !e.empty()) {
+    throw core::InputError("", 0, "fit options", e);
+  }
+  const std::vector<core::VehicleSpec> vehicles = core::LoadVehicles(vehicles_path);
   const estimation::Reconstruction rec =
-      estimation::Reconstruct(tracks, vehicles, args.vehicles, args.options);
-  const std::string json = estimation::ReconstructionJson(rec);
-  const std::filesystem::path out(args.out);
-  core::WriteFileAtomically(out / "reconstruction.json", json);
-  if (args.quiet) return;
+      estimation::Reconstruct(tracks, vehicles, vehicles_path, options);
+  core::WriteFileAtomically(out / "reconstruction.json", estimation::ReconstructionJson(rec));
+  if (quiet) return rec;
   const auto& im = rec.impact;
   std::printf(
       "impact at t=%.3f s: impulse %.4f N s, restitution %.3f, energy lost %.4f J, "
@@ -43,9 +72,8 @@ void RunFit(const FitArgs& args) {
   }
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("wrote %s\n", (out / "reconstruction.json").string().c_str());
+  return rec;
 }
-
-}  // namespace
 
 void AddFitCommand(CLI::App& app) {
   auto args = std::make_shared<FitArgs>();
@@ -61,27 +89,8 @@ void AddFitCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
   cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
-  auto& o = args->options;
-  cmd->add_option("--pre-window-s", o.pre_window_s, "Fit window before the impact [s]")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--post-window-s", o.post_window_s, "Fit window after the impact [s]")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--exclude-s", o.exclude_s,
-                  "Leave out points this close to the impact (blurred frames) [s]")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--noise-sigma-m", o.fit.noise_sigma_m,
-                  "Position noise per axis [m]; 0 estimates it from the residuals")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->callback([args] {
-    if (const std::string e = args->options.Check(); !e.empty()) {
-      throw CLI::ValidationError("fit", e);
-    }
-    RunFit(*args);
-  });
+  AddFitOptions(cmd, args->options);
+  cmd->callback([args] { RunFit(*args); });
 }
 
 }  // namespace crashlab::cli

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   crashlab::cli::AddTrackCommand(app);
   crashlab::cli::AddMomentumCommand(app);
   crashlab::cli::AddFitCommand(app);
+  crashlab::cli::AddReconstructCommand(app);
+  crashlab::cli::AddDemoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

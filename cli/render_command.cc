@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "cli/rendering.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/events.h"
@@ -33,7 +34,8 @@ struct RenderArgs {
   bool quiet = false;
 };
 
-void RunRender(const RenderArgs& a) {
+// The scenario with the flags' camera settings applied and checked like the file.
+core::Scenario ScenarioWithCamera(const RenderArgs& a) {
   core::Scenario scenario = core::LoadScenario(a.scenario);
   core::CameraSpec spec = scenario.camera.value_or(core::CameraSpec{});
   if (a.width) spec.width_px = *a.width;
@@ -48,55 +50,65 @@ void RunRender(const RenderArgs& a) {
     }
     spec.distortion = a.distortion;
   }
-  // Validate the combined camera block through the scenario parser, so a flag
-  // gets the same checks (and messages) as the file.
+  // Through the scenario parser, so a flag gets the same checks (and
+  // messages) as the file.
   scenario.camera = spec;
-  scenario = core::ParseScenario(core::ScenarioToYaml(scenario), a.scenario + " (with flags)");
-  spec = *scenario.camera;
+  return core::ParseScenario(core::ScenarioToYaml(scenario), a.scenario + " (with flags)");
+}
 
+void RunRender(const RenderArgs& a) {
+  const core::Scenario scenario = ScenarioWithCamera(a);
   video::RenderOptions options;
-  options.fps = spec.fps;
+  options.fps = scenario.camera->fps;
   options.exposure_s = a.exposure_ms * 1e-3;
   options.subframes = a.subframes;
   options.noise_sigma = a.noise;
   options.vignetting = a.vignetting;
   options.jpeg_quality = a.jpeg_quality;
   options.seed = scenario.seed;
-  options.Check();
+  const RenderedScene scene = RenderScene(scenario, options, a.out, a.quiet);
+  if (a.quiet) return;
+  std::printf("%s: %s; %s\n", scenario.name.c_str(), scene.result.summary.BriefReport().c_str(),
+              scene.rendered.summary.BriefReport().c_str());
+  std::printf("wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
+              "scenario.resolved.yaml}\n",
+              a.out.c_str());
+}
 
+}  // namespace
+
+RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOptions& options,
+                          const std::filesystem::path& out, bool quiet) {
+  options.Check();
+  RenderedScene scene;
   // The renderer needs every physics step; the written trajectory keeps the
   // scenario's output rate.
   core::Scenario fine = scenario;
   fine.output_rate_hz = fine.physics_rate_hz;
-  const sim::SimResult fine_result = sim::Simulate(fine);
-  const sim::SimResult result = sim::Simulate(scenario);
-  const video::Camera camera =
-      video::CameraForScene(spec, scenario.vehicles, fine_result.trajectory);
-
+  scene.fine = sim::Simulate(fine);
+  scene.result = sim::Simulate(scenario);
+  scene.camera = video::CameraForScene(scenario.camera.value_or(core::CameraSpec{}),
+                                       scenario.vehicles, scene.fine.trajectory);
   std::vector<std::string> names;
   for (const auto& v : scenario.vehicles) names.push_back(v.name);
-  const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
-  ProgressBar bar("render");
-  const video::RenderResult rendered =
-      video::RenderFootage(scenario, fine_result.trajectory, camera, options, out / "footage.mp4",
-                           [&bar](int done, int total) { bar.Update(done, total); });
-  video::SaveCamera(out / "camera.yaml", camera);
-  core::WriteFileAtomically(out / "truth.csv", video::TruthCsv(names, rendered.truth));
-  core::WriteFileAtomically(out / "trajectory.csv", core::TrajectoryCsv(names, result.trajectory));
-  core::WriteFileAtomically(out / "events.json",
-                            core::EventsJson(names, result.collisions, result.wall_contacts));
+  {
+    ProgressBar bar("render");
+    scene.rendered = video::RenderFootage(scenario, scene.fine.trajectory, scene.camera, options,
+                                          out / "footage.mp4", [&](int done, int total) {
+                                            if (!quiet) bar.Update(done, total);
+                                          });
+  }
+  video::SaveCamera(out / "camera.yaml", scene.camera);
+  core::WriteFileAtomically(out / "truth.csv", video::TruthCsv(names, scene.rendered.truth));
+  core::WriteFileAtomically(out / "trajectory.csv",
+                            core::TrajectoryCsv(names, scene.result.trajectory));
+  core::WriteFileAtomically(
+      out / "events.json",
+      core::EventsJson(names, scene.result.collisions, scene.result.wall_contacts));
   core::WriteFileAtomically(out / "scenario.resolved.yaml", core::ScenarioToYaml(scenario));
-  if (a.quiet) return;
-  std::printf("%s: %s; %s\n", scenario.name.c_str(), result.summary.BriefReport().c_str(),
-              rendered.summary.BriefReport().c_str());
-  std::printf(
-      "wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
-      "scenario.resolved.yaml}\n",
-      out.string().c_str());
+  return scene;
 }
-
-}  // namespace
 
 void AddRenderCommand(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
