@@ -199,6 +199,9 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
   }
   v.Finish();
 
+  // Geometry the simulator needs; a vehicles-only file (pucks, carts) is
+  // never simulated, so its drivetrain defaults need not fit its size.
+  if (!require_start) return spec;
   // Geometry that must hold for the model to make sense.
   const double half_l = 0.5 * spec.length_m;
   if (std::abs(spec.wheels.axle_x_m) >= half_l || std::abs(spec.caster.x_m) >= half_l) {

@@ -175,8 +175,9 @@ TEST(Vehicles, LoadsAVehiclesOnlyFileWithoutStartPoses) {
   const std::string path = ::testing::TempDir() + "/pucks.yaml";
   {
     std::ofstream f(path);
-    f << "vehicles:\n  - {name: blue, mass_kg: 0.05, marker: {color: blue}}\n"
-         "  - {name: red, mass_kg: 0.05, marker: {color: red}}\n";
+    // Puck-sized: the robot's drivetrain defaults do not fit, and need not.
+    f << "vehicles:\n  - {name: blue, mass_kg: 0.05, length_m: 0.1, marker: {color: blue}}\n"
+         "  - {name: red, mass_kg: 0.05, length_m: 0.1, marker: {color: red}}\n";
   }
   const std::vector<VehicleSpec> v = LoadVehicles(path);
   ASSERT_EQ(v.size(), 2u);
