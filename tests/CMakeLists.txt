@@ -23,7 +23,7 @@ crashlab_add_test(sim_tests
   LIBS crashlab::sim)
 
 crashlab_add_test(e2e_tests
-  SOURCES e2e/simulate_cli_test.cc
+  SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc
   LIBS crashlab::core)
 add_dependencies(e2e_tests crashlab)
 
@@ -41,7 +41,7 @@ crashlab_add_test(estimation_tests
   LIBS crashlab::estimation Ceres::ceres)
 add_dependencies(estimation_tests crashlab)
 
-# Simulation in the loop (estimation on top of sim).
-crashlab_add_test(sim_fit_tests
-  SOURCES estimation/sim_fit_test.cc
+# Estimation checked against the simulator: simulation in the loop, speeds at impact.
+crashlab_add_test(estimation_sim_tests
+  SOURCES estimation/sim_fit_test.cc estimation/impact_speed_test.cc
   LIBS crashlab::estimation crashlab::sim)

@@ -1,0 +1,69 @@
+// crashlab reconstruct on the real air-table footage: both pucks' speeds
+// before and after the impact, with uncertainties, and the momentum balance
+// (equal masses).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "e2e_util.h"
+
+namespace crashlab::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kReal = "../shared/datasets/real/pucks_collide";
+
+TEST(ReconstructCli, RealPucksBalanceMomentum) {
+  if (!fs::exists(kReal / "videos/PucksCollide.mp4")) {
+    GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
+  }
+  const fs::path out = TempDir("pucks");
+  const RunResult r =
+      RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
+                  " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
+                  " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out / "tracks.csv"));
+  const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  double px_before = 0, py_before = 0, px_after = 0, py_after = 0;
+  for (const char* name : {"blue", "red"}) {
+    const auto& v = j["vehicles"][name];
+    const double before = v["pre_impact"]["speed_mps"], after = v["post_impact"]["speed_mps"];
+    const double sb = v["pre_impact"]["sigma"]["speed_mps"];
+    const double sa = v["post_impact"]["sigma"]["speed_mps"];
+    const double hb = double(v["pre_impact"]["heading_deg"]) * M_PI / 180;
+    const double ha = double(v["post_impact"]["heading_deg"]) * M_PI / 180;
+    std::printf(
+        "%s puck: before %.4f +- %.4f m/s at %.1f deg, after %.4f +- %.4f m/s at %.1f deg\n", name,
+        before, sb, hb * 180 / M_PI, after, sa, ha * 180 / M_PI);
+    EXPECT_GT(before, 0.2);
+    EXPECT_GT(after, 0.2);
+    EXPECT_GT(sb, 0.0);
+    EXPECT_LT(sb, 0.05);
+    EXPECT_GT(sa, 0.0);
+    EXPECT_LT(sa, 0.05);
+    px_before += before * std::cos(hb);
+    py_before += before * std::sin(hb);
+    px_after += after * std::cos(ha);
+    py_after += after * std::sin(ha);
+  }
+  // Equal masses: the sum of the velocities is conserved on an air table.
+  const double imbalance =
+      std::hypot(px_after - px_before, py_after - py_before) / std::hypot(px_before, py_before);
+  const double restitution = j["impact"]["restitution"];
+  std::printf(
+      "momentum (per unit mass) before (%.4f, %.4f), after (%.4f, %.4f) m/s: imbalance "
+      "%.1f %% of the total; residual %.1f %% of the impulse; restitution %.3f +- %.3f\n",
+      px_before, py_before, px_after, py_after, 100 * imbalance,
+      100 * double(j["impact"]["momentum_residual_relative"]), restitution,
+      double(j["impact"]["sigma"]["restitution"]));
+  EXPECT_LT(imbalance, 0.05);
+  EXPECT_GT(restitution, 0.3);  // air pucks bounce
+  EXPECT_LT(restitution, 1.05);
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
