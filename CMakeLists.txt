@@ -39,6 +39,10 @@ target_compile_options(crashlab_build_flags INTERFACE -Wall -Wextra -Wpedantic -
 if(CRASHLAB_SANITIZE)
   target_compile_options(crashlab_build_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(crashlab_build_flags INTERFACE -fsanitize=address,undefined)
+  # Eigen assumes malloc is not 16-byte aligned under ASan and then frees with
+  # its own bookkeeping, which breaks on Eigen objects that Ceres (built
+  # without ASan) allocated. glibc's and ASan's malloc both align to 16 bytes.
+  target_compile_definitions(crashlab_build_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---------------------------------------------------------------- modules

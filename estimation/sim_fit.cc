@@ -379,7 +379,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
           core::Scenario probe = result.fitted;
           probe.duration_s = 2.0 / scenario.physics_rate_hz;
           probe.vehicles[v].motor.supply_v = supply_v;
-          const auto& s0 = sim::Simulate(probe).trajectory[v];
+          const core::TrajectorySample s0 = sim::Simulate(probe).trajectory[v];
           return std::hypot(s0.vx_mps, s0.vy_mps);
         };
         const double vs = best_params[v][3];
