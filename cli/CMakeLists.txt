@@ -2,6 +2,8 @@ add_executable(crashlab
   main.cc
   simulate_command.cc
   render_command.cc
+  calibrate_command.cc
+  markers_command.cc
   track_command.cc
   momentum_command.cc
   fit_command.cc

@@ -9,6 +9,8 @@ namespace crashlab::cli {
 
 void AddSimulateCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
+void AddMarkersCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddMomentumCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   crashlab::cli::AddSimulateCommand(app);
   crashlab::cli::AddRenderCommand(app);
+  crashlab::cli::AddCalibrateCommand(app);
+  crashlab::cli::AddMarkersCommand(app);
   crashlab::cli::AddTrackCommand(app);
   crashlab::cli::AddMomentumCommand(app);
   crashlab::cli::AddFitCommand(app);

@@ -45,3 +45,8 @@ add_dependencies(estimation_tests crashlab)
 crashlab_add_test(estimation_sim_tests
   SOURCES estimation/sim_fit_test.cc estimation/impact_speed_test.cc
   LIBS crashlab::estimation crashlab::sim)
+
+# Camera calibration on synthetic views of known cameras; printable marker sheets.
+crashlab_add_test(calibration_tests
+  SOURCES video/calibration_test.cc video/markers_test.cc
+  LIBS crashlab::video opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)

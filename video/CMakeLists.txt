@@ -1,8 +1,10 @@
 # The video module: Tracker project reader, camera model, colour / motion
 # tracking. OpenCV stays inside: no OpenCV type in a public header.
 add_library(crashlab_video
+  calibration.cc
   camera.cc
   container_time.cc
+  markers.cc
   render.cc
   tracker.cc
   trk.cc
