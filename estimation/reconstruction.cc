@@ -107,6 +107,12 @@ TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
       ++file.skipped_rows;  // the vehicle was not found in this frame
       continue;
     }
+    // A tracker's "merged" rows split touching blobs: their positions are
+    // biased by millimetres exactly where the impact is measured.
+    if (column.count("quality") && field("quality") == "merged") {
+      ++file.skipped_rows;
+      continue;
+    }
     TrackPoint p;
     p.line = line_no;
     p.t_s = ParseNumber(field("t_s"), source, line_no, "t_s");

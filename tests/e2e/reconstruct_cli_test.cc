@@ -1,6 +1,7 @@
 // crashlab reconstruct on the real air-table footage: both pucks' speeds
 // before and after the impact, with uncertainties, and the momentum balance
-// (equal masses).
+// (equal masses). The pucks glide freely after the impact, so the fit after it
+// may span 0.3 s (the default, 0.15 s, suits robots that keep pushing).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,10 +22,11 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
     GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
   }
   const fs::path out = TempDir("pucks");
-  const RunResult r =
-      RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
-                  " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
-                  " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --out " + out.string());
+  const RunResult r = RunCrashlab(
+      "reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() + " --trk " +
+      fs::absolute(kReal / "PucksCollide.trk").string() +
+      " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --post-window-s 0.3 --out " +
+      out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "tracks.csv"));
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
