@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "cli/tracking.h"
 #include "cli/progress.h"
+#include "cli/tracking.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/scenario.h"
@@ -20,16 +20,22 @@
 namespace crashlab::cli {
 namespace {
 
+struct LoadedVehicles {
+  std::vector<video::VehicleToTrack> vehicles;
+  std::vector<double> heights_m;  // each vehicle's height_m: its marker's plane
+};
 
-// The vehicles to follow, from a scenario or a vehicles-only file.
-std::vector<video::VehicleToTrack> LoadVehiclesToTrack(const std::string& path, bool need_colors) {
+// The vehicles to follow, from a scenario or a vehicles-only file, with what
+// `mode` needs of each checked against the file (line and field named).
+LoadedVehicles LoadVehiclesToTrack(const std::string& path, video::TrackMode mode) {
   const std::vector<core::VehicleSpec> specs = core::LoadVehicles(path);
-  std::vector<video::VehicleToTrack> out;
+  LoadedVehicles out;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const core::VehicleSpec& v = specs[i];
     const std::string field = "vehicles[" + std::to_string(i) + "].marker.color";
     video::VehicleToTrack t;
     t.name = v.name;
+    t.aruco_id = v.marker.aruco_id;
     if (!v.marker.color.empty()) {
       t.color = video::ParseMarkerColor(v.marker.color);
       if (!t.color) {
@@ -39,15 +45,39 @@ std::vector<video::VehicleToTrack> LoadVehiclesToTrack(const std::string& path, 
                 "'; expected red, orange, yellow, green, cyan, blue, purple, magenta or "
                 "hsv(H1-H2, S1-S2, V1-V2) (hue in degrees, saturation and value 0-1)");
       }
-    } else if (need_colors) {
+    } else if (mode == video::TrackMode::kColor) {
       throw core::InputError(path, v.source_line, field,
                              "vehicle '" + v.name +
                                  "' has no marker colour; --mode color needs one per vehicle "
                                  "(or use --mode motion)");
     }
-    out.push_back(std::move(t));
+    if (mode == video::TrackMode::kAruco) {
+      const std::string id_field = "vehicles[" + std::to_string(i) + "].marker.aruco_id";
+      if (v.marker.aruco_id < 0 || v.marker.aruco_id > 49) {
+        throw core::InputError(path, v.source_line, id_field,
+                               "vehicle '" + v.name +
+                                   "' has no ArUco id; --mode aruco needs one per vehicle, 0-49 "
+                                   "(DICT_4X4_50)");
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if (specs[j].marker.aruco_id == v.marker.aruco_id) {
+          throw core::InputError(path, v.source_line, id_field,
+                                 "vehicles '" + specs[j].name + "' and '" + v.name +
+                                     "' share ArUco id " + std::to_string(v.marker.aruco_id) +
+                                     "; the id names the vehicle");
+        }
+      }
+    }
+    out.vehicles.push_back(std::move(t));
+    out.heights_m.push_back(v.height_m);
   }
   return out;
+}
+
+video::TrackMode ParseMode(const std::string& mode) {
+  if (mode == "motion") return video::TrackMode::kMotion;
+  if (mode == "aruco") return video::TrackMode::kAruco;
+  return video::TrackMode::kColor;
 }
 
 }  // namespace
@@ -62,9 +92,9 @@ TrackingOutput RunTracking(const TrackArgs& args) {
     throw core::InputError("", 0, "--trk-unit", "applies only with --trk");
   }
   video::TrackerOptions options;
-  options.mode = args.mode == "motion" ? video::TrackMode::kMotion : video::TrackMode::kColor;
-  const std::vector<video::VehicleToTrack> vehicles =
-      LoadVehiclesToTrack(args.vehicles, options.mode == video::TrackMode::kColor);
+  options.mode = ParseMode(args.mode);
+  const LoadedVehicles loaded = LoadVehiclesToTrack(args.vehicles, options.mode);
+  const std::vector<video::VehicleToTrack>& vehicles = loaded.vehicles;
   options.count = args.count > 0 ? args.count : static_cast<int>(vehicles.size());
   if (options.mode == video::TrackMode::kMotion &&
       options.count != static_cast<int>(vehicles.size())) {
@@ -104,7 +134,13 @@ TrackingOutput RunTracking(const TrackArgs& args) {
     });
   }
   if (camera) {
-    video::MapTracksToFloor(*camera, options.min_speed_for_heading_mps, result);
+    // Markers lie on the plane of the vehicle's top; an unmarked silhouette
+    // (motion mode) spans the body, its centroid about halfway up.
+    std::vector<double> planes_m = loaded.heights_m;
+    if (options.mode == video::TrackMode::kMotion) {
+      for (double& z : planes_m) z *= 0.5;
+    }
+    video::MapTracksToFloor(*camera, options.min_speed_for_heading_mps, result, planes_m);
   } else {
     video::MapTracksToFloor(*trk, options.min_speed_for_heading_mps, result);
   }
@@ -142,11 +178,14 @@ void AddTrackOptions(CLI::App* cmd, TrackArgs& args) {
       "--trk-unit", args.trk_unit,
       "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
   cmd->add_option("--vehicles", args.vehicles,
-                  "Scenario or vehicles-only YAML: names and marker colours")
+                  "Scenario or vehicles-only YAML: names, markers (colour or ArUco id) and "
+                  "heights (the marker plane)")
       ->required();
   cmd->add_option("--mode", args.mode,
-                  "color: a marker colour per vehicle; motion: unmarked moving objects")
-      ->check(CLI::IsMember({"color", "motion"}));
+                  "color: a marker colour per vehicle; aruco: an ArUco tag (DICT_4X4_50, "
+                  "marker.aruco_id) per vehicle, which also gives its heading; motion: unmarked "
+                  "moving objects")
+      ->check(CLI::IsMember({"color", "aruco", "motion"}));
   cmd->add_option("--count", args.count,
                   "Motion mode: number of moving objects (default: the vehicles' count)")
       ->check(CLI::Range(1, 6));

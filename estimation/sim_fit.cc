@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <vector>
 
 #include "core/error.h"
 #include "core/random.h"
@@ -216,7 +217,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     ceres::Solver::Summary summary;
   };
   auto solve = [&](const std::vector<Observation>& observations,
-                   std::vector<std::vector<double>>& params, double duration_s) {
+                   std::vector<std::vector<double>>& params, double duration_s,
+                   int fixed_block = -1) {
     Solve out;
     core::Scenario sc = base;
     sc.duration_s = duration_s;
@@ -231,6 +233,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     out.problem = std::make_unique<ceres::Problem>();
     for (auto& p : params) out.blocks.push_back(p.data());
     out.problem->AddResidualBlock(cost, nullptr, out.blocks);
+    if (fixed_block >= 0) out.problem->SetParameterBlockConstant(out.blocks[fixed_block]);
     std::size_t k = n;
     if (options.fit_floor_friction) {
       out.problem->SetParameterLowerBound(out.blocks[k], 0, 0.0);
@@ -296,6 +299,52 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     result.warnings.push_back("contact may begin almost at once: no pre-contact stage");
   }
 
+  // Friction and restitution show only in the few frames after the impact,
+  // and the cost is rough in them at the solver's step: scan each over its
+  // range with the stage-1 starts held (one simulation a point; before any
+  // post-impact frame has pulled the starts), take the parabola through the
+  // best three, and start stage 2 from there.
+  {
+    std::size_t k = n;
+    std::vector<std::pair<std::size_t, double>> scalars;  // block, upper bound
+    if (options.fit_floor_friction) scalars.emplace_back(k++, 2.0);
+    if (options.fit_restitution) scalars.emplace_back(k++, 1.0);
+    for (const auto& [block, upper] : scalars) {
+      core::Scenario sc = base;
+      SimResidual residual(sc, obs, cruising, options.fit_floor_friction, options.fit_restitution,
+                           &result.simulations);
+      std::vector<double> r(residual.NumResiduals());
+      auto cost_at = [&](double value) {
+        auto p = seed_params;
+        p[block][0] = value;
+        std::vector<const double*> ptrs;
+        for (auto& b : p) ptrs.push_back(b.data());
+        if (!residual(ptrs.data(), r.data())) return 1e300;
+        double c = 0.0;
+        for (double x : r) c += 0.5 * x * x;
+        return c;
+      };
+      constexpr int kGrid = 20;
+      std::vector<double> values, costs;
+      for (int i = 0; i <= kGrid; ++i) {
+        values.push_back(upper * i / kGrid);
+        costs.push_back(cost_at(values.back()));
+      }
+      const int best =
+          static_cast<int>(std::min_element(costs.begin(), costs.end()) - costs.begin());
+      const int c = std::clamp(best, 1, kGrid - 1);
+      const double h = upper / kGrid;
+      const double curvature = (costs[c + 1] - 2 * costs[c] + costs[c - 1]) / (h * h);  // of cost
+      double value = values[best];
+      if (curvature > 0.0) {
+        value = std::clamp(values[c] - 0.5 * h * (costs[c + 1] - costs[c - 1]) /
+                                           (costs[c + 1] - 2 * costs[c] + costs[c - 1]),
+                           0.0, upper);
+      }
+      seed_params[block][0] = value;
+    }
+  }
+
   // Stage 2: every observation, from the stage-1 result and perturbations of it.
   double best_cost = 1e300;
   Solve best_solve;
@@ -323,6 +372,37 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       best_solve = std::move(s);
     }
   }
+  // Honest sigmas for friction and restitution: the profile of the cost,
+  // each held 0.05 either side of its best value while everything else is
+  // refitted (the curvature with the rest held fixed would be far too
+  // optimistic: the starts absorb part of a change).
+  std::vector<std::optional<double>> profile_sigma;
+  {
+    std::size_t k = n;
+    std::vector<std::size_t> scalars;
+    if (options.fit_floor_friction) scalars.push_back(k++);
+    if (options.fit_restitution) scalars.push_back(k++);
+    for (std::size_t block : scalars) {
+      constexpr double kDelta = 0.05;
+      double side_cost[2] = {0.0, 0.0};
+      for (int side = 0; side < 2; ++side) {
+        auto params = best_params;
+        params[block][0] = std::max(0.0, best_params[block][0] + (side == 0 ? -kDelta : kDelta));
+        side_cost[side] =
+            solve(obs, params, base.duration_s, static_cast<int>(block)).summary.final_cost;
+      }
+      const double lo = std::max(0.0, best_params[block][0] - kDelta);
+      const double hi = best_params[block][0] + kDelta;
+      const double mid = best_params[block][0];
+      // Parabola through (lo, c0), (mid, best), (hi, c1): second derivative.
+      const double d2 =
+          2.0 *
+          ((side_cost[1] - best_cost) / (hi - mid) - (best_cost - side_cost[0]) / (mid - lo)) /
+          (hi - lo);
+      profile_sigma.push_back(d2 > 0.0 ? std::optional<double>(1.0 / std::sqrt(d2)) : std::nullopt);
+    }
+  }
+
   // The blocks of best_solve point into the `params` of its start, which went
   // out of scope: point them at best_params (same values) for the covariance.
   std::vector<double*> blocks;
@@ -400,8 +480,15 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       return MakeEstimate(best_params[b][0],
                           ok ? std::optional<double>(scale * std::sqrt(c)) : std::nullopt, z);
     };
-    if (options.fit_floor_friction) result.floor_friction = scalar(k++);
-    if (options.fit_restitution) result.restitution = scalar(k++);
+    // Their sigmas from the profile (the Jacobian sees only roughness).
+    std::size_t scanned = 0;
+    auto scanned_scalar = [&](std::size_t b) {
+      estimation::Estimate e = scalar(b);
+      const auto sig = profile_sigma[scanned++];
+      return MakeEstimate(e.value, sig ? std::optional<double>(scale * *sig) : e.sigma, z);
+    };
+    if (options.fit_floor_friction) result.floor_friction = scanned_scalar(k++);
+    if (options.fit_restitution) result.restitution = scanned_scalar(k++);
     if (!have_cov) {
       result.warnings.push_back("covariance not available: a parameter is not observable");
     }

@@ -33,6 +33,12 @@ crashlab_add_test(video_tests
   LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking)
 add_dependencies(video_tests crashlab)
 
+# Rendered footage tracked end to end against ground truth (two renders per
+# scenario and view; a subset under sanitizers, see the test's header).
+crashlab_add_test(rendered_tracking_tests
+  SOURCES video/rendered_tracking_test.cc
+  LIBS crashlab::video crashlab::sim opencv_core opencv_videoio opencv_tracking)
+
 # estimation: momentum problems, motion-model fits (and their CLI commands).
 crashlab_add_test(estimation_tests
   SOURCES estimation/momentum_test.cc estimation/momentum_cli_test.cc
@@ -50,3 +56,9 @@ crashlab_add_test(estimation_sim_tests
 crashlab_add_test(calibration_tests
   SOURCES video/calibration_test.cc video/markers_test.cc
   LIBS crashlab::video opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
+
+# Reconstruction from rendered footage against the simulator's truth (a subset
+# under sanitizers, see the test's header).
+crashlab_add_test(rendered_reconstruction_tests
+  SOURCES e2e/rendered_reconstruction_test.cc
+  LIBS crashlab::estimation crashlab::video crashlab::sim)

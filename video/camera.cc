@@ -101,7 +101,7 @@ Point2 ImageFromFloor(const Camera& camera, Point2 floor_m) {
   return {image[0].x, image[0].y};
 }
 
-std::optional<Point2> FloorFromImage(const Camera& camera, Point2 image_px) {
+std::optional<Point2> PlaneFromImage(const Camera& camera, Point2 image_px, double plane_z_m) {
   cv::Vec3d ray_camera;
   if (camera.distortion.empty()) {
     ray_camera = {(image_px.x - camera.cx_px) / camera.fx_px,
@@ -117,9 +117,14 @@ std::optional<Point2> FloorFromImage(const Camera& camera, Point2 image_px) {
   const cv::Matx33d world_from_camera = Rotation(camera).t();
   const cv::Vec3d ray = world_from_camera * ray_camera;
   const auto centre = camera.CentreInWorld();
-  if (!(ray[2] < 0.0)) return std::nullopt;  // parallel to or away from the floor
-  const double s = -centre[2] / ray[2];
+  // The plane must lie below the camera and the ray must descend toward it.
+  if (!(centre[2] > plane_z_m) || !(ray[2] < 0.0)) return std::nullopt;
+  const double s = (plane_z_m - centre[2]) / ray[2];
   return Point2{centre[0] + s * ray[0], centre[1] + s * ray[1]};
+}
+
+std::optional<Point2> FloorFromImage(const Camera& camera, Point2 image_px) {
+  return PlaneFromImage(camera, image_px, 0.0);
 }
 
 std::array<double, 9> ImageFromFloorHomography(const Camera& camera) {

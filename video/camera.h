@@ -60,6 +60,14 @@ Point2 ImageFromFloor(const Camera& camera, Point2 floor_m);
 // does not meet the floor in front of the camera (above the horizon).
 std::optional<Point2> FloorFromImage(const Camera& camera, Point2 image_px);
 
+// Distorted image pixel [px] -> point (x, y) [m] of the horizontal plane
+// z = plane_z_m: the same ray, met at that height (a marker on top of a
+// vehicle lies on the plane of the vehicle's height, not on the floor; seen
+// from a tilted camera the two differ by centimetres). nullopt when the ray
+// does not meet the plane in front of the camera or the plane is not below
+// the camera.
+std::optional<Point2> PlaneFromImage(const Camera& camera, Point2 image_px, double plane_z_m);
+
 // The homography (row-major 3x3) from floor (x, y, 1) [m] to *undistorted*
 // pixels (u, v, 1): K [r1 r2 t]. With no distortion it is the whole mapping.
 std::array<double, 9> ImageFromFloorHomography(const Camera& camera);

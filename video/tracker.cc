@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -21,10 +22,7 @@ namespace crashlab::video {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Colour mode: two vehicles share a silhouette only if the weaker marker has
-// at least this fraction of the stronger one's pixels.
-constexpr double kMinShareOfStrongestMarker = 0.25;
-
+constexpr int kArucoDictionarySize = 50;  // DICT_4X4_50
 // --------------------------------------------------------------- colours
 
 struct NamedColor {
@@ -91,7 +89,8 @@ double HueDistance(double a, double b) {
 // colours by the nearest named hue among the vehicles (a lookup table over
 // OpenCV's 180 hue values).
 std::vector<cv::Mat> MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles,
-                                 double max_hue_distance_deg) {
+                                 double max_hue_distance_deg, int only = -1,
+                                 std::optional<double> floor_hue_deg = std::nullopt) {
   std::vector<cv::Mat> masks(vehicles.size());
   cv::Mat owner_lut(1, 256, CV_8U, cv::Scalar(255));
   bool any_named = false;
@@ -107,14 +106,17 @@ std::vector<cv::Mat> MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleTo
         owner_lut.at<uchar>(h) = static_cast<uchar>(k);
       }
     }
+    // A coloured floor competes like one more named hue (and wins a tie).
+    if (floor_hue_deg && HueDistance(2.0 * h, *floor_hue_deg) <= best) owner_lut.at<uchar>(h) = 255;
   }
   cv::Mat owner;
   if (any_named) {
-    std::vector<cv::Mat> ch;
-    cv::split(hsv, ch);
-    cv::LUT(ch[0], owner_lut, owner);
+    cv::Mat hue;
+    cv::extractChannel(hsv, hue, 0);
+    cv::LUT(hue, owner_lut, owner);
   }
   for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    if (only >= 0 && static_cast<int>(k) != only) continue;
     const ColorRange& c = *vehicles[k].color;
     if (!c.hue_center_deg) {
       masks[k] = ColorMask(hsv, c);
@@ -137,30 +139,6 @@ struct Blob {
   cv::Rect box;
   bool touches_border = false;
 };
-
-// Per-channel median of a BGR frame: the floor's colour when the floor covers
-// most of the view (as it does filmed from above).
-cv::Scalar MedianColor(const cv::Mat& bgr) {
-  cv::Scalar out;
-  std::vector<cv::Mat> channels;
-  cv::split(bgr, channels);
-  for (int c = 0; c < 3; ++c) {
-    int hist[256] = {};
-    for (int y = 0; y < bgr.rows; ++y) {
-      const uchar* p = channels[c].ptr<uchar>(y);
-      for (int x = 0; x < bgr.cols; ++x) ++hist[p[x]];
-    }
-    const long half = static_cast<long>(bgr.total()) / 2;
-    long seen = 0;
-    int v = 0;
-    for (; v < 256; ++v) {
-      seen += hist[v];
-      if (seen > half) break;
-    }
-    out[c] = v;
-  }
-  return out;
-}
 
 // Pixels differing from the reference (a colour or an image) in some channel.
 cv::Mat Foreground(const cv::Mat& bgr, const cv::Mat& reference, double threshold) {
@@ -250,34 +228,6 @@ std::vector<std::pair<cv::Point2d, double>> SplitBlob(const cv::Mat& labels, con
   return out;
 }
 
-// Colour mode: the part of `blob` within `grow_px` of the marker colour,
-// holes filled.
-Blob MarkerRegion(const cv::Mat& labels, const Blob& blob, const cv::Mat& marker, double grow_px) {
-  const int g = static_cast<int>(std::ceil(grow_px));
-  const cv::Rect box = (blob.box + cv::Size(2 * g, 2 * g) - cv::Point(g, g)) &
-                       cv::Rect(0, 0, labels.cols, labels.rows);
-  const cv::Mat inside = labels(box) == blob.label;
-  cv::Mat grown = marker(box) & inside;
-  if (g > 0) {
-    cv::dilate(grown, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * g + 1, 2 * g + 1}));
-  }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(grown.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  cv::Mat filled = cv::Mat::zeros(grown.size(), CV_8U);
-  cv::drawContours(filled, contours, -1, cv::Scalar(255), cv::FILLED);
-  filled &= inside;
-  Blob out;
-  const cv::Moments m = cv::moments(filled, true);
-  if (m.m00 <= 0) return out;
-  out.area = m.m00;
-  out.centroid = {box.x + m.m10 / m.m00, box.y + m.m01 / m.m00};
-  const cv::Rect r = cv::boundingRect(filled) + box.tl();
-  out.box = r;
-  out.touches_border =
-      r.x == 0 || r.y == 0 || r.x + r.width == labels.cols || r.y + r.height == labels.rows;
-  return out;
-}
-
 // --------------------------------------------------------------- prediction
 
 // Constant velocity in the image, in pixels per second of container time.
@@ -337,6 +287,328 @@ std::vector<int> Assign(const std::vector<std::vector<double>>& cost, double non
   AssignRecursive(cost, none_cost, 0, current, used, 0.0, best_total, best);
   return best;
 }
+
+// --------------------------------------------------------------- search windows
+
+// A prediction younger than this many frames is trusted: the vehicle is
+// looked for near it (gated, and only a window of the frame is processed).
+constexpr int kRecentFrames = 5;
+
+bool Recent(const Predictor& p, int frame_index) {
+  return p.seen && frame_index - p.frame <= kRecentFrames;
+}
+
+// Where vehicle `p` is looked for: a square of +-radius_px around its
+// prediction while that is recent, the whole frame otherwise.
+cv::Rect SearchWindow(const Predictor& p, double t, int frame_index, double radius_px,
+                      cv::Size size) {
+  const cv::Rect all(cv::Point(0, 0), size);
+  if (radius_px <= 0 || !Recent(p, frame_index)) return all;
+  const cv::Point2d c = p.At(t);
+  const int r = static_cast<int>(std::ceil(radius_px));
+  const cv::Rect window = cv::Rect(cvFloor(c.x) - r, cvFloor(c.y) - r, 2 * r + 2, 2 * r + 2) & all;
+  return window.area() > 0 ? window : all;
+}
+
+// --------------------------------------------------------------- colour mode
+
+// What the floor looks like, from every 8th pixel of the frame (the floor
+// fills most of a view from above): its median colour, and its hue when it
+// is itself coloured (a beige linoleum, not a black air table: its median
+// pixel is saturated and bright enough to pass for a marker colour), then the
+// most common hue of its saturated pixels.
+struct FloorLook {
+  cv::Scalar median_bgr;
+  std::optional<double> hue_deg;
+};
+
+FloorLook LookAtFloor(const cv::Mat& bgr) {
+  // Histograms (B, G, R, S, V and hue of the saturated pixels) of every 8th
+  // pixel of every 8th row.
+  std::array<std::array<int, 256>, 5> hist{};
+  std::array<int, 180> hue_hist{};
+  cv::Mat px_hsv;
+  int samples = 0;
+  for (int y = 4; y < bgr.rows; y += 8) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    cv::Mat sampled(1, (bgr.cols + 3) / 8, CV_8UC3);
+    int m = 0;
+    for (int x = 4; x < bgr.cols; x += 8) sampled.at<cv::Vec3b>(0, m++) = row[x];
+    cv::cvtColor(sampled.colRange(0, m), px_hsv, cv::COLOR_BGR2HSV);
+    for (int x = 0; x < m; ++x) {
+      const cv::Vec3b& q = sampled.at<cv::Vec3b>(0, x);
+      const cv::Vec3b& p = px_hsv.at<cv::Vec3b>(0, x);
+      for (int c = 0; c < 3; ++c) ++hist[c][q[c]];
+      ++hist[3][p[1]];
+      ++hist[4][p[2]];
+      if (p[1] >= kSatMin * 255 && p[2] >= kValMin * 255) ++hue_hist[p[0] % 180];
+    }
+    samples += m;
+  }
+  int median[5] = {0, 0, 0, 0, 0};
+  for (int c = 0; c < 5; ++c) {
+    int seen = 0;
+    for (int v = 0; v < 256; ++v) {
+      seen += hist[c][v];
+      if (2 * seen > samples) {
+        median[c] = v;
+        break;
+      }
+    }
+  }
+  FloorLook look;
+  look.median_bgr = cv::Scalar(median[0], median[1], median[2]);
+  if (median[3] >= kSatMin * 255 && median[4] >= kValMin * 255) {
+    const auto mode = std::max_element(hue_hist.begin(), hue_hist.end()) - hue_hist.begin();
+    look.hue_deg = 2.0 * static_cast<double>(mode);
+  }
+  return look;
+}
+
+// Colour mode, one frame: each vehicle's marker region (see tracker.h).
+void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
+                 const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
+                 int frame_index, std::vector<TrackPoint>& rows, TrackSummary& summary) {
+  const std::size_t n = vehicles.size();
+  const FloorLook floor = LookAtFloor(bgr);
+  const std::optional<double>& floor_hue_deg = floor.hue_deg;
+  const int g = static_cast<int>(std::ceil(options.marker_grow_px));
+  const cv::Mat disc =
+      g > 0 ? cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * g + 1, 2 * g + 1}) : cv::Mat();
+  std::vector<cv::Mat> regions(n);  // filled marker regions, in region_boxes
+  std::vector<cv::Rect> region_boxes(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const cv::Rect win =
+        SearchWindow(predictors[k], t, frame_index, options.search_radius_px, bgr.size());
+    cv::Mat hsv;
+    cv::cvtColor(bgr(win), hsv, cv::COLOR_BGR2HSV);
+    const int only = static_cast<int>(k);
+    // The core of the hue band (half the distance) decides which region is
+    // the vehicle's: bright structures of a neighbouring hue (a yellowish
+    // scale bar beside a red marker, a beige floor) must not win on pixel
+    // count. The region then takes in the whole band, but only near core
+    // pixels, so a floor of a neighbouring hue never joins it.
+    const cv::Mat band_win =
+        MarkerMasks(hsv, vehicles, options.max_hue_distance_deg, only, floor_hue_deg)[k];
+    const cv::Mat core_win =
+        MarkerMasks(hsv, vehicles, options.max_hue_distance_deg / 2, only, floor_hue_deg)[k];
+    // Everything below depends only on pixels within 3 g of core pixels (the
+    // region lies within 2 g of them after closing): the rest of the window
+    // is left out, with identical results.
+    const cv::Rect core_box = cv::boundingRect(core_win);
+    if (core_box.area() == 0) continue;
+    const cv::Rect sub = (core_box - cv::Point(3 * g, 3 * g) + cv::Size(6 * g, 6 * g)) &
+                         cv::Rect(cv::Point(0, 0), core_win.size());
+    const cv::Mat core = core_win(sub), band = band_win(sub);
+    const cv::Point origin = win.tl() + sub.tl();  // of `sub` in the frame
+    cv::Mat marker;
+    if (g > 0) {
+      cv::Mat near_core;
+      cv::dilate(core, near_core, disc);
+      marker = band & near_core;
+      // Bridges an uncoloured pattern (a puck's spokes) inside the marker.
+      cv::morphologyEx(marker, marker, cv::MORPH_CLOSE, disc);
+    } else {
+      marker = band;
+    }
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(marker, labels, stats, centroids, 8, CV_32S);
+    std::vector<double> core_count(static_cast<std::size_t>(count), 0.0);
+    std::vector<cv::Point2d> core_sum(static_cast<std::size_t>(count), cv::Point2d(0, 0));
+    for (int y = 0; y < core.rows; ++y) {
+      const uchar* c = core.ptr<uchar>(y);
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < core.cols; ++x) {
+        if (c[x] == 0 || l[x] == 0) continue;
+        core_count[static_cast<std::size_t>(l[x])] += 1.0;
+        core_sum[static_cast<std::size_t>(l[x])] += cv::Point2d(x, y);
+      }
+    }
+    const bool recent = Recent(predictors[k], frame_index);
+    const cv::Point2d predicted = predictors[k].At(t);
+    int chosen = 0;
+    double best = options.min_marker_area_px2 - 0.5;
+    for (int l = 1; l < count; ++l) {
+      const double c = core_count[static_cast<std::size_t>(l)];
+      if (c <= best) continue;
+      const cv::Point2d centre =
+          core_sum[static_cast<std::size_t>(l)] / c + cv::Point2d(origin.x, origin.y);
+      if (recent && cv::norm(centre - predicted) > options.gate_px) continue;
+      best = c;
+      chosen = l;
+    }
+    if (chosen == 0) continue;
+    // The chosen region, holes (a pattern, a dot) filled.
+    const cv::Rect box(
+        stats.at<int>(chosen, cv::CC_STAT_LEFT), stats.at<int>(chosen, cv::CC_STAT_TOP),
+        stats.at<int>(chosen, cv::CC_STAT_WIDTH), stats.at<int>(chosen, cv::CC_STAT_HEIGHT));
+    const cv::Mat region = labels(box) == chosen;
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(region.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    cv::Mat filled = cv::Mat::zeros(region.size(), CV_8U);
+    cv::drawContours(filled, contours, -1, cv::Scalar(255), cv::FILLED);
+    const cv::Moments m = cv::moments(filled, true);
+    if (m.m00 <= 0) continue;
+    TrackPoint& r = rows[k];
+    r.u_px = origin.x + box.x + m.m10 / m.m00;
+    r.v_px = origin.y + box.y + m.m01 / m.m00;
+    r.area_px2 = m.m00;
+    const cv::Rect in_frame = box + origin;
+    regions[k] = filled;
+    region_boxes[k] = in_frame;
+    const bool border = in_frame.x == 0 || in_frame.y == 0 ||
+                        in_frame.x + in_frame.width == bgr.cols ||
+                        in_frame.y + in_frame.height == bgr.rows;
+    r.quality = border ? TrackQuality::kBorder : TrackQuality::kOk;
+  }
+  // Touching markers (closer than twice the growth, each taken as a disc of
+  // its area): flagged "merged", as a merged silhouette is in motion mode.
+  std::vector<bool> merged(n, false);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (!rows[a].found() || !rows[b].found()) continue;
+      const double reach = std::sqrt(rows[a].area_px2 / M_PI) + std::sqrt(rows[b].area_px2 / M_PI) +
+                           2.0 * options.marker_grow_px;
+      if (std::hypot(rows[a].u_px - rows[b].u_px, rows[a].v_px - rows[b].v_px) < reach) {
+        merged[a] = merged[b] = true;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!rows[k].found()) continue;
+    if (merged[k]) {
+      rows[k].quality = TrackQuality::kMerged;
+      ++summary.merged_frames[k];
+      continue;  // growing would take in the neighbour's rim
+    }
+    if (g == 0) continue;
+    // An uncoloured rim (a puck's) belongs to the vehicle: the region grows
+    // by marker_grow_px into pixels that differ from the floor. Around a cap
+    // on a robot's body the growth is a plain dilation (the body surrounds
+    // it), which keeps the centre.
+    const cv::Rect grown_box = (region_boxes[k] - cv::Point(g, g) + cv::Size(2 * g, 2 * g)) &
+                               cv::Rect(cv::Point(0, 0), bgr.size());
+    cv::Mat grown = cv::Mat::zeros(grown_box.size(), CV_8U);
+    regions[k].copyTo(
+        grown(cv::Rect(region_boxes[k].tl() - grown_box.tl(), region_boxes[k].size())));
+    cv::Mat dilated, diff;
+    cv::dilate(grown, dilated, disc);
+    cv::absdiff(bgr(grown_box), floor.median_bgr, diff);
+    cv::Mat max_diff;
+    cv::extractChannel(diff, max_diff, 0);
+    for (int c = 1; c < 3; ++c) {
+      cv::Mat ch;
+      cv::extractChannel(diff, ch, c);
+      max_diff = cv::max(max_diff, ch);
+    }
+    grown |= dilated & (max_diff > options.foreground_threshold);
+    const cv::Moments m = cv::moments(grown, true);
+    rows[k].u_px = grown_box.x + m.m10 / m.m00;
+    rows[k].v_px = grown_box.y + m.m01 / m.m00;
+    rows[k].area_px2 = m.m00;
+  }
+}
+
+// --------------------------------------------------------------- ArUco mode
+
+// Where two segments' lines cross: a tag's diagonals meet at the projective
+// image of its centre (a perspective map keeps lines and incidence).
+cv::Point2d DiagonalsCross(const cv::Point2d c[4]) {
+  const cv::Point2d d1 = c[2] - c[0], d2 = c[3] - c[1], w = c[1] - c[0];
+  const double den = d1.x * d2.y - d1.y * d2.x;
+  if (std::fabs(den) < 1e-12) return 0.25 * (c[0] + c[1] + c[2] + c[3]);
+  const double s = (w.x * d2.y - w.y * d2.x) / den;
+  return c[0] + s * d1;
+}
+
+class ArucoDetector {
+ public:
+  ArucoDetector()
+      : dictionary_(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50)),
+        params_(cv::aruco::DetectorParameters::create()) {
+    params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  }
+
+  // One frame: each vehicle's tag, looked for in its search window while its
+  // prediction is recent, else (or when not there) in the whole frame. The
+  // tag's id names the vehicle, so no gate applies.
+  void Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
+              const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
+              int frame_index, std::vector<TrackPoint>& rows) {
+    const std::size_t n = vehicles.size();
+    const cv::Rect all(cv::Point(0, 0), bgr.size());
+    std::vector<bool> found(n, false);
+    for (std::size_t k = 0; k < n; ++k) {
+      const cv::Rect win =
+          SearchWindow(predictors[k], t, frame_index, options.search_radius_px, bgr.size());
+      if (win == all) continue;
+      found[k] = Take(Find(bgr, win), vehicles, k, predictors[k].At(t), rows[k], bgr.size());
+    }
+    if (std::find(found.begin(), found.end(), false) == found.end()) return;
+    const std::vector<Tag> tags = Find(bgr, all);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!found[k]) Take(tags, vehicles, k, predictors[k].At(t), rows[k], bgr.size());
+    }
+  }
+
+ private:
+  struct Tag {
+    int id;
+    cv::Point2d corners[4];
+  };
+
+  std::vector<Tag> Find(const cv::Mat& bgr, cv::Rect win) {
+    cv::cvtColor(bgr(win), gray_, cv::COLOR_BGR2GRAY);
+    std::vector<std::vector<cv::Point2f>> corners, rejected;
+    std::vector<int> ids;
+    cv::aruco::detectMarkers(gray_, dictionary_, corners, ids, params_, rejected);
+    std::vector<Tag> tags(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      tags[i].id = ids[i];
+      for (int c = 0; c < 4; ++c) {
+        tags[i].corners[c] = cv::Point2d(corners[i][static_cast<std::size_t>(c)].x + win.x,
+                                         corners[i][static_cast<std::size_t>(c)].y + win.y);
+      }
+    }
+    return tags;
+  }
+
+  // The tag of vehicle k (nearest the prediction should an id appear twice).
+  static bool Take(const std::vector<Tag>& tags, const std::vector<VehicleToTrack>& vehicles,
+                   std::size_t k, cv::Point2d predicted, TrackPoint& r, cv::Size size) {
+    const Tag* best = nullptr;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const Tag& tag : tags) {
+      if (tag.id != vehicles[k].aruco_id) continue;
+      const double d = cv::norm(DiagonalsCross(tag.corners) - predicted);
+      if (d < best_d) {
+        best_d = d;
+        best = &tag;
+      }
+    }
+    if (best == nullptr) return false;
+    const cv::Point2d c = DiagonalsCross(best->corners);
+    r.u_px = c.x;
+    r.v_px = c.y;
+    std::array<Point2, 4> corners;
+    std::vector<cv::Point2f> quad;
+    bool border = false;
+    for (int i = 0; i < 4; ++i) {
+      const cv::Point2d& p = best->corners[i];
+      corners[static_cast<std::size_t>(i)] = {p.x, p.y};
+      quad.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+      border = border || p.x < 1 || p.y < 1 || p.x > size.width - 2 || p.y > size.height - 2;
+    }
+    r.marker_corners_px = corners;
+    r.area_px2 = cv::contourArea(quad);
+    r.quality = border ? TrackQuality::kBorder : TrackQuality::kOk;
+    return true;
+  }
+
+  cv::Ptr<cv::aruco::Dictionary> dictionary_;
+  cv::Ptr<cv::aruco::DetectorParameters> params_;
+  cv::Mat gray_;
+};
 
 // --------------------------------------------------------------- video
 
@@ -431,8 +703,12 @@ class Overlay {
     std::error_code ec;
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
     // Same directory, same extension (the writer picks the container from it).
-    tmp_ = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string()))
-               .string();
+    // (Appended piecewise: GCC 12 warns falsely on "." + string.)
+    std::string name = ".";
+    name += p.stem().string();
+    name += ".partial";
+    name += p.extension().string();
+    tmp_ = (p.parent_path() / name).string();
     writer_.open(tmp_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps > 0 ? fps : 30.0, size);
     if (!writer_.isOpened()) throw core::InputError(path, 0, "", "cannot write the overlay video");
   }
@@ -473,7 +749,14 @@ void Draw(cv::Mat& frame, const std::vector<TrackPoint>& rows,
     if (p.found()) {
       const cv::Point c(cvRound(p.u_px), cvRound(p.v_px));
       const int r = std::max(4, cvRound(std::sqrt(p.area_px2 / M_PI)));
-      cv::circle(frame, c, r, col, 1, cv::LINE_AA);
+      if (p.marker_corners_px) {
+        std::vector<cv::Point> quad;
+        for (const Point2& q : *p.marker_corners_px) quad.emplace_back(cvRound(q.x), cvRound(q.y));
+        cv::polylines(frame, quad, true, col, 1, cv::LINE_AA);
+        cv::line(frame, quad[0], quad[1], col, 2, cv::LINE_AA);  // the tag's front edge
+      } else {
+        cv::circle(frame, c, r, col, 1, cv::LINE_AA);
+      }
       cv::drawMarker(frame, c, col, cv::MARKER_CROSS, 6, 1);
       std::string label = name;
       if (p.quality != TrackQuality::kOk)
@@ -557,6 +840,8 @@ void TrackerOptions::Check() const {
   if (!(max_area_ratio > 1)) bad("max_area_ratio", "expected > 1");
   if (background_samples < 3) bad("background_samples", "expected >= 3");
   if (!(min_speed_for_heading_mps >= 0)) bad("min_speed_for_heading_mps", "expected >= 0");
+  if (!(search_radius_px == 0 || search_radius_px >= gate_px))
+    bad("search_radius_px", "expected 0 (whole frame) or >= gate_px");
 }
 
 std::string TrackSummary::BriefReport() const {
@@ -615,6 +900,23 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
         }
       }
     }
+  } else if (options.mode == TrackMode::kAruco) {
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      const std::string field = "vehicles[" + std::to_string(i) + "].marker.aruco_id";
+      if (vehicles[i].aruco_id < 0 || vehicles[i].aruco_id >= kArucoDictionarySize) {
+        throw core::InputError("", 0, field,
+                               "vehicle '" + vehicles[i].name +
+                                   "' has no ArUco id in 0-49 (DICT_4X4_50); aruco mode needs one");
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if (vehicles[i].aruco_id == vehicles[j].aruco_id) {
+          throw core::InputError("", 0, field,
+                                 "vehicles '" + vehicles[j].name + "' and '" + vehicles[i].name +
+                                     "' share ArUco id " + std::to_string(vehicles[i].aruco_id) +
+                                     "; the id names the vehicle");
+        }
+      }
+    }
   } else if (static_cast<int>(vehicles.size()) != options.count) {
     throw core::InputError("", 0, "count",
                            "motion mode follows --count " + std::to_string(options.count) +
@@ -634,13 +936,14 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
   summary.merged_frames.assign(n, 0);
 
   cv::Mat background;
-  if (!color_mode)
+  if (options.mode == TrackMode::kMotion)
     background =
         MedianBackground(video_path, options.background_samples, summary.frames_in_container);
 
   std::vector<Predictor> predictors(n);
   std::vector<std::optional<TrackGap>> open_gaps(n);
   std::unique_ptr<Overlay> overlay;
+  ArucoDetector aruco;
   Decoded d;
   int frame_index = 0;
   double last_t = 0.0;
@@ -666,129 +969,6 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
       break;
     }
     last_t = t;
-    const cv::Mat reference =
-        color_mode ? cv::Mat(bgr.size(), CV_8UC3, MedianColor(bgr)) : background;
-    if (reference.size() != bgr.size()) {
-      summary.truncation =
-          "frame " + std::to_string(frame_index) + " differs in size from the background";
-      break;
-    }
-    const cv::Mat fg = Foreground(bgr, reference, options.foreground_threshold);
-    cv::Mat labels;
-    const std::vector<Blob> blobs = FindBlobs(fg, options.min_area_px2, labels);
-
-    // For each vehicle: the blob it is in (-1 none) and the seed for a split.
-    std::vector<int> chosen(n, -1);
-    std::vector<cv::Point2d> seed(n);
-    std::vector<cv::Point2d> predicted(n);
-    for (std::size_t k = 0; k < n; ++k) predicted[k] = predictors[k].At(t);
-    auto gated = [&](std::size_t k, cv::Point2d p) {
-      // After a long gap the prediction means little: re-acquire anywhere.
-      const bool recent = predictors[k].seen && frame_index - predictors[k].frame <= 5;
-      return !recent || cv::norm(p - predicted[k]) <= options.gate_px;
-    };
-
-    std::vector<cv::Mat> markers;
-    std::vector<double> marker_count(n, 0.0);
-    if (color_mode) {
-      cv::Mat hsv;
-      cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
-      // Which silhouette is a vehicle's is decided on the core of its hue
-      // band (half the distance): bright structures of a neighbouring hue (a
-      // yellowish scale bar beside a red marker) must not win on pixel count.
-      // Its region then takes in the whole band.
-      markers = MarkerMasks(hsv, vehicles, options.max_hue_distance_deg);
-      const std::vector<cv::Mat> cores =
-          MarkerMasks(hsv, vehicles, options.max_hue_distance_deg / 2);
-      for (std::size_t k = 0; k < n; ++k) {
-        const cv::Mat& marker = cores[k];
-        std::vector<cv::Point> px;
-        cv::findNonZero(marker, px);
-        std::vector<double> count(blobs.size() + 1, 0.0);
-        std::vector<cv::Point2d> sum(blobs.size() + 1, cv::Point2d(0, 0));
-        for (const cv::Point& p : px) {
-          const int l = labels.at<int>(p);
-          count[l] += 1.0;
-          sum[l] += cv::Point2d(p.x, p.y);
-        }
-        double best = options.min_marker_area_px2 - 0.5;
-        for (std::size_t b = 0; b < blobs.size(); ++b) {
-          const int l = blobs[b].label;
-          if (count[l] <= best) continue;
-          const cv::Point2d marker_centre = sum[l] / count[l];
-          if (!gated(k, marker_centre)) continue;
-          best = count[l];
-          marker_count[k] = count[l];
-          chosen[k] = static_cast<int>(b);
-          seed[k] = marker_centre;
-        }
-      }
-    } else if (!predictors[0].seen) {
-      // Unmarked objects are named in the order found (left to right) at the
-      // first frame that shows exactly that many silhouettes: all of them
-      // apart and nothing else moving (not a cut or a fade).
-      if (blobs.size() == n) {
-        std::vector<int> order(blobs.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(),
-                         [&](int a, int b) { return blobs[a].area > blobs[b].area; });
-        order.resize(n);
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-          return blobs[a].centroid.x < blobs[b].centroid.x ||
-                 (blobs[a].centroid.x == blobs[b].centroid.x &&
-                  blobs[a].centroid.y < blobs[b].centroid.y);
-        });
-        for (std::size_t k = 0; k < n; ++k) chosen[k] = order[k];
-      }
-    } else {
-      // Assignment by distance to the predictions, among the largest blobs.
-      std::vector<int> candidates(blobs.size());
-      std::iota(candidates.begin(), candidates.end(), 0);
-      std::stable_sort(candidates.begin(), candidates.end(),
-                       [&](int a, int b) { return blobs[a].area > blobs[b].area; });
-      if (candidates.size() > 2 * n + 2) candidates.resize(2 * n + 2);
-      std::vector<std::vector<double>> cost(n, std::vector<double>(candidates.size()));
-      for (std::size_t k = 0; k < n; ++k) {
-        for (std::size_t c = 0; c < candidates.size(); ++c) {
-          const cv::Point2d p = blobs[candidates[c]].centroid;
-          const double dist = cv::norm(p - predicted[k]);
-          const bool recent = frame_index - predictors[k].frame <= 5;
-          // A silhouette far from the vehicle's size is something else (a cut,
-          // a title, a hand); twice the size is allowed: a merged pair.
-          const double ratio =
-              predictors[k].area_px2 > 0 ? blobs[candidates[c]].area / predictors[k].area_px2 : 1.0;
-          if (ratio > options.max_area_ratio || ratio < 1.0 / options.max_area_ratio) {
-            cost[k][c] = std::numeric_limits<double>::infinity();
-            continue;
-          }
-          // Lost for a while: any blob is better than none, nearer ones first.
-          cost[k][c] =
-              recent ? (dist <= options.gate_px ? dist : std::numeric_limits<double>::infinity())
-                     : options.gate_px * dist / (dist + options.gate_px);
-        }
-      }
-      const std::vector<int> a = Assign(cost, options.gate_px, candidates.size());
-      for (std::size_t k = 0; k < n; ++k) {
-        if (a[k] >= 0) chosen[k] = candidates[a[k]];
-        seed[k] = predicted[k];
-      }
-      // A vehicle left without a blob whose prediction lies on another
-      // vehicle's blob: the two have merged.
-      for (std::size_t k = 0; k < n; ++k) {
-        if (chosen[k] >= 0) continue;
-        const cv::Point q(cvRound(predicted[k].x), cvRound(predicted[k].y));
-        int hit = -1;
-        if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows &&
-            labels.at<int>(q) > 0) {
-          for (std::size_t b = 0; b < blobs.size(); ++b) {
-            if (blobs[b].label == labels.at<int>(q)) hit = static_cast<int>(b);
-          }
-        }
-        if (hit >= 0 && std::count(chosen.begin(), chosen.end(), hit) > 0) chosen[k] = hit;
-      }
-    }
-
-    // Positions: the blob's centroid, or a share of a merged blob.
     std::vector<TrackPoint> rows(n);
     for (std::size_t k = 0; k < n; ++k) {
       rows[k].t_s = t;
@@ -796,72 +976,122 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
       rows[k].vehicle = static_cast<int>(k);
       rows[k].quality = TrackQuality::kGap;
     }
-    std::map<int, std::vector<std::size_t>> by_blob;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (chosen[k] >= 0) by_blob[chosen[k]].push_back(k);
-    }
-    if (color_mode) {
-      // A few stray pixels of a neighbouring hue on another vehicle's
-      // silhouette are no claim to it: a vehicle shares a silhouette only with
-      // a marker of comparable size (two touching vehicles).
-      for (auto& [b, members] : by_blob) {
-        double strongest = 0.0;
-        for (std::size_t k : members) strongest = std::max(strongest, marker_count[k]);
-        std::vector<std::size_t> kept;
-        for (std::size_t k : members) {
-          if (marker_count[k] >= kMinShareOfStrongestMarker * strongest) {
-            kept.push_back(k);
-          } else {
-            chosen[k] = -1;
+    if (options.mode == TrackMode::kColor) {
+      DetectColor(bgr, vehicles, options, predictors, t, frame_index, rows, summary);
+    } else if (options.mode == TrackMode::kAruco) {
+      aruco.Detect(bgr, vehicles, options, predictors, t, frame_index, rows);
+    } else {
+      const cv::Mat& reference = background;
+      if (reference.size() != bgr.size()) {
+        summary.truncation =
+            "frame " + std::to_string(frame_index) + " differs in size from the background";
+        break;
+      }
+      const cv::Mat fg = Foreground(bgr, reference, options.foreground_threshold);
+      cv::Mat labels;
+      const std::vector<Blob> blobs = FindBlobs(fg, options.min_area_px2, labels);
+
+      // For each vehicle: the blob it is in (-1 none) and the seed for a split.
+      std::vector<int> chosen(n, -1);
+      std::vector<cv::Point2d> seed(n);
+      std::vector<cv::Point2d> predicted(n);
+      for (std::size_t k = 0; k < n; ++k) predicted[k] = predictors[k].At(t);
+
+      if (!predictors[0].seen) {
+        // Unmarked objects are named in the order found (left to right) at the
+        // first frame that shows exactly that many silhouettes: all of them
+        // apart and nothing else moving (not a cut or a fade).
+        if (blobs.size() == n) {
+          std::vector<int> order(blobs.size());
+          std::iota(order.begin(), order.end(), 0);
+          std::stable_sort(order.begin(), order.end(),
+                           [&](int a, int b) { return blobs[a].area > blobs[b].area; });
+          order.resize(n);
+          std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+            return blobs[a].centroid.x < blobs[b].centroid.x ||
+                   (blobs[a].centroid.x == blobs[b].centroid.x &&
+                    blobs[a].centroid.y < blobs[b].centroid.y);
+          });
+          for (std::size_t k = 0; k < n; ++k) chosen[k] = order[k];
+        }
+      } else {
+        // Assignment by distance to the predictions, among the largest blobs.
+        std::vector<int> candidates(blobs.size());
+        std::iota(candidates.begin(), candidates.end(), 0);
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [&](int a, int b) { return blobs[a].area > blobs[b].area; });
+        if (candidates.size() > 2 * n + 2) candidates.resize(2 * n + 2);
+        std::vector<std::vector<double>> cost(n, std::vector<double>(candidates.size()));
+        for (std::size_t k = 0; k < n; ++k) {
+          for (std::size_t c = 0; c < candidates.size(); ++c) {
+            const cv::Point2d p = blobs[candidates[c]].centroid;
+            const double dist = cv::norm(p - predicted[k]);
+            const bool recent = frame_index - predictors[k].frame <= 5;
+            // A silhouette far from the vehicle's size is something else (a cut,
+            // a title, a hand); twice the size is allowed: a merged pair.
+            const double ratio = predictors[k].area_px2 > 0
+                                     ? blobs[candidates[c]].area / predictors[k].area_px2
+                                     : 1.0;
+            if (ratio > options.max_area_ratio || ratio < 1.0 / options.max_area_ratio) {
+              cost[k][c] = std::numeric_limits<double>::infinity();
+              continue;
+            }
+            // Lost for a while: any blob is better than none, nearer ones first.
+            cost[k][c] =
+                recent ? (dist <= options.gate_px ? dist : std::numeric_limits<double>::infinity())
+                       : options.gate_px * dist / (dist + options.gate_px);
           }
         }
-        members.swap(kept);
-      }
-    }
-    for (const auto& [b, members] : by_blob) {
-      const Blob& blob = blobs[b];
-      if (color_mode && members.size() == 1) {
-        // The vehicle: its marker's pixels in the silhouette, grown to take in
-        // the uncoloured rim and pattern, clipped to the silhouette (so a
-        // neighbouring static structure merged into the silhouette stays out).
-        // Touching vehicles are split by k-means below: compression ringing
-        // sprinkles stray marker-coloured pixels over a neighbour, which a
-        // grown region would take in.
-        for (std::size_t k : members) {
-          TrackPoint& r = rows[k];
-          const auto region = MarkerRegion(labels, blob, markers[k], options.marker_grow_px);
-          if (region.area <= 0) continue;
-          r.u_px = region.centroid.x;
-          r.v_px = region.centroid.y;
-          r.area_px2 = region.area;
-          r.quality = members.size() > 1      ? TrackQuality::kMerged
-                      : region.touches_border ? TrackQuality::kBorder
-                                              : TrackQuality::kOk;
-          if (members.size() > 1) ++summary.merged_frames[k];
+        const std::vector<int> a = Assign(cost, options.gate_px, candidates.size());
+        for (std::size_t k = 0; k < n; ++k) {
+          if (a[k] >= 0) chosen[k] = candidates[a[k]];
+          seed[k] = predicted[k];
         }
-        continue;
+        // A vehicle left without a blob whose prediction lies on another
+        // vehicle's blob: the two have merged.
+        for (std::size_t k = 0; k < n; ++k) {
+          if (chosen[k] >= 0) continue;
+          const cv::Point q(cvRound(predicted[k].x), cvRound(predicted[k].y));
+          int hit = -1;
+          if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows &&
+              labels.at<int>(q) > 0) {
+            for (std::size_t b = 0; b < blobs.size(); ++b) {
+              if (blobs[b].label == labels.at<int>(q)) hit = static_cast<int>(b);
+            }
+          }
+          if (hit >= 0 && std::count(chosen.begin(), chosen.end(), hit) > 0) chosen[k] = hit;
+        }
       }
-      if (members.size() == 1) {
-        TrackPoint& r = rows[members[0]];
-        r.u_px = blob.centroid.x;
-        r.v_px = blob.centroid.y;
-        r.area_px2 = blob.area;
-        r.quality = blob.touches_border ? TrackQuality::kBorder : TrackQuality::kOk;
-        continue;
+
+      // Positions: the blob's centroid, or a share of a merged blob.
+      std::map<int, std::vector<std::size_t>> by_blob;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (chosen[k] >= 0) by_blob[chosen[k]].push_back(k);
       }
-      std::vector<cv::Point2d> seeds;
-      for (std::size_t k : members) seeds.push_back(seed[k]);
-      const auto parts = SplitBlob(labels, blob, seeds);
-      for (std::size_t j = 0; j < members.size(); ++j) {
-        TrackPoint& r = rows[members[j]];
-        if (parts[j].second <= 0) continue;  // stays a gap
-        r.u_px = parts[j].first.x;
-        r.v_px = parts[j].first.y;
-        r.area_px2 = parts[j].second;
-        r.quality = TrackQuality::kMerged;
-        ++summary.merged_frames[members[j]];
+      for (const auto& [b, members] : by_blob) {
+        const Blob& blob = blobs[b];
+        if (members.size() == 1) {
+          TrackPoint& r = rows[members[0]];
+          r.u_px = blob.centroid.x;
+          r.v_px = blob.centroid.y;
+          r.area_px2 = blob.area;
+          r.quality = blob.touches_border ? TrackQuality::kBorder : TrackQuality::kOk;
+          continue;
+        }
+        std::vector<cv::Point2d> seeds;
+        for (std::size_t k : members) seeds.push_back(seed[k]);
+        const auto parts = SplitBlob(labels, blob, seeds);
+        for (std::size_t j = 0; j < members.size(); ++j) {
+          TrackPoint& r = rows[members[j]];
+          if (parts[j].second <= 0) continue;  // stays a gap
+          r.u_px = parts[j].first.x;
+          r.v_px = parts[j].first.y;
+          r.area_px2 = parts[j].second;
+          r.quality = TrackQuality::kMerged;
+          ++summary.merged_frames[members[j]];
+        }
       }
-    }
+    }  // motion mode
     for (std::size_t k = 0; k < n; ++k) {
       TrackPoint& r = rows[k];
       if (r.found()) {
@@ -928,9 +1158,12 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
   for (std::size_t k = 0; k < n; ++k) {
     if (summary.found_frames[k] == 0) {
       const std::string how =
-          color_mode ? "no silhouette holding its marker colour " + ColorText(*vehicles[k].color) +
-                           " in any frame"
-                     : "fewer than " + std::to_string(n) + " moving objects in every frame";
+          color_mode
+              ? "no region of its marker colour " + ColorText(*vehicles[k].color) + " in any frame"
+          : options.mode == TrackMode::kAruco
+              ? "no ArUco tag (DICT_4X4_50) with id " + std::to_string(vehicles[k].aruco_id) +
+                    " in any frame"
+              : "fewer than " + std::to_string(n) + " moving objects in every frame";
       throw core::InputError(video_path, 0, "vehicles[" + std::to_string(k) + "]",
                              "vehicle '" + vehicles[k].name + "' was never found in " +
                                  std::to_string(frame_index) + " frames: " + how);
@@ -951,6 +1184,7 @@ void Headings(double min_speed, TrackResult& result) {
   }
   for (auto& [v, pts] : by_vehicle) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (pts[i]->heading_rad) continue;  // a tag's own axis
       const TrackPoint* a = pts[i];
       const TrackPoint* b = pts[i];
       if (i > 0 && pts[i]->frame - pts[i - 1]->frame <= 2) a = pts[i - 1];
@@ -965,28 +1199,62 @@ void Headings(double min_speed, TrackResult& result) {
   }
 }
 
-}  // namespace
-
-void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result) {
+// Positions through `plane_from_image` (pixel, vehicle) -> plane point; a
+// tag's centre and axis from its corners mapped to its plane (the crossing of
+// the mapped diagonals is the tag's centre exactly; the axis points from the
+// rear edge's midpoint to the front edge's).
+void MapPoints(
+    const std::function<std::optional<Point2>(const TrackPoint&, Point2)>& plane_from_image,
+    double min_speed, TrackResult& result) {
   for (TrackPoint& p : result.points) {
     p.floor_m.reset();
     p.heading_rad.reset();
-    if (p.found()) p.floor_m = FloorFromImage(camera, {p.u_px, p.v_px});
+    if (!p.found()) continue;
+    if (!p.marker_corners_px) {
+      p.floor_m = plane_from_image(p, {p.u_px, p.v_px});
+      continue;
+    }
+    cv::Point2d c[4];
+    bool ok = true;
+    for (int i = 0; i < 4; ++i) {
+      const auto q = plane_from_image(p, (*p.marker_corners_px)[static_cast<std::size_t>(i)]);
+      ok = ok && q.has_value();
+      if (q) c[i] = {q->x, q->y};
+    }
+    if (!ok) continue;
+    const cv::Point2d centre = DiagonalsCross(c);
+    const cv::Point2d forward = c[0] + c[1] - c[2] - c[3];
+    p.floor_m = Point2{centre.x, centre.y};
+    p.heading_rad = std::atan2(forward.y, forward.x);
   }
-  Headings(min_speed_for_heading_mps, result);
+  Headings(min_speed, result);
+}
+
+}  // namespace
+
+void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result,
+                      const std::vector<double>& plane_heights_m) {
+  for (const TrackPoint& p : result.points) {
+    CRASHLAB_CHECK(plane_heights_m.empty() ||
+                       (p.vehicle >= 0 && p.vehicle < static_cast<int>(plane_heights_m.size())),
+                   "one plane height per vehicle");
+  }
+  MapPoints(
+      [&](const TrackPoint& p, Point2 px) {
+        const double z = plane_heights_m.empty() ? 0.0 : plane_heights_m[p.vehicle];
+        return PlaneFromImage(camera, px, z);
+      },
+      min_speed_for_heading_mps, result);
 }
 
 void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
                       TrackResult& result) {
-  for (TrackPoint& p : result.points) {
-    p.floor_m.reset();
-    p.heading_rad.reset();
-    if (p.found()) {
-      p.floor_m = project.FloorFromImage(
-          p.frame, {p.u_px + kTrackerPixelOffsetPx, p.v_px + kTrackerPixelOffsetPx});
-    }
-  }
-  Headings(min_speed_for_heading_mps, result);
+  MapPoints(
+      [&](const TrackPoint& p, Point2 px) -> std::optional<Point2> {
+        return project.FloorFromImage(p.frame,
+                                      {px.x + kTrackerPixelOffsetPx, px.y + kTrackerPixelOffsetPx});
+      },
+      min_speed_for_heading_mps, result);
 }
 
 std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result) {

@@ -1,34 +1,59 @@
-// Tracking vehicles in footage: colour markers or motion against the
-// background, identities kept by a constant-velocity predictor per vehicle
-// and an assignment step, merged blobs split, gaps reported, never filled.
+// Tracking vehicles in footage: coloured markers, ArUco tags, or motion
+// against the background; identities kept by a constant-velocity predictor
+// per vehicle (and, in motion mode, an assignment step, merged blobs split);
+// gaps reported, never filled.
 //
 // Pixel tracking (TrackVideo) is separate from geometry (MapTracksToFloor):
-// first image positions, then floor metres through a Camera or a Tracker
-// calibration. Time is the container's presentation timestamp of each frame
-// (read with libavformat; OpenCV's CAP_PROP_POS_MSEC where it agrees), never
-// frame index over a nominal rate.
+// first image positions, then floor metres through a Camera (on the plane of
+// each vehicle's marker) or a Tracker calibration. Time is the container's
+// presentation timestamp of each frame (read with libavformat; OpenCV's
+// CAP_PROP_POS_MSEC where it agrees), never frame index over a nominal rate.
 //
-// Silhouettes: connected regions that differ from the floor, holes filled.
-// The floor is the frame's median colour in colour mode (the floor fills most
-// of an overhead view; a vehicle at rest stays visible) and the clip's median
-// background in motion mode (a vehicle at rest for most of the clip fades
-// into it: use colour mode for those).
+// Colour mode: a vehicle is its marker's own pixels, whatever surrounds them.
+// One design serves a compact cap on a bigger grey robot and a puck that is
+// its colour (with an uncoloured rim, spokes or dot):
+//  - its core pixels: hue within half of max_hue_distance_deg of its named hue
+//    (saturated and bright enough); they decide which region is the vehicle's
+//    (most core pixels, within gate_px of the prediction), so a structure or a
+//    floor of a neighbouring hue (a yellowish scale bar, beige linoleum) never
+//    wins on pixel count;
+//  - its region: pixels of the whole hue band within marker_grow_px of core
+//    pixels (so a floor of a neighbouring hue, farther away, stays out),
+//    closed by marker_grow_px (bridging a puck's uncoloured spokes) and holes
+//    filled (a dot, a pattern);
+//  - its position: the region's centroid (image moments, sub-pixel).
+// No floor model is needed: a tiled floor with dark grout, vignetting and
+// shading from lamps, which break "the floor is the frame's median colour",
+// do not enter. A cap's centroid is its centre, not the robot body's; a
+// puck's coloured disc (rim excluded, which is symmetric) is the puck's. Two
+// markers closer than twice marker_grow_px (as discs of their areas) are
+// flagged "merged"; each keeps its own pixels (two vehicles have different
+// hues), so no split is needed. Named marker colours are relative: each pixel
+// goes to the nearest named hue among the vehicles tracked, so two vehicles
+// need clearly different hues (blue next to cyan splits a bluish-cyan marker;
+// use explicit hsv() ranges).
 //
-// Position of a vehicle (image moments, sub-pixel):
-//  - colour mode: the silhouette holding most of its marker colour; within it,
-//    the marker's pixels grown by marker_grow_px (to take in an uncoloured rim
-//    or pattern) and clipped to the silhouette, so static structures merged
-//    into the silhouette (a scale bar) stay out;
-//  - motion mode: the silhouette assigned to it (minimum total distance to the
-//    predictions, exhaustive over the few vehicles; size-gated);
-//  - touching vehicles (one silhouette claimed by several): the silhouette's
-//    pixels split by k-means seeded with each vehicle's marker centroid
-//    (colour) or predicted position (motion); quality "merged".
-// Named marker colours are relative: each pixel goes to the nearest named hue
-// among the vehicles tracked, so two vehicles need clearly different hues
-// (blue next to cyan splits a bluish-cyan marker; use explicit hsv() ranges).
+// ArUco mode: OpenCV's DICT_4X4_50 tags, corners refined to sub-pixel; the
+// tag's id names the vehicle (no gating, no assignment). Its image position is
+// the crossing of the tag's diagonals (the projective image of its centre);
+// its corners are kept, and MapTracksToFloor maps them to the marker plane,
+// giving the centre and the tag's forward axis ("up" on the printed tag) as
+// the heading: defined at rest, unlike a blob's direction of travel.
+//
+// Motion mode: silhouettes, connected regions that differ from the clip's
+// median background, holes filled (a vehicle at rest for most of the clip
+// fades into it: use a marker for those); each vehicle takes the silhouette
+// assigned to it (minimum total distance to the predictions, exhaustive over
+// the few vehicles; size-gated); touching vehicles (one silhouette claimed by
+// several) split the silhouette's pixels by k-means seeded with the
+// predictions; quality "merged".
+//
+// Speed: in colour and ArUco modes a vehicle with a recent prediction is
+// looked for only in a window of +-search_radius_px around it (the rest of
+// the frame is not processed); otherwise in the whole frame.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -71,29 +96,30 @@ std::optional<ColorRange> ParseMarkerColor(const std::string& text);
 struct VehicleToTrack {
   std::string name;
   std::optional<ColorRange> color;  // colour mode: required
+  int aruco_id = -1;                // ArUco mode: required, 0-49 (DICT_4X4_50), unique
 };
 
-enum class TrackMode { kColor, kMotion };
+enum class TrackMode { kColor, kMotion, kAruco };
 
 struct TrackerOptions {
   TrackMode mode = TrackMode::kColor;
   // Motion mode: how many moving objects to follow (the vehicles' count).
   int count = 2;
-  // A pixel belongs to a silhouette when some channel differs from the floor
-  // (colour mode: the frame's median colour; motion mode: the clip's median
-  // background) by more than this [0-255 grey levels].
+  // Motion mode: a pixel belongs to a silhouette when some channel differs
+  // from the clip's median background by more than this [0-255 grey levels].
   double foreground_threshold = 35.0;
-  // Silhouettes smaller than this are noise [px^2].
+  // Motion mode: silhouettes smaller than this are noise [px^2].
   double min_area_px2 = 40.0;
-  // Colour mode: a silhouette is a vehicle's when it holds at least this many
-  // pixels of the vehicle's colour [px^2].
+  // Colour mode: a region is a vehicle's when it holds at least this many
+  // core pixels of the vehicle's colour [px^2].
   double min_marker_area_px2 = 20.0;
   // Colour mode, named colours: the farthest a pixel's hue may be from its
-  // vehicle's named hue [deg]. Which silhouette is the vehicle's is decided on
+  // vehicle's named hue [deg]. Which region is the vehicle's is decided on
   // the pixels within half of it.
   double max_hue_distance_deg = 60.0;
-  // Colour mode: a vehicle's region is its marker colour grown by this much
-  // (taking in an uncoloured rim or pattern), clipped to the silhouette [px].
+  // Colour mode: a vehicle's region takes in band pixels this close to its
+  // core pixels, and is closed by this radius (bridging an uncoloured pattern
+  // inside the marker) [px].
   double marker_grow_px = 5.0;
   // A detection farther than this from the vehicle's predicted position is
   // not the vehicle [px].
@@ -102,10 +128,17 @@ struct TrackerOptions {
   // than the vehicle's running size is not the vehicle (two touching vehicles
   // make one of twice the size, so keep it above 2) [-].
   double max_area_ratio = 2.6;
+  // Colour and ArUco modes: a vehicle whose prediction is recent (seen in the
+  // last 5 frames) is looked for within this distance of it only, and only
+  // that window of the frame is processed; 0: always the whole frame. Keep it
+  // above gate_px plus a marker's diameter and twice marker_grow_px (a tag
+  // of 45 px, a cap of 40 px in rendered 1280x720 footage) [px].
+  double search_radius_px = 140.0;
   // Motion mode: at most this many frames sampled for the median background.
   int background_samples = 64;
   // Moving slower than this, heading_deg is left empty: a blob's direction of
-  // travel is undefined at rest [m/s].
+  // travel is undefined at rest (a tag's axis is not: ArUco rows always have
+  // one) [m/s].
   double min_speed_for_heading_mps = 0.02;
   // Write the detections drawn on the footage here (empty: none).
   std::string overlay_path;
@@ -116,8 +149,9 @@ struct TrackerOptions {
 
 // How a row was obtained. A gap row has no position.
 enum class TrackQuality { kOk, kBorder, kMerged, kGap, kTruncated };
-// "ok", "border" (silhouette touches the image edge: centroid biased inward),
-// "merged" (split from a merged silhouette), "gap", "truncated".
+// "ok", "border" (region touches the image edge: centroid biased inward),
+// "merged" (split from a merged silhouette; colour mode: touching markers),
+// "gap", "truncated".
 const char* TrackQualityName(TrackQuality quality);
 
 struct TrackPoint {
@@ -126,10 +160,16 @@ struct TrackPoint {
   int vehicle = 0;   // index into the vehicles
   TrackQuality quality = TrackQuality::kOk;
   double u_px = 0.0, v_px = 0.0;  // image position (OpenCV: pixel centres at integers)
-  double area_px2 = 0.0;          // silhouette area
+  double area_px2 = 0.0;          // silhouette, marker region or tag area
+  // ArUco mode: the tag's corners in OpenCV's order (top-left, top-right,
+  // bottom-right, bottom-left of the printed tag: front-left, front-right,
+  // rear-right, rear-left of a vehicle whose tag is "up" forward) [px].
+  std::optional<std::array<Point2, 4>> marker_corners_px;
   // Filled by MapTracksToFloor:
-  std::optional<Point2> floor_m;      // floor position [m]
-  std::optional<double> heading_rad;  // direction of travel, from +x counter-clockwise
+  std::optional<Point2> floor_m;  // floor position [m] (x, y of the marker's centre)
+  // From +x counter-clockwise: the tag's forward axis (ArUco mode), else the
+  // direction of travel.
+  std::optional<double> heading_rad;
 
   bool found() const {
     return quality != TrackQuality::kGap && quality != TrackQuality::kTruncated;
@@ -175,7 +215,9 @@ VideoInfo ProbeVideo(const std::string& video_path);
 // empty) is called after every frame with (frames done, frames expected or -1).
 // Throws core::InputError naming the video for a missing or unreadable file, a
 // file that is not a video, a video without a decodable frame, a colour-mode
-// vehicle without a colour, and a vehicle never found (naming it). A video cut
+// vehicle without a colour (or two with the same), an ArUco-mode vehicle
+// without an id in 0-49 (or two sharing one), and a vehicle never found
+// (naming it). A video cut
 // short is not thrown: the frames up to the failure are tracked, a
 // "truncated" row per vehicle marks the failure, and summary.truncated is set.
 TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
@@ -183,9 +225,18 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
                        const std::function<void(int, int)>& progress = {});
 
 // Floor positions through a camera (or a Tracker calibration, frame by frame),
-// then heading from the direction of travel (central differences over the
-// neighbouring found rows; empty below `min_speed_for_heading_mps`).
-void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result);
+// then heading: a tag's axis where the row has corners (ArUco), else the
+// direction of travel (central differences over the neighbouring found rows;
+// empty below `min_speed_for_heading_mps`).
+//
+// Through a camera, each vehicle's pixels are mapped to the horizontal plane
+// of its marker, z = plane_heights_m[vehicle] (a vehicle's height_m: the top
+// its marker sits on), so x, y are the marker centre's, straight above the
+// vehicle's centre; empty: the floor, z = 0. From a tilted camera the two
+// differ by centimetres. A Tracker calibration is a 2D similarity of its own
+// plane and is used as it is.
+void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result,
+                      const std::vector<double>& plane_heights_m = {});
 void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
                       TrackResult& result);
 
@@ -193,8 +244,8 @@ void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mp
 // per (frame, vehicle), vehicle by name; empty fields where there is no value
 // (gap and truncated rows; heading at rest; x/y of a pixel whose ray misses
 // the floor; t_s of the truncated row, which has no frame). heading_deg is the
-// direction of travel in (-180, 180], not unwrapped. Fixed decimals: t 1 us,
-// x/y 1 um, heading 0.001 deg, u/v 0.001 px.
+// tag's axis (ArUco) or the direction of travel, in (-180, 180], not unwrapped. Fixed decimals: t 1
+// us, x/y 1 um, heading 0.001 deg, u/v 0.001 px.
 std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result);
 
 }  // namespace crashlab::video

@@ -116,6 +116,84 @@ TEST(CameraTest, RayAboveTheHorizonMissesTheFloor) {
   EXPECT_FALSE(FloorFromImage(level, {640, -3000}).has_value());
 }
 
+// Marker plane, closed forms. Straight down from height H over (x0, y0) with
+// focal f: pixel (u, v) meets z at x = x0 + (u - cx) (H - z) / f,
+// y = y0 - (v - cy) (H - z) / f.
+TEST(CameraTest, PlaneFromImageLookingDown) {
+  Camera c;
+  c.width_px = 1280;
+  c.height_px = 720;
+  c.fx_px = c.fy_px = 900.0;
+  c.cx_px = 639.5;
+  c.cy_px = 359.5;
+  const double x0 = 0.2, y0 = -0.4, height = 1.6;
+  c.translation_camera_from_world_m = {-x0, y0, height};  // t = -R C, R = diag(1, -1, -1)
+  for (const double z : {0.0, 0.07, 0.5}) {
+    for (const Point2 px : {Point2{0, 0}, Point2{1279, 719}, Point2{812.25, 133.5}}) {
+      const auto p = PlaneFromImage(c, px, z);
+      ASSERT_TRUE(p.has_value());
+      EXPECT_NEAR(p->x, x0 + (px.x - c.cx_px) * (height - z) / c.fx_px, 1e-12);
+      EXPECT_NEAR(p->y, y0 - (px.y - c.cy_px) * (height - z) / c.fy_px, 1e-12);
+    }
+  }
+  EXPECT_FALSE(PlaneFromImage(c, {640, 360}, height + 0.1).has_value());  // above the camera
+}
+
+// Tilted by theta toward north, from height H south of the origin, looking at
+// it: the principal ray meets the plane z at (0, -z tan(theta)); and a point
+// (x, y, z) projected by the pinhole formula comes back from its pixel.
+TEST(CameraTest, PlaneFromImageTilted) {
+  const double tilt = 35.0 * M_PI / 180.0, height = 1.4;
+  Camera c;
+  c.width_px = 1280;
+  c.height_px = 720;
+  c.fx_px = c.fy_px = 914.0;
+  c.cx_px = 639.5;
+  c.cy_px = 359.5;
+  // Camera axes in the world: x east; z toward the origin; y = z x x.
+  const double centre[3] = {0.0, -height * std::tan(tilt), height};
+  const double zc[3] = {0.0, std::sin(tilt), -std::cos(tilt)};
+  const double xc[3] = {1.0, 0.0, 0.0};
+  const double yc[3] = {0.0, -std::cos(tilt), -std::sin(tilt)};  // z x x
+  for (int j = 0; j < 3; ++j) {
+    c.rotation_camera_from_world[0 + j] = xc[j];
+    c.rotation_camera_from_world[3 + j] = yc[j];
+    c.rotation_camera_from_world[6 + j] = zc[j];
+  }
+  for (int i = 0; i < 3; ++i) {
+    double rc = 0;
+    for (int j = 0; j < 3; ++j) rc += c.rotation_camera_from_world[3 * i + j] * centre[j];
+    c.translation_camera_from_world_m[i] = -rc;
+  }
+  ASSERT_NO_THROW(c.Check());
+  for (const double z : {0.0, 0.07, 0.2}) {
+    const auto p = PlaneFromImage(c, {c.cx_px, c.cy_px}, z);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_NEAR(p->x, 0.0, 1e-12);
+    EXPECT_NEAR(p->y, -z * std::tan(tilt), 1e-12);
+    for (const Point2 w : {Point2{0.3, 0.2}, Point2{-0.5, 0.9}}) {
+      double pc[3];
+      for (int i = 0; i < 3; ++i) {
+        pc[i] = c.translation_camera_from_world_m[i] + c.rotation_camera_from_world[3 * i] * w.x +
+                c.rotation_camera_from_world[3 * i + 1] * w.y +
+                c.rotation_camera_from_world[3 * i + 2] * z;
+      }
+      const Point2 px{c.fx_px * pc[0] / pc[2] + c.cx_px, c.fy_px * pc[1] / pc[2] + c.cy_px};
+      const auto back = PlaneFromImage(c, px, z);
+      ASSERT_TRUE(back.has_value());
+      EXPECT_NEAR(back->x, w.x, 1e-9);
+      EXPECT_NEAR(back->y, w.y, 1e-9);
+      // The floor point of the same pixel is farther from the camera: a
+      // marker 7 cm up, mapped to the floor instead, is off by centimetres.
+      if (z == 0.07) {
+        const auto floor = FloorFromImage(c, px);
+        ASSERT_TRUE(floor.has_value());
+        EXPECT_GT(std::hypot(floor->x - w.x, floor->y - w.y), 0.02);
+      }
+    }
+  }
+}
+
 TEST(CameraTest, YamlRoundTripIsExactAndOpenCvReadsIt) {
   const Camera c = TiltedCamera();
   const std::string yaml = CameraToYaml(c);

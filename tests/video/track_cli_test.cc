@@ -102,6 +102,34 @@ TEST(TrackCliTest, UnknownColourNamesFileAndField) {
       << r.output;
 }
 
+TEST(TrackCliTest, ArucoModeNeedsOneIdPerVehicleNamedInTheFile) {
+  const auto dir = TempDir("track");
+  WriteFile(dir / "camera.yaml", "");
+  WriteFile(dir / "none.yaml",
+            "vehicles:\n  - {name: a, marker: {aruco_id: 1}}\n  - {name: b, marker: {color: "
+            "blue}}\n");
+  const auto none = RunCrashlab("track clip.mp4 --mode aruco --camera " +
+                                (dir / "camera.yaml").string() + " --vehicles " +
+                                (dir / "none.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("none.yaml:3: vehicles[1].marker.aruco_id: vehicle 'b' has no ArUco "
+                             "id"),
+            std::string::npos)
+      << none.output;
+  WriteFile(dir / "twice.yaml",
+            "vehicles:\n  - {name: a, marker: {aruco_id: 4}}\n  - {name: b, marker: {aruco_id: "
+            "4}}\n");
+  const auto twice = RunCrashlab(
+      "track clip.mp4 --mode aruco --camera " + (dir / "camera.yaml").string() + " --vehicles " +
+      (dir / "twice.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(twice.exit_code, 2) << twice.output;
+  EXPECT_NE(twice.output.find("twice.yaml:3: vehicles[1].marker.aruco_id: vehicles 'a' and 'b' "
+                              "share ArUco id 4"),
+            std::string::npos)
+      << twice.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 TEST(TrackCliTest, MissingVideo) {
   CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
@@ -194,10 +222,18 @@ TEST(TrackCliTest, CameraFileCalibration) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 
   // The camera built from the .trk calibration, through camera.yaml, gives the
-  // same floor positions as the .trk itself.
+  // same floor positions as the .trk itself, on the plane the .trk calibrates:
+  // the pucks' tops (height_m 0.07, the default). Through a camera, positions
+  // are mapped to that plane, so the camera is raised by the pucks' height,
+  // seeing the plane z = 0.07 m exactly as the .trk's camera sees z = 0.
   TrkOptions o;
   o.length_unit = "cm";
-  SaveCamera(dir / "trk_camera.yaml", CameraFromTrk(LoadTrk(kPucksTrk.string(), o), 3, 320, 240));
+  Camera trk_camera = CameraFromTrk(LoadTrk(kPucksTrk.string(), o), 3, 320, 240);
+  const double puck_height_m = 0.07;
+  for (int i = 0; i < 3; ++i)  // t' = t - R (0, 0, h): the centre h higher
+    trk_camera.translation_camera_from_world_m[i] -=
+        trk_camera.rotation_camera_from_world[3 * i + 2] * puck_height_m;
+  SaveCamera(dir / "trk_camera.yaml", trk_camera);
   const std::string common =
       Abs(kPucksVideo) + " --vehicles " + (dir / "pucks.yaml").string() + " -q --out ";
   const auto via_camera = RunCrashlab("track " + common + (dir / "cam").string() + " --camera " +

@@ -284,6 +284,22 @@ TEST(TrackerSyntheticTest, SameColourTwiceIsAnError) {
       core::InputError);
 }
 
+TEST(TrackerSyntheticTest, ArucoIdsMustBePresentValidAndUnique) {
+  auto expect_field = [](const std::vector<VehicleToTrack>& v, const std::string& field) {
+    TrackerOptions o;
+    o.mode = TrackMode::kAruco;
+    try {
+      TrackVideo("unused.mp4", v, o);
+      ADD_FAILURE() << "expected InputError for " << field;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  expect_field({{"a", std::nullopt, 1}, {"b", std::nullopt, -1}}, "vehicles[1].marker.aruco_id");
+  expect_field({{"a", std::nullopt, 50}, {"b", std::nullopt, 2}}, "vehicles[0].marker.aruco_id");
+  expect_field({{"a", std::nullopt, 3}, {"b", std::nullopt, 3}}, "vehicles[1].marker.aruco_id");
+}
+
 // ------------------------------------------------------------ bad video files
 
 TEST(TrackerBadInputTest, MissingFile) {

@@ -1,0 +1,155 @@
+// Tracking speed: `crashlab track`'s work (TrackVideo, then MapTracksToFloor
+// through the camera) against decoding alone (cv::VideoCapture reading every
+// frame of the same file, nothing else), on 1280x720 footage the benchmark
+// renders itself: the T-bone filmed straight down, once with colour caps and
+// once with ArUco tags. Prints frames per second of each and the ratios
+// tracking / decoding (target >= 0.8).
+//
+//   build/bench/track_bench [SCENARIO]   (default datasets/scenarios/t-bone.yaml)
+//
+// Wall-clock rates (FFmpeg decodes on its own threads, the same in both;
+// OpenCV's parallel loops are limited to one thread, the two cores of this
+// machine being shared); 5 interleaved repetitions each, ratios of the
+// medians.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/scenario.h"
+#include "sim/simulation.h"
+#include "video/camera.h"
+#include "video/render.h"
+#include "video/tracker.h"
+
+namespace {
+
+namespace video = crashlab::video;
+
+struct Clip {
+  std::string path;
+  std::vector<video::VehicleToTrack> vehicles;
+  video::TrackMode mode;
+};
+std::map<std::string, Clip> g_clips;  // "color", "aruco"
+video::Camera g_camera;
+std::vector<double> g_heights_m;
+
+void BM_DecodeOnly(benchmark::State& state, const std::string& clip) {
+  double frames = 0;
+  for (auto _ : state) {
+    cv::VideoCapture cap(g_clips[clip].path, cv::CAP_FFMPEG);
+    cv::Mat frame;
+    while (cap.read(frame)) {
+      benchmark::DoNotOptimize(frame.data);
+      frames += 1;
+    }
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+}
+
+void BM_Track(benchmark::State& state, const std::string& clip) {
+  const Clip& c = g_clips[clip];
+  video::TrackerOptions options;
+  options.mode = c.mode;
+  double frames = 0;
+  for (auto _ : state) {
+    video::TrackResult r = video::TrackVideo(c.path, c.vehicles, options);
+    video::MapTracksToFloor(g_camera, options.min_speed_for_heading_mps, r, g_heights_m);
+    benchmark::DoNotOptimize(r.points.data());
+    frames += r.summary.frames_read;
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+}
+
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
+      const auto it = r.counters.find("frames_per_s");
+      if (it != r.counters.end()) fps[r.run_name.function_name] = it->second.value;
+    }
+  }
+  std::map<std::string, double> fps;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  char interleave[] = "--benchmark_enable_random_interleaving=true";
+  args.insert(args.begin() + 1, interleave);
+  argc = static_cast<int>(args.size());
+  argv = args.data();
+  benchmark::Initialize(&argc, argv);
+  cv::setNumThreads(1);
+  const std::string path = argc > 1 ? argv[1] : "datasets/scenarios/t-bone.yaml";
+  const crashlab::core::Scenario colour = crashlab::core::LoadScenario(path);
+  crashlab::core::Scenario tagged = colour;
+  for (std::size_t i = 0; i < tagged.vehicles.size(); ++i)
+    tagged.vehicles[i].marker = crashlab::core::MarkerSpec{static_cast<int>(i) + 1, ""};
+  crashlab::core::Scenario fine = colour;
+  fine.output_rate_hz = fine.physics_rate_hz;
+  const auto sim = crashlab::sim::Simulate(fine);
+  crashlab::core::CameraSpec spec;  // 1280x720, 30 fps, straight down
+  g_camera = video::CameraForScene(spec, colour.vehicles, sim.trajectory);
+  for (const auto& v : colour.vehicles) g_heights_m.push_back(v.height_m);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("crashlab_track_bench_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  video::RenderOptions render;
+  render.seed = colour.seed;
+  for (const auto& [name, scenario, mode] :
+       {std::tuple{"color", &colour, video::TrackMode::kColor},
+        std::tuple{"aruco", static_cast<const crashlab::core::Scenario*>(&tagged),
+                   video::TrackMode::kAruco}}) {
+    Clip c;
+    c.path = (dir / (std::string(name) + ".mp4")).string();
+    c.mode = mode;
+    video::RenderFootage(*scenario, sim.trajectory, g_camera, render, c.path);
+    for (const auto& v : scenario->vehicles) {
+      video::VehicleToTrack t;
+      t.name = v.name;
+      t.aruco_id = v.marker.aruco_id;
+      if (!v.marker.color.empty()) t.color = video::ParseMarkerColor(v.marker.color);
+      c.vehicles.push_back(t);
+    }
+    g_clips[name] = c;
+  }
+  for (const std::string clip : {"color", "aruco"}) {
+    for (auto* b :
+         {benchmark::RegisterBenchmark(("BM_DecodeOnly/" + clip).c_str(), BM_DecodeOnly, clip),
+          benchmark::RegisterBenchmark(("BM_Track/" + clip).c_str(), BM_Track, clip)}) {
+      b->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MinTime(1.0)
+          ->Repetitions(5)
+          ->ReportAggregatesOnly(true);
+    }
+  }
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\n%s, 1280x720, %zu frames per clip:\n", colour.name.c_str(),
+              static_cast<std::size_t>(sim.trajectory.size() / colour.vehicles.size() /
+                                       colour.physics_rate_hz * spec.fps) +
+                  1);
+  for (const std::string clip : {"color", "aruco"}) {
+    const double decode = reporter.fps["BM_DecodeOnly/" + clip];
+    const double track = reporter.fps["BM_Track/" + clip];
+    std::printf(
+        "  %-5s: decode only %.0f frames/s, crashlab track %.0f frames/s; ratio %.3f "
+        "(target >= 0.8)\n",
+        clip.c_str(), decode, track, decode > 0 ? track / decode : 0.0);
+  }
+  std::filesystem::remove_all(dir);
+  return 0;
+}
