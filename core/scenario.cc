@@ -304,12 +304,7 @@ bool VehicleSpec::operator==(const VehicleSpec& o) const {
 }
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(source_name, e.mark.line + 1, "", "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = ParseYaml(yaml_text, source_name);
   MapReader top(root, source_name, "");
   Scenario sc;
   sc.name = top.String("name", std::string("scenario"));
@@ -463,12 +458,7 @@ Scenario LoadScenario(const std::string& path) {
 
 std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
   const std::string text = ReadText(path, "vehicles file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = ParseYaml(text, path);
   if (root.IsMap() && root["duration_s"]) return ParseScenario(text, path).vehicles;
   MapReader top(root, path, "");
   top.String("name", std::string());

@@ -7,6 +7,14 @@
 
 namespace crashlab::core {
 
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+}
+
 int NodeLine(const YAML::Node& node) {
   if (!node.IsDefined()) return 0;
   const YAML::Mark mark = node.Mark();

@@ -51,6 +51,10 @@ class MapReader {
   std::set<std::string> known_;
 };
 
+// Parses YAML text. Throws InputError naming `source` and the line for text
+// that is not YAML.
+YAML::Node ParseYaml(const std::string& text, const std::string& source);
+
 // Line (1-based) of a node, 0 if it has none.
 int NodeLine(const YAML::Node& node);
 

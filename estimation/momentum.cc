@@ -20,6 +20,7 @@ namespace {
 
 using core::InputError;
 using core::MapReader;
+using core::ParseYaml;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDegPerRad = 180.0 / kPi;
@@ -104,12 +105,7 @@ MomentumMotion ParseMotion(MapReader& m, bool after) {
 }  // namespace
 
 MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(source_name, e.mark.line + 1, "", "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = ParseYaml(yaml_text, source_name);
   MapReader top(root, source_name, "");
   MomentumProblem problem;
   problem.source = source_name;
