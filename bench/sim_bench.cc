@@ -38,6 +38,7 @@ void BM_Crashlab(benchmark::State& state) {
 // The floor forces of one crashlab run, replayed by the baseline so that Bullet
 // steps exactly the same motion and the same contacts.
 std::vector<std::array<double, 3>> g_floor_forces;
+std::vector<crashlab::core::TrajectorySample> g_start;  // each vehicle's state at t = 0
 
 // The same bodies (boxes of the same size and mass, planar, the same start
 // velocities, the same solver settings), driven by the recorded floor forces,
@@ -80,8 +81,11 @@ void BM_BareBullet(benchmark::State& state) {
       b.setContactProcessingThreshold(0.0);
       b.setRestitution(std::sqrt(g_scenario.collision_restitution));
       b.setFriction(std::sqrt(g_scenario.collision_friction));
-      b.setLinearVelocity(btVector3(v.start.speed_mps * std::cos(v.start.heading_rad),
-                                    v.start.speed_mps * std::sin(v.start.heading_rad), 0));
+      // The start velocities crashlab's run began with (a cruising start's
+      // speed comes from the motors, not from the file).
+      const crashlab::core::TrajectorySample& s0 = g_start[bodies.size() - 1];
+      b.setLinearVelocity(btVector3(s0.vx_mps, s0.vy_mps, 0));
+      b.setAngularVelocity(btVector3(0, 0, s0.omega_radps));
       world.addRigidBody(&b);
     }
     for (long i = 0; i < steps; ++i) {
@@ -130,7 +134,10 @@ int main(int argc, char** argv) {
   g_scenario = crashlab::core::LoadScenario(path);
   crashlab::sim::SimOptions record;
   record.record_floor_forces = true;
-  g_floor_forces = crashlab::sim::Simulate(g_scenario, record).floor_forces;
+  const crashlab::sim::SimResult recorded = crashlab::sim::Simulate(g_scenario, record);
+  g_floor_forces = recorded.floor_forces;
+  g_start.assign(recorded.trajectory.begin(),
+                 recorded.trajectory.begin() + static_cast<long>(g_scenario.vehicles.size()));
   // Medians of 7 interleaved repetitions: the two cores of this machine are shared.
   for (auto* b : {benchmark::RegisterBenchmark("BM_BareBullet", BM_BareBullet),
                   benchmark::RegisterBenchmark("BM_Crashlab", BM_Crashlab)}) {

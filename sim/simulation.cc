@@ -181,7 +181,14 @@ World::World(const core::Scenario& sc)
   gCalculateCombinedRestitutionCallback = &CombinedRestitution;
   gCalculateCombinedFrictionCallback = &CombinedFriction;
 
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools (4096 manifolds and algorithms) are sized for
+  // games; clearing them cost ~3 ms per simulation, as much as simulating a
+  // second, and reconstruction runs hundreds. A few vehicles and walls need
+  // a few dozen; Bullet allocates beyond the pool if ever needed.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  config_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
