@@ -145,14 +145,15 @@ void RunDemo(const DemoArgs& a) {
   if (!scene.result.collisions.empty()) {
     const core::ContactEvent& e = scene.result.collisions.front();
     std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact.t_s, "-");
-    std::printf("%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
-                PlusMinus(rec.impact.restitution, 1.0, 3).c_str(),
-                sim_fit && sim_fit->restitution ? PlusMinus(*sim_fit->restitution, 1.0, 3).c_str()
-                                                : "-");
+    std::printf(
+        "%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
+        PlusMinus(rec.impact.restitution, 1.0, 3).c_str(),
+        sim_fit && sim_fit->restitution ? PlusMinus(*sim_fit->restitution, 1.0, 3).c_str() : "-");
   }
   for (const auto& w : rec.warnings) std::printf("warning (fit): %s\n", w.c_str());
   if (sim_fit) {
-    for (const auto& w : sim_fit->warnings) std::printf("warning (simulation fit): %s\n", w.c_str());
+    for (const auto& w : sim_fit->warnings)
+      std::printf("warning (simulation fit): %s\n", w.c_str());
   }
   std::printf("\nfiles: %s/{render/, tracks.csv, reconstruction.json%s}\n", a.out.c_str(),
               sim_fit ? ", simulation_fit.json" : "");

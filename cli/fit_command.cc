@@ -5,8 +5,8 @@
 
 #include "cli/commands.h"
 #include "cli/fitting.h"
-#include "core/error.h"
 #include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
 

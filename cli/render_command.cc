@@ -70,9 +70,10 @@ void RunRender(const RenderArgs& a) {
   if (a.quiet) return;
   std::printf("%s: %s; %s\n", scenario.name.c_str(), scene.result.summary.BriefReport().c_str(),
               scene.rendered.summary.BriefReport().c_str());
-  std::printf("wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
-              "scenario.resolved.yaml}\n",
-              a.out.c_str());
+  std::printf(
+      "wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
+      "scenario.resolved.yaml}\n",
+      a.out.c_str());
 }
 
 }  // namespace
@@ -103,9 +104,8 @@ RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOpt
   core::WriteFileAtomically(out / "truth.csv", video::TruthCsv(names, scene.rendered.truth));
   core::WriteFileAtomically(out / "trajectory.csv",
                             core::TrajectoryCsv(names, scene.result.trajectory));
-  core::WriteFileAtomically(
-      out / "events.json",
-      core::EventsJson(names, scene.result.collisions, scene.result.wall_contacts));
+  core::WriteFileAtomically(out / "events.json", core::EventsJson(names, scene.result.collisions,
+                                                                  scene.result.wall_contacts));
   core::WriteFileAtomically(out / "scenario.resolved.yaml", core::ScenarioToYaml(scenario));
   return scene;
 }

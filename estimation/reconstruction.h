@@ -35,9 +35,9 @@ struct TracksFile {
 // Reads a tracks CSV. Required columns: t_s, vehicle, x_m, y_m; optional:
 // heading_deg, sigma_m, quality; any others are ignored. Rows with empty x_m
 // or y_m, and rows whose quality is "merged" (a tracker's split of touching
-// blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError naming the file, line and column
-// for a missing column, a field that is not a number (NaN and inf included),
-// a wrong number of fields, or time not increasing for a vehicle.
+// blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError
+// naming the file, line and column for a missing column, a field that is not a number (NaN and inf
+// included), a wrong number of fields, or time not increasing for a vehicle.
 TracksFile ParseTracksCsv(const std::string& text, const std::string& source);
 TracksFile LoadTracksCsv(const std::string& path);
 
