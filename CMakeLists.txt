@@ -25,6 +25,10 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d a
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
+# presentation timestamps (video/container_time.h).
+pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+find_package(Threads REQUIRED)
 if(CRASHLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

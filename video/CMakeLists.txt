@@ -5,18 +5,15 @@ add_library(crashlab_video
   camera.cc
   container_time.cc
   markers.cc
+  morphology.cc
   render.cc
   tracker.cc
   trk.cc
   xml_lite.cc
 )
 add_library(crashlab::video ALIAS crashlab_video)
-# libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
-# presentation timestamps; see container_time.h. TODO(lead): move this lookup
-# to the dependency block of the top-level CMakeLists.txt.
-pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video
   PUBLIC crashlab::core
-  PRIVATE PkgConfig::LIBAVFORMAT opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
+  PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
           crashlab_build_flags)

@@ -1,21 +1,28 @@
 #include "video/tracker.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
+#include <thread>
 
 #include "core/error.h"
 #include "video/container_time.h"
+#include "video/morphology.h"
 #include "video/trk.h"
 
 namespace crashlab::video {
@@ -85,49 +92,56 @@ double HueDistance(double a, double b) {
   return std::min(d, 360.0 - d);
 }
 
-// Colour masks for all vehicles at once: explicit ranges literally, named
-// colours by the nearest named hue among the vehicles (a lookup table over
-// OpenCV's 180 hue values).
-std::vector<cv::Mat> MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles,
-                                 double max_hue_distance_deg, int only = -1,
-                                 std::optional<double> floor_hue_deg = std::nullopt) {
-  std::vector<cv::Mat> masks(vehicles.size());
-  cv::Mat owner_lut(1, 256, CV_8U, cv::Scalar(255));
-  bool any_named = false;
+// Vehicle k's marker pixels in an HSV image, in one pass: `band`, hue within
+// max_hue_distance_deg of its named hue, and `core`, within half of it; both
+// saturated and bright enough. Each hue goes to the nearest named hue among
+// the vehicles (a coloured floor competes like one more and wins a tie).
+// An explicit hsv() range: band and core are the range.
+void MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles, std::size_t k,
+                 double max_hue_distance_deg, std::optional<double> floor_hue_deg, cv::Mat& band,
+                 cv::Mat& core) {
+  const ColorRange& c = *vehicles[k].color;
+  if (!c.hue_center_deg) {
+    band = ColorMask(hsv, c);
+    core = band;
+    return;
+  }
+  // Per OpenCV hue (0-179): 1 in the band, 2 also in the core.
+  std::array<uchar, 256> lut{};
   for (int h = 0; h < 180; ++h) {
-    double best = max_hue_distance_deg;
-    for (std::size_t k = 0; k < vehicles.size(); ++k) {
-      const auto& c = *vehicles[k].color;
-      if (!c.hue_center_deg) continue;
-      any_named = true;
-      const double d = HueDistance(2.0 * h, *c.hue_center_deg);
-      if (d <= best) {
-        best = d;
-        owner_lut.at<uchar>(h) = static_cast<uchar>(k);
+    for (const double limit : {max_hue_distance_deg, max_hue_distance_deg / 2}) {
+      double best = limit;
+      std::size_t owner = vehicles.size();
+      for (std::size_t j = 0; j < vehicles.size(); ++j) {
+        const auto& cj = *vehicles[j].color;
+        if (!cj.hue_center_deg) continue;
+        const double d = HueDistance(2.0 * h, *cj.hue_center_deg);
+        if (d <= best) {
+          best = d;
+          owner = j;
+        }
       }
+      if (floor_hue_deg && HueDistance(2.0 * h, *floor_hue_deg) <= best) owner = vehicles.size();
+      if (owner == k) ++lut[static_cast<std::size_t>(h)];
     }
-    // A coloured floor competes like one more named hue (and wins a tie).
-    if (floor_hue_deg && HueDistance(2.0 * h, *floor_hue_deg) <= best) owner_lut.at<uchar>(h) = 255;
   }
-  cv::Mat owner;
-  if (any_named) {
-    cv::Mat hue;
-    cv::extractChannel(hsv, hue, 0);
-    cv::LUT(hue, owner_lut, owner);
-  }
-  for (std::size_t k = 0; k < vehicles.size(); ++k) {
-    if (only >= 0 && static_cast<int>(k) != only) continue;
-    const ColorRange& c = *vehicles[k].color;
-    if (!c.hue_center_deg) {
-      masks[k] = ColorMask(hsv, c);
-      continue;
+  const int s0 = cv::saturate_cast<uchar>(c.saturation_min * 255.0);
+  const int s1 = cv::saturate_cast<uchar>(c.saturation_max * 255.0);
+  const int v0 = cv::saturate_cast<uchar>(c.value_min * 255.0);
+  const int v1 = cv::saturate_cast<uchar>(c.value_max * 255.0);
+  band.create(hsv.size(), CV_8U);
+  core.create(hsv.size(), CV_8U);
+  for (int y = 0; y < hsv.rows; ++y) {
+    const uchar* p = hsv.ptr<uchar>(y);
+    uchar* b = band.ptr<uchar>(y);
+    uchar* q = core.ptr<uchar>(y);
+    for (int x = 0; x < hsv.cols; ++x, p += 3) {
+      const bool sv = p[1] >= s0 && p[1] <= s1 && p[2] >= v0 && p[2] <= v1;
+      const uchar l = sv ? lut[p[0]] : 0;
+      b[x] = l != 0 ? 255 : 0;
+      q[x] = l == 2 ? 255 : 0;
     }
-    cv::Mat sv;
-    cv::inRange(hsv, cv::Scalar(0, c.saturation_min * 255.0, c.value_min * 255.0),
-                cv::Scalar(180, c.saturation_max * 255.0, c.value_max * 255.0), sv);
-    masks[k] = (owner == static_cast<int>(k)) & sv;
   }
-  return masks;
 }
 
 // --------------------------------------------------------------- silhouettes
@@ -298,16 +312,39 @@ bool Recent(const Predictor& p, int frame_index) {
   return p.seen && frame_index - p.frame <= kRecentFrames;
 }
 
-// Where vehicle `p` is looked for: a square of +-radius_px around its
-// prediction while that is recent, the whole frame otherwise.
-cv::Rect SearchWindow(const Predictor& p, double t, int frame_index, double radius_px,
-                      cv::Size size) {
+// Where vehicle `p` is looked for, in turn, while its prediction is recent:
+// a window just big enough for its marker (from its running area), `pad_px`
+// around it and how far it may have strayed from the prediction (its motion
+// since it was seen, at least kStrayPx); then, if it is not found there whole,
+// the square of +-search_radius_px. Otherwise, the whole frame.
+constexpr double kStrayPx = 16.0;
+
+std::vector<cv::Rect> SearchWindows(const Predictor& p, double t, int frame_index,
+                                    double search_radius_px, double pad_px, cv::Size size) {
   const cv::Rect all(cv::Point(0, 0), size);
-  if (radius_px <= 0 || !Recent(p, frame_index)) return all;
+  if (search_radius_px <= 0 || !Recent(p, frame_index)) return {all};
   const cv::Point2d c = p.At(t);
-  const int r = static_cast<int>(std::ceil(radius_px));
-  const cv::Rect window = cv::Rect(cvFloor(c.x) - r, cvFloor(c.y) - r, 2 * r + 2, 2 * r + 2) & all;
-  return window.area() > 0 ? window : all;
+  auto square = [&](double radius_px) {
+    const int r = static_cast<int>(std::ceil(radius_px));
+    return cv::Rect(cvFloor(c.x) - r, cvFloor(c.y) - r, 2 * r + 2, 2 * r + 2) & all;
+  };
+  const double stray = std::max(kStrayPx, cv::norm(p.velocity_px_per_s) * (t - p.t_s));
+  const double small = 0.75 * std::sqrt(p.area_px2) + pad_px + stray;
+  std::vector<cv::Rect> windows;
+  if (small < search_radius_px && square(small).area() > 0) windows.push_back(square(small));
+  if (square(search_radius_px).area() > 0) windows.push_back(square(search_radius_px));
+  if (windows.empty()) windows.push_back(all);
+  return windows;
+}
+
+// Whether `box` (in the frame), grown by `margin_px`, lies within `window`
+// wherever it lies within the frame: then what was found in the window is
+// what the whole frame would give.
+bool Inside(cv::Rect box, int margin_px, cv::Rect window, cv::Size frame) {
+  const cv::Rect grown =
+      (box - cv::Point(margin_px, margin_px) + cv::Size(2 * margin_px, 2 * margin_px)) &
+      cv::Rect(cv::Point(0, 0), frame);
+  return (grown & window) == grown;
 }
 
 // --------------------------------------------------------------- colour mode
@@ -321,6 +358,10 @@ struct FloorLook {
   cv::Scalar median_bgr;
   std::optional<double> hue_deg;
 };
+
+// The floor changes slowly (lighting, a shadow): looked at again every
+// kFloorLookFrames frames.
+constexpr int kFloorLookFrames = 15;
 
 FloorLook LookAtFloor(const cv::Mat& bgr) {
   // Histograms (B, G, R, S, V and hue of the saturated pixels) of every 8th
@@ -365,69 +406,167 @@ FloorLook LookAtFloor(const cv::Mat& bgr) {
   return look;
 }
 
-// Colour mode, one frame: each vehicle's marker region (see tracker.h).
-void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
-                 const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
-                 int frame_index, std::vector<TrackPoint>& rows, TrackSummary& summary) {
-  const std::size_t n = vehicles.size();
-  const FloorLook floor = LookAtFloor(bgr);
-  const std::optional<double>& floor_hue_deg = floor.hue_deg;
+// Colour mode, vehicle k's marker region within `win` (see tracker.h). False
+// if there is none; `whole` tells whether the region and everything it
+// depends on (pixels within 3 g of it) lie within the window, so that the
+// whole frame would give the same region.
+struct MarkerRegion {
+  cv::Point2d centre_px;
+  double area_px2 = 0.0;
+  cv::Mat filled;  // the region, holes filled, over `box`
+  cv::Rect box;    // in the frame
+  bool whole = false;
+};
+
+// Groups of core pixels that may end up in one region: a region's pixels lie
+// within g of core pixels (band near core) and closing bridges gaps of up to
+// 2 g, so core pixels farther apart than 4 g never share a region. Cells of
+// 4 g + 2 px: two core pixels in cells that do not touch are farther apart
+// than that, so clusters of touching occupied cells hold whole regions.
+struct CoreCluster {
+  cv::Rect box;  // of its core pixels
+  int pixels = 0;
+};
+
+struct CoreClusters {
+  int cell = 1, cols = 1;
+  std::vector<int> owner;  // cluster of each cell (row-major), -1 none
+  std::vector<CoreCluster> clusters;
+
+  int OwnerOf(int x, int y) const {
+    return owner[static_cast<std::size_t>((y / cell) * cols + x / cell)];
+  }
+};
+
+CoreClusters ClusterCore(const cv::Mat& core, int g) {
+  CoreClusters out;
+  if (g <= 0) {  // no growth, no closing: a region is any band component
+    out.cell = std::max(core.cols, core.rows) + 1;
+    out.owner = {0};
+    out.clusters = {{cv::boundingRect(core), cv::countNonZero(core)}};
+    return out;
+  }
+  const int cell = out.cell = 4 * g + 2;
+  const int cols = out.cols = (core.cols + cell - 1) / cell;
+  const int rows = (core.rows + cell - 1) / cell;
+  std::vector<CoreCluster> cells(static_cast<std::size_t>(cols * rows));
+  std::vector<int> x0(cells.size(), INT32_MAX), y0(cells.size(), INT32_MAX), x1(cells.size(), -1),
+      y1(cells.size(), -1);
+  for (int y = 0; y < core.rows; ++y) {
+    const uchar* c = core.ptr<uchar>(y);
+    const std::size_t row = static_cast<std::size_t>((y / cell) * cols);
+    for (int x = 0; x < core.cols; ++x) {
+      if (c[x] == 0) continue;
+      const std::size_t i = row + static_cast<std::size_t>(x / cell);
+      ++cells[i].pixels;
+      x0[i] = std::min(x0[i], x);
+      x1[i] = std::max(x1[i], x);
+      y0[i] = std::min(y0[i], y);
+      y1[i] = std::max(y1[i], y);
+    }
+  }
+  out.owner.assign(cells.size(), -1);
+  std::vector<bool> done(cells.size(), false);
+  std::vector<int> stack;
+  for (std::size_t start = 0; start < cells.size(); ++start) {
+    if (done[start] || cells[start].pixels == 0) continue;
+    CoreCluster cluster;
+    int bx0 = INT32_MAX, by0 = INT32_MAX, bx1 = -1, by1 = -1;
+    stack.assign(1, static_cast<int>(start));
+    done[start] = true;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      const std::size_t u = static_cast<std::size_t>(i);
+      out.owner[u] = static_cast<int>(out.clusters.size());
+      cluster.pixels += cells[u].pixels;
+      bx0 = std::min(bx0, x0[u]);
+      by0 = std::min(by0, y0[u]);
+      bx1 = std::max(bx1, x1[u]);
+      by1 = std::max(by1, y1[u]);
+      const int cx = i % cols, cy = i / cols;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = cx + dx, ny = cy + dy;
+          if (nx < 0 || ny < 0 || nx >= cols || ny >= rows) continue;
+          const std::size_t j = static_cast<std::size_t>(ny * cols + nx);
+          if (done[j] || cells[j].pixels == 0) continue;
+          done[j] = true;
+          stack.push_back(static_cast<int>(j));
+        }
+      }
+    }
+    cluster.box = cv::Rect(cv::Point(bx0, by0), cv::Point(bx1 + 1, by1 + 1));
+    out.clusters.push_back(cluster);
+  }
+  return out;
+}
+
+bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<VehicleToTrack>& vehicles,
+                      std::size_t k, const TrackerOptions& options,
+                      std::optional<double> floor_hue_deg, const DiscMorphology& disc, bool recent,
+                      cv::Point2d predicted, MarkerRegion& out) {
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
-  const cv::Mat disc =
-      g > 0 ? cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * g + 1, 2 * g + 1}) : cv::Mat();
-  std::vector<cv::Mat> regions(n);  // filled marker regions, in region_boxes
-  std::vector<cv::Rect> region_boxes(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const cv::Rect win =
-        SearchWindow(predictors[k], t, frame_index, options.search_radius_px, bgr.size());
-    cv::Mat hsv;
-    cv::cvtColor(bgr(win), hsv, cv::COLOR_BGR2HSV);
-    const int only = static_cast<int>(k);
-    // The core of the hue band (half the distance) decides which region is
-    // the vehicle's: bright structures of a neighbouring hue (a yellowish
-    // scale bar beside a red marker, a beige floor) must not win on pixel
-    // count. The region then takes in the whole band, but only near core
-    // pixels, so a floor of a neighbouring hue never joins it.
-    const cv::Mat band_win =
-        MarkerMasks(hsv, vehicles, options.max_hue_distance_deg, only, floor_hue_deg)[k];
-    const cv::Mat core_win =
-        MarkerMasks(hsv, vehicles, options.max_hue_distance_deg / 2, only, floor_hue_deg)[k];
-    // Everything below depends only on pixels within 3 g of core pixels (the
-    // region lies within 2 g of them after closing): the rest of the window
-    // is left out, with identical results.
-    const cv::Rect core_box = cv::boundingRect(core_win);
-    if (core_box.area() == 0) continue;
-    const cv::Rect sub = (core_box - cv::Point(3 * g, 3 * g) + cv::Size(6 * g, 6 * g)) &
+  cv::Mat hsv, band_win, core_win;
+  cv::cvtColor(bgr(win), hsv, cv::COLOR_BGR2HSV);
+  // The core of the hue band (half the distance) decides which region is
+  // the vehicle's: bright structures of a neighbouring hue (a yellowish
+  // scale bar beside a red marker, a beige floor) must not win on pixel
+  // count. The region then takes in the whole band, but only near core
+  // pixels, so a floor of a neighbouring hue never joins it.
+  MarkerMasks(hsv, vehicles, k, options.max_hue_distance_deg, floor_hue_deg, band_win, core_win);
+  // The chosen region: most core pixels (at least min_marker_area_px2),
+  // within the gate of a recent prediction.
+  double best = options.min_marker_area_px2 - 0.5;
+  cv::Mat region;       // the chosen region's pixels, over region_box
+  cv::Rect region_box;  // in the window
+  // Each cluster of core pixels (see CoreCluster) on its own, over its box
+  // grown by 3 g (everything a region depends on): the rest of the window,
+  // stray pixels of the colour in particular, is left out, with identical
+  // results. A cluster with fewer core pixels than the best so far cannot
+  // hold a better region. Only the cluster's own core pixels count (another
+  // cluster's may reach into the box, and form regions of their own there).
+  const CoreClusters clusters = ClusterCore(core_win, g);
+  for (std::size_t a = 0; a < clusters.clusters.size(); ++a) {
+    const CoreCluster& cluster = clusters.clusters[a];
+    if (cluster.pixels <= best) continue;
+    const cv::Rect sub = (cluster.box - cv::Point(3 * g, 3 * g) + cv::Size(6 * g, 6 * g)) &
                          cv::Rect(cv::Point(0, 0), core_win.size());
     const cv::Mat core = core_win(sub), band = band_win(sub);
     const cv::Point origin = win.tl() + sub.tl();  // of `sub` in the frame
     cv::Mat marker;
     if (g > 0) {
       cv::Mat near_core;
-      cv::dilate(core, near_core, disc);
+      disc.Dilate(core, near_core);
       marker = band & near_core;
       // Bridges an uncoloured pattern (a puck's spokes) inside the marker.
-      cv::morphologyEx(marker, marker, cv::MORPH_CLOSE, disc);
+      disc.Close(marker, marker);
     } else {
       marker = band;
     }
-    cv::Mat labels, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(marker, labels, stats, centroids, 8, CV_32S);
-    std::vector<double> core_count(static_cast<std::size_t>(count), 0.0);
-    std::vector<cv::Point2d> core_sum(static_cast<std::size_t>(count), cv::Point2d(0, 0));
+    // Labels, and per label its core pixels (count, sum) and bounding box.
+    cv::Mat labels;
+    const int count = cv::connectedComponents(marker, labels, 8, CV_32S);
+    const std::size_t nl = static_cast<std::size_t>(count);
+    std::vector<double> core_count(nl, 0.0);
+    std::vector<cv::Point2d> core_sum(nl, cv::Point2d(0, 0));
+    std::vector<int> lx0(nl, INT32_MAX), ly0(nl, INT32_MAX), lx1(nl, -1), ly1(nl, -1);
     for (int y = 0; y < core.rows; ++y) {
       const uchar* c = core.ptr<uchar>(y);
       const int* l = labels.ptr<int>(y);
       for (int x = 0; x < core.cols; ++x) {
-        if (c[x] == 0 || l[x] == 0) continue;
-        core_count[static_cast<std::size_t>(l[x])] += 1.0;
-        core_sum[static_cast<std::size_t>(l[x])] += cv::Point2d(x, y);
+        if (l[x] == 0) continue;
+        const std::size_t li = static_cast<std::size_t>(l[x]);
+        lx0[li] = std::min(lx0[li], x);
+        lx1[li] = std::max(lx1[li], x);
+        ly0[li] = std::min(ly0[li], y);
+        ly1[li] = std::max(ly1[li], y);
+        if (c[x] == 0 || clusters.OwnerOf(x + sub.x, y + sub.y) != static_cast<int>(a)) continue;
+        core_count[li] += 1.0;
+        core_sum[li] += cv::Point2d(x, y);
       }
     }
-    const bool recent = Recent(predictors[k], frame_index);
-    const cv::Point2d predicted = predictors[k].At(t);
     int chosen = 0;
-    double best = options.min_marker_area_px2 - 0.5;
     for (int l = 1; l < count; ++l) {
       const double c = core_count[static_cast<std::size_t>(l)];
       if (c <= best) continue;
@@ -438,24 +577,61 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
       chosen = l;
     }
     if (chosen == 0) continue;
-    // The chosen region, holes (a pattern, a dot) filled.
-    const cv::Rect box(
-        stats.at<int>(chosen, cv::CC_STAT_LEFT), stats.at<int>(chosen, cv::CC_STAT_TOP),
-        stats.at<int>(chosen, cv::CC_STAT_WIDTH), stats.at<int>(chosen, cv::CC_STAT_HEIGHT));
-    const cv::Mat region = labels(box) == chosen;
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(region.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    cv::Mat filled = cv::Mat::zeros(region.size(), CV_8U);
-    cv::drawContours(filled, contours, -1, cv::Scalar(255), cv::FILLED);
-    const cv::Moments m = cv::moments(filled, true);
-    if (m.m00 <= 0) continue;
+    const std::size_t ci = static_cast<std::size_t>(chosen);
+    const cv::Rect box(cv::Point(lx0[ci], ly0[ci]), cv::Point(lx1[ci] + 1, ly1[ci] + 1));
+    region = labels(box) == chosen;
+    region_box = box + sub.tl();
+  }
+  if (region.empty()) return false;
+  // The chosen region, holes (a pattern, a dot) filled.
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  out.filled = cv::Mat::zeros(region.size(), CV_8U);
+  cv::drawContours(out.filled, contours, -1, cv::Scalar(255), cv::FILLED);
+  const cv::Moments m = cv::moments(out.filled, true);
+  if (m.m00 <= 0) return false;
+  out.box = region_box + win.tl();
+  out.centre_px = cv::Point2d(out.box.x + m.m10 / m.m00, out.box.y + m.m01 / m.m00);
+  out.area_px2 = m.m00;
+  out.whole = Inside(out.box, 3 * g, win, bgr.size());
+  return true;
+}
+
+// Colour mode, one frame: each vehicle's marker region, in the first of its
+// search windows that holds it whole.
+void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
+                 const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
+                 int frame_index, const FloorLook& floor, std::vector<TrackPoint>& rows,
+                 TrackSummary& summary) {
+  const std::size_t n = vehicles.size();
+  const int g = static_cast<int>(std::ceil(options.marker_grow_px));
+  const DiscMorphology disc(g);
+  std::vector<cv::Mat> regions(n);  // filled marker regions, in region_boxes
+  std::vector<cv::Rect> region_boxes(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool recent = Recent(predictors[k], frame_index);
+    const cv::Point2d predicted = predictors[k].At(t);
+    MarkerRegion found;
+    bool any = false;
+    for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
+                                             options.search_radius_px, 3 * g, bgr.size())) {
+      MarkerRegion m;
+      if (!FindMarkerRegion(bgr, win, vehicles, k, options, floor.hue_deg, disc, recent, predicted,
+                            m)) {
+        continue;
+      }
+      found = std::move(m);
+      any = true;
+      if (found.whole) break;
+    }
+    if (!any) continue;
     TrackPoint& r = rows[k];
-    r.u_px = origin.x + box.x + m.m10 / m.m00;
-    r.v_px = origin.y + box.y + m.m01 / m.m00;
-    r.area_px2 = m.m00;
-    const cv::Rect in_frame = box + origin;
-    regions[k] = filled;
-    region_boxes[k] = in_frame;
+    r.u_px = found.centre_px.x;
+    r.v_px = found.centre_px.y;
+    r.area_px2 = found.area_px2;
+    regions[k] = found.filled;
+    region_boxes[k] = found.box;
+    const cv::Rect& in_frame = found.box;
     const bool border = in_frame.x == 0 || in_frame.y == 0 ||
                         in_frame.x + in_frame.width == bgr.cols ||
                         in_frame.y + in_frame.height == bgr.rows;
@@ -492,7 +668,7 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
     regions[k].copyTo(
         grown(cv::Rect(region_boxes[k].tl() - grown_box.tl(), region_boxes[k].size())));
     cv::Mat dilated, diff;
-    cv::dilate(grown, dilated, disc);
+    disc.Dilate(grown, dilated);
     cv::absdiff(bgr(grown_box), floor.median_bgr, diff);
     cv::Mat max_diff;
     cv::extractChannel(diff, max_diff, 0);
@@ -525,13 +701,16 @@ class ArucoDetector {
  public:
   ArucoDetector()
       : dictionary_(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50)),
-        params_(cv::aruco::DetectorParameters::create()) {
+        params_(cv::aruco::DetectorParameters::create()),
+        sized_params_(cv::aruco::DetectorParameters::create()) {
     params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+    sized_params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   }
 
-  // One frame: each vehicle's tag, looked for in its search window while its
-  // prediction is recent, else (or when not there) in the whole frame. The
-  // tag's id names the vehicle, so no gate applies.
+  // One frame: each vehicle's tag, looked for in its search windows while its
+  // prediction is recent (the first that holds it with kTagMarginPx to
+  // spare), else (or when not there) in the whole frame. The tag's id names
+  // the vehicle, so no gate applies.
   void Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
               const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
               int frame_index, std::vector<TrackPoint>& rows) {
@@ -539,29 +718,65 @@ class ArucoDetector {
     const cv::Rect all(cv::Point(0, 0), bgr.size());
     std::vector<bool> found(n, false);
     for (std::size_t k = 0; k < n; ++k) {
-      const cv::Rect win =
-          SearchWindow(predictors[k], t, frame_index, options.search_radius_px, bgr.size());
-      if (win == all) continue;
-      found[k] = Take(Find(bgr, win), vehicles, k, predictors[k].At(t), rows[k], bgr.size());
+      for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
+                                               options.search_radius_px, kTagPadPx, bgr.size())) {
+        if (win == all) break;
+        const std::vector<Tag> tags = Find(bgr, win, std::sqrt(predictors[k].area_px2));
+        const Tag* tag = Take(tags, vehicles, k, predictors[k].At(t));
+        if (tag == nullptr) continue;
+        Store(*tag, bgr.size(), rows[k]);
+        found[k] = true;
+        if (Inside(tag->Box(), kTagMarginPx, win, bgr.size())) break;
+      }
     }
     if (std::find(found.begin(), found.end(), false) == found.end()) return;
     const std::vector<Tag> tags = Find(bgr, all);
     for (std::size_t k = 0; k < n; ++k) {
-      if (!found[k]) Take(tags, vehicles, k, predictors[k].At(t), rows[k], bgr.size());
+      if (found[k]) continue;
+      if (const Tag* tag = Take(tags, vehicles, k, predictors[k].At(t)))
+        Store(*tag, bgr.size(), rows[k]);
     }
   }
 
  private:
+  // Room around a tag for the adaptive threshold and the corner refinement.
+  static constexpr double kTagPadPx = 16.0;
+  static constexpr int kTagMarginPx = 8;
+
   struct Tag {
     int id;
     cv::Point2d corners[4];
+    cv::Rect Box() const {
+      double x0 = corners[0].x, x1 = x0, y0 = corners[0].y, y1 = y0;
+      for (const cv::Point2d& c : corners) {
+        x0 = std::min(x0, c.x);
+        x1 = std::max(x1, c.x);
+        y0 = std::min(y0, c.y);
+        y1 = std::max(y1, c.y);
+      }
+      return cv::Rect(cv::Point(cvFloor(x0), cvFloor(y0)),
+                      cv::Point(cvCeil(x1) + 1, cvCeil(y1) + 1));
+    }
   };
 
-  std::vector<Tag> Find(const cv::Mat& bgr, cv::Rect win) {
+  // The tags in `win`. With the side of the tag looked for (from its last
+  // area; 0: unknown), one adaptive threshold of a third of it and only
+  // outlines of about its perimeter, instead of OpenCV's three thresholds for
+  // tags of any size.
+  std::vector<Tag> Find(const cv::Mat& bgr, cv::Rect win, double expected_side_px = 0.0) {
     cv::cvtColor(bgr(win), gray_, cv::COLOR_BGR2GRAY);
     std::vector<std::vector<cv::Point2f>> corners, rejected;
     std::vector<int> ids;
-    cv::aruco::detectMarkers(gray_, dictionary_, corners, ids, params_, rejected);
+    cv::Ptr<cv::aruco::DetectorParameters> params = params_;
+    if (expected_side_px > 0.0) {
+      params = sized_params_;
+      const int w = 2 * std::clamp(static_cast<int>(expected_side_px / 6.0), 1, 11) + 1;
+      params->adaptiveThreshWinSizeMin = params->adaptiveThreshWinSizeMax = w;
+      const double size = std::max(win.width, win.height);
+      params->minMarkerPerimeterRate = 0.5 * 4.0 * expected_side_px / size;
+      params->maxMarkerPerimeterRate = 2.0 * 4.0 * expected_side_px / size;
+    }
+    cv::aruco::detectMarkers(gray_, dictionary_, corners, ids, params, rejected);
     std::vector<Tag> tags(ids.size());
     for (std::size_t i = 0; i < ids.size(); ++i) {
       tags[i].id = ids[i];
@@ -574,8 +789,8 @@ class ArucoDetector {
   }
 
   // The tag of vehicle k (nearest the prediction should an id appear twice).
-  static bool Take(const std::vector<Tag>& tags, const std::vector<VehicleToTrack>& vehicles,
-                   std::size_t k, cv::Point2d predicted, TrackPoint& r, cv::Size size) {
+  static const Tag* Take(const std::vector<Tag>& tags, const std::vector<VehicleToTrack>& vehicles,
+                         std::size_t k, cv::Point2d predicted) {
     const Tag* best = nullptr;
     double best_d = std::numeric_limits<double>::infinity();
     for (const Tag& tag : tags) {
@@ -586,15 +801,18 @@ class ArucoDetector {
         best = &tag;
       }
     }
-    if (best == nullptr) return false;
-    const cv::Point2d c = DiagonalsCross(best->corners);
+    return best;
+  }
+
+  static void Store(const Tag& tag, cv::Size size, TrackPoint& r) {
+    const cv::Point2d c = DiagonalsCross(tag.corners);
     r.u_px = c.x;
     r.v_px = c.y;
     std::array<Point2, 4> corners;
     std::vector<cv::Point2f> quad;
     bool border = false;
     for (int i = 0; i < 4; ++i) {
-      const cv::Point2d& p = best->corners[i];
+      const cv::Point2d& p = tag.corners[i];
       corners[static_cast<std::size_t>(i)] = {p.x, p.y};
       quad.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
       border = border || p.x < 1 || p.y < 1 || p.x > size.width - 2 || p.y > size.height - 2;
@@ -602,11 +820,10 @@ class ArucoDetector {
     r.marker_corners_px = corners;
     r.area_px2 = cv::contourArea(quad);
     r.quality = border ? TrackQuality::kBorder : TrackQuality::kOk;
-    return true;
   }
 
   cv::Ptr<cv::aruco::Dictionary> dictionary_;
-  cv::Ptr<cv::aruco::DetectorParameters> params_;
+  cv::Ptr<cv::aruco::DetectorParameters> params_, sized_params_;
   cv::Mat gray_;
 };
 
@@ -648,6 +865,84 @@ bool ReadFrame(cv::VideoCapture& cap, Decoded& out) {
   out.t_s = cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
   return true;
 }
+
+// Decodes ahead on a thread of its own, so that decoding the next frames and
+// tracking this one overlap (on two cores, tracking then costs little more
+// than decoding). A few frame buffers circulate between the two threads,
+// reused, never copied.
+class FrameReader {
+ public:
+  explicit FrameReader(cv::VideoCapture& cap) : cap_(cap), slots_(kSlots) {
+    for (int i = 0; i < kSlots; ++i) free_.push_back(i);
+    thread_ = std::thread([this] { Run(); });
+  }
+  ~FrameReader() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  FrameReader(const FrameReader&) = delete;
+  FrameReader& operator=(const FrameReader&) = delete;
+
+  // The next frame in decoding order, or nullptr after the last one (or the
+  // first that fails to decode). The frame returned before is given back.
+  const Decoded* Next() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (current_ >= 0) free_.push_back(current_);
+    current_ = -1;
+    changed_.notify_all();
+    changed_.wait(lock, [this] { return !ready_.empty() || ended_; });
+    if (ready_.empty()) {
+      if (error_) std::rethrow_exception(error_);
+      return nullptr;
+    }
+    current_ = ready_.front();
+    ready_.pop_front();
+    return &slots_[static_cast<std::size_t>(current_)];
+  }
+
+ private:
+  static constexpr int kSlots = 6;
+
+  void Run() {
+    try {
+      for (;;) {
+        int slot = -1;
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          changed_.wait(lock, [this] { return !free_.empty() || stop_; });
+          if (stop_) break;
+          slot = free_.front();
+          free_.pop_front();
+        }
+        const bool ok = ReadFrame(cap_, slots_[static_cast<std::size_t>(slot)]);
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!ok) break;
+        ready_.push_back(slot);
+        changed_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ended_ = true;
+    changed_.notify_all();
+  }
+
+  cv::VideoCapture& cap_;
+  std::vector<Decoded> slots_;
+  std::deque<int> free_, ready_;  // slot indices
+  int current_ = -1;              // held by the consumer
+  bool stop_ = false, ended_ = false;
+  std::exception_ptr error_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::thread thread_;
+};
 
 // Median of sampled frames: the background that unmarked moving objects
 // stand out from.
@@ -925,7 +1220,6 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
   }
 
   cv::VideoCapture cap = OpenVideo(video_path);
-  const std::vector<double> container_times = ContainerFrameTimes(video_path);
   const double count_prop = cap.get(cv::CAP_PROP_FRAME_COUNT);
   TrackResult result;
   TrackSummary& summary = result.summary;
@@ -944,10 +1238,15 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
   std::vector<std::optional<TrackGap>> open_gaps(n);
   std::unique_ptr<Overlay> overlay;
   ArucoDetector aruco;
-  Decoded d;
+  // Decoding starts now, while the container's timestamps are read (the
+  // capture is the reader's from here on).
+  FrameReader reader(cap);
+  const std::vector<double> container_times = ContainerFrameTimes(video_path);
+  FloorLook floor;  // colour mode
   int frame_index = 0;
   double last_t = 0.0;
-  for (; ReadFrame(cap, d); ++frame_index) {
+  for (const Decoded* next; (next = reader.Next()) != nullptr; ++frame_index) {
+    const Decoded& d = *next;
     const cv::Mat& bgr = d.bgr;
     if (frame_index == 0) {
       summary.width_px = bgr.cols;
@@ -977,7 +1276,8 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
       rows[k].quality = TrackQuality::kGap;
     }
     if (options.mode == TrackMode::kColor) {
-      DetectColor(bgr, vehicles, options, predictors, t, frame_index, rows, summary);
+      if (frame_index % kFloorLookFrames == 0) floor = LookAtFloor(bgr);
+      DetectColor(bgr, vehicles, options, predictors, t, frame_index, floor, rows, summary);
     } else if (options.mode == TrackMode::kAruco) {
       aruco.Detect(bgr, vehicles, options, predictors, t, frame_index, rows);
     } else {

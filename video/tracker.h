@@ -48,9 +48,11 @@
 // several) split the silhouette's pixels by k-means seeded with the
 // predictions; quality "merged".
 //
-// Speed: in colour and ArUco modes a vehicle with a recent prediction is
-// looked for only in a window of +-search_radius_px around it (the rest of
-// the frame is not processed); otherwise in the whole frame.
+// Speed: frames are decoded ahead on a thread of their own. In colour and
+// ArUco modes a vehicle with a recent prediction is looked for first in a
+// window just big enough for its marker around the prediction, then, if it
+// is not found there whole, within +-search_radius_px (the rest of the frame
+// is not processed); otherwise in the whole frame. See docs/tracking.md.
 #pragma once
 
 #include <array>

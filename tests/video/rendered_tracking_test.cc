@@ -203,8 +203,9 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
 
     // Searching only windows around the predictions finds what a search of
     // every whole frame finds: exactly in colour mode (every step is local);
-    // in ArUco mode to a few thousandths of a pixel (a tag's first corner
-    // estimate comes from a contour of the adaptively thresholded crop).
+    // in ArUco mode to a few hundredths of a pixel (in a window the tag is
+    // thresholded at one scale sized to it, not OpenCV's three, and a tag's
+    // first corner estimate comes from a contour of that thresholded crop).
     TrackerOptions whole = options;
     whole.search_radius_px = 0.0;
     const TrackResult w = TrackVideo(video.string(), vehicles, whole);
@@ -228,7 +229,7 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
     if (run.track_mode == TrackMode::kColor) {
       EXPECT_EQ(most_px, 0.0);
     } else {
-      EXPECT_LE(most_px, 0.01);
+      EXPECT_LE(most_px, 0.1);
     }
   }
   std::filesystem::remove_all(dir);
