@@ -49,6 +49,7 @@ std::string SimFitJson(const estimation::SimFitResult& fit) {
     nlohmann::ordered_json o;
     o["value"] = e.value * scale;
     if (e.sigma) o["sigma"] = *e.sigma * scale;
+    if (e.sigma) o["interval_95"] = {e.lower * scale, e.upper * scale};
     return o;
   };
   j["t0_s"] = fit.t0_s;
@@ -61,8 +62,11 @@ std::string SimFitJson(const estimation::SimFitResult& fit) {
     if (v.supply_v) o["supply_v"] = est(*v.supply_v, 1.0);
   }
   if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
+  if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
   if (fit.floor_friction) j["floor_friction"] = est(*fit.floor_friction, 1.0);
   j["rms_residual_m"] = fit.rms_residual_m;
+  j["rms_residual_whole_m"] = fit.rms_residual_whole_m;
+  j["residual_correlation_factor"] = fit.residual_correlation_factor;
   j["observations"] = fit.observations;
   j["simulations"] = fit.simulations;
   j["warnings"] = fit.warnings;
@@ -109,6 +113,7 @@ void RunDemo(const DemoArgs& a) {
     estimation::SimFitOptions options;
     options.start_speed = estimation::StartSpeedModel::kCruising;
     options.fit_restitution = true;
+    options.exposure_s = render.exposure_s;  // the footage's motion blur
     sim_fit = estimation::FitBySimulation(scenario, tracks.vehicles, (out / "tracks.csv").string(),
                                           options);
     core::WriteFileAtomically(out / "simulation_fit.json", SimFitJson(*sim_fit));
@@ -145,10 +150,11 @@ void RunDemo(const DemoArgs& a) {
   if (!scene.result.collisions.empty()) {
     const core::ContactEvent& e = scene.result.collisions.front();
     std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact.t_s, "-");
-    std::printf(
-        "%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
-        PlusMinus(rec.impact.restitution, 1.0, 3).c_str(),
-        sim_fit && sim_fit->restitution ? PlusMinus(*sim_fit->restitution, 1.0, 3).c_str() : "-");
+    std::printf("%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
+                PlusMinus(rec.impact.restitution, 1.0, 3).c_str(),
+                sim_fit && sim_fit->impact_restitution
+                    ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3).c_str()
+                    : "-");
   }
   for (const auto& w : rec.warnings) std::printf("warning (fit): %s\n", w.c_str());
   if (sim_fit) {

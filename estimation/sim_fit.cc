@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -28,13 +29,14 @@ struct Observation {
 class SimResidual {
  public:
   SimResidual(const core::Scenario& base, std::vector<Observation> obs, bool cruising,
-              bool friction, bool restitution, int* counter)
+              bool friction, bool restitution, int* counter, double exposure_s)
       : base_(base),
         obs_(std::move(obs)),
         cruising_(cruising),
         friction_(friction),
         restitution_(restitution),
-        counter_(counter) {
+        counter_(counter),
+        exposure_s_(exposure_s) {
     base_.output_rate_hz = base_.physics_rate_hz;  // every step, for interpolation
   }
 
@@ -73,16 +75,29 @@ class SimResidual {
     const std::size_t n = sc.vehicles.size();
     const long last = static_cast<long>(r.trajectory.size() / n) - 1;
     const double rate = sc.physics_rate_hz;
-    for (std::size_t i = 0; i < obs_.size(); ++i) {
-      const Observation& o = obs_[i];
-      const double s = std::clamp(o.tau_s * rate, 0.0, static_cast<double>(last));
+    auto at = [&](double tau_s, int vehicle) {  // linear between physics steps
+      const double s = std::clamp(tau_s * rate, 0.0, static_cast<double>(last));
       const long i0 = std::min(static_cast<long>(std::floor(s)), last);
       const long i1 = std::min(i0 + 1, last);
       const double f = s - i0;
-      const auto& a = r.trajectory[i0 * n + o.vehicle];
-      const auto& b = r.trajectory[i1 * n + o.vehicle];
-      residuals[2 * i] = (a.x_m + f * (b.x_m - a.x_m) - o.x_m) / o.sigma_m;
-      residuals[2 * i + 1] = (a.y_m + f * (b.y_m - a.y_m) - o.y_m) / o.sigma_m;
+      const auto& a = r.trajectory[i0 * n + vehicle];
+      const auto& b = r.trajectory[i1 * n + vehicle];
+      return std::pair{a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m)};
+    };
+    // A motion-blurred frame shows the average position over its exposure
+    // (centred on the frame's time), as the renderer integrates it.
+    const int subs = exposure_s_ > 0.0 ? std::max(2, static_cast<int>(exposure_s_ * rate) + 1) : 1;
+    for (std::size_t i = 0; i < obs_.size(); ++i) {
+      const Observation& o = obs_[i];
+      double x = 0.0, y = 0.0;
+      for (int k = 0; k < subs; ++k) {
+        const double tau = subs == 1 ? o.tau_s : o.tau_s + exposure_s_ * ((k + 0.5) / subs - 0.5);
+        const auto [px, py] = at(tau, o.vehicle);
+        x += px / subs;
+        y += py / subs;
+      }
+      residuals[2 * i] = (x - o.x_m) / o.sigma_m;
+      residuals[2 * i + 1] = (y - o.y_m) / o.sigma_m;
     }
     return true;
   }
@@ -92,6 +107,7 @@ class SimResidual {
   std::vector<Observation> obs_;
   bool cruising_, friction_, restitution_;
   int* counter_;
+  double exposure_s_;
 };
 
 Estimate MakeEstimate(double value, std::optional<double> sigma, double z) {
@@ -110,6 +126,7 @@ std::string SimFitOptions::Check() const {
   if (!(initial_window_s > 0.0)) return "initial_window_s must be > 0";
   if (!(position_sigma_m > 0.0)) return "position_sigma_m must be > 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(post_contact_window_s >= 0.0)) return "post_contact_window_s must be >= 0";
   if (!(relative_step > 0.0 && relative_step < 0.1)) return "relative_step must be in (0, 0.1)";
   return {};
 }
@@ -223,7 +240,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     core::Scenario sc = base;
     sc.duration_s = duration_s;
     out.functor = new SimResidual(sc, observations, cruising, options.fit_floor_friction,
-                                  options.fit_restitution, &result.simulations);
+                                  options.fit_restitution, &result.simulations, options.exposure_s);
     ceres::NumericDiffOptions nd;
     nd.relative_step_size = options.relative_step;
     auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
@@ -298,6 +315,34 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   } else {
     result.warnings.push_back("contact may begin almost at once: no pre-contact stage");
   }
+  const std::vector<std::vector<double>> stage1_params = seed_params;
+
+  // From here on only the observations up to post_contact_window_s after the
+  // first possible contact (see SimFitOptions): later, in a sliding contact
+  // pushed by the motors, the simulation depends chaotically on everything.
+  const std::vector<Observation> all_obs = obs;
+  const double whole_duration_s = base.duration_s;
+  if (options.post_contact_window_s > 0.0 && t_contact < t1) {
+    // The impact as the stage-1 solution simulates it (the tracks' first
+    // possible contact comes earlier: the centres are within the sum of the
+    // half-diagonals well before a nose meets a side).
+    double t_impact = t_contact;
+    {
+      SimResidual probe(base, {}, cruising, options.fit_floor_friction, options.fit_restitution,
+                        &result.simulations, options.exposure_s);
+      std::vector<const double*> ptrs;
+      for (const auto& b : stage1_params) ptrs.push_back(b.data());
+      try {
+        const sim::SimResult r = sim::Simulate(probe.ScenarioFor(ptrs.data()));
+        if (!r.collisions.empty()) t_impact = std::max(t_contact, t0 + r.collisions.front().t_s);
+      } catch (const std::exception&) {
+      }
+    }
+    const double t_end = t_impact + options.post_contact_window_s;
+    std::erase_if(obs, [&](const Observation& o) { return o.tau_s + t0 > t_end; });
+    base.duration_s = std::min(base.duration_s, (t_end - t0) + 2.0 / scenario.physics_rate_hz);
+  }
+  result.observations = static_cast<int>(obs.size());
 
   // Friction and restitution show only in the few frames after the impact,
   // and the cost is rough in them at the solver's step: scan each over its
@@ -312,7 +357,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     for (const auto& [block, upper] : scalars) {
       core::Scenario sc = base;
       SimResidual residual(sc, obs, cruising, options.fit_floor_friction, options.fit_restitution,
-                           &result.simulations);
+                           &result.simulations, options.exposure_s);
       std::vector<double> r(residual.NumResiduals());
       auto cost_at = [&](double value) {
         auto p = seed_params;
@@ -372,35 +417,117 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       best_solve = std::move(s);
     }
   }
-  // Honest sigmas for friction and restitution: the profile of the cost,
-  // each held 0.05 either side of its best value while everything else is
-  // refitted (the curvature with the rest held fixed would be far too
-  // optimistic: the starts absorb part of a change).
-  std::vector<std::optional<double>> profile_sigma;
+  // The noise: the rows' own sigma_m where every row has one, else estimated
+  // from the residuals (the reduced chi-square of the best solution, whose
+  // cost is in units of the assumed position_sigma_m).
+  std::size_t nparams = 0;
+  for (const auto& p : best_params) nparams += p.size();
+  const int dof = 2 * static_cast<int>(obs.size()) - static_cast<int>(nparams);
+  const bool rows_have_sigma = std::all_of(tracks.begin(), tracks.end(), [](const VehicleTrack& t) {
+    return std::all_of(t.points.begin(), t.points.end(),
+                       [](const TrackPoint& p) { return p.sigma_m > 0.0; });
+  });
+  // Residuals of neighbouring frames are correlated (a tracker's error
+  // drifts; the simulation's contact roughness spans frames): the chi-square
+  // of n correlated residuals carries the information of fewer. For lag-one
+  // correlation rho, as an AR(1) process, n (1 - rho) / (1 + rho) of them.
+  auto correlation_factor = [&](const std::vector<std::vector<double>>& params) {
+    core::Scenario sc = base;
+    SimResidual residual(sc, obs, cruising, options.fit_floor_friction, options.fit_restitution,
+                         &result.simulations, options.exposure_s);
+    std::vector<double> r(residual.NumResiduals());
+    std::vector<const double*> ptrs;
+    for (const auto& b : params) ptrs.push_back(b.data());
+    if (!residual(ptrs.data(), r.data())) return 1.0;
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i + 1 < obs.size(); ++i) {
+      if (obs[i + 1].vehicle != obs[i].vehicle) continue;
+      for (std::size_t a = 0; a < 2; ++a) {
+        num += r[2 * i + a] * r[2 * i + 2 + a];
+        den += r[2 * i + a] * r[2 * i + a];
+      }
+    }
+    const double rho = den > 0.0 ? std::clamp(num / den, 0.0, 0.95) : 0.0;
+    return (1.0 + rho) / (1.0 - rho);
+  };
+  double correlation = 1.0;  // set once the best solution is final
+  auto chi2_scale = [&] {    // chi-square of a cost: 2 cost / chi2_scale()
+    const double reduced = dof > 0 ? 2.0 * best_cost / dof : 1.0;
+    return correlation * (rows_have_sigma ? std::max(1.0, reduced) : std::max(reduced, 1e-12));
+  };
+
+  // Intervals for friction and restitution from the profile of the cost:
+  // each held at offsets from its best value while everything else is
+  // refitted. The cost in them is rough and has several valleys (a change of
+  // the impact can be traded for sub-millimetre shifts of the starts, which
+  // move the first contact by a physics step), so each point is refitted
+  // from two seeds (the best solution, and the starts fitted before any
+  // contact) and the lower cost kept; a point that beats the best solution
+  // becomes it. The curvature at the best value alone (the Jacobian's view)
+  // would be far too optimistic.
+  struct Profile {
+    std::vector<std::pair<double, double>> points;  // value, cost
+  };
+  std::vector<Profile> profiles;
+  std::vector<double> scalar_upper;
   {
     std::size_t k = n;
-    std::vector<std::size_t> scalars;
-    if (options.fit_floor_friction) scalars.push_back(k++);
-    if (options.fit_restitution) scalars.push_back(k++);
-    for (std::size_t block : scalars) {
-      constexpr double kDelta = 0.05;
-      double side_cost[2] = {0.0, 0.0};
-      for (int side = 0; side < 2; ++side) {
-        auto params = best_params;
-        params[block][0] = std::max(0.0, best_params[block][0] + (side == 0 ? -kDelta : kDelta));
-        side_cost[side] =
-            solve(obs, params, base.duration_s, static_cast<int>(block)).summary.final_cost;
+    std::vector<std::pair<std::size_t, double>> scalars;
+    if (options.fit_floor_friction) scalars.emplace_back(k++, 2.0);
+    if (options.fit_restitution) scalars.emplace_back(k++, 1.0);
+    for (const auto& [block, upper] : scalars) {
+      Profile profile;
+      const double centre = best_params[block][0];
+      profile.points.emplace_back(centre, best_cost);
+      for (double offset : {-0.3, -0.2, -0.1, -0.05, 0.05, 0.1, 0.2, 0.3}) {
+        const double value = std::clamp(centre + offset, 0.0, upper);
+        if (std::abs(value - centre) < 1e-9) continue;
+        double lowest = 1e300;
+        std::vector<std::vector<double>> lowest_params;
+        for (const std::vector<std::vector<double>>* seed :
+             {&std::as_const(best_params), &stage1_params}) {
+          auto params = *seed;
+          for (std::size_t b = n; b < params.size(); ++b) params[b][0] = best_params[b][0];
+          params[block][0] = value;
+          const double c =
+              solve(obs, params, base.duration_s, static_cast<int>(block)).summary.final_cost;
+          if (c < lowest) {
+            lowest = c;
+            lowest_params = params;
+          }
+        }
+        profile.points.emplace_back(value, lowest);
+        if (lowest < best_cost) {  // a deeper valley: the best solution moves there
+          best_cost = lowest;
+          best_params = lowest_params;
+          result.warnings.push_back(
+              "the profile found a better solution than the fit (" +
+              std::string(block == n && options.fit_floor_friction ? "friction" : "restitution") +
+              " " + std::to_string(value) + ")");
+        }
       }
-      const double lo = std::max(0.0, best_params[block][0] - kDelta);
-      const double hi = best_params[block][0] + kDelta;
-      const double mid = best_params[block][0];
-      // Parabola through (lo, c0), (mid, best), (hi, c1): second derivative.
-      const double d2 =
-          2.0 *
-          ((side_cost[1] - best_cost) / (hi - mid) - (best_cost - side_cost[0]) / (mid - lo)) /
-          (hi - lo);
-      profile_sigma.push_back(d2 > 0.0 ? std::optional<double>(1.0 / std::sqrt(d2)) : std::nullopt);
+      profiles.push_back(profile);
+      scalar_upper.push_back(upper);
     }
+  }
+  result.rms_residual_m = options.position_sigma_m *
+                          std::sqrt(2.0 * best_cost / (2.0 * static_cast<double>(obs.size())));
+  correlation = correlation_factor(best_params);
+  result.residual_correlation_factor = correlation;
+  {
+    core::Scenario whole = base;
+    whole.duration_s = whole_duration_s;
+    SimResidual residual(whole, all_obs, cruising, options.fit_floor_friction,
+                         options.fit_restitution, &result.simulations, options.exposure_s);
+    std::vector<double> r(residual.NumResiduals());
+    std::vector<const double*> ptrs;
+    for (const auto& b : best_params) ptrs.push_back(b.data());
+    double ss = 0.0;
+    if (residual(ptrs.data(), r.data())) {
+      for (double x : r) ss += x * x;
+    }
+    result.rms_residual_whole_m =
+        options.position_sigma_m * std::sqrt(ss / static_cast<double>(r.size()));
   }
 
   // The blocks of best_solve point into the `params` of its start, which went
@@ -412,7 +539,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     Solve s;
     core::Scenario sc = base;
     s.functor = new SimResidual(sc, obs, cruising, options.fit_floor_friction,
-                                options.fit_restitution, &result.simulations);
+                                options.fit_restitution, &result.simulations, options.exposure_s);
     // A secant ten times wider than the solver's: the covariance needs the
     // slope of the cost valley, not of its step-to-step roughness.
     ceres::NumericDiffOptions nd;
@@ -430,11 +557,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> pairs;
     for (double* b : blocks) pairs.emplace_back(b, b);
-    std::size_t nparams = 0;
-    for (const auto& p : best_params) nparams += p.size();
-    const int dof = 2 * static_cast<int>(obs.size()) - static_cast<int>(nparams);
     const double reduced_chi2 = dof > 0 ? 2.0 * best_cost / dof : 1.0;
-    const double scale = std::sqrt(std::max(1.0, reduced_chi2));
+    const double scale = std::sqrt(chi2_scale());
     const bool have_cov = covariance.Compute(pairs, &problem);
     result.fitted = s.functor->ScenarioFor(blocks.data());
     result.fitted.duration_s = scenario.duration_s;
@@ -474,21 +598,72 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       result.vehicles.push_back(fv);
     }
     std::size_t k = n;
-    auto scalar = [&](std::size_t b) {
-      double c = 0.0;
-      const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[b], blocks[b], &c);
-      return MakeEstimate(best_params[b][0],
-                          ok ? std::optional<double>(scale * std::sqrt(c)) : std::nullopt, z);
-    };
-    // Their sigmas from the profile (the Jacobian sees only roughness).
+    // Their intervals from the profiles (the Jacobian sees only roughness):
+    // where the chi-square rises by 1 (1 sigma) and by 3.84 (95 %) above the
+    // best, linearly between profile points; open where the profile stays
+    // flat to the end of the scanned range.
     std::size_t scanned = 0;
-    auto scanned_scalar = [&](std::size_t b) {
-      estimation::Estimate e = scalar(b);
-      const auto sig = profile_sigma[scanned++];
-      return MakeEstimate(e.value, sig ? std::optional<double>(scale * *sig) : e.sigma, z);
+    auto scanned_scalar = [&](std::size_t b, const char* what) {
+      const Profile& profile = profiles[scanned];
+      const double upper = scalar_upper[scanned++];
+      const double best_value = best_params[b][0];
+      std::vector<std::pair<double, double>> pts = profile.points;  // value, delta chi-square
+      for (auto& [v, c] : pts) c = std::max(0.0, 2.0 * (c - best_cost) / chi2_scale());
+      std::sort(pts.begin(), pts.end());
+      const auto centre = std::min_element(
+          pts.begin(), pts.end(), [](const auto& p, const auto& q) { return p.second < q.second; });
+      bool open = false;
+      auto bound = [&](double threshold, int direction) {
+        auto i = centre;
+        for (;;) {
+          auto next = direction > 0 ? i + 1 : (i == pts.begin() ? pts.end() : i - 1);
+          if (next == pts.end()) {
+            // Flat to the end of the profile: nothing is known beyond it.
+            const bool at_limit = direction > 0 ? i->first >= upper : i->first <= 0.0;
+            if (!at_limit) open = true;
+            return direction > 0 ? upper : 0.0;
+          }
+          if (next->second > threshold) {
+            // Linear in the square root of the chi-square rise: exact for a
+            // parabola about the best value.
+            const double r0 = std::sqrt(i->second), r1 = std::sqrt(next->second);
+            const double f = (std::sqrt(threshold) - r0) / (r1 - r0);
+            return i->first + std::clamp(f, 0.0, 1.0) * (next->first - i->first);
+          }
+          i = next;
+        }
+      };
+      Estimate e;
+      e.value = best_value;
+      const double lo1 = bound(1.0, -1), hi1 = bound(1.0, +1);
+      e.sigma = 0.5 * (hi1 - lo1);
+      e.lower = bound(z * z, -1);
+      e.upper = bound(z * z, +1);
+      if (open) {
+        result.warnings.push_back(std::string(what) +
+                                  " is weakly determined by the tracks: the fit is about as "
+                                  "good to the end of the scanned range; 95 % interval " +
+                                  std::to_string(e.lower) + " to " + std::to_string(e.upper));
+      }
+      return e;
     };
-    if (options.fit_floor_friction) result.floor_friction = scanned_scalar(k++);
-    if (options.fit_restitution) result.restitution = scanned_scalar(k++);
+    if (options.fit_floor_friction) result.floor_friction = scanned_scalar(k++, "floor friction");
+    if (options.fit_restitution) {
+      result.restitution = scanned_scalar(k++, "restitution");
+      // What the fitted simulation's impact shows at the contact point (as
+      // events.json reports it), with the parameter's interval.
+      core::Scenario probe = result.fitted;
+      probe.duration_s = base.duration_s;
+      const sim::SimResult r = sim::Simulate(probe);
+      if (!r.collisions.empty()) {
+        const double shift = r.collisions.front().restitution - result.restitution->value;
+        Estimate e = *result.restitution;
+        e.value += shift;
+        e.lower += shift;
+        e.upper += shift;
+        result.impact_restitution = e;
+      }
+    }
     if (!have_cov) {
       result.warnings.push_back("covariance not available: a parameter is not observable");
     }

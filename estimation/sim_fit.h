@@ -43,6 +43,20 @@ struct SimFitOptions {
   double initial_window_s = 0.3;    // observations used for the initial guess [s]
   // Position noise for points without their own sigma [m].
   double position_sigma_m = 0.002;
+  // Observations later than this after the first possible contact (centres
+  // closer than the vehicles' half-diagonals) are left out of the fit; 0:
+  // none. Robots whose motors keep pushing slide along each other for a
+  // second or more, and there the simulation depends chaotically on every
+  // parameter (measured on the bundled T-bone: with the true starts the
+  // residual over the whole track is 0.22 mm at restitution 0.30 but 0.72 mm
+  // at 0.32 and 0.51 mm at 0.25): a fit of the whole track finds one of many
+  // equally good valleys, none of them telling. The first 0.3 s after the
+  // contact hold the rebound, smoothly (docs/reconstruction.md) [s].
+  double post_contact_window_s = 0.3;
+  // The camera's exposure time: a motion-blurred frame shows the average
+  // position over it, which matters at the impact (the velocity jumps within
+  // one exposure); 0: instants [s].
+  double exposure_s = 0.0;
   int max_iterations = 30;  // Levenberg-Marquardt iterations per start
   // Numeric differentiation step, relative to each parameter (with a floor of
   // the same size in absolute units). Larger than machine precision because
@@ -68,10 +82,23 @@ struct SimFitResult {
   double t0_s = 0.0;                    // time of the first observation (simulation t = 0)
   std::vector<SimFitVehicle> vehicles;  // in scenario order
   std::optional<Estimate> floor_friction;
+  // The scenario's collision_restitution, with its 1-sigma and 95 % interval
+  // from the profile of the cost (lower/upper; asymmetric where the profile
+  // is). A warning says when the interval reaches the end of the scanned
+  // range: the tracks hardly tell that value.
   std::optional<Estimate> restitution;
+  // The restitution the fitted simulation's first collision shows at the
+  // contact point (as events.json reports it), with the same interval.
+  std::optional<Estimate> impact_restitution;
   core::Scenario fitted;        // the scenario with the fitted values
-  double rms_residual_m = 0.0;  // of the best start, over all observations
-  int observations = 0;
+  double rms_residual_m = 0.0;  // of the best solution, over the observations fitted
+  // Of the fitted simulation over every observation, also those after the
+  // post-contact window.
+  double rms_residual_whole_m = 0.0;
+  int observations = 0;  // fitted
+  // How much the residuals' frame-to-frame correlation inflates every
+  // variance: (1 + rho) / (1 - rho) for their lag-one correlation rho.
+  double residual_correlation_factor = 1.0;
   int simulations = 0;  // simulator runs in all
   int best_start = 0;
   std::vector<double> start_rms_m;  // final RMS residual of each start

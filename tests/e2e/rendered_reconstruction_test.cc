@@ -5,16 +5,20 @@
 //   - initial speed within 1 % and heading within 0.5 deg (the fit of the
 //     tracks' opening window, robots cruising);
 //   - impact time within one frame;
-//   - restitution (simulation in the loop, restitution free: the robots keep
-//     pushing after the impact, so a kinematic fit of the few frames before
-//     they touch again cannot measure it). The target, within 0.05 of the
-//     simulator's, is NOT met in every scenario: measured head-on 0.290 +-
-//     0.129, T-bone 0.382 +- 0.013, rear-end 0.276 +- 0.633, glancing 0.294 +-
-//     0.010, love-lamp 0.000 +- 0.196, dark crossing 0.228 +- 0.104 (truth
-//     0.30-0.33). Where the motors close the gap again within a frame or two
-//     the restitution hardly shows in the tracks (large sigmas); the T-bone's
-//     sigma is too small for its error. The bound below only catches a fit
-//     gone wrong; the printed numbers say how close each came.
+//   - restitution by simulation in the loop (restitution free, the footage's
+//     exposure modelled, the 0.3 s after the impact fitted), as the fitted
+//     simulation's impact shows it, against the simulator's. The 0.05 target
+//     is NOT met in every scenario. Measured (value [95 % interval], truth):
+//     head-on 0.289 [0.278, 0.301] (0.300), glancing 0.330 [0.323, 0.338]
+//     (0.325), T-bone 0.344 [0.003, 0.495] (0.303), rear-end 0.257 [0.000,
+//     0.357] (0.300, weakly determined), love-lamp 0.427 [0, 1] (0.299,
+//     weakly determined), dark crossing 0.144 [0.000, 0.214] (0.300: the
+//     interval misses the truth; the tracks' systematic
+//     error of 0.1-0.2 mm, which changes across the impact, mimics a softer
+//     one). Where the motors close the gap within a frame or two the rebound
+//     hardly shows in 30 fps tracks; the fit says so ("weakly determined").
+//     The bound below only catches a fit gone wrong; the printed numbers say
+//     how close each came.
 // Under AddressSanitizer (several times slower) only the T-bone runs, unless
 // CRASHLAB_RENDERED_ALL=1.
 #include <gtest/gtest.h>
@@ -116,20 +120,34 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   estimation::SimFitOptions fit;
   fit.start_speed = estimation::StartSpeedModel::kCruising;
   fit.fit_restitution = true;
+  fit.exposure_s = render.exposure_s;
   core::Scenario blind = sc;
   blind.collision_restitution = 0.5;  // a guess, not the truth (0.3)
   const estimation::SimFitResult sf =
       estimation::FitBySimulation(blind, tracks.vehicles, name + "/tracks.csv", fit);
   ASSERT_TRUE(sf.restitution.has_value());
+  ASSERT_TRUE(sf.impact_restitution.has_value());
+  const estimation::Estimate& e = *sf.impact_restitution;
+  bool weak = false;
+  for (const auto& w : sf.warnings) weak = weak || w.find("weakly determined") != std::string::npos;
   std::printf(
-      "%s: restitution %.3f +- %.3f by simulation in the loop (simulator's %.3f; "
-      "scenario's %.3f); rms residual %.2f mm; kinematic fit %.3f\n",
-      name.c_str(), sf.restitution->value, sf.restitution->sigma.value_or(-1), impact.restitution,
-      sc.collision_restitution, 1e3 * sf.rms_residual_m, rec.impact.restitution.value);
-  const double e_err = std::abs(sf.restitution->value - impact.restitution);
-  std::printf("%s: restitution %s the 0.05 target (error %.3f)\n", name.c_str(),
-              e_err < 0.05 ? "meets" : "MISSES", e_err);
-  EXPECT_LT(e_err, 0.35) << name;
+      "%s: restitution at the impact %.3f +- %.3f, 95 %% [%.3f, %.3f]%s by simulation in the "
+      "loop (simulator's %.3f; parameter %.3f for the scenario's %.3f); rms residual %.3f mm "
+      "(%d observations; whole tracks %.3f mm); kinematic fit %.3f\n",
+      name.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
+      weak ? " (weakly determined)" : "", impact.restitution, sf.restitution->value,
+      sc.collision_restitution, 1e3 * sf.rms_residual_m, sf.observations,
+      1e3 * sf.rms_residual_whole_m, rec.impact.restitution.value);
+  const double e_err = std::abs(e.value - impact.restitution);
+  const bool covered = impact.restitution >= e.lower && impact.restitution <= e.upper;
+  std::printf("%s: restitution %s the 0.05 target (error %.3f); the 95 %% interval %s the truth\n",
+              name.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err,
+              covered ? "covers" : "MISSES");
+  EXPECT_GE(sf.restitution->value, 0.0);
+  EXPECT_LE(sf.restitution->value, 1.0);
+  EXPECT_LE(e.lower, e.value);
+  EXPECT_GE(e.upper, e.value);
+  EXPECT_LT(e_err, 0.2) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,
