@@ -270,7 +270,11 @@ void DrawVehicle(cv::Mat& img, const Projector& proj, const VehicleLook& look, c
   const double clearance = 0.01;  // the chassis box sits on its wheels and caster
   DrawBox(img, proj, pose, 0.0, 0.0, 0.5 * v.length_m, 0.5 * v.width_m, clearance, v.height_m,
           cv::Scalar(200, 200, 196), cv::Scalar(150, 150, 146), offset);
-  const double z = v.height_m + 0.0005;
+  // The marker lies on the top face, at height_m: the plane the tracker maps
+  // it to (drawn after the face, so no depth offset is needed; half a
+  // millimetre above it, as before, moved it 0.1-0.3 mm outward in the image
+  // of a camera 1 m up, a bias the reconstruction of an impact could see).
+  const double z = v.height_m;
   if (!look.tag.empty()) {
     // Tag "up" along the vehicle's forward axis: corners TL, TR, BR, BL of the
     // texture at front-left, front-right, rear-right, rear-left.

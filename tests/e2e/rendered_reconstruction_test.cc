@@ -9,12 +9,12 @@
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
 //     is NOT met in every scenario. Measured (value [95 % interval], truth):
-//     head-on 0.289 [0.278, 0.301] (0.300), glancing 0.330 [0.323, 0.338]
-//     (0.325), T-bone 0.344 [0.003, 0.495] (0.303), rear-end 0.257 [0.000,
-//     0.357] (0.300, weakly determined), love-lamp 0.427 [0, 1] (0.299,
-//     weakly determined), dark crossing 0.144 [0.000, 0.214] (0.300: the
+//     head-on 0.314 [0.299, 0.327] (0.300), glancing 0.304 [0.298, 0.326]
+//     (0.325), T-bone 0.296 [0.003, 0.436] (0.303, weakly determined),
+//     rear-end 0.262 [0.000, 0.366] (0.300), love-lamp 0.199 [0, 1] (0.299,
+//     weakly determined), dark crossing 0.194 [0.162, 0.264] (0.300: the
 //     interval misses the truth; the tracks' systematic
-//     error of 0.1-0.2 mm, which changes across the impact, mimics a softer
+//     error of 0.2-0.3 mm across the direction of travel mimics a softer
 //     one). Where the motors close the gap within a frame or two the rebound
 //     hardly shows in 30 fps tracks; the fit says so ("weakly determined").
 //     The bound below only catches a fit gone wrong; the printed numbers say
