@@ -481,7 +481,10 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       profile.points.emplace_back(centre, best_cost);
       for (double offset : {-0.3, -0.2, -0.1, -0.05, 0.05, 0.1, 0.2, 0.3}) {
         const double value = std::clamp(centre + offset, 0.0, upper);
-        if (std::abs(value - centre) < 1e-9) continue;
+        if (std::any_of(profile.points.begin(), profile.points.end(),
+                        [&](const auto& q) { return std::abs(q.first - value) < 1e-9; })) {
+          continue;  // the centre, or an offset clamped to the same end of the range
+        }
         double lowest = 1e300;
         std::vector<std::vector<double>> lowest_params;
         for (const std::vector<std::vector<double>>* seed :
