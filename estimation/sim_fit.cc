@@ -127,6 +127,7 @@ std::string SimFitOptions::Check() const {
   if (!(position_sigma_m > 0.0)) return "position_sigma_m must be > 0";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (!(post_contact_window_s >= 0.0)) return "post_contact_window_s must be >= 0";
+  if (!(noise_floor_m >= 0.0)) return "noise_floor_m must be >= 0";
   if (!(relative_step > 0.0 && relative_step < 0.1)) return "relative_step must be in (0, 0.1)";
   return {};
 }
@@ -453,7 +454,9 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   double correlation = 1.0;  // set once the best solution is final
   auto chi2_scale = [&] {    // chi-square of a cost: 2 cost / chi2_scale()
     const double reduced = dof > 0 ? 2.0 * best_cost / dof : 1.0;
-    return correlation * (rows_have_sigma ? std::max(1.0, reduced) : std::max(reduced, 1e-12));
+    const double floor = std::pow(options.noise_floor_m / options.position_sigma_m, 2);
+    return correlation *
+           (rows_have_sigma ? std::max(1.0, reduced) : std::max({reduced, floor, 1e-12}));
   };
 
   // Intervals for friction and restitution from the profile of the cost:

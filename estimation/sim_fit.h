@@ -41,8 +41,16 @@ struct SimFitOptions {
   bool fit_restitution = false;     // also fit scenario.collision_restitution
   int starts = 3;                   // the initial guess and starts-1 perturbations of it
   double initial_window_s = 0.3;    // observations used for the initial guess [s]
-  // Position noise for points without their own sigma [m].
+  // Position noise for points without their own sigma [m]: the unit of the
+  // cost. Without rows' sigma_m the noise is estimated from the residuals,
+  // but never below noise_floor_m: the starts absorb the smooth part of a
+  // tracker's error, so the residuals understate it (rendered footage: tracks
+  // 0.08-0.25 mm from the truth, residuals 0.04-0.18 mm), and the
+  // simulation's own roughness (a contact begins on a physics step) adds to
+  // it: fitted restitutions moved by 0.03-0.07 under sub-millimetre changes
+  // of the footage.
   double position_sigma_m = 0.002;
+  double noise_floor_m = 0.00025;
   // Observations later than this after the first possible contact (centres
   // closer than the vehicles' half-diagonals) are left out of the fit; 0:
   // none. Robots whose motors keep pushing slide along each other for a

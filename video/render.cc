@@ -281,7 +281,17 @@ void DrawVehicle(cv::Mat& img, const Projector& proj, const VehicleLook& look, c
     const double a = 0.5 * kTagSideM * 8.0 / 6.0;
     const auto px = proj.Project({Local(pose, a, a, z), Local(pose, a, -a, z),
                                   Local(pose, -a, -a, z), Local(pose, -a, a, z)});
-    const float n = static_cast<float>(look.tag.cols);
+    // Area-sampled first to about the tag's size in the image: warping the
+    // fine texture straight down with bilinear taps would alias, putting
+    // every edge on the pixel grid (edges along the direction of travel, not
+    // averaged by the motion blur, then stay there: a bias of 0.1-0.2 px
+    // across the path, seen by every corner refinement).
+    double side_px = 0.0;
+    for (int k = 0; k < 4; ++k) side_px += 0.25 * cv::norm(px[(k + 1) % 4] - px[k]);
+    cv::Mat texture = look.tag;
+    const int m = std::max(8, static_cast<int>(std::ceil(side_px)));
+    if (m < look.tag.cols) cv::resize(look.tag, texture, cv::Size(m, m), 0, 0, cv::INTER_AREA);
+    const float n = static_cast<float>(texture.cols);
     const cv::Point2f src[4] = {
         {-0.5f, -0.5f}, {n - 0.5f, -0.5f}, {n - 0.5f, n - 0.5f}, {-0.5f, n - 0.5f}};
     cv::Point2f dst[4];
@@ -290,7 +300,7 @@ void DrawVehicle(cv::Mat& img, const Projector& proj, const VehicleLook& look, c
                            static_cast<float>(px[k].y - offset.y));
     }
     const cv::Mat H = cv::getPerspectiveTransform(src, dst);
-    cv::warpPerspective(look.tag, img, H, img.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+    cv::warpPerspective(texture, img, H, img.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
   } else if (look.has_cap) {
     std::vector<cv::Point3d> rim;
     for (int k = 0; k < 48; ++k) {

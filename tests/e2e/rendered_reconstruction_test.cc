@@ -9,16 +9,14 @@
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
 //     is NOT met in every scenario. Measured (value [95 % interval], truth):
-//     head-on 0.314 [0.299, 0.327] (0.300), glancing 0.304 [0.298, 0.326]
-//     (0.325), T-bone 0.296 [0.003, 0.436] (0.303, weakly determined),
-//     rear-end 0.262 [0.000, 0.366] (0.300), love-lamp 0.199 [0, 1] (0.299,
-//     weakly determined), dark crossing 0.194 [0.162, 0.264] (0.300: the
-//     interval misses the truth; the tracks' systematic
-//     error of 0.2-0.3 mm across the direction of travel mimics a softer
-//     one). Where the motors close the gap within a frame or two the rebound
+//     head-on 0.325 [0.205, 0.383] (0.300), glancing 0.342 [0.295, 0.361]
+//     (0.325), dark crossing 0.336 [0.000, 0.435] (0.300), T-bone 0.371
+//     [0.115, 0.465] (0.303), rear-end 0.121 [0, 1] (0.300), love-lamp 0.368
+//     [0, 0.699] (0.299): within 0.05 in three, every interval covering the
+//     truth. Where the motors close the gap within a frame or two the rebound
 //     hardly shows in 30 fps tracks; the fit says so ("weakly determined").
-//     The bound below only catches a fit gone wrong; the printed numbers say
-//     how close each came.
+//     Asserted: the interval covers the truth, and a determined value lies
+//     within 0.1 of it; the printed numbers say how close each came.
 // Under AddressSanitizer (several times slower) only the T-bone runs, unless
 // CRASHLAB_RENDERED_ALL=1.
 #include <gtest/gtest.h>
@@ -147,7 +145,12 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   EXPECT_LE(sf.restitution->value, 1.0);
   EXPECT_LE(e.lower, e.value);
   EXPECT_GE(e.upper, e.value);
-  EXPECT_LT(e_err, 0.2) << name;
+  // The error bar is honest: the truth lies within the 95 % interval. A
+  // value the fit calls determined is also near it.
+  EXPECT_TRUE(covered) << name;
+  if (!weak) {
+    EXPECT_LT(e_err, 0.1) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,

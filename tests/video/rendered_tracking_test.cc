@@ -211,10 +211,10 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
     const TrackResult w = TrackVideo(video.string(), vehicles, whole);
     ASSERT_EQ(w.points.size(), r.points.size());
     double most_px = 0.0;
-    int differ = 0;
+    int lost = 0, gained = 0;  // rows only the whole-frame / only the windowed search found
     for (std::size_t i = 0; i < w.points.size(); ++i) {
       if (w.points[i].found() != r.points[i].found()) {
-        ++differ;
+        ++(w.points[i].found() ? lost : gained);
         continue;
       }
       if (!w.points[i].found()) continue;
@@ -222,11 +222,15 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
                                              w.points[i].v_px - r.points[i].v_px));
     }
     std::printf(
-        "[ rendered ] %-13s tilt %2.0f %-5s: windowed vs whole-frame search: %d rows "
-        "found by one only, largest difference %.2g px\n",
-        stem.c_str(), tilt_deg, run.mode, differ, most_px);
-    EXPECT_EQ(differ, 0);
+        "[ rendered ] %-13s tilt %2.0f %-5s: windowed vs whole-frame search: %d rows found by "
+        "the whole-frame search only, %d by the windowed one only, largest difference %.2g px\n",
+        stem.c_str(), tilt_deg, run.mode, lost, gained, most_px);
+    // Windows never lose a detection. (A tag thresholded at one scale sized
+    // to it can be found where OpenCV's three scales over the whole frame
+    // miss it.)
+    EXPECT_EQ(lost, 0);
     if (run.track_mode == TrackMode::kColor) {
+      EXPECT_EQ(gained, 0);
       EXPECT_EQ(most_px, 0.0);
     } else {
       EXPECT_LE(most_px, 0.1);
