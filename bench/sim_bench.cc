@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "core/scenario.h"
 #include "sim/simulation.h"
 
@@ -103,33 +104,12 @@ void BM_BareBullet(benchmark::State& state) {
   state.counters["sim_s_per_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
-// Collects the rates to print the ratio after both ran.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
-      const auto it = r.counters.find("sim_s_per_s");
-      if (it == r.counters.end()) continue;
-      const std::string name = r.benchmark_name();
-      if (name.find("Crashlab") != std::string::npos) crashlab_ = it->second.value;
-      if (name.find("BareBullet") != std::string::npos) bare_ = it->second.value;
-    }
-  }
-  double crashlab_ = 0.0, bare_ = 0.0;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   // Interleave the repetitions of the two, so drift in machine load hits both alike.
-  std::vector<char*> args(argv, argv + argc);
-  char interleave[] = "--benchmark_enable_random_interleaving=true";
-  args.insert(args.begin() + 1, interleave);
-  argc = static_cast<int>(args.size());
-  argv = args.data();
-  benchmark::Initialize(&argc, argv);
+  std::vector<char*> args;
+  crashlab::bench::InitializeInterleaved(argc, argv, args);
   const std::string path = argc > 1 ? argv[1] : "datasets/scenarios/t-bone.yaml";
   g_scenario = crashlab::core::LoadScenario(path);
   crashlab::sim::SimOptions record;
@@ -143,12 +123,13 @@ int main(int argc, char** argv) {
                   benchmark::RegisterBenchmark("BM_Crashlab", BM_Crashlab)}) {
     b->Unit(benchmark::kMillisecond)->MinTime(0.5)->Repetitions(7)->ReportAggregatesOnly(true);
   }
-  RatioReporter reporter;
+  crashlab::bench::MedianReporter reporter("sim_s_per_s");
   benchmark::RunSpecifiedBenchmarks(&reporter);
+  const double crashlab = reporter.Median("BM_Crashlab"), bare = reporter.Median("BM_BareBullet");
   std::printf(
       "\n%s at %.0f Hz: crashlab %.0fx real time, bare Bullet %.0fx; ratio %.3f "
       "(target >= 0.9, and crashlab >= 200x)\n",
-      g_scenario.name.c_str(), g_scenario.physics_rate_hz, reporter.crashlab_, reporter.bare_,
-      reporter.bare_ > 0 ? reporter.crashlab_ / reporter.bare_ : 0.0);
+      g_scenario.name.c_str(), g_scenario.physics_rate_hz, crashlab, bare,
+      bare > 0 ? crashlab / bare : 0.0);
   return 0;
 }

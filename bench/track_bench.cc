@@ -23,6 +23,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "core/scenario.h"
 #include "sim/simulation.h"
 #include "video/camera.h"
@@ -69,28 +70,11 @@ void BM_Track(benchmark::State& state, const std::string& clip) {
   state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
-      const auto it = r.counters.find("frames_per_s");
-      if (it != r.counters.end()) fps[r.run_name.function_name] = it->second.value;
-    }
-  }
-  std::map<std::string, double> fps;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  char interleave[] = "--benchmark_enable_random_interleaving=true";
-  args.insert(args.begin() + 1, interleave);
-  argc = static_cast<int>(args.size());
-  argv = args.data();
-  benchmark::Initialize(&argc, argv);
+  std::vector<char*> args;
+  crashlab::bench::InitializeInterleaved(argc, argv, args);
   cv::setNumThreads(1);
   const std::string path = argc > 1 ? argv[1] : "datasets/scenarios/t-bone.yaml";
   const crashlab::core::Scenario colour = crashlab::core::LoadScenario(path);
@@ -136,15 +120,15 @@ int main(int argc, char** argv) {
           ->ReportAggregatesOnly(true);
     }
   }
-  RatioReporter reporter;
+  crashlab::bench::MedianReporter reporter("frames_per_s");
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::printf("\n%s, 1280x720, %zu frames per clip:\n", colour.name.c_str(),
               static_cast<std::size_t>(sim.trajectory.size() / colour.vehicles.size() /
                                        colour.physics_rate_hz * spec.fps) +
                   1);
   for (const std::string clip : {"color", "aruco"}) {
-    const double decode = reporter.fps["BM_DecodeOnly/" + clip];
-    const double track = reporter.fps["BM_Track/" + clip];
+    const double decode = reporter.Median("BM_DecodeOnly/" + clip);
+    const double track = reporter.Median("BM_Track/" + clip);
     std::printf(
         "  %-5s: decode only %.0f frames/s, crashlab track %.0f frames/s; ratio %.3f "
         "(target >= 0.8)\n",

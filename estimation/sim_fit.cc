@@ -222,6 +222,19 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   }
   core::Scenario base = scenario;
   base.duration_s = (t1 - t0) + 2.0 / scenario.physics_rate_hz;
+  // One simulation of `params` against `observations` (with `settings`' duration and
+  // the rest): the whitened residuals, empty if the simulation failed.
+  auto residuals_at = [&](const core::Scenario& settings,
+                          const std::vector<Observation>& observations,
+                          const std::vector<std::vector<double>>& params) {
+    SimResidual residual(settings, observations, cruising, options.fit_floor_friction,
+                         options.fit_restitution, &result.simulations, options.exposure_s);
+    std::vector<double> r(residual.NumResiduals());
+    std::vector<const double*> ptrs;
+    for (const auto& b : params) ptrs.push_back(b.data());
+    if (!residual(ptrs.data(), r.data())) r.clear();
+    return r;
+  };
   core::Rng rng(options.seed, core::RandomStream::kMonteCarlo);
   const double z = TwoSidedZ(0.95);
 
@@ -356,16 +369,11 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     if (options.fit_floor_friction) scalars.emplace_back(k++, 2.0);
     if (options.fit_restitution) scalars.emplace_back(k++, 1.0);
     for (const auto& [block, upper] : scalars) {
-      core::Scenario sc = base;
-      SimResidual residual(sc, obs, cruising, options.fit_floor_friction, options.fit_restitution,
-                           &result.simulations, options.exposure_s);
-      std::vector<double> r(residual.NumResiduals());
       auto cost_at = [&](double value) {
         auto p = seed_params;
         p[block][0] = value;
-        std::vector<const double*> ptrs;
-        for (auto& b : p) ptrs.push_back(b.data());
-        if (!residual(ptrs.data(), r.data())) return 1e300;
+        const std::vector<double> r = residuals_at(base, obs, p);
+        if (r.empty()) return 1e300;
         double c = 0.0;
         for (double x : r) c += 0.5 * x * x;
         return c;
@@ -433,13 +441,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   // of n correlated residuals carries the information of fewer. For lag-one
   // correlation rho, as an AR(1) process, n (1 - rho) / (1 + rho) of them.
   auto correlation_factor = [&](const std::vector<std::vector<double>>& params) {
-    core::Scenario sc = base;
-    SimResidual residual(sc, obs, cruising, options.fit_floor_friction, options.fit_restitution,
-                         &result.simulations, options.exposure_s);
-    std::vector<double> r(residual.NumResiduals());
-    std::vector<const double*> ptrs;
-    for (const auto& b : params) ptrs.push_back(b.data());
-    if (!residual(ptrs.data(), r.data())) return 1.0;
+    const std::vector<double> r = residuals_at(base, obs, params);
+    if (r.empty()) return 1.0;
     double num = 0.0, den = 0.0;
     for (std::size_t i = 0; i + 1 < obs.size(); ++i) {
       if (obs[i + 1].vehicle != obs[i].vehicle) continue;
@@ -523,17 +526,13 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   {
     core::Scenario whole = base;
     whole.duration_s = whole_duration_s;
-    SimResidual residual(whole, all_obs, cruising, options.fit_floor_friction,
-                         options.fit_restitution, &result.simulations, options.exposure_s);
-    std::vector<double> r(residual.NumResiduals());
-    std::vector<const double*> ptrs;
-    for (const auto& b : best_params) ptrs.push_back(b.data());
+    const std::vector<double> r = residuals_at(whole, all_obs, best_params);
     double ss = 0.0;
-    if (residual(ptrs.data(), r.data())) {
-      for (double x : r) ss += x * x;
+    for (double x : r) ss += x * x;
+    if (!r.empty()) {
+      result.rms_residual_whole_m =
+          options.position_sigma_m * std::sqrt(ss / static_cast<double>(r.size()));
     }
-    result.rms_residual_whole_m =
-        options.position_sigma_m * std::sqrt(ss / static_cast<double>(r.size()));
   }
 
   // The blocks of best_solve point into the `params` of its start, which went

@@ -253,12 +253,16 @@ void DrawBox(cv::Mat& img, const Projector& proj, const Pose& pose, double cx, d
 struct VehicleLook {
   const core::VehicleSpec* spec;
   cv::Mat tag;  // empty unless an ArUco marker
+  // The tag area-sampled to `tag_side_px`, its last size in the image (it
+  // changes little from one sub-frame to the next).
+  cv::Mat tag_scaled;
+  int tag_side_px = 0;
   cv::Scalar cap;
   bool has_cap = false;
 };
 
 // Draws one vehicle into `img`, whose pixel (0, 0) is image pixel `offset`.
-void DrawVehicle(cv::Mat& img, const Projector& proj, const VehicleLook& look, const Pose& pose,
+void DrawVehicle(cv::Mat& img, const Projector& proj, VehicleLook& look, const Pose& pose,
                  cv::Point2d offset) {
   const core::VehicleSpec& v = *look.spec;
   const double r = v.wheels.radius_m;
@@ -288,9 +292,16 @@ void DrawVehicle(cv::Mat& img, const Projector& proj, const VehicleLook& look, c
     // across the path, seen by every corner refinement).
     double side_px = 0.0;
     for (int k = 0; k < 4; ++k) side_px += 0.25 * cv::norm(px[(k + 1) % 4] - px[k]);
-    cv::Mat texture = look.tag;
-    const int m = std::max(8, static_cast<int>(std::ceil(side_px)));
-    if (m < look.tag.cols) cv::resize(look.tag, texture, cv::Size(m, m), 0, 0, cv::INTER_AREA);
+    const int m = std::min(look.tag.cols, std::max(8, static_cast<int>(std::ceil(side_px))));
+    if (m != look.tag_side_px) {
+      if (m < look.tag.cols) {
+        cv::resize(look.tag, look.tag_scaled, cv::Size(m, m), 0, 0, cv::INTER_AREA);
+      } else {
+        look.tag_scaled = look.tag;
+      }
+      look.tag_side_px = m;
+    }
+    const cv::Mat& texture = look.tag_scaled;
     const float n = static_cast<float>(texture.cols);
     const cv::Point2f src[4] = {
         {-0.5f, -0.5f}, {n - 0.5f, -0.5f}, {n - 0.5f, n - 0.5f}, {-0.5f, n - 0.5f}};

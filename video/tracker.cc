@@ -331,8 +331,11 @@ std::vector<cv::Rect> SearchWindows(const Predictor& p, double t, int frame_inde
   const double stray = std::max(kStrayPx, cv::norm(p.velocity_px_per_s) * (t - p.t_s));
   const double small = 0.75 * std::sqrt(p.area_px2) + pad_px + stray;
   std::vector<cv::Rect> windows;
-  if (small < search_radius_px && square(small).area() > 0) windows.push_back(square(small));
-  if (square(search_radius_px).area() > 0) windows.push_back(square(search_radius_px));
+  for (const double radius : {small, search_radius_px}) {
+    const cv::Rect w = square(radius);
+    if (radius <= search_radius_px && w.area() > 0 && (windows.empty() || w != windows.back()))
+      windows.push_back(w);
+  }
   if (windows.empty()) windows.push_back(all);
   return windows;
 }

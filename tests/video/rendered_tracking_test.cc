@@ -22,14 +22,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
-#include <opencv2/tracking.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "core/scenario.h"
 #include "sim/simulation.h"
+#include "tests/video/csrt_baseline.h"
 #include "video/camera.h"
 #include "video/render.h"
 #include "video/tracker.h"
@@ -270,40 +269,10 @@ TEST(RenderedCsrtTest, SideBySide) {
   const double ours_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  cv::VideoCapture cap(video.string(), cv::CAP_FFMPEG);
-  ASSERT_TRUE(cap.isOpened());
-  std::vector<cv::Ptr<cv::TrackerCSRT>> csrt;
-  TrackResult theirs;
-  cv::Mat frame;
-  double csrt_s = 0;
-  for (int f = 0; cap.read(frame); ++f) {
-    const auto s0 = std::chrono::steady_clock::now();
-    for (int v = 0; v < 2; ++v) {
-      TrackPoint p;
-      p.frame = f;
-      p.vehicle = v;
-      if (f == 0) {
-        const TrackPoint& first = ours.points[static_cast<std::size_t>(v)];
-        const double half = std::sqrt(first.area_px2 / M_PI);
-        const cv::Rect box(cvRound(first.u_px - half), cvRound(first.v_px - half),
-                           cvRound(2 * half), cvRound(2 * half));
-        csrt.push_back(cv::TrackerCSRT::create());
-        csrt[static_cast<std::size_t>(v)]->init(frame, box);
-        p.u_px = first.u_px;
-        p.v_px = first.v_px;
-      } else {
-        cv::Rect box;
-        if (csrt[static_cast<std::size_t>(v)]->update(frame, box)) {
-          p.u_px = box.x + (box.width - 1) / 2.0;
-          p.v_px = box.y + (box.height - 1) / 2.0;
-        } else {
-          p.quality = TrackQuality::kGap;
-        }
-      }
-      theirs.points.push_back(p);
-    }
-    csrt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-  }
+  testing::CsrtRun csrt = testing::RunCsrt(video.string(), ours, 2);
+  ASSERT_TRUE(csrt.opened);
+  TrackResult& theirs = csrt.tracks;
+  const double csrt_s = csrt.seconds;
   MapTracksToFloor(camera, 0.02, theirs, heights_m);
   const Accuracy a = Compare(ours, rendered.truth, 2, std::nullopt);
   const Accuracy b = Compare(theirs, rendered.truth, 2, std::nullopt);

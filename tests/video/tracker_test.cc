@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <map>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/tracking.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "tests/video/csrt_baseline.h"
 #include "tests/video/video_test_util.h"
 #include "video/trk.h"
 
@@ -483,40 +483,10 @@ TEST(TrackerRealTest, CsrtSideBySide) {
   const MarkErrors ours_e = CompareToMarks(ours, h);
 
   // CSRT: one tracker per puck, box from crashlab's frame-0 detection.
-  cv::VideoCapture cap(kPucksVideo.string(), cv::CAP_FFMPEG);
-  ASSERT_TRUE(cap.isOpened());
-  std::vector<cv::Ptr<cv::TrackerCSRT>> csrt;
-  TrackResult theirs;
-  cv::Mat frame;
-  double csrt_s = 0;
-  for (int f = 0; cap.read(frame); ++f) {
-    const auto s0 = std::chrono::steady_clock::now();
-    for (int v = 0; v < 2; ++v) {
-      TrackPoint p;
-      p.frame = f;
-      p.vehicle = v;
-      if (f == 0) {
-        const TrackPoint& first = ours.points[static_cast<std::size_t>(v)];
-        const double half = std::sqrt(first.area_px2 / M_PI);
-        const cv::Rect box(cvRound(first.u_px - half), cvRound(first.v_px - half),
-                           cvRound(2 * half), cvRound(2 * half));
-        csrt.push_back(cv::TrackerCSRT::create());
-        csrt[v]->init(frame, box);
-        p.u_px = first.u_px;
-        p.v_px = first.v_px;
-      } else {
-        cv::Rect box;
-        if (csrt[v]->update(frame, box)) {
-          p.u_px = box.x + (box.width - 1) / 2.0;
-          p.v_px = box.y + (box.height - 1) / 2.0;
-        } else {
-          p.quality = TrackQuality::kGap;
-        }
-      }
-      theirs.points.push_back(p);
-    }
-    csrt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-  }
+  testing::CsrtRun csrt = testing::RunCsrt(kPucksVideo.string(), ours, 2);
+  ASSERT_TRUE(csrt.opened);
+  TrackResult& theirs = csrt.tracks;
+  const double csrt_s = csrt.seconds;
   const int frames = ours.summary.frames_read;
   // The last frame is a title card; CSRT reports a box anyway. Compare on the
   // marked frames only (the same for both).
