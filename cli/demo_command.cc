@@ -6,14 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/fitting.h"
 #include "cli/rendering.h"
 #include "cli/tracking.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
@@ -41,36 +39,6 @@ std::string PlusMinus(const estimation::Estimate& e, double scale, int decimals)
     std::snprintf(text, sizeof(text), "%.*f", decimals, e.value * scale);
   }
   return text;
-}
-
-std::string SimFitJson(const estimation::SimFitResult& fit) {
-  nlohmann::ordered_json j;
-  auto est = [](const estimation::Estimate& e, double scale) {
-    nlohmann::ordered_json o;
-    o["value"] = e.value * scale;
-    if (e.sigma) o["sigma"] = *e.sigma * scale;
-    if (e.sigma) o["interval_95"] = {e.lower * scale, e.upper * scale};
-    return o;
-  };
-  j["t0_s"] = fit.t0_s;
-  for (const auto& v : fit.vehicles) {
-    auto& o = j["vehicles"][v.name];
-    o["x_m"] = est(v.x_m, 1.0);
-    o["y_m"] = est(v.y_m, 1.0);
-    o["heading_deg"] = est(v.heading_rad, kRadToDeg);
-    o["speed_mps"] = est(v.speed_mps, 1.0);
-    if (v.supply_v) o["supply_v"] = est(*v.supply_v, 1.0);
-  }
-  if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
-  if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
-  if (fit.floor_friction) j["floor_friction"] = est(*fit.floor_friction, 1.0);
-  j["rms_residual_m"] = fit.rms_residual_m;
-  j["rms_residual_whole_m"] = fit.rms_residual_whole_m;
-  j["residual_correlation_factor"] = fit.residual_correlation_factor;
-  j["observations"] = fit.observations;
-  j["simulations"] = fit.simulations;
-  j["warnings"] = fit.warnings;
-  return j.dump(2) + "\n";
 }
 
 void RunDemo(const DemoArgs& a) {
@@ -103,20 +71,17 @@ void RunDemo(const DemoArgs& a) {
 
   const estimation::TracksFile tracks = estimation::ParseTracksCsv(
       video::TracksCsv(tracked.names, tracked.result), (out / "tracks.csv").string());
-  const estimation::Reconstruction rec =
-      RunFitting(tracks, a.scenario, estimation::ReconstructionOptions{}, out, true);
+  FittingArgs fitting;
+  fitting.simulation.enabled = !a.skip_sim_fit;
+  fitting.simulation.fit_restitution = true;
+  fitting.simulation.start_speed = "cruising";
+  fitting.simulation.exposure_s = render.exposure_s;  // the footage's motion blur
+  const FittingOutput fitted = RunFitting(tracks, a.scenario, fitting, out, true);
+  const estimation::Reconstruction& rec = fitted.reconstruction;
+  const std::optional<estimation::SimFitResult>& sim_fit = fitted.simulation;
   std::printf("  3. reconstructed from the tracks: %s\n",
               (out / "reconstruction.json").string().c_str());
-
-  std::optional<estimation::SimFitResult> sim_fit;
-  if (!a.skip_sim_fit) {
-    estimation::SimFitOptions options;
-    options.start_speed = estimation::StartSpeedModel::kCruising;
-    options.fit_restitution = true;
-    options.exposure_s = render.exposure_s;  // the footage's motion blur
-    sim_fit = estimation::FitBySimulation(scenario, tracks.vehicles, (out / "tracks.csv").string(),
-                                          options);
-    core::WriteFileAtomically(out / "simulation_fit.json", SimFitJson(*sim_fit));
+  if (sim_fit) {
     std::printf("  4. simulation in the loop: %d simulations, rms residual %.2f mm: %s\n",
                 sim_fit->simulations, 1e3 * sim_fit->rms_residual_m,
                 (out / "simulation_fit.json").string().c_str());

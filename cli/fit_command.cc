@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -5,10 +7,12 @@
 
 #include "cli/commands.h"
 #include "cli/fitting.h"
+#include "cli/progress.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
+#include "estimation/sim_fit.h"
 
 namespace crashlab::cli {
 namespace {
@@ -18,18 +22,51 @@ struct FitArgs {
   std::string vehicles;
   std::string out;
   bool quiet = false;
-  estimation::ReconstructionOptions options;
+  FittingArgs fitting;
 };
 
 void RunFit(const FitArgs& args) {
-  // Everything is read and computed before anything is written.
   const estimation::TracksFile tracks = estimation::LoadTracksCsv(args.tracks);
-  RunFitting(tracks, args.vehicles, args.options, args.out, args.quiet);
+  RunFitting(tracks, args.vehicles, args.fitting, args.out, args.quiet);
+}
+
+// Simulation in the loop with `args` on the scenario at `path`.
+estimation::SimFitResult FitBySimulation(const estimation::TracksFile& tracks,
+                                         const std::string& path, const SimulationFitArgs& args,
+                                         bool quiet) {
+  core::Scenario scenario;
+  try {
+    scenario = core::LoadScenario(path);
+  } catch (const core::InputError& e) {
+    throw core::InputError(e.file(), e.line(), e.field(),
+                           e.message() +
+                               " (simulation in the loop needs a whole scenario: the robots' "
+                               "motors, controllers, lights and floor; see docs/scenario.md)");
+  }
+  estimation::SimFitOptions options;
+  if (args.start_speed == "auto") {
+    const bool all_cruising =
+        std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(),
+                    [](const core::VehicleSpec& v) { return v.start.cruising; });
+    options.start_speed = all_cruising ? estimation::StartSpeedModel::kCruising
+                                       : estimation::StartSpeedModel::kFree;
+  } else {
+    options.start_speed = args.start_speed == "cruising" ? estimation::StartSpeedModel::kCruising
+                                                         : estimation::StartSpeedModel::kFree;
+  }
+  options.fit_restitution = args.fit_restitution;
+  options.fit_floor_friction = args.fit_friction;
+  options.exposure_s = args.exposure_s;
+  options.starts = args.starts;
+  ProgressBar bar("simulation fit");
+  if (!quiet) options.progress = [&bar](int done, int total) { bar.Update(done, total); };
+  return estimation::FitBySimulation(scenario, tracks.vehicles, tracks.source, options);
 }
 
 }  // namespace
 
-void AddFitOptions(CLI::App* cmd, estimation::ReconstructionOptions& o) {
+void AddFitOptions(CLI::App* cmd, FittingArgs& args) {
+  estimation::ReconstructionOptions& o = args.kinematic;
   cmd->add_option("--pre-window-s", o.pre_window_s, "Fit window before the impact [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -44,20 +81,59 @@ void AddFitOptions(CLI::App* cmd, estimation::ReconstructionOptions& o) {
                   "Position noise per axis [m]; 0 estimates it from the residuals")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  SimulationFitArgs& s = args.simulation;
+  CLI::Option* sim = cmd->add_flag(
+      "--simulation-fit", s.enabled,
+      "Also fit by simulation in the loop: refine each robot's start pose and speed so that the "
+      "Bullet simulation of the --vehicles scenario reproduces the tracks; writes "
+      "simulation_fit.json (thousands of simulations: 10-60 s)");
+  cmd->add_flag("--fit-restitution", s.fit_restitution,
+                "Simulation fit: also fit the restitution between the vehicles")
+      ->needs(sim);
+  cmd->add_flag("--fit-friction", s.fit_friction,
+                "Simulation fit: also fit the floor friction")
+      ->needs(sim);
+  cmd->add_option("--start-speed", s.start_speed,
+                  "Simulation fit: 'cruising' (filmed already running: fit each motor's supply "
+                  "voltage), 'free' (fit the start speed), or 'auto' (cruising if the scenario "
+                  "starts every robot at `speed_mps: cruise`)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "cruising", "free"}))
+      ->needs(sim);
+  cmd->add_option_function<double>(
+         "--exposure-ms", [&s](double ms) { s.exposure_s = 1e-3 * ms; },
+         "Simulation fit: the camera's exposure time, modelled as motion blur (crashlab "
+         "render's default is 8.333) [ms]; 0: instants")
+      ->default_str("0")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(sim);
+  cmd->add_option("--starts", s.starts,
+                  "Simulation fit: Levenberg-Marquardt starts against local minima")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 20))
+      ->needs(sim);
 }
 
-estimation::Reconstruction RunFitting(const estimation::TracksFile& tracks,
-                                      const std::string& vehicles_path,
-                                      const estimation::ReconstructionOptions& options,
-                                      const std::filesystem::path& out, bool quiet) {
-  if (const std::string e = options.Check(); !e.empty()) {
+FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string& vehicles_path,
+                         const FittingArgs& args, const std::filesystem::path& out, bool quiet) {
+  if (const std::string e = args.kinematic.Check(); !e.empty()) {
     throw core::InputError("", 0, "fit options", e);
   }
+  // Everything is read and computed before anything is written.
   const std::vector<core::VehicleSpec> vehicles = core::LoadVehicles(vehicles_path);
-  const estimation::Reconstruction rec =
-      estimation::Reconstruct(tracks, vehicles, vehicles_path, options);
-  core::WriteFileAtomically(out / "reconstruction.json", estimation::ReconstructionJson(rec));
-  if (quiet) return rec;
+  FittingOutput output{estimation::Reconstruct(tracks, vehicles, vehicles_path, args.kinematic),
+                       std::nullopt};
+  if (args.simulation.enabled) {
+    output.simulation = FitBySimulation(tracks, vehicles_path, args.simulation, quiet);
+  }
+  core::WriteFileAtomically(out / "reconstruction.json",
+                            estimation::ReconstructionJson(output.reconstruction));
+  if (output.simulation) {
+    core::WriteFileAtomically(out / "simulation_fit.json",
+                              estimation::SimFitJson(*output.simulation));
+  }
+  if (quiet) return output;
+  const estimation::Reconstruction& rec = output.reconstruction;
   const auto& im = rec.impact;
   std::printf(
       "impact at t=%.3f s: impulse %.4f N s, restitution %.3f, energy lost %.4f J, "
@@ -72,7 +148,29 @@ estimation::Reconstruction RunFitting(const estimation::TracksFile& tracks,
   }
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("wrote %s\n", (out / "reconstruction.json").string().c_str());
-  return rec;
+  if (output.simulation) {
+    const estimation::SimFitResult& sf = *output.simulation;
+    std::printf("simulation in the loop (%d simulations): rms residual %.3f mm over %d points\n",
+                sf.simulations, 1e3 * sf.rms_residual_m, sf.observations);
+    for (const auto& v : sf.vehicles) {
+      std::printf("  %s at t=%.3f s: speed %.4f +- %.4f m/s, heading %.3f +- %.3f deg\n",
+                  v.name.c_str(), sf.t0_s, v.speed_mps.value, v.speed_mps.sigma.value_or(NAN),
+                  v.heading_rad.value * 180 / M_PI,
+                  v.heading_rad.sigma.value_or(NAN) * 180 / M_PI);
+    }
+    if (sf.impact_restitution) {
+      const estimation::Estimate& e = *sf.impact_restitution;
+      std::printf("  restitution at the impact %.3f, 95 %% [%.3f, %.3f]\n", e.value, e.lower,
+                  e.upper);
+    }
+    if (sf.floor_friction) {
+      const estimation::Estimate& e = *sf.floor_friction;
+      std::printf("  floor friction %.3f, 95 %% [%.3f, %.3f]\n", e.value, e.lower, e.upper);
+    }
+    for (const auto& w : sf.warnings) std::fprintf(stderr, "warning (simulation fit): %s\n", w.c_str());
+    std::printf("wrote %s\n", (out / "simulation_fit.json").string().c_str());
+  }
+  return output;
 }
 
 void AddFitCommand(CLI::App& app) {
@@ -89,7 +187,7 @@ void AddFitCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
   cmd->add_flag("--quiet,-q", args->quiet, "Print nothing on success");
-  AddFitOptions(cmd, args->options);
+  AddFitOptions(cmd, args->fitting);
   cmd->callback([args] { RunFit(*args); });
 }
 

@@ -12,7 +12,7 @@ namespace {
 
 struct ReconstructArgs {
   TrackArgs track;
-  estimation::ReconstructionOptions fit;
+  FittingArgs fit;
 };
 
 void RunReconstruct(const ReconstructArgs& a) {

@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -237,6 +239,16 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   };
   core::Rng rng(options.seed, core::RandomStream::kMonteCarlo);
   const double z = TwoSidedZ(0.95);
+  // Progress: the stage-1 solves, a scan and a profile (two solves per
+  // offset) per fitted scalar, and the stage-2 starts.
+  const int scalar_count = (options.fit_floor_friction ? 1 : 0) + (options.fit_restitution ? 1 : 0);
+  const int stage1_solves = cruising ? 1 : 3;
+  const int total_steps = stage1_solves + scalar_count * (1 + 16) + options.starts;
+  int steps_done = 0;
+  auto step = [&](int count = 1) {
+    steps_done = std::min(total_steps, steps_done + count);
+    if (options.progress) options.progress(steps_done, total_steps);
+  };
 
   // One Levenberg-Marquardt solve from `params` (updated in place) against
   // `observations`; returns Ceres' final cost. The problem is kept for the
@@ -320,6 +332,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       auto p = seed_params;
       for (std::size_t v = 0; v < n; ++v) p[v][3] *= factor;
       const Solve s = solve(early, p, (t_contact - t0) + 2.0 / scenario.physics_rate_hz);
+      step();
       if (s.summary.final_cost < best_early) {
         best_early = s.summary.final_cost;
         best = p;
@@ -328,6 +341,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     seed_params = best;
   } else {
     result.warnings.push_back("contact may begin almost at once: no pre-contact stage");
+    step(stage1_solves);
   }
   const std::vector<std::vector<double>> stage1_params = seed_params;
 
@@ -396,6 +410,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
                            0.0, upper);
       }
       seed_params[block][0] = value;
+      step();
     }
   }
 
@@ -414,6 +429,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       }
     }
     Solve s = solve(obs, params, base.duration_s);
+    step();
     const double rms =
         options.position_sigma_m * std::sqrt(2.0 * s.summary.final_cost / (2.0 * obs.size()));
     result.start_rms_m.push_back(rms);
@@ -489,6 +505,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
         const double value = std::clamp(centre + offset, 0.0, upper);
         if (std::any_of(profile.points.begin(), profile.points.end(),
                         [&](const auto& q) { return std::abs(q.first - value) < 1e-9; })) {
+          step(2);
           continue;  // the centre, or an offset clamped to the same end of the range
         }
         double lowest = 1e300;
@@ -500,6 +517,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
           params[block][0] = value;
           const double c =
               solve(obs, params, base.duration_s, static_cast<int>(block)).summary.final_cost;
+          step();
           if (c < lowest) {
             lowest = c;
             lowest_params = params;
@@ -679,6 +697,37 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     }
   }
   return result;
+}
+
+std::string SimFitJson(const SimFitResult& fit) {
+  constexpr double kRadToDeg = 180.0 / M_PI;
+  nlohmann::ordered_json j;
+  auto est = [](const Estimate& e, double scale) {
+    nlohmann::ordered_json o;
+    o["value"] = e.value * scale;
+    if (e.sigma) o["sigma"] = *e.sigma * scale;
+    if (e.sigma) o["interval_95"] = {e.lower * scale, e.upper * scale};
+    return o;
+  };
+  j["t0_s"] = fit.t0_s;
+  for (const auto& v : fit.vehicles) {
+    auto& o = j["vehicles"][v.name];
+    o["x_m"] = est(v.x_m, 1.0);
+    o["y_m"] = est(v.y_m, 1.0);
+    o["heading_deg"] = est(v.heading_rad, kRadToDeg);
+    o["speed_mps"] = est(v.speed_mps, 1.0);
+    if (v.supply_v) o["supply_v"] = est(*v.supply_v, 1.0);
+  }
+  if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
+  if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
+  if (fit.floor_friction) j["floor_friction"] = est(*fit.floor_friction, 1.0);
+  j["rms_residual_m"] = fit.rms_residual_m;
+  j["rms_residual_whole_m"] = fit.rms_residual_whole_m;
+  j["residual_correlation_factor"] = fit.residual_correlation_factor;
+  j["observations"] = fit.observations;
+  j["simulations"] = fit.simulations;
+  j["warnings"] = fit.warnings;
+  return j.dump(2) + "\n";
 }
 
 }  // namespace crashlab::estimation

@@ -13,6 +13,7 @@
 // Time: the simulation's t = 0 is the first observation's time.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +76,9 @@ struct SimFitOptions {
   // Start from the scenario's own start states instead of guessing them from
   // the tracks (for a user who knows roughly how the crash was staged).
   bool guess_from_scenario = false;
+  // Called after each step of the fit (a Levenberg-Marquardt solve or a
+  // scan) with the steps done and the steps in all; may be empty.
+  std::function<void(int done, int total)> progress;
 
   // Empty if valid, else what is wrong.
   std::string Check() const;
@@ -121,5 +125,9 @@ struct SimFitResult {
 SimFitResult FitBySimulation(const core::Scenario& scenario,
                              const std::vector<VehicleTrack>& tracks, const std::string& source,
                              const SimFitOptions& options = {});
+
+// The result as simulation_fit.json (docs/reconstruction.md): degrees for
+// headings, each estimate {value, sigma, interval_95}.
+std::string SimFitJson(const SimFitResult& fit);
 
 }  // namespace crashlab::estimation

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "../e2e/e2e_util.h"
 
@@ -70,6 +72,73 @@ TEST(FitCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_NE(r.output.find("tracks.csv:3: vehicle: no vehicle named 'purple'"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
+}
+
+// --simulation-fit on the simulator's own trajectory (noise-free, 100 Hz):
+// simulation_fit.json beside reconstruction.json, the starts recovered.
+TEST(FitCli, SimulationFitRecoversTheTBoneStarts) {
+  const fs::path sim = TempDir("fit_simfit_sim"), out = TempDir("fit_simfit_out");
+  ASSERT_EQ(
+      RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + sim.string()).exit_code, 0);
+  const RunResult r = RunCrashlab("fit " + (sim / "trajectory.csv").string() +
+                                  " --vehicles datasets/scenarios/t-bone.yaml --simulation-fit "
+                                  "--starts 1 --out " +
+                                  out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("simulation in the loop ("), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(out / "reconstruction.json"));
+  const auto fit = nlohmann::json::parse(ReadFile(out / "simulation_fit.json"));
+  // Truth: the trajectory's rows at t = 0 (t_s,vehicle,x_m,y_m,heading_deg,vx_mps,vy_mps,...).
+  std::istringstream rows(ReadFile(sim / "trajectory.csv"));
+  std::string line;
+  std::getline(rows, line);  // header
+  for (int i = 0; i < 2 && std::getline(rows, line); ++i) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 7u) << line;
+    const std::string& name = f[1];
+    const double speed = std::hypot(std::stod(f[5]), std::stod(f[6]));
+    const double heading = std::stod(f[4]);
+    const auto& v = fit["vehicles"][name];
+    ASSERT_TRUE(v.contains("supply_v")) << "auto start speed: the t-bone's robots cruise";
+    const double fitted_speed = v["speed_mps"]["value"].get<double>();
+    const double fitted_heading = v["heading_deg"]["value"].get<double>();
+    std::printf("%s: start speed %.4f m/s (true %.4f), heading %.3f deg (true %.3f)\n",
+                name.c_str(), fitted_speed, speed, fitted_heading, heading);
+    // The simulator's own noise-free tracks: far inside #4's 1 % and 0.5 deg.
+    EXPECT_NEAR(fitted_speed, speed, 0.002 * speed) << name;
+    EXPECT_NEAR(fitted_heading, heading, 0.1) << name;
+    EXPECT_GT(v["speed_mps"]["sigma"].get<double>(), 0.0) << name;
+  }
+  EXPECT_GT(fit["observations"].get<int>(), 100);
+  EXPECT_LT(fit["rms_residual_m"].get<double>(), 0.001);
+}
+
+TEST(FitCli, SimulationFitNeedsAWholeScenario) {
+  const fs::path dir = TempDir("fit_simfit_bad");
+  const fs::path sim = dir / "sim";
+  ASSERT_EQ(
+      RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + sim.string()).exit_code, 0);
+  WriteFile(dir / "vehicles.yaml", "vehicles:\n  - {name: red}\n  - {name: blue}\n");
+  const RunResult r = RunCrashlab("fit " + (sim / "trajectory.csv").string() + " --vehicles " +
+                                  (dir / "vehicles.yaml").string() + " --simulation-fit --out " +
+                                  (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("vehicles.yaml:1: duration_s: missing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
+      << r.output;
+  // Nothing is written, not even the kinematic reconstruction.
+  EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "simulation_fit.json"));
+
+  const RunResult flag = RunCrashlab("fit " + (sim / "trajectory.csv").string() +
+                                     " --vehicles datasets/scenarios/t-bone.yaml "
+                                     "--fit-restitution --out " +
+                                     (dir / "out").string());
+  EXPECT_EQ(flag.exit_code, 2) << flag.output;
+  EXPECT_NE(flag.output.find("--fit-restitution requires --simulation-fit"), std::string::npos)
+      << flag.output;
 }
 
 }  // namespace
