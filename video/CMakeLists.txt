@@ -8,6 +8,7 @@ add_library(crashlab_video
   morphology.cc
   render.cc
   tracker.cc
+  tag_alignment.cc
   trk.cc
   xml_lite.cc
 )

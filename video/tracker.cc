@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -23,6 +24,7 @@
 #include "core/error.h"
 #include "video/container_time.h"
 #include "video/morphology.h"
+#include "video/tag_alignment.h"
 #include "video/trk.h"
 
 namespace crashlab::video {
@@ -706,6 +708,8 @@ class ArucoDetector {
       : dictionary_(cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50)),
         params_(cv::aruco::DetectorParameters::create()),
         sized_params_(cv::aruco::DetectorParameters::create()) {
+    // The alignment (Refined) starts from these: it needs them within a
+    // pixel or so.
     params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
     sized_params_->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   }
@@ -720,14 +724,32 @@ class ArucoDetector {
     const std::size_t n = vehicles.size();
     const cv::Rect all(cv::Point(0, 0), bgr.size());
     std::vector<bool> found(n, false);
+    last_.resize(n);
     for (std::size_t k = 0; k < n; ++k) {
+      // Followed from the previous frame: its tag moved to the prediction and
+      // aligned with this frame, no search needed. The pattern is the tag's
+      // own, so a correlation of kFollowCorrelation (rendered footage:
+      // 0.97-0.99) confirms the identity; else the tag is searched for.
+      if (last_[k] && predictors[k].frame == frame_index - 1) {
+        Tag guess = *last_[k];
+        const cv::Point2d shift = predictors[k].At(t) - DiagonalsCross(guess.corners);
+        for (cv::Point2d& c : guess.corners) c += shift;
+        if (const std::optional<Tag> tag = Align(bgr, guess, kFollowCorrelation, kFollowMovePx)) {
+          Store(*tag, bgr.size(), rows[k]);
+          last_[k] = *tag;
+          found[k] = true;
+          continue;
+        }
+      }
+      last_[k].reset();
       for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
                                                options.search_radius_px, kTagPadPx, bgr.size())) {
         if (win == all) break;
         const std::vector<Tag> tags = Find(bgr, win, std::sqrt(predictors[k].area_px2));
         const Tag* tag = Take(tags, vehicles, k, predictors[k].At(t));
         if (tag == nullptr) continue;
-        Store(*tag, bgr.size(), rows[k]);
+        last_[k] = Refined(bgr, *tag);
+        Store(*last_[k], bgr.size(), rows[k]);
         found[k] = true;
         if (Inside(tag->Box(), kTagMarginPx, win, bgr.size())) break;
       }
@@ -736,8 +758,10 @@ class ArucoDetector {
     const std::vector<Tag> tags = Find(bgr, all);
     for (std::size_t k = 0; k < n; ++k) {
       if (found[k]) continue;
-      if (const Tag* tag = Take(tags, vehicles, k, predictors[k].At(t)))
-        Store(*tag, bgr.size(), rows[k]);
+      if (const Tag* tag = Take(tags, vehicles, k, predictors[k].At(t))) {
+        last_[k] = Refined(bgr, *tag);
+        Store(*last_[k], bgr.size(), rows[k]);
+      }
     }
   }
 
@@ -807,6 +831,38 @@ class ArucoDetector {
     return best;
   }
 
+  // The tag's corners refined by aligning its whole pattern with the image
+  // (video/tag_alignment.h), from the detector's corners; where that fails,
+  // or moves a corner by more than kMaxRefinePx, the detector's corners.
+  Tag Refined(const cv::Mat& bgr, const Tag& tag) {
+    return Align(bgr, tag, -1.0, kMaxRefinePx).value_or(tag);
+  }
+
+  // `start` aligned with the image: the tag, if the alignment converges with
+  // a correlation of at least min_correlation and moves no corner by more
+  // than max_move_px.
+  std::optional<Tag> Align(const cv::Mat& bgr, const Tag& start, double min_correlation,
+                           double max_move_px) {
+    auto it = aligners_.find(start.id);
+    if (it == aligners_.end()) it = aligners_.emplace(start.id, TagAligner(start.id)).first;
+    const int pad = 4 + static_cast<int>(std::ceil(max_move_px));
+    const cv::Rect roi = (start.Box() + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+                         cv::Rect(cv::Point(0, 0), bgr.size());
+    if (roi.width < 8 || roi.height < 8) return std::nullopt;
+    cv::cvtColor(bgr(roi), refine_gray_, cv::COLOR_BGR2GRAY);
+    std::array<cv::Point2d, 4> corners;
+    for (std::size_t i = 0; i < 4; ++i) corners[i] = start.corners[i] - cv::Point2d(roi.tl());
+    const std::optional<TagAlignment> a = it->second.Align(refine_gray_, corners);
+    if (!a || !(a->correlation >= min_correlation)) return std::nullopt;
+    Tag out = start;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const cv::Point2d q = a->corners[i] + cv::Point2d(roi.tl());
+      if (!(cv::norm(q - start.corners[i]) <= max_move_px)) return std::nullopt;
+      out.corners[i] = q;
+    }
+    return out;
+  }
+
   static void Store(const Tag& tag, cv::Size size, TrackPoint& r) {
     const cv::Point2d c = DiagonalsCross(tag.corners);
     r.u_px = c.x;
@@ -825,9 +881,15 @@ class ArucoDetector {
     r.quality = border ? TrackQuality::kBorder : TrackQuality::kOk;
   }
 
+  static constexpr double kMaxRefinePx = 1.5;        // from the detector's corners
+  static constexpr double kFollowCorrelation = 0.9;
+  static constexpr double kFollowMovePx = 4.0;  // from the prediction
+
   cv::Ptr<cv::aruco::Dictionary> dictionary_;
   cv::Ptr<cv::aruco::DetectorParameters> params_, sized_params_;
-  cv::Mat gray_;
+  cv::Mat gray_, refine_gray_;
+  std::map<int, TagAligner> aligners_;
+  std::vector<std::optional<Tag>> last_;  // each vehicle's tag in the previous frame
 };
 
 // --------------------------------------------------------------- video

@@ -1,0 +1,49 @@
+// Sub-pixel ArUco tag corners by aligning the tag's whole known pattern with
+// the image.
+//
+// The detector's corners (OpenCV's corner refinement) look at a few pixels
+// about each corner and lock onto the pixel grid: errors of 0.1-0.4 px that
+// wander as a moving tag crosses pixels. Aligning the pattern (its cells and
+// half a cell of white quiet zone) uses every edge of it. The method is
+// inverse-compositional Gauss-Newton over a homography (Baker and Matthews,
+// "Lucas-Kanade 20 years on"), with the image's gain and offset solved in
+// closed form at each step, so lighting and print contrast do not matter; the
+// template's gradients and Gauss-Newton matrix are computed once per tag id.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+namespace crashlab::video {
+
+struct TagAlignment {
+  std::array<cv::Point2d, 4> corners;  // image pixels, OpenCV's order (clockwise from top left)
+  double correlation = 0.0;            // of the aligned image with the pattern, -1..1
+  int iterations = 0;
+};
+
+class TagAligner {
+ public:
+  // The pattern of DICT_4X4_50 tag `id`.
+  explicit TagAligner(int id);
+
+  // Aligns the pattern with `gray` (CV_8U) starting from `start` (the tag's
+  // corners, OpenCV's order, in `gray`'s pixels). Empty if the pattern leaves
+  // the image, the contrast vanishes or inverts, or Gauss-Newton does not
+  // settle within max_iterations.
+  std::optional<TagAlignment> Align(const cv::Mat& gray, const std::array<cv::Point2d, 4>& start,
+                                    int max_iterations = 10) const;
+
+ private:
+  static constexpr int kCellPx = 6;            // template pixels per cell
+  static constexpr int kSidePx = 7 * kCellPx;  // 6 cells of tag, half a cell of quiet zone each side
+  std::vector<cv::Point2d> points_;            // template pixels used, normalised coordinates
+  std::vector<double> values_;                 // the (blurred) pattern there
+  std::vector<cv::Vec<double, 8>> steepest_;   // gradient times warp Jacobian
+  cv::Matx<double, 8, 8> hessian_inverse_;
+  double mean_ = 0.0, variance_ = 0.0;  // of values_
+};
+
+}  // namespace crashlab::video
