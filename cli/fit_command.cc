@@ -160,8 +160,13 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
     }
     if (sf.impact_restitution) {
       const estimation::Estimate& e = *sf.impact_restitution;
-      std::printf("  restitution at the impact %.3f, 95 %% [%.3f, %.3f]\n", e.value, e.lower,
+      std::printf("  restitution at the impact %.3f, 95 %% [%.3f, %.3f]", e.value, e.lower,
                   e.upper);
+      if (sf.restitution_sigma_bound) {
+        std::printf("; Cramer-Rao bound on its sigma %.3f (at the noise the fit assumes)",
+                    *sf.restitution_sigma_bound);
+      }
+      std::printf("\n");
     }
     if (sf.floor_friction) {
       const estimation::Estimate& e = *sf.floor_friction;

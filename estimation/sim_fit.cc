@@ -1,5 +1,6 @@
 #include "estimation/sim_fit.h"
 
+#include <Eigen/Dense>
 #include <ceres/ceres.h>
 
 #include <nlohmann/json.hpp>
@@ -541,6 +542,65 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
                           std::sqrt(2.0 * best_cost / (2.0 * static_cast<double>(obs.size())));
   correlation = correlation_factor(best_params);
   result.residual_correlation_factor = correlation;
+
+  // Cramer-Rao bounds for the scanned scalars (SimFitResult): the Fisher
+  // matrix of every parameter from central secants at the best solution.
+  // Steps: 0.5 mm, 0.1 degree, 1 % of a speed or voltage, 0.05 of a friction
+  // or restitution (one-sided at the end of its range).
+  if (options.fit_floor_friction || options.fit_restitution) {
+    struct Column {
+      std::size_t block, index;
+      double step, lower, upper;
+    };
+    std::vector<Column> columns;
+    for (std::size_t v = 0; v < n; ++v) {
+      columns.push_back({v, 0, 5e-4, -1e300, 1e300});
+      columns.push_back({v, 1, 5e-4, -1e300, 1e300});
+      columns.push_back({v, 2, 0.1 * M_PI / 180.0, -1e300, 1e300});
+      columns.push_back({v, 3, std::max(1e-3, 0.01 * std::abs(best_params[v][3])), -1e300, 1e300});
+    }
+    std::size_t k = n;
+    std::optional<std::size_t> friction_column, restitution_column;
+    if (options.fit_floor_friction) {
+      friction_column = columns.size();
+      columns.push_back({k++, 0, 0.05, 0.0, 2.0});
+    }
+    if (options.fit_restitution) {
+      restitution_column = columns.size();
+      columns.push_back({k++, 0, 0.05, 0.0, 1.0});
+    }
+    Eigen::MatrixXd jacobian(2 * static_cast<Eigen::Index>(obs.size()),
+                             static_cast<Eigen::Index>(columns.size()));
+    bool ok = true;
+    for (std::size_t c = 0; c < columns.size() && ok; ++c) {
+      const Column& col = columns[c];
+      const double x = best_params[col.block][col.index];
+      const double lo = std::max(col.lower, x - col.step), hi = std::min(col.upper, x + col.step);
+      auto a = best_params, b = best_params;
+      a[col.block][col.index] = lo;
+      b[col.block][col.index] = hi;
+      const std::vector<double> ra = residuals_at(base, obs, a), rb = residuals_at(base, obs, b);
+      ok = !ra.empty() && !rb.empty() && hi > lo;
+      for (std::size_t i = 0; ok && i < ra.size(); ++i) {
+        jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+            (rb[i] - ra[i]) / (hi - lo);
+      }
+    }
+    if (ok) {
+      // Residuals are in units of position_sigma_m: the noise's variance in
+      // those units is chi2_scale().
+      const Eigen::MatrixXd fisher = jacobian.transpose() * jacobian / chi2_scale();
+      const Eigen::MatrixXd covariance =
+          fisher.completeOrthogonalDecomposition().pseudoInverse();
+      auto bound = [&](std::optional<std::size_t> c) -> std::optional<double> {
+        if (!c) return std::nullopt;
+        const double var = covariance(static_cast<Eigen::Index>(*c), static_cast<Eigen::Index>(*c));
+        return var > 0.0 ? std::optional<double>(std::sqrt(var)) : std::nullopt;
+      };
+      result.floor_friction_sigma_bound = bound(friction_column);
+      result.restitution_sigma_bound = bound(restitution_column);
+    }
+  }
   {
     core::Scenario whole = base;
     whole.duration_s = whole_duration_s;
@@ -626,7 +686,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     // best, linearly between profile points; open where the profile stays
     // flat to the end of the scanned range.
     std::size_t scanned = 0;
-    auto scanned_scalar = [&](std::size_t b, const char* what) {
+    auto scanned_scalar = [&](std::size_t b, const char* what,
+                              std::optional<double> sigma_bound) {
       const Profile& profile = profiles[scanned];
       const double upper = scalar_upper[scanned++];
       const double best_value = best_params[b][0];
@@ -662,17 +723,29 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       e.sigma = 0.5 * (hi1 - lo1);
       e.lower = bound(z * z, -1);
       e.upper = bound(z * z, +1);
-      if (open) {
-        result.warnings.push_back(std::string(what) +
-                                  " is weakly determined by the tracks: the fit is about as "
-                                  "good to the end of the scanned range; 95 % interval " +
-                                  std::to_string(e.lower) + " to " + std::to_string(e.upper));
+      // Never narrower than the Fisher information allows: a profile over
+      // the rough cost can rise faster than the tracks' information.
+      bool little_information = false;
+      if (sigma_bound) {
+        e.sigma = std::max(*e.sigma, *sigma_bound);
+        e.lower = std::min(e.lower, std::max(0.0, best_value - z * *sigma_bound));
+        e.upper = std::max(e.upper, std::min(upper, best_value + z * *sigma_bound));
+        little_information = z * *sigma_bound >= 0.5 * upper;
+      }
+      if (open || little_information) {
+        result.warnings.push_back(
+            std::string(what) + " is weakly determined by the tracks: " +
+            (open ? "the fit is about as good to the end of the scanned range"
+                  : "they hold too little information on it (Cramer-Rao bound on its sigma " +
+                        std::to_string(*sigma_bound) + ")") +
+            "; 95 % interval " + std::to_string(e.lower) + " to " + std::to_string(e.upper));
       }
       return e;
     };
-    if (options.fit_floor_friction) result.floor_friction = scanned_scalar(k++, "floor friction");
+    if (options.fit_floor_friction) result.floor_friction =
+          scanned_scalar(k++, "floor friction", result.floor_friction_sigma_bound);
     if (options.fit_restitution) {
-      result.restitution = scanned_scalar(k++, "restitution");
+      result.restitution = scanned_scalar(k++, "restitution", result.restitution_sigma_bound);
       // What the fitted simulation's impact shows at the contact point (as
       // events.json reports it), with the parameter's interval.
       core::Scenario probe = result.fitted;
@@ -720,7 +793,11 @@ std::string SimFitJson(const SimFitResult& fit) {
   }
   if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
   if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
+  if (fit.restitution_sigma_bound) j["restitution_sigma_bound"] = *fit.restitution_sigma_bound;
   if (fit.floor_friction) j["floor_friction"] = est(*fit.floor_friction, 1.0);
+  if (fit.floor_friction_sigma_bound) {
+    j["floor_friction_sigma_bound"] = *fit.floor_friction_sigma_bound;
+  }
   j["rms_residual_m"] = fit.rms_residual_m;
   j["rms_residual_whole_m"] = fit.rms_residual_whole_m;
   j["residual_correlation_factor"] = fit.residual_correlation_factor;

@@ -102,6 +102,16 @@ struct SimFitResult {
   // The restitution the fitted simulation's first collision shows at the
   // contact point (as events.json reports it), with the same interval.
   std::optional<Estimate> impact_restitution;
+  // The Cramer-Rao bound on the 1-sigma of the restitution (and of the floor
+  // friction): the least any unbiased estimate from these tracks could have,
+  // at the fit's noise level, with every other fitted parameter unknown too
+  // (the Fisher matrix of all of them, from secant derivatives at the
+  // solution wide enough to step over the contact's roughness). Over about
+  // 0.025 the 0.05 a teacher grades against is out of reach of any method:
+  // the rebound barely shows in the tracks (a higher frame rate, or a
+  // collision whose rebound the motors do not at once undo, shows more).
+  std::optional<double> restitution_sigma_bound;
+  std::optional<double> floor_friction_sigma_bound;
   core::Scenario fitted;        // the scenario with the fitted values
   double rms_residual_m = 0.0;  // of the best solution, over the observations fitted
   // Of the fitted simulation over every observation, also those after the

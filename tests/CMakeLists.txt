@@ -31,6 +31,7 @@ add_dependencies(e2e_tests crashlab)
 crashlab_add_test(video_tests
   SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
           video/morphology_test.cc video/tag_alignment_test.cc
+          video/render_options_test.cc
   LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking)
 add_dependencies(video_tests crashlab)
 

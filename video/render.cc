@@ -426,7 +426,9 @@ void RenderOptions::Check() const {
     throw core::InputError("render options", 0, field, what);
   };
   if (!(fps > 0.0 && fps <= 1000.0)) fail("fps", "expected 0 < fps <= 1000");
-  if (!(exposure_s >= 0.0 && exposure_s <= 1.0 / fps)) {
+  // (A part in 1e9 over: "8.333 ms" at 120 fps is the whole interval, not
+  // more, whatever the rounding of milliseconds to seconds.)
+  if (!(exposure_s >= 0.0 && exposure_s <= (1.0 + 1e-9) / fps)) {
     fail("exposure", "expected 0 <= exposure <= one frame interval");
   }
   if (subframes < 1 || subframes > 64) fail("subframes", "expected 1..64");

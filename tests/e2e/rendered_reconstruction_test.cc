@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 #include "core/scenario.h"
@@ -48,11 +49,22 @@ bool RunAll() {
   return !kSanitized || (all != nullptr && std::string(all) == "1");
 }
 
-class RenderedReconstruction : public ::testing::TestWithParam<const char*> {};
+struct Footage {
+  const char* scenario;
+  double fps;
+};
+
+void PrintTo(const Footage& f, std::ostream* os) { *os << f.scenario << " at " << f.fps << " fps"; }
+
+class RenderedReconstruction : public ::testing::TestWithParam<Footage> {};
 
 TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
-  const std::string name = GetParam();
-  if (!RunAll() && name != "t-bone") GTEST_SKIP() << "sanitizer build: the T-bone only";
+  const std::string name = GetParam().scenario;
+  const std::string label =
+      name + " at " + std::to_string(static_cast<int>(GetParam().fps)) + " fps";
+  if (!RunAll() && (name != "t-bone" || GetParam().fps != 30.0)) {
+    GTEST_SKIP() << "sanitizer build: the T-bone at 30 fps only";
+  }
   core::Scenario sc = core::LoadScenario("datasets/scenarios/" + name + ".yaml");
   for (std::size_t v = 0; v < sc.vehicles.size(); ++v) {
     sc.vehicles[v].marker = {static_cast<int>(v) + 1, ""};
@@ -67,7 +79,9 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       video::CameraForScene(core::CameraSpec{}, sc.vehicles, truth.trajectory);
   video::RenderOptions render;
   render.seed = sc.seed;
-  const auto dir = std::filesystem::path(::testing::TempDir()) / ("rr_" + name);
+  render.fps = GetParam().fps;
+  const auto dir = std::filesystem::path(::testing::TempDir()) /
+                   ("rr_" + name + "_" + std::to_string(static_cast<int>(render.fps)));
   std::filesystem::create_directories(dir);
   video::RenderFootage(sc, truth.trajectory, camera, render, dir / "footage.mp4");
   std::vector<video::VehicleToTrack> vehicles;
@@ -91,7 +105,7 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   // Kinematic reconstruction.
   const estimation::Reconstruction rec = estimation::Reconstruct(tracks, sc.vehicles, name);
   const double frame_s = 1.0 / render.fps;
-  std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", name.c_str(), rec.impact.t_s,
+  std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", label.c_str(), rec.impact.t_s,
               impact.t_s, std::abs(rec.impact.t_s - impact.t_s) / frame_s);
   EXPECT_LT(std::abs(rec.impact.t_s - impact.t_s), frame_s) << name;
   for (const auto& rv : rec.vehicles) {
@@ -107,7 +121,7 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
     std::printf(
         "%s %s: initial speed %.4f +- %.4f m/s (true %.4f, %.2f %%), heading %.3f deg "
         "(true %.3f, %.3f deg off)\n",
-        name.c_str(), rv.name.c_str(), rv.initial.speed_mps.value,
+        label.c_str(), rv.name.c_str(), rv.initial.speed_mps.value,
         rv.initial.speed_mps.sigma.value_or(-1), speed, 100 * speed_err,
         rv.initial.heading_rad.value * 180 / M_PI, heading * 180 / M_PI, heading_err);
     EXPECT_LT(speed_err, 0.01) << name << " " << rv.name;
@@ -132,15 +146,18 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       "%s: restitution at the impact %.3f +- %.3f, 95 %% [%.3f, %.3f]%s by simulation in the "
       "loop (simulator's %.3f; parameter %.3f for the scenario's %.3f); rms residual %.3f mm "
       "(%d observations; whole tracks %.3f mm); kinematic fit %.3f\n",
-      name.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
+      label.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
       weak ? " (weakly determined)" : "", impact.restitution, sf.restitution->value,
       sc.collision_restitution, 1e3 * sf.rms_residual_m, sf.observations,
       1e3 * sf.rms_residual_whole_m, rec.impact.restitution.value);
   const double e_err = std::abs(e.value - impact.restitution);
   const bool covered = impact.restitution >= e.lower && impact.restitution <= e.upper;
-  std::printf("%s: restitution %s the 0.05 target (error %.3f); the 95 %% interval %s the truth\n",
-              name.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err,
-              covered ? "covers" : "MISSES");
+  std::printf(
+      "%s: restitution %s the 0.05 target (error %.3f); the 95 %% interval %s the truth; "
+      "Cramer-Rao bound on its sigma %.3f\n",
+      label.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err, covered ? "covers" : "MISSES",
+      sf.restitution_sigma_bound.value_or(-1));
+  ASSERT_TRUE(sf.restitution_sigma_bound.has_value());
   EXPECT_GE(sf.restitution->value, 0.0);
   EXPECT_LE(sf.restitution->value, 1.0);
   EXPECT_LE(e.lower, e.value);
@@ -153,14 +170,16 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,
-                         ::testing::Values("head-on", "t-bone", "rear-end", "glancing", "love-lamp",
-                                           "dark-crossing"),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param;
-                           for (char& c : n) c = c == '-' ? '_' : c;
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Bundled, RenderedReconstruction,
+    ::testing::Values(Footage{"head-on", 30}, Footage{"t-bone", 30}, Footage{"rear-end", 30},
+                      Footage{"glancing", 30}, Footage{"love-lamp", 30},
+                      Footage{"dark-crossing", 30}, Footage{"rear-end", 120}),
+    [](const auto& param_info) {
+      std::string n = param_info.param.scenario;
+      for (char& c : n) c = c == '-' ? '_' : c;
+      return n + "_" + std::to_string(static_cast<int>(param_info.param.fps)) + "fps";
+    });
 
 }  // namespace
 }  // namespace crashlab
