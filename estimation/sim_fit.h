@@ -45,11 +45,11 @@ struct SimFitOptions {
   // Position noise for points without their own sigma [m]: the unit of the
   // cost. Without rows' sigma_m the noise is estimated from the residuals,
   // but never below noise_floor_m: the starts absorb the smooth part of a
-  // tracker's error, so the residuals understate it (rendered footage: tracks
-  // 0.08-0.25 mm from the truth, residuals 0.04-0.18 mm), and the
+  // tracker's error, so the residuals understate it (rendered footage, ArUco:
+  // tracks 0.015-0.12 mm from the truth, residuals 0.02-0.06 mm), and the
   // simulation's own roughness (a contact begins on a physics step) adds to
-  // it: fitted restitutions moved by 0.03-0.07 under sub-millimetre changes
-  // of the footage.
+  // it: fitted restitutions moved by 0.01-0.07 under sub-pixel changes of the
+  // tracks.
   double position_sigma_m = 0.002;
   double noise_floor_m = 0.00025;
   // Observations later than this after the first possible contact (centres

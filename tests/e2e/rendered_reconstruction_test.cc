@@ -8,16 +8,18 @@
 //   - restitution by simulation in the loop (restitution free, the footage's
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
-//     is NOT met in every scenario. Measured (value [95 % interval], truth):
-//     head-on 0.325 [0.205, 0.383] (0.300), glancing 0.342 [0.295, 0.361]
-//     (0.325), dark crossing 0.336 [0.000, 0.435] (0.300), T-bone 0.371
-//     [0.115, 0.465] (0.303), rear-end 0.121 [0, 1] (0.300), love-lamp 0.368
-//     [0, 0.699] (0.299): within 0.05 in three, every interval covering the
-//     truth. Where the motors close the gap within a frame or two the rebound
-//     hardly shows in 30 fps tracks; the fit says so ("weakly determined").
+//     is met where the footage holds the answer: measured (value [95 %
+//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.218,
+//     0.406] (0.300; 0.048), T-bone 0.335 [0.140, 0.480] (0.303; 0.074),
+//     glancing 0.353 [0.265, 0.409] (0.325; 0.028), dark crossing 0.321
+//     [0, 0.423] (0.300; 0.052), and the rear-end filmed at 120 fps 0.277
+//     [0, 0.480] (0.300; 0.087). It is not in the rear-end at 30 fps, 0.481
+//     [0, 0.733] (0.300; 0.129), where red's motor catches blue again within
+//     a frame, nor in love-lamp, 0.402 [0, 1] (0.299; 1.4), where both robots
+//     steer into each other: both "weakly determined".
 //     Asserted: the interval covers the truth, and a determined value lies
 //     within 0.1 of it; the printed numbers say how close each came.
-// Under AddressSanitizer (several times slower) only the T-bone runs, unless
+// Under AddressSanitizer (several times slower) only the T-bone at 30 fps runs, unless
 // CRASHLAB_RENDERED_ALL=1.
 #include <gtest/gtest.h>
 
