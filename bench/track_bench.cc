@@ -129,10 +129,11 @@ int main(int argc, char** argv) {
   for (const std::string clip : {"color", "aruco"}) {
     const double decode = reporter.Median("BM_DecodeOnly/" + clip);
     const double track = reporter.Median("BM_Track/" + clip);
+    if (!(decode > 0.0 && track > 0.0)) continue;  // left out by --benchmark_filter
     std::printf(
         "  %-5s: decode only %.0f frames/s, crashlab track %.0f frames/s; ratio %.3f "
         "(target >= 0.8)\n",
-        clip.c_str(), decode, track, decode > 0 ? track / decode : 0.0);
+        clip.c_str(), decode, track, track / decode);
   }
   std::filesystem::remove_all(dir);
   return 0;
