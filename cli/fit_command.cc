@@ -34,15 +34,7 @@ void RunFit(const FitArgs& args) {
 estimation::SimFitResult FitBySimulation(const estimation::TracksFile& tracks,
                                          const std::string& path, const SimulationFitArgs& args,
                                          bool quiet) {
-  core::Scenario scenario;
-  try {
-    scenario = core::LoadScenario(path);
-  } catch (const core::InputError& e) {
-    throw core::InputError(e.file(), e.line(), e.field(),
-                           e.message() +
-                               " (simulation in the loop needs a whole scenario: the robots' "
-                               "motors, controllers, lights and floor; see docs/scenario.md)");
-  }
+  const core::Scenario scenario = LoadScenarioForSimulationFit(path);
   estimation::SimFitOptions options;
   if (args.start_speed == "auto") {
     const bool all_cruising =
@@ -64,6 +56,17 @@ estimation::SimFitResult FitBySimulation(const estimation::TracksFile& tracks,
 }
 
 }  // namespace
+
+core::Scenario LoadScenarioForSimulationFit(const std::string& path) {
+  try {
+    return core::LoadScenario(path);
+  } catch (const core::InputError& e) {
+    throw core::InputError(e.file(), e.line(), e.field(),
+                           e.message() +
+                               " (simulation in the loop needs a whole scenario: the robots' "
+                               "motors, controllers, lights and floor; see docs/scenario.md)");
+  }
+}
 
 void AddFitOptions(CLI::App* cmd, FittingArgs& args) {
   estimation::ReconstructionOptions& o = args.kinematic;
@@ -105,7 +108,7 @@ void AddFitOptions(CLI::App* cmd, FittingArgs& args) {
          "Simulation fit: the camera's exposure time, modelled as motion blur (crashlab "
          "render's default is 8.333) [ms]; 0: instants")
       ->default_str("0")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 1000.0))
       ->needs(sim);
   cmd->add_option("--starts", s.starts,
                   "Simulation fit: Levenberg-Marquardt starts against local minima")

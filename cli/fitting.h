@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "core/scenario.h"
 #include "estimation/reconstruction.h"
 #include "estimation/sim_fit.h"
 
@@ -38,6 +39,10 @@ struct FittingOutput {
   estimation::Reconstruction reconstruction;
   std::optional<estimation::SimFitResult> simulation;
 };
+
+// The scenario at `path` for simulation in the loop; its InputError says
+// that a whole scenario is needed (not a vehicles-only file).
+core::Scenario LoadScenarioForSimulationFit(const std::string& path);
 
 // Reconstructs the collision in `tracks` with the vehicles (masses, sizes)
 // of `vehicles_path`, and with simulation in the loop the scenario there;

@@ -16,6 +16,8 @@ struct ReconstructArgs {
 };
 
 void RunReconstruct(const ReconstructArgs& a) {
+  // A vehicles-only file fails simulation in the loop: say so before tracking.
+  if (a.fit.simulation.enabled) LoadScenarioForSimulationFit(a.track.vehicles);
   const TrackingOutput tracked = RunTracking(a.track);
   const estimation::TracksFile tracks = estimation::ParseTracksCsv(
       video::TracksCsv(tracked.names, tracked.result), a.track.out + "/tracks.csv");
@@ -29,7 +31,8 @@ void AddReconstructCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "reconstruct",
       "Track the vehicles in footage (every option of 'track'), then reconstruct the collision "
-      "(every option of 'fit'); write tracks.csv and reconstruction.json");
+      "(every option of 'fit'); write tracks.csv and reconstruction.json (and "
+      "simulation_fit.json with --simulation-fit)");
   AddTrackOptions(cmd, a->track);
   AddFitOptions(cmd, a->fit);
   cmd->callback([a] { RunReconstruct(*a); });

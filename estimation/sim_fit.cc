@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -132,6 +133,7 @@ std::string SimFitOptions::Check() const {
   if (!(post_contact_window_s >= 0.0)) return "post_contact_window_s must be >= 0";
   if (!(noise_floor_m >= 0.0)) return "noise_floor_m must be >= 0";
   if (!(relative_step > 0.0 && relative_step < 0.1)) return "relative_step must be in (0, 0.1)";
+  if (!(exposure_s >= 0.0 && exposure_s <= 1.0)) return "exposure_s must be in [0, 1] s";
   return {};
 }
 
@@ -244,7 +246,8 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
   // offset) per fitted scalar, and the stage-2 starts.
   const int scalar_count = (options.fit_floor_friction ? 1 : 0) + (options.fit_restitution ? 1 : 0);
   const int stage1_solves = cruising ? 1 : 3;
-  const int total_steps = stage1_solves + scalar_count * (1 + 16) + options.starts;
+  const int total_steps =
+      stage1_solves + scalar_count * (1 + 16) + options.starts + (scalar_count > 0 ? 1 : 0);
   int steps_done = 0;
   auto step = [&](int count = 1) {
     steps_done = std::min(total_steps, steps_done + count);
@@ -590,16 +593,32 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       // Residuals are in units of position_sigma_m: the noise's variance in
       // those units is chi2_scale().
       const Eigen::MatrixXd fisher = jacobian.transpose() * jacobian / chi2_scale();
-      const Eigen::MatrixXd covariance =
-          fisher.completeOrthogonalDecomposition().pseudoInverse();
+      // Scaled to unit diagonal for conditioning. Where the matrix is
+      // singular (a parameter the tracks do not tell apart from others), a
+      // scalar with a share in its null space has no finite bound.
+      const Eigen::VectorXd d = fisher.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+      const Eigen::MatrixXd scaled = d.asDiagonal() * fisher * d.asDiagonal();
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeFullV);
+      const Eigen::VectorXd sv = svd.singularValues();
+      const double tolerance = 1e-9 * sv(0);
       auto bound = [&](std::optional<std::size_t> c) -> std::optional<double> {
         if (!c) return std::nullopt;
-        const double var = covariance(static_cast<Eigen::Index>(*c), static_cast<Eigen::Index>(*c));
-        return var > 0.0 ? std::optional<double>(std::sqrt(var)) : std::nullopt;
+        const Eigen::Index i = static_cast<Eigen::Index>(*c);
+        double var = 0.0;
+        for (Eigen::Index j = 0; j < sv.size(); ++j) {
+          const double v = svd.matrixV()(i, j);
+          if (sv(j) > tolerance) {
+            var += v * v / sv(j);
+          } else if (std::abs(v) > 1e-6) {
+            return std::numeric_limits<double>::infinity();
+          }
+        }
+        return std::sqrt(var) * d(i);
       };
       result.floor_friction_sigma_bound = bound(friction_column);
       result.restitution_sigma_bound = bound(restitution_column);
     }
+    step();
   }
   {
     core::Scenario whole = base;
@@ -736,8 +755,11 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
         result.warnings.push_back(
             std::string(what) + " is weakly determined by the tracks: " +
             (open ? "the fit is about as good to the end of the scanned range"
-                  : "they hold too little information on it (Cramer-Rao bound on its sigma " +
-                        std::to_string(*sigma_bound) + ")") +
+                  : std::isinf(*sigma_bound)
+                        ? std::string("they do not tell it apart from the other parameters")
+                        : "they hold too little information on it (Cramer-Rao bound on its "
+                          "sigma " +
+                              std::to_string(*sigma_bound) + ")") +
             "; 95 % interval " + std::to_string(e.lower) + " to " + std::to_string(e.upper));
       }
       return e;

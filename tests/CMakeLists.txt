@@ -32,7 +32,7 @@ crashlab_add_test(video_tests
   SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
           video/morphology_test.cc video/tag_alignment_test.cc
           video/render_options_test.cc
-  LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking)
+  LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking opencv_aruco)
 add_dependencies(video_tests crashlab)
 
 # Rendered footage tracked end to end against ground truth (two renders per

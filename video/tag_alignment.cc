@@ -65,6 +65,7 @@ TagAligner::TagAligner(int id) {
     }
   }
   hessian_inverse_ = hessian.inv(cv::DECOMP_CHOLESKY);
+
   for (double v : values_) mean_ += v;
   mean_ /= static_cast<double>(values_.size());
   for (double v : values_) variance_ += (v - mean_) * (v - mean_);

@@ -32,9 +32,11 @@ class TagAligner {
   // Aligns the pattern with `gray` (CV_8U) starting from `start` (the tag's
   // corners, OpenCV's order, in `gray`'s pixels). Empty if the pattern leaves
   // the image, the contrast vanishes or inverts, or Gauss-Newton does not
-  // settle within max_iterations.
+  // settle within max_iterations (on motion-blurred footage the perspective
+  // terms converge slowly: a quarter of the alignments take 15 or more; with
+  // 10 the result depended on the start by up to 0.15 px).
   std::optional<TagAlignment> Align(const cv::Mat& gray, const std::array<cv::Point2d, 4>& start,
-                                    int max_iterations = 10) const;
+                                    int max_iterations = 20) const;
 
  private:
   static constexpr int kCellPx = 6;            // template pixels per cell

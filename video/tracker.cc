@@ -729,8 +729,10 @@ class ArucoDetector {
       // Followed from the previous frame: its tag moved to the prediction and
       // aligned with this frame, no search needed. The pattern is the tag's
       // own, so a correlation of kFollowCorrelation (rendered footage:
-      // 0.97-0.99) confirms the identity; else the tag is searched for.
-      if (last_[k] && predictors[k].frame == frame_index - 1) {
+      // 0.97-0.99; another tag's pattern or a quarter turn at most 0.79,
+      // TagAligner tests) confirms the identity; else the tag is searched
+      // for. Not with search_radius_px 0 (every frame searched whole).
+      if (options.search_radius_px > 0.0 && last_[k] && predictors[k].frame == frame_index - 1) {
         Tag guess = *last_[k];
         const cv::Point2d shift = predictors[k].At(t) - DiagonalsCross(guess.corners);
         for (cv::Point2d& c : guess.corners) c += shift;
@@ -845,8 +847,12 @@ class ArucoDetector {
                            double max_move_px) {
     auto it = aligners_.find(start.id);
     if (it == aligners_.end()) it = aligners_.emplace(start.id, TagAligner(start.id)).first;
-    const int pad = 4 + static_cast<int>(std::ceil(max_move_px));
-    const cv::Rect roi = (start.Box() + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
+    // Room for the move, and for the template's half cell of quiet zone
+    // beyond the black square (a twelfth of its side) at any rotation.
+    const cv::Rect box = start.Box();
+    const int pad = 4 + static_cast<int>(std::ceil(max_move_px)) +
+                    static_cast<int>(std::ceil(std::max(box.width, box.height) / 12.0));
+    const cv::Rect roi = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) &
                          cv::Rect(cv::Point(0, 0), bgr.size());
     if (roi.width < 8 || roi.height < 8) return std::nullopt;
     cv::cvtColor(bgr(roi), refine_gray_, cv::COLOR_BGR2GRAY);

@@ -67,5 +67,24 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   EXPECT_LT(restitution, 1.05);
 }
 
+// Simulation in the loop needs a whole scenario; reconstruct says so before
+// tracking, and writes nothing.
+TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
+  if (!fs::exists(kReal / "videos/PucksCollide.mp4")) {
+    GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
+  }
+  const fs::path out = TempDir("pucks_simfit");
+  const RunResult r = RunCrashlab(
+      "reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() + " --trk " +
+      fs::absolute(kReal / "PucksCollide.trk").string() +
+      " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --simulation-fit --out " +
+      out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "tracks.csv"));
+  EXPECT_FALSE(fs::exists(out / "reconstruction.json"));
+}
+
 }  // namespace
 }  // namespace crashlab::e2e

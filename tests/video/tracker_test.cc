@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -182,6 +183,68 @@ TEST(TrackerSyntheticTest, ColorModeKeepsIdentitiesThroughContact) {
   EXPECT_LT(e.rmse_px[1], 0.5);
   // Container time: MJPG at 25 fps has exact timestamps 0.04 s apart.
   for (const TrackPoint& p : r.points) EXPECT_NEAR(p.t_s, 0.04 * p.frame, 1e-9);
+  std::filesystem::remove_all(dir);
+}
+
+// Two large ArUco tags (150 px black squares, as in a close-up phone view)
+// gliding and turning on grey card, drawn 4x oversampled: the pattern
+// alignment and the frame-to-frame following work at any tag size (the
+// alignment window grows with the tag), to a small fraction of a pixel.
+TEST(TrackerSyntheticTest, ArucoModeLargeTagsToAFractionOfAPixel) {
+  const auto dir = FreshDir("synth_aruco");
+  const auto path = dir / "tags.avi";
+  const cv::Size size(640, 480);
+  const int ss = 4, frames = 20;
+  cv::VideoWriter w(path.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, size);
+  ASSERT_TRUE(w.isOpened());
+  const auto dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  std::vector<std::array<cv::Point2d, 2>> truth;
+  for (int f = 0; f < frames; ++f) {
+    const cv::Point2d c[2] = {{150.3 + 3.1 * f, 240.2 + 0.7 * f}, {480.6 - 2.3 * f, 235.4}};
+    const double angle[2] = {0.02 * f, 0.5 - 0.01 * f};
+    truth.push_back({c[0], c[1]});
+    cv::Mat big(size * ss, CV_8UC3, cv::Scalar(120, 125, 130));
+    for (int k = 0; k < 2; ++k) {
+      cv::Mat tag;
+      cv::aruco::drawMarker(dictionary, k + 4, 600, tag, 1);
+      cv::Mat paper(800, 800, CV_8U, cv::Scalar(235));
+      tag.copyTo(paper(cv::Rect(100, 100, 600, 600)));
+      // The black square (paper pixels 100-699) to 150 px about c[k]; pixel
+      // centres at integers on both, small pixel c <-> big (c + 0.5) ss - 0.5.
+      const double h = 75.0;
+      cv::Point2f from[4] = {{99.5f, 99.5f}, {699.5f, 99.5f}, {699.5f, 699.5f}, {99.5f, 699.5f}};
+      const cv::Point2d local[4] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+      cv::Point2f to[4];
+      for (int i = 0; i < 4; ++i) {
+        const double x = std::cos(angle[k]) * local[i].x - std::sin(angle[k]) * local[i].y;
+        const double y = std::sin(angle[k]) * local[i].x + std::cos(angle[k]) * local[i].y;
+        to[i] = cv::Point2f(static_cast<float>((c[k].x + x + 0.5) * ss - 0.5),
+                            static_cast<float>((c[k].y + y + 0.5) * ss - 0.5));
+      }
+      cv::Mat bgr;
+      cv::cvtColor(paper, bgr, cv::COLOR_GRAY2BGR);
+      cv::warpPerspective(bgr, big, cv::getPerspectiveTransform(from, to), big.size(),
+                          cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+    }
+    cv::Mat frame;
+    cv::resize(big, frame, size, 0, 0, cv::INTER_AREA);
+    w.write(frame);
+  }
+  w.release();
+  TrackerOptions o;
+  o.mode = TrackMode::kAruco;
+  const TrackResult r =
+      TrackVideo(path.string(), {{"four", std::nullopt, 4}, {"five", std::nullopt, 5}}, o);
+  ASSERT_EQ(r.summary.frames_read, frames);
+  const Errors e = Compare(r, truth);
+  std::printf("[ synthetic aruco, 150 px tags ] RMSE %.3f px, %.3f px; swaps %d, missing %d\n",
+              e.rmse_px[0], e.rmse_px[1], e.swaps, e.missing);
+  EXPECT_EQ(e.swaps, 0);
+  EXPECT_EQ(e.missing, 0);
+  // Measured 0.064 and 0.066 px (MJPG at 640x480; the 42-pixel template is
+  // coarser than these tags, 3.6 image pixels a template pixel).
+  EXPECT_LT(e.rmse_px[0], 0.1);
+  EXPECT_LT(e.rmse_px[1], 0.1);
   std::filesystem::remove_all(dir);
 }
 
