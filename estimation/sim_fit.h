@@ -46,7 +46,7 @@ struct SimFitOptions {
   // cost. Without rows' sigma_m the noise is estimated from the residuals,
   // but never below noise_floor_m: the starts absorb the smooth part of a
   // tracker's error, so the residuals understate it (rendered footage, ArUco:
-  // tracks 0.015-0.12 mm from the truth, residuals 0.02-0.06 mm), and the
+  // tracks 0.05-0.12 mm from the truth, residuals 0.02-0.06 mm), and the
   // simulation's own roughness (a contact begins on a physics step) adds to
   // it: fitted restitutions moved by 0.01-0.07 under sub-pixel changes of the
   // tracks.

@@ -9,12 +9,12 @@
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
 //     is met where the footage holds the answer: measured (value [95 %
-//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.218,
-//     0.406] (0.300; 0.048), T-bone 0.335 [0.140, 0.480] (0.303; 0.074),
-//     glancing 0.353 [0.265, 0.409] (0.325; 0.028), dark crossing 0.321
-//     [0, 0.423] (0.300; 0.052), and the rear-end filmed at 120 fps 0.277
-//     [0, 0.480] (0.300; 0.087). It is not in the rear-end at 30 fps, 0.481
-//     [0, 0.733] (0.300; 0.129), where red's motor catches blue again within
+//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.230,
+//     0.394] (0.300; 0.042), T-bone 0.333 [0.098, 0.457] (0.303; 0.063),
+//     glancing 0.334 [0.298, 0.367] (0.325; 0.017), dark crossing 0.321
+//     [0, 0.423] (0.300; 0.052), and the rear-end filmed at 120 fps 0.282
+//     [0, 0.489] (0.300; 0.091). It is not in the rear-end at 30 fps, 0.422
+//     [0, 0.934] (0.300; 0.261), where red's motor catches blue again within
 //     a frame, nor in love-lamp, 0.402 [0, 1] (0.299; 1.4), where both robots
 //     steer into each other: both "weakly determined".
 //     Asserted: the interval covers the truth, and a determined value lies
