@@ -40,8 +40,8 @@ estimation::SimFitResult FitBySimulation(const estimation::TracksFile& tracks,
     const bool all_cruising =
         std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(),
                     [](const core::VehicleSpec& v) { return v.start.cruising; });
-    options.start_speed = all_cruising ? estimation::StartSpeedModel::kCruising
-                                       : estimation::StartSpeedModel::kFree;
+    options.start_speed =
+        all_cruising ? estimation::StartSpeedModel::kCruising : estimation::StartSpeedModel::kFree;
   } else {
     options.start_speed = args.start_speed == "cruising" ? estimation::StartSpeedModel::kCruising
                                                          : estimation::StartSpeedModel::kFree;
@@ -93,8 +93,7 @@ void AddFitOptions(CLI::App* cmd, FittingArgs& args) {
   cmd->add_flag("--fit-restitution", s.fit_restitution,
                 "Simulation fit: also fit the restitution between the vehicles")
       ->needs(sim);
-  cmd->add_flag("--fit-friction", s.fit_friction,
-                "Simulation fit: also fit the floor friction")
+  cmd->add_flag("--fit-friction", s.fit_friction, "Simulation fit: also fit the floor friction")
       ->needs(sim);
   cmd->add_option("--start-speed", s.start_speed,
                   "Simulation fit: 'cruising' (filmed already running: fit each motor's supply "
@@ -158,8 +157,7 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
     for (const auto& v : sf.vehicles) {
       std::printf("  %s at t=%.3f s: speed %.4f +- %.4f m/s, heading %.3f +- %.3f deg\n",
                   v.name.c_str(), sf.t0_s, v.speed_mps.value, v.speed_mps.sigma.value_or(NAN),
-                  v.heading_rad.value * 180 / M_PI,
-                  v.heading_rad.sigma.value_or(NAN) * 180 / M_PI);
+                  v.heading_rad.value * 180 / M_PI, v.heading_rad.sigma.value_or(NAN) * 180 / M_PI);
     }
     if (sf.impact_restitution) {
       const estimation::Estimate& e = *sf.impact_restitution;
@@ -175,7 +173,8 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
       const estimation::Estimate& e = *sf.floor_friction;
       std::printf("  floor friction %.3f, 95 %% [%.3f, %.3f]\n", e.value, e.lower, e.upper);
     }
-    for (const auto& w : sf.warnings) std::fprintf(stderr, "warning (simulation fit): %s\n", w.c_str());
+    for (const auto& w : sf.warnings)
+      std::fprintf(stderr, "warning (simulation fit): %s\n", w.c_str());
     std::printf("wrote %s\n", (out / "simulation_fit.json").string().c_str());
   }
   return output;

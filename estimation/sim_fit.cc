@@ -1,15 +1,14 @@
 #include "estimation/sim_fit.h"
 
-#include <Eigen/Dense>
 #include <ceres/ceres.h>
 
-#include <nlohmann/json.hpp>
-
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -705,8 +704,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     // best, linearly between profile points; open where the profile stays
     // flat to the end of the scanned range.
     std::size_t scanned = 0;
-    auto scanned_scalar = [&](std::size_t b, const char* what,
-                              std::optional<double> sigma_bound) {
+    auto scanned_scalar = [&](std::size_t b, const char* what, std::optional<double> sigma_bound) {
       const Profile& profile = profiles[scanned];
       const double upper = scalar_upper[scanned++];
       const double best_value = best_params[b][0];
@@ -755,16 +753,17 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
         result.warnings.push_back(
             std::string(what) + " is weakly determined by the tracks: " +
             (open ? "the fit is about as good to the end of the scanned range"
-                  : std::isinf(*sigma_bound)
-                        ? std::string("they do not tell it apart from the other parameters")
-                        : "they hold too little information on it (Cramer-Rao bound on its "
-                          "sigma " +
-                              std::to_string(*sigma_bound) + ")") +
+             : std::isinf(*sigma_bound)
+                 ? std::string("they do not tell it apart from the other parameters")
+                 : "they hold too little information on it (Cramer-Rao bound on its "
+                   "sigma " +
+                       std::to_string(*sigma_bound) + ")") +
             "; 95 % interval " + std::to_string(e.lower) + " to " + std::to_string(e.upper));
       }
       return e;
     };
-    if (options.fit_floor_friction) result.floor_friction =
+    if (options.fit_floor_friction)
+      result.floor_friction =
           scanned_scalar(k++, "floor friction", result.floor_friction_sigma_bound);
     if (options.fit_restitution) {
       result.restitution = scanned_scalar(k++, "restitution", result.restitution_sigma_bound);

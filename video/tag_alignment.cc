@@ -1,10 +1,9 @@
 #include "video/tag_alignment.h"
 
-#include <opencv2/aruco.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace crashlab::video {
 namespace {
@@ -96,7 +95,8 @@ std::optional<TagAlignment> TagAligner::Align(const cv::Mat& gray,
       const double fx = q.x - x0, fy = q.y - y0;
       const uchar* r0 = gray.ptr<uchar>(y0) + x0;
       const uchar* r1 = gray.ptr<uchar>(y0 + 1) + x0;
-      const double v = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+      const double v =
+          (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
       sampled[i] = v;
       sum += v;
     }

@@ -12,9 +12,8 @@
 #pragma once
 
 #include <array>
-#include <optional>
-
 #include <opencv2/core.hpp>
+#include <optional>
 
 namespace crashlab::video {
 
@@ -39,11 +38,12 @@ class TagAligner {
                                     int max_iterations = 20) const;
 
  private:
-  static constexpr int kCellPx = 6;            // template pixels per cell
-  static constexpr int kSidePx = 7 * kCellPx;  // 6 cells of tag, half a cell of quiet zone each side
-  std::vector<cv::Point2d> points_;            // template pixels used, normalised coordinates
-  std::vector<double> values_;                 // the (blurred) pattern there
-  std::vector<cv::Vec<double, 8>> steepest_;   // gradient times warp Jacobian
+  static constexpr int kCellPx = 6;  // template pixels per cell
+  static constexpr int kSidePx =
+      7 * kCellPx;                            // 6 cells of tag, half a cell of quiet zone each side
+  std::vector<cv::Point2d> points_;           // template pixels used, normalised coordinates
+  std::vector<double> values_;                // the (blurred) pattern there
+  std::vector<cv::Vec<double, 8>> steepest_;  // gradient times warp Jacobian
   cv::Matx<double, 8, 8> hessian_inverse_;
   double mean_ = 0.0, variance_ = 0.0;  // of values_
 };

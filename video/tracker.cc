@@ -13,11 +13,11 @@
 #include <map>
 #include <mutex>
 #include <numeric>
-#include <optional>
 #include <opencv2/aruco.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -887,7 +887,7 @@ class ArucoDetector {
     r.quality = border ? TrackQuality::kBorder : TrackQuality::kOk;
   }
 
-  static constexpr double kMaxRefinePx = 1.5;        // from the detector's corners
+  static constexpr double kMaxRefinePx = 1.5;  // from the detector's corners
   static constexpr double kFollowCorrelation = 0.9;
   static constexpr double kFollowMovePx = 4.0;  // from the prediction
 

@@ -74,11 +74,11 @@ TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
     GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
   }
   const fs::path out = TempDir("pucks_simfit");
-  const RunResult r = RunCrashlab(
-      "reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() + " --trk " +
-      fs::absolute(kReal / "PucksCollide.trk").string() +
-      " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --simulation-fit --out " +
-      out.string());
+  const RunResult r =
+      RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
+                  " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
+                  " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --simulation-fit --out " +
+                  out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
       << r.output;

@@ -107,8 +107,8 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   // Kinematic reconstruction.
   const estimation::Reconstruction rec = estimation::Reconstruct(tracks, sc.vehicles, name);
   const double frame_s = 1.0 / render.fps;
-  std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", label.c_str(), rec.impact.t_s,
-              impact.t_s, std::abs(rec.impact.t_s - impact.t_s) / frame_s);
+  std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", label.c_str(),
+              rec.impact.t_s, impact.t_s, std::abs(rec.impact.t_s - impact.t_s) / frame_s);
   EXPECT_LT(std::abs(rec.impact.t_s - impact.t_s), frame_s) << name;
   for (const auto& rv : rec.vehicles) {
     std::size_t v = 0;
@@ -172,16 +172,17 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Bundled, RenderedReconstruction,
-    ::testing::Values(Footage{"head-on", 30}, Footage{"t-bone", 30}, Footage{"rear-end", 30},
-                      Footage{"glancing", 30}, Footage{"love-lamp", 30},
-                      Footage{"dark-crossing", 30}, Footage{"rear-end", 120}),
-    [](const auto& param_info) {
-      std::string n = param_info.param.scenario;
-      for (char& c : n) c = c == '-' ? '_' : c;
-      return n + "_" + std::to_string(static_cast<int>(param_info.param.fps)) + "fps";
-    });
+INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,
+                         ::testing::Values(Footage{"head-on", 30}, Footage{"t-bone", 30},
+                                           Footage{"rear-end", 30}, Footage{"glancing", 30},
+                                           Footage{"love-lamp", 30}, Footage{"dark-crossing", 30},
+                                           Footage{"rear-end", 120}),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.scenario;
+                           for (char& c : n) c = c == '-' ? '_' : c;
+                           return n + "_" + std::to_string(static_cast<int>(param_info.param.fps)) +
+                                  "fps";
+                         });
 
 }  // namespace
 }  // namespace crashlab

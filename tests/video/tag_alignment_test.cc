@@ -6,11 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/aruco.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <cstdio>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace crashlab::video {
 namespace {
