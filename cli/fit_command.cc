@@ -31,9 +31,9 @@ void RunFit(const FitArgs& args) {
 }
 
 // Simulation in the loop with `args` on the scenario at `path`.
-estimation::SimFitResult FitBySimulation(const estimation::TracksFile& tracks,
-                                         const std::string& path, const SimulationFitArgs& args,
-                                         bool quiet) {
+estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
+                                          const std::string& path, const SimulationFitArgs& args,
+                                          bool quiet) {
   const core::Scenario scenario = LoadScenarioForSimulationFit(path);
   estimation::SimFitOptions options;
   if (args.start_speed == "auto") {
@@ -126,7 +126,7 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
   FittingOutput output{estimation::Reconstruct(tracks, vehicles, vehicles_path, args.kinematic),
                        std::nullopt};
   if (args.simulation.enabled) {
-    output.simulation = FitBySimulation(tracks, vehicles_path, args.simulation, quiet);
+    output.simulation = RunSimulationFit(tracks, vehicles_path, args.simulation, quiet);
   }
   core::WriteFileAtomically(out / "reconstruction.json",
                             estimation::ReconstructionJson(output.reconstruction));

@@ -8,10 +8,6 @@
 namespace crashlab::video {
 namespace {
 
-// Template pixels to normalised coordinates: centred, about -1..1 (keeps the
-// homography's Gauss-Newton matrix well conditioned).
-constexpr double kHalf = 0.5 * 42.0;
-
 cv::Matx33d HomographyFrom(const cv::Point2d (&from)[4], const std::array<cv::Point2d, 4>& to) {
   cv::Point2f f[4], t[4];
   for (int i = 0; i < 4; ++i) {
@@ -35,7 +31,6 @@ bool Apply(const cv::Matx33d& h, cv::Point2d p, cv::Point2d& out) {
 }  // namespace
 
 TagAligner::TagAligner(int id) {
-  static_assert(kSidePx == 42, "kHalf assumes a 42-pixel template");
   const auto dictionary = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
   cv::Mat tag;
   cv::aruco::drawMarker(dictionary, id, 6 * kCellPx, tag, 1);

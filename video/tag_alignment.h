@@ -14,6 +14,7 @@
 #include <array>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 namespace crashlab::video {
 
@@ -39,8 +40,11 @@ class TagAligner {
 
  private:
   static constexpr int kCellPx = 6;  // template pixels per cell
-  static constexpr int kSidePx =
-      7 * kCellPx;                            // 6 cells of tag, half a cell of quiet zone each side
+  // 6 cells of tag and half a cell of quiet zone each side.
+  static constexpr int kSidePx = 7 * kCellPx;
+  // Template pixels to normalised coordinates, centred and about -1..1
+  // (keeps the homography's Gauss-Newton matrix well conditioned).
+  static constexpr double kHalf = 0.5 * kSidePx;
   std::vector<cv::Point2d> points_;           // template pixels used, normalised coordinates
   std::vector<double> values_;                // the (blurred) pattern there
   std::vector<cv::Vec<double, 8>> steepest_;  // gradient times warp Jacobian

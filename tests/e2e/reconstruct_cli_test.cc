@@ -17,16 +17,20 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kReal = "../shared/datasets/real/pucks_collide";
 
+// `crashlab reconstruct` on the real clip with its Tracker calibration.
+RunResult ReconstructPucks(const std::string& options, const fs::path& out) {
+  return RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
+                     " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
+                     " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml " + options +
+                     " --out " + out.string());
+}
+
 TEST(ReconstructCli, RealPucksBalanceMomentum) {
   if (!fs::exists(kReal / "videos/PucksCollide.mp4")) {
     GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
   }
   const fs::path out = TempDir("pucks");
-  const RunResult r = RunCrashlab(
-      "reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() + " --trk " +
-      fs::absolute(kReal / "PucksCollide.trk").string() +
-      " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --post-window-s 0.3 --out " +
-      out.string());
+  const RunResult r = ReconstructPucks("--post-window-s 0.3", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "tracks.csv"));
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
@@ -74,11 +78,7 @@ TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
     GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
   }
   const fs::path out = TempDir("pucks_simfit");
-  const RunResult r =
-      RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
-                  " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
-                  " --trk-unit cm --vehicles datasets/vehicles/pucks.yaml --simulation-fit --out " +
-                  out.string());
+  const RunResult r = ReconstructPucks("--simulation-fit", out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
       << r.output;
