@@ -122,8 +122,12 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
     throw core::InputError("", 0, "fit options", e);
   }
   // Everything is read and computed before anything is written.
-  const std::vector<core::VehicleSpec> vehicles = core::LoadVehicles(vehicles_path);
-  FittingOutput output{estimation::Reconstruct(tracks, vehicles, vehicles_path, args.kinematic),
+  // A whole scenario also gives the Braitenberg model its lights and floor.
+  const std::optional<core::Scenario> world = core::LoadIfWholeScenario(vehicles_path);
+  const std::vector<core::VehicleSpec> vehicles =
+      world ? world->vehicles : core::LoadVehicles(vehicles_path);
+  FittingOutput output{estimation::Reconstruct(tracks, vehicles, vehicles_path, args.kinematic,
+                                               world ? &*world : nullptr),
                        std::nullopt};
   if (args.simulation.enabled) {
     output.simulation = RunSimulationFit(tracks, vehicles_path, args.simulation, quiet);

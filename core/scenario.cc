@@ -456,10 +456,17 @@ Scenario LoadScenario(const std::string& path) {
   return ParseScenario(ReadText(path, "scenario file"), path);
 }
 
-std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
+std::optional<Scenario> LoadIfWholeScenario(const std::string& path) {
   const std::string text = ReadText(path, "vehicles file");
   const YAML::Node root = ParseYaml(text, path);
-  if (root.IsMap() && root["duration_s"]) return ParseScenario(text, path).vehicles;
+  if (root.IsMap() && root["duration_s"]) return ParseScenario(text, path);
+  return std::nullopt;
+}
+
+std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
+  if (std::optional<Scenario> whole = LoadIfWholeScenario(path)) return whole->vehicles;
+  const std::string text = ReadText(path, "vehicles file");
+  const YAML::Node root = ParseYaml(text, path);
   MapReader top(root, path, "");
   top.String("name", std::string());
   const YAML::Node list = top.Child("vehicles");

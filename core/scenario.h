@@ -194,6 +194,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 // but no start pose). Throws InputError like LoadScenario.
 std::vector<VehicleSpec> LoadVehicles(const std::string& path);
 
+// The scenario at `path` when the file is a whole scenario (it has
+// duration_s), nullopt for a vehicles-only file. Throws like LoadScenario.
+std::optional<Scenario> LoadIfWholeScenario(const std::string& path);
+
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
 // equal Scenario.
 std::string ScenarioToYaml(const Scenario& scenario);

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "estimation/braitenberg_dynamics.h"
 #include "estimation/motion_costs.h"
 
 namespace crashlab::estimation {
@@ -22,7 +23,139 @@ std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
   return buf;
 }
 
-int ParameterCount(MotionModel model) { return model == MotionModel::kConstantVelocity ? 4 : 6; }
+int ParameterCount(MotionModel model) {
+  return model == MotionModel::kConstantAcceleration ? 6 : 4;
+}
+
+ceres::Solver::Options SolverOptions(const MotionFitOptions& options) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  return so;
+}
+
+// Huber's loss folded into a whitened 2-vector residual e: scaled so that
+// |e'|^2 = rho(|e|^2), rho(s) = s for s <= k^2, else 2 k sqrt(s) - k^2 (as
+// ceres::HuberLoss(k)). Least squares on e' minimises the robust cost.
+template <typename T>
+void Robustify(double k, T* e) {
+  using std::sqrt;
+  if (k <= 0.0) return;
+  const T s = e[0] * e[0] + e[1] * e[1];
+  if (s <= k * k) return;
+  const T norm = sqrt(s);
+  const T f = sqrt(2.0 * k * norm - k * k) / norm;
+  e[0] *= f;
+  e[1] *= f;
+}
+
+// The Braitenberg model's residuals over a whole window: the robot starts
+// cruising at the first observation with pose and supply scale p = (x, y,
+// theta, scale) and is integrated through the observation times.
+struct BraitenbergResidual {
+  const internal::RobotDynamics* robot;
+  const std::vector<TrackPoint>* track;
+  const std::vector<double>* sigma;  // nullptr: unit sigma (residuals in metres)
+  double huber_scale;                // whitened units; 0: plain least squares
+
+  template <typename T>
+  bool operator()(const T* p, T* residual) const {
+    T s[internal::kRobotStateSize] = {p[0], p[1], p[2], T(0.0), T(0.0)};
+    const std::array<T, 2> cruise = robot->Cruising(s, p[3]);
+    s[3] = cruise[0];
+    s[4] = cruise[1];
+    double t = track->front().t_s;
+    for (std::size_t i = 0; i < track->size(); ++i) {
+      const TrackPoint& pt = (*track)[i];
+      robot->Advance(s, p[3], pt.t_s - t);
+      t = pt.t_s;
+      const double inv = sigma ? 1.0 / (*sigma)[i] : 1.0;
+      T e[2] = {(s[0] - pt.x_m) * inv, (s[1] - pt.y_m) * inv};
+      Robustify(huber_scale, e);
+      residual[2 * i] = e[0];
+      residual[2 * i + 1] = e[1];
+    }
+    return true;
+  }
+};
+
+// The Braitenberg model fitted by robust least squares, started from the
+// constant-velocity fit `cv` (its position and direction of travel at the
+// first observation; the supply scale that makes the cruising speed match).
+MotionFit SolveBraitenberg(const std::shared_ptr<const internal::RobotDynamics>& robot,
+                           const std::vector<TrackPoint>& track, const std::vector<double>& sigma,
+                           const MotionFit& cv, double huber_scale,
+                           const MotionFitOptions& options) {
+  MotionFit fit;
+  fit.model = MotionModel::kBraitenberg;
+  fit.t_ref_s = track.front().t_s;
+  fit.t_first_s = track.front().t_s;
+  fit.t_last_s = track.back().t_s;
+  fit.points = static_cast<int>(track.size());
+  fit.parameters = ParameterCount(MotionModel::kBraitenberg);
+  fit.robot = robot;
+
+  const double tau = fit.t_ref_s - cv.t_ref_s;
+  double p[4] = {cv.state[0] + cv.state[2] * tau, cv.state[1] + cv.state[3] * tau,
+                 std::atan2(cv.state[3], cv.state[2]), 1.0};
+  const double cv_speed = std::hypot(cv.state[2], cv.state[3]);
+  const double unit_speed = robot->Cruising(p, 1.0)[0];
+  if (!(unit_speed > 1e-6)) {
+    fit.not_fitted_reason = "the controller commands no forward motion at the first observation";
+    return fit;
+  }
+  p[3] = std::clamp(cv_speed / unit_speed, 0.1, 5.0);
+
+  auto make_cost = [&](const std::vector<double>* s, double k) {
+    return new ceres::AutoDiffCostFunction<BraitenbergResidual, ceres::DYNAMIC, 4>(
+        new BraitenbergResidual{robot.get(), &track, s, k}, 2 * static_cast<int>(track.size()));
+  };
+  ceres::Problem problem;
+  problem.AddResidualBlock(make_cost(&sigma, huber_scale), nullptr, p);
+  // The supply scale stays where a battery can be (a tenth to five times nominal).
+  problem.SetParameterLowerBound(p, 3, 0.05);
+  problem.SetParameterUpperBound(p, 3, 10.0);
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(options), &problem, &summary);
+  fit.fitted = true;
+  p[2] = std::remainder(p[2], 2.0 * std::numbers::pi);
+  fit.state = {p[0], p[1], p[2], p[3], 0.0, 0.0};
+  fit.chi2 = 2.0 * summary.final_cost;
+  fit.bic = fit.chi2 + fit.parameters * std::log(2.0 * static_cast<double>(track.size()));
+
+  std::vector<double> error(2 * track.size());
+  BraitenbergResidual{robot.get(), &track, nullptr, 0.0}(p, error.data());
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    const double ex = error[2 * i], ey = error[2 * i + 1];
+    sum_sq += ex * ex + ey * ey;
+    if (huber_scale > 0.0 && std::max(std::abs(ex), std::abs(ey)) > huber_scale * sigma[i]) {
+      ++fit.outliers;
+    }
+  }
+  fit.rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(track.size())));
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  double c[16];
+  const std::vector<std::pair<const double*, const double*>> block = {{p, p}};
+  fit.covariance_ok = 2 * fit.points > fit.parameters && covariance.Compute(block, &problem) &&
+                      covariance.GetCovarianceBlock(p, p, c);
+  if (fit.covariance_ok) {
+    for (int r = 0; r < 4; ++r) {
+      for (int k = 0; k < 4; ++k)
+        fit.covariance[static_cast<std::size_t>(6 * r + k)] = c[4 * r + k];
+    }
+  }
+  return fit;
+}
 
 // One robust solve of `model`. sigma[i] is point i's 1-sigma; huber_scale is
 // in whitened units (0: plain least squares).
@@ -65,16 +198,8 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
           loss, p0, v, a);
     }
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(SolverOptions(options), &problem, &summary);
   fit.state = {p0[0], p0[1], v[0], v[1], a[0], a[1]};
   fit.chi2 = 2.0 * summary.final_cost;
   fit.bic = fit.chi2 + fit.parameters * std::log(2.0 * static_cast<double>(track.size()));
@@ -129,7 +254,15 @@ double TwoSidedZ(double confidence) {
 }
 
 const char* MotionModelName(MotionModel model) {
-  return model == MotionModel::kConstantVelocity ? "constant_velocity" : "constant_acceleration";
+  switch (model) {
+    case MotionModel::kConstantVelocity:
+      return "constant_velocity";
+    case MotionModel::kConstantAcceleration:
+      return "constant_acceleration";
+    case MotionModel::kBraitenberg:
+      return "braitenberg";
+  }
+  return "unknown";
 }
 
 std::string MotionFitOptions::Check() const {
@@ -143,7 +276,8 @@ std::string MotionFitOptions::Check() const {
 }
 
 MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
-                          const MotionFitOptions& options) {
+                          const MotionFitOptions& options, const BraitenbergRobot* robot,
+                          const std::string& no_robot_reason) {
   CRASHLAB_CHECK(options.Check().empty(), options.Check());
   if (track.size() < 2) {
     throw InputError(source, track.empty() ? 0 : track.front().line, "",
@@ -227,31 +361,51 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
                                                 t_ref, options.huber_sigmas, options));
   }
 
-  // BIC rather than AIC: for these nested models BIC is consistent (it picks
-  // the true model with probability -> 1 as points accumulate), while AIC's
-  // fixed penalty of 2 per parameter picks a spurious acceleration on ~14% of
-  // constant-velocity tracks (P(chi2_2 > 4)). A reconstruction should claim
-  // acceleration only when the data demand it.
-  const MotionFit& cv = result.constant_velocity;
-  const MotionFit& ca = result.constant_acceleration;
-  if (!ca.fitted) {
-    result.selected = MotionModel::kConstantVelocity;
-    result.selection_reason =
-        "constant_velocity: fewer than 4 points, constant acceleration was not fitted";
+  result.braitenberg.model = MotionModel::kBraitenberg;
+  if (robot == nullptr) {
+    result.braitenberg.not_fitted_reason = no_robot_reason;
+  } else if (n < 4) {
+    result.braitenberg.not_fitted_reason = "fewer than 4 points";
   } else {
-    result.selected =
-        ca.bic < cv.bic ? MotionModel::kConstantAcceleration : MotionModel::kConstantVelocity;
-    const double penalty = 2.0 * std::log(2.0 * n);
-    result.selection_reason =
-        std::string(MotionModelName(result.selected)) + ": by BIC = chi2 + k ln(2N) " +
-        "(consistent for nested models, so acceleration is claimed only when the data need it; "
-        "AIC would pick a spurious acceleration on ~14% of constant-velocity tracks). " +
-        Format(
-            "chi2 falls from %.2f (CV) to %.2f (CA) for 2 more parameters, against a "
-            "penalty of %.2f",
-            cv.chi2, ca.chi2, penalty) +
-        Format("; BIC %.2f (CV) vs %.2f (CA)", cv.bic, ca.bic);
+    auto dynamics = std::make_shared<const internal::RobotDynamics>(robot->vehicle, robot->lights,
+                                                                    robot->floor_friction);
+    result.braitenberg = finish(SolveBraitenberg(dynamics, track, sigma, result.constant_velocity,
+                                                 options.huber_sigmas, options));
   }
+
+  // BIC rather than AIC: for the nested kinematic models BIC is consistent
+  // (it picks the true model with probability -> 1 as points accumulate),
+  // while AIC's fixed penalty of 2 per parameter picks a spurious
+  // acceleration on ~14% of constant-velocity tracks (P(chi2_2 > 4)). A
+  // reconstruction should claim acceleration only when the data demand it.
+  // The Braitenberg model is not nested with them; BIC still ranks it by
+  // the same evidence (chi2 at the same noise sigma, and its 4 parameters).
+  result.selected = MotionModel::kConstantVelocity;
+  std::string numbers = Format("chi2 %.2f (CV, 4 parameters)", result.constant_velocity.chi2);
+  std::string absent;
+  for (MotionModel m : {MotionModel::kConstantAcceleration, MotionModel::kBraitenberg}) {
+    const MotionFit& f = result.Fit(m);
+    if (!f.fitted) {
+      absent += std::string("; ") + MotionModelName(m) + " not fitted: " +
+                (f.not_fitted_reason.empty() ? "fewer than 4 points" : f.not_fitted_reason);
+      continue;
+    }
+    numbers += Format(m == MotionModel::kConstantAcceleration ? ", %.2f (CA, %.0f)"
+                                                              : ", %.2f (Braitenberg, %.0f)",
+                      f.chi2, f.parameters);
+    if (f.bic < result.Selected().bic) result.selected = m;
+  }
+  std::string bics = Format("; BIC %.2f (CV)", result.constant_velocity.bic);
+  if (result.constant_acceleration.fitted) {
+    bics += Format(", %.2f (CA)", result.constant_acceleration.bic);
+  }
+  if (result.braitenberg.fitted) bics += Format(", %.2f (Braitenberg)", result.braitenberg.bic);
+  result.selection_reason =
+      std::string(MotionModelName(result.selected)) +
+      ": lowest BIC = chi2 + k ln(2N), which claims more than constant velocity only when the "
+      "data need it (AIC would pick a spurious acceleration on ~14% of constant-velocity "
+      "tracks). " +
+      numbers + Format(", penalty %.2f per parameter", std::log(2.0 * n)) + bics + absent;
   const MotionFit& chosen = result.Selected();
   if (chosen.outliers > 0) {
     result.warnings.push_back(std::to_string(chosen.outliers) + " of " + std::to_string(n) +
@@ -270,26 +424,47 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
     s.heading_defined = false;
     return s;
   }
-  const double tau = t_s - fit.t_ref_s;
-  const auto& st = fit.state;
-  const double vx = st[2] + st[4] * tau, vy = st[3] + st[5] * tau;
-  const double speed = std::hypot(vx, vy);
-  const double z = TwoSidedZ(options.confidence);
-  auto set = [z](Estimate& e, double value, std::optional<double> sigma) {
-    e.value = value;
-    e.sigma = sigma;
-    e.lower = sigma ? value - z * *sigma : value;
-    e.upper = sigma ? value + z * *sigma : value;
-  };
-  std::optional<double> sx, sy, svx, svy, sspeed, sheading;
-  if (fit.covariance_ok) {
+  // (x, y, vx, vy) at t_s, and its Jacobian with respect to `state`.
+  Eigen::Vector4d value;
+  Eigen::Matrix<double, 4, 6> j = Eigen::Matrix<double, 4, 6>::Zero();
+  if (fit.model == MotionModel::kBraitenberg) {
+    CRASHLAB_CHECK(fit.robot != nullptr, "a Braitenberg fit without its robot");
+    using Jet = ceres::Jet<double, 4>;
+    Jet p[4];
+    for (int k = 0; k < 4; ++k) p[k] = Jet(fit.state[static_cast<std::size_t>(k)], k);
+    Jet st[internal::kRobotStateSize] = {p[0], p[1], p[2], Jet(0.0), Jet(0.0)};
+    const std::array<Jet, 2> cruise = fit.robot->Cruising(st, p[3]);
+    st[3] = cruise[0];
+    st[4] = cruise[1];
+    fit.robot->Advance(st, p[3], t_s - fit.t_ref_s);
+    const std::array<Jet, 2> vel = fit.robot->CentreVelocity(st);
+    const Jet out[4] = {st[0], st[1], vel[0], vel[1]};
+    for (int r = 0; r < 4; ++r) {
+      value(r) = out[r].a;
+      j.block<1, 4>(r, 0) = out[r].v.transpose();
+    }
+  } else {
     // (x, y, vx, vy) at t = J state, J = [[I, tau I, tau^2/2 I], [0, I, tau I]].
-    Eigen::Matrix<double, 4, 6> j = Eigen::Matrix<double, 4, 6>::Zero();
+    const double tau = t_s - fit.t_ref_s;
     j.block<2, 2>(0, 0).setIdentity();
     j.block<2, 2>(0, 2) = tau * Eigen::Matrix2d::Identity();
     j.block<2, 2>(0, 4) = 0.5 * tau * tau * Eigen::Matrix2d::Identity();
     j.block<2, 2>(2, 2).setIdentity();
     j.block<2, 2>(2, 4) = tau * Eigen::Matrix2d::Identity();
+    const Eigen::Map<const Eigen::Matrix<double, 6, 1>> state(fit.state.data());
+    value = j * state;
+  }
+  const double vx = value(2), vy = value(3);
+  const double speed = std::hypot(vx, vy);
+  const double z = TwoSidedZ(options.confidence);
+  auto set = [z](Estimate& e, double v, std::optional<double> sigma) {
+    e.value = v;
+    e.sigma = sigma;
+    e.lower = sigma ? v - z * *sigma : v;
+    e.upper = sigma ? v + z * *sigma : v;
+  };
+  std::optional<double> sx, sy, svx, svy, sspeed, sheading;
+  if (fit.covariance_ok) {
     const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> c(fit.covariance.data());
     const Eigen::Matrix4d ct = j * c * j.transpose();
     sx = std::sqrt(std::max(0.0, ct(0, 0)));
@@ -309,8 +484,8 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
   } else {
     s.warnings.push_back("no valid covariance: uncertainties are not reported");
   }
-  set(s.x_m, st[0] + st[2] * tau + 0.5 * st[4] * tau * tau, sx);
-  set(s.y_m, st[1] + st[3] * tau + 0.5 * st[5] * tau * tau, sy);
+  set(s.x_m, value(0), sx);
+  set(s.y_m, value(1), sy);
   set(s.vx_mps, vx, svx);
   set(s.vy_mps, vy, svy);
   set(s.speed_mps, speed, sspeed);

@@ -1,23 +1,33 @@
-// Per-vehicle trajectory fits: constant-velocity and constant-acceleration
-// models fitted to one vehicle's observed positions (robust least squares),
-// with covariances, evaluation at any time with 1-sigma and confidence
-// intervals, and model selection by BIC.
+// Per-vehicle trajectory fits: constant-velocity, constant-acceleration and
+// Braitenberg-vehicle models fitted to one vehicle's observed positions
+// (robust least squares), with covariances, evaluation at any time with
+// 1-sigma and confidence intervals, and model selection by BIC.
 //
 // Frames and units: world floor frame (x east, y north), SI inside: t [s],
 // positions [m], velocities [m/s], headings [rad] counter-clockwise from +x.
 //
-// The fits are linear in their parameters, but they are solved with a Huber
-// loss (scale `huber_sigmas` times the noise sigma) so that a few mistracked
-// points do not drag the result; covariances come from the robustified
-// Jacobian at the solution (Ceres, dense SVD).
+// The kinematic fits are linear in their parameters; the Braitenberg model is
+// the robot itself (estimation/braitenberg_dynamics.h: a unicycle whose motors
+// lag their commands, driven by its light sensors and controller), integrated
+// from the window's first observation and differentiated automatically. All
+// are solved with a Huber loss (scale `huber_sigmas` times the noise sigma)
+// so that a few mistracked points do not drag the result; covariances come
+// from the robustified Jacobian at the solution (Ceres, dense SVD).
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/scenario.h"
+
 namespace crashlab::estimation {
+
+namespace internal {
+class RobotDynamics;
+}
 
 // One observed position.
 struct TrackPoint {
@@ -28,10 +38,19 @@ struct TrackPoint {
   int line = 0;          // line in the source file, for error messages (0: none)
 };
 
-enum class MotionModel { kConstantVelocity, kConstantAcceleration };
+enum class MotionModel { kConstantVelocity, kConstantAcceleration, kBraitenberg };
 
-// "constant_velocity" / "constant_acceleration".
+// "constant_velocity" / "constant_acceleration" / "braitenberg".
 const char* MotionModelName(MotionModel model);
+
+// What the Braitenberg model needs to know of a robot: the robot (motors,
+// wheels, sensors, controller, mass, size) and its world (the lights its
+// sensors see, the floor's friction, which caps rolling resistance).
+struct BraitenbergRobot {
+  core::VehicleSpec vehicle;
+  std::vector<core::Light> lights;
+  double floor_friction = 0.8;
+};
 
 struct MotionFitOptions {
   // Position noise for points without their own sigma_m [m]. 0: estimate it
@@ -54,14 +73,20 @@ struct MotionFitOptions {
 // One fitted model.
 struct MotionFit {
   MotionModel model = MotionModel::kConstantVelocity;
-  bool fitted = false;   // false when there were too few points for this model
-  double t_ref_s = 0.0;  // reference time of `state` (mean observation time)
+  bool fitted = false;            // false when there were too few points for this model
+  std::string not_fitted_reason;  // why, when fitted is false
+  // Reference time of `state`: the mean observation time (CV, CA), the first
+  // observation's (Braitenberg).
+  double t_ref_s = 0.0;
   double t_first_s = 0.0, t_last_s = 0.0;
   int points = 0;
-  int parameters = 0;  // 4 (CV) or 6 (CA)
-  // x, y [m], vx, vy [m/s], ax, ay [m/s^2] at t_ref_s (ax = ay = 0 for CV).
+  int parameters = 0;  // 4 (CV), 6 (CA), 4 (Braitenberg)
+  // CV, CA: x, y [m], vx, vy [m/s], ax, ay [m/s^2] at t_ref_s (ax = ay = 0 for
+  // CV). Braitenberg: x, y [m], chassis heading [rad] at t_ref_s, the motors'
+  // supply voltage over the vehicle file's supply_v [-] (0, 0): the robot
+  // cruises at t_ref_s (each wheel at the steady speed of its command).
   std::array<double, 6> state{};
-  // Covariance of `state`, row-major (CV: acceleration rows and columns 0).
+  // Covariance of `state`, row-major (unused rows and columns 0).
   std::array<double, 36> covariance{};
   bool covariance_ok = false;  // false: rank-deficient (see warnings)
   double noise_sigma_m = 0.0;  // the sigma used for points without one
@@ -70,6 +95,8 @@ struct MotionFit {
   double bic = 0.0;   // chi2 + parameters * ln(2 * points)
   double rms_residual_m = 0.0;
   int outliers = 0;  // points beyond the Huber scale
+  // Braitenberg only: the robot's dynamics, for StateAt.
+  std::shared_ptr<const internal::RobotDynamics> robot;
 };
 
 // A value with its 1-sigma and confidence interval (value +- z sigma). sigma
@@ -94,22 +121,37 @@ struct MotionState {
 struct MotionFitResult {
   MotionFit constant_velocity;
   MotionFit constant_acceleration;  // fitted = false with fewer than 4 points
+  MotionFit braitenberg;            // fitted = false without a robot, or with < 4 points
   MotionModel selected = MotionModel::kConstantVelocity;
   std::string selection_reason;  // which criterion and the numbers that decided
   std::vector<std::string> warnings;
 
-  const MotionFit& Selected() const {
-    return selected == MotionModel::kConstantVelocity ? constant_velocity : constant_acceleration;
+  const MotionFit& Selected() const { return Fit(selected); }
+  const MotionFit& Fit(MotionModel model) const {
+    switch (model) {
+      case MotionModel::kConstantVelocity:
+        return constant_velocity;
+      case MotionModel::kConstantAcceleration:
+        return constant_acceleration;
+      case MotionModel::kBraitenberg:
+        return braitenberg;
+    }
+    return constant_velocity;
   }
 };
 
-// Fits both models to `track` (in time order). Throws core::InputError naming
-// `source` and the point's line for fewer than 2 points, a non-finite value,
-// a negative sigma or time not strictly increasing. CHECK-fails on invalid
-// options. Fewer than 3 points, or a noise sigma that cannot be estimated,
-// give warnings (and covariance_ok = false where it applies).
+// Fits the models to `track` (in time order): constant velocity, constant
+// acceleration, and with a `robot` the Braitenberg vehicle; selects one by
+// BIC. Throws core::InputError naming `source` and the point's line for fewer
+// than 2 points, a non-finite value, a negative sigma or time not strictly
+// increasing. CHECK-fails on invalid options. Fewer than 3 points, or a noise
+// sigma that cannot be estimated, give warnings (and covariance_ok = false
+// where it applies). Without a robot, `no_robot_reason` says why in the
+// selection reason.
 MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
-                          const MotionFitOptions& options = {});
+                          const MotionFitOptions& options = {},
+                          const BraitenbergRobot* robot = nullptr,
+                          const std::string& no_robot_reason = "no robot given");
 
 // z such that P(|N(0, 1)| <= z) = confidence (1.96 for 0.95).
 double TwoSidedZ(double confidence);

@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
@@ -232,8 +233,8 @@ void AddWarnings(std::vector<std::string>& out, const std::string& prefix,
 }  // namespace
 
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
-                           const std::string& vehicles_source,
-                           const ReconstructionOptions& options) {
+                           const std::string& vehicles_source, const ReconstructionOptions& options,
+                           const core::Scenario* world) {
   CRASHLAB_CHECK(options.Check().empty(), options.Check());
   const std::string& source = tracks.source;
   // Every tracked vehicle must be defined; exactly two are reconstructed.
@@ -369,9 +370,17 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
                              ", need at least " + std::to_string(options.min_points));
       }
     }
-    v.initial_fit = FitMotion(pieces[0].pts, source, options.fit);
-    v.pre_fit = FitMotion(pieces[1].pts, source, options.fit);
-    v.post_fit = FitMotion(pieces[2].pts, source, options.fit);
+    std::optional<BraitenbergRobot> robot;
+    if (world != nullptr) robot = BraitenbergRobot{*spec[i], world->lights, world->floor_friction};
+    const BraitenbergRobot* driving = robot ? &*robot : nullptr;
+    const std::string no_world =
+        "the vehicles file is not a whole scenario, so the robot's lights and floor are unknown";
+    v.initial_fit = FitMotion(pieces[0].pts, source, options.fit, driving, no_world);
+    v.pre_fit = FitMotion(pieces[1].pts, source, options.fit, driving, no_world);
+    v.post_fit = FitMotion(pieces[2].pts, source, options.fit, nullptr,
+                           robot ? "after the impact the robots push and slide, and the model's "
+                                   "tyres do not slip"
+                                 : no_world);
     v.initial = StateAt(v.initial_fit.Selected(), t0, state_options);
     v.pre_impact = StateAt(v.pre_fit.Selected(), t_impact, state_options);
     v.post_impact = StateAt(v.post_fit.Selected(), t_impact, state_options);
@@ -518,6 +527,12 @@ Json StateJson(const MotionFit& fit, const MotionState& s) {
   j["vy_mps"] = s.vy_mps.value;
   j["points"] = fit.points;
   j["noise_sigma_m"] = fit.noise_sigma_m;
+  if (fit.model == MotionModel::kBraitenberg) {
+    // The fitted motors' supply voltage over the vehicle file's (battery charge).
+    j["supply_scale"] = fit.state[3];
+    j["sigma"]["supply_scale"] =
+        fit.covariance_ok ? Json(std::sqrt(std::max(0.0, fit.covariance[21]))) : Json(nullptr);
+  }
   return j;
 }
 

@@ -88,14 +88,20 @@ struct Reconstruction {
   std::vector<std::string> warnings;
 };
 
-// Reconstructs the collision. Throws core::InputError (naming the tracks file,
-// and the line where there is one) for a vehicle name the vehicles file does
-// not define, a number of vehicles other than two, vehicles that never come
-// within contact distance, or a fit window with fewer than min_points points.
-// CHECK-fails on invalid options.
+// Reconstructs the collision. `world`: the scenario the vehicles come from,
+// when the vehicles file is a whole one; its lights and floor make the
+// Braitenberg model (the robot driven by its own sensors and controller) a
+// candidate for the initial and pre-impact windows. (Not after the impact:
+// there the robots push and slide, and the model's tyres do not slip.)
+// Throws core::InputError (naming the tracks file, and the line where there
+// is one) for a vehicle name the vehicles file does not define, a number of
+// vehicles other than two, vehicles that never come within contact distance,
+// or a fit window with fewer than min_points points. CHECK-fails on invalid
+// options.
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
                            const std::string& vehicles_source,
-                           const ReconstructionOptions& options = {});
+                           const ReconstructionOptions& options = {},
+                           const core::Scenario* world = nullptr);
 
 // reconstruction.json (docs/reconstruction.md).
 std::string ReconstructionJson(const Reconstruction& reconstruction);

@@ -2,6 +2,9 @@
 // exactly as the board computes it.
 #pragma once
 
+#include <array>
+
+#include "core/error.h"
 #include "core/scenario.h"
 
 namespace crashlab::sim {
@@ -28,5 +31,44 @@ struct MotorCommand {
 //   custom:    left = int(g00*sL + g01*sR + b0), right = int(g10*sL + g11*sR + b1)
 // Every result is clamped to 0..255.
 MotorCommand ControllerStep(const core::ControllerSpec& spec, int sensor_left, int sensor_right);
+
+// The same program on real-valued readings, as the mean of what the board
+// computes: the ADC's rounding is unbiased, map()'s and the custom sketch's
+// truncation of a positive value toward zero take 0.5 off on average (love and
+// explorer: 255 - floor(255 s / 1023), so +0.5). Readings are clamped to
+// 0..1023 and the result to 0..255 as on the board. A template so that the
+// Braitenberg motion model (estimation/) can differentiate it; T = double or
+// a ceres::Jet. Returns {left, right}.
+template <typename T>
+std::array<T, 2> MeanPwm(const core::ControllerSpec& spec, const T& sensor_left,
+                         const T& sensor_right) {
+  using core::ControllerKind;
+  auto clamp = [](const T& v, double hi) { return v < 0.0 ? T(0.0) : (v > hi ? T(hi) : v); };
+  const T sl = clamp(sensor_left, 1023.0), sr = clamp(sensor_right, 1023.0);
+  auto inhibit = [&](const T& s) { return clamp(255.5 - s * (255.0 / 1023.0), 255.0); };
+  auto excite = [&](const T& s) { return clamp(s * (255.0 / 1023.0) - 0.5, 255.0); };
+  switch (spec.kind) {
+    case ControllerKind::kLove:
+      return {inhibit(sl), inhibit(sr)};
+    case ControllerKind::kExplorer:
+      return {inhibit(sr), inhibit(sl)};
+    case ControllerKind::kFear:
+      return {excite(sl), excite(sr)};
+    case ControllerKind::kAggression:
+      return {excite(sr), excite(sl)};
+    case ControllerKind::kNone: {
+      const double pwm = spec.pwm < 0 ? 0.0 : (spec.pwm > 255 ? 255.0 : spec.pwm);
+      return {T(pwm), T(pwm)};
+    }
+    case ControllerKind::kCustom: {
+      const auto& g = spec.gains;
+      const T l = g[0][0] * sl + g[0][1] * sr + spec.bias[0] - 0.5;
+      const T r = g[1][0] * sl + g[1][1] * sr + spec.bias[1] - 0.5;
+      return {clamp(l, 255.0), clamp(r, 255.0)};
+    }
+  }
+  CRASHLAB_CHECK(false, "unknown controller kind");
+  return {T(0.0), T(0.0)};
+}
 
 }  // namespace crashlab::sim

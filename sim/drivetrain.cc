@@ -28,19 +28,22 @@ double NoLoadWheelSpeed(const core::MotorSpec& m, int pwm) {
          (m.torque_nm_per_a * m.back_emf_v_s_per_rad + m.viscous_nm_s_per_rad * m.resistance_ohm);
 }
 
+NormalLoads StaticLoads(const core::VehicleSpec& v) {
+  const double weight = v.mass_kg * kGravityMps2;
+  const double xa = v.wheels.axle_x_m, xc = v.caster.x_m;
+  const double axle_load = weight * xc / (xc - xa);
+  return {0.5 * axle_load, weight - axle_load};
+}
+
+double RollingResistancePerWheel(const core::VehicleSpec& v, double floor_friction) {
+  const NormalLoads loads = StaticLoads(v);
+  return std::min(v.wheels.rolling_resistance, floor_friction) * loads.wheel_n +
+         std::min(v.caster.rolling_resistance, floor_friction) * 0.5 * loads.caster_n;
+}
+
 double CruisingWheelSpeed(const core::VehicleSpec& v, int pwm, double floor_friction) {
   if (pwm <= 0) return 0.0;
-  const double weight = v.mass_kg * 9.81;
-  const double axle_load = weight * v.caster.x_m / (v.caster.x_m - v.wheels.axle_x_m);
-  const double resist =
-      std::min(v.wheels.rolling_resistance, floor_friction) * 0.5 * axle_load +
-      std::min(v.caster.rolling_resistance, floor_friction) * 0.5 * (weight - axle_load);
-  const core::MotorSpec& m = v.motor;
-  const double voltage = m.supply_v * static_cast<double>(pwm) / 255.0;
-  const double w =
-      (m.torque_nm_per_a * voltage / m.resistance_ohm - v.wheels.radius_m * resist) /
-      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
-  return std::max(0.0, w);
+  return SteadyWheelSpeed(v, v.motor.supply_v * static_cast<double>(pwm) / 255.0, floor_friction);
 }
 
 double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps) {

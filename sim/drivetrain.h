@@ -25,10 +25,35 @@ double StepMotor(const core::MotorSpec& motor, int pwm, double wheel_speed_radps
 // Steady-state wheel speed of an unloaded motor at a PWM [rad/s].
 double NoLoadWheelSpeed(const core::MotorSpec& motor, int pwm);
 
-// Steady-state wheel speed of a vehicle driving straight at a PWM on a floor
-// of the given friction: motor torque balances rolling resistance (the wheels'
-// and half the caster's per wheel; none on a frictionless floor) [rad/s].
-// The tyre slip this load needs (~0.1 % of the speed) is neglected.
+inline constexpr double kGravityMps2 = 9.81;
+
+// Static normal loads from the moment balance about the centre of mass [N].
+struct NormalLoads {
+  double wheel_n = 0.0;  // each drive wheel
+  double caster_n = 0.0;
+};
+NormalLoads StaticLoads(const core::VehicleSpec& vehicle);
+
+// Rolling resistance force of one drive wheel while it rolls: its own and
+// half the caster's (none on a frictionless floor) [N].
+double RollingResistancePerWheel(const core::VehicleSpec& vehicle, double floor_friction);
+
+// Steady-state wheel speed of a vehicle driving straight with `voltage` on
+// its motor (> 0; PWM p applies supply_v p / 255): motor torque balances
+// rolling resistance [rad/s], never negative. The tyre slip this load needs
+// (~0.1 % of the speed) is neglected. A template for the Braitenberg motion
+// model's derivatives (T = double or a ceres::Jet).
+template <typename T>
+T SteadyWheelSpeed(const core::VehicleSpec& v, const T& voltage, double floor_friction) {
+  const core::MotorSpec& m = v.motor;
+  const T w =
+      (m.torque_nm_per_a * voltage / m.resistance_ohm -
+       v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
+      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
+  return w < 0.0 ? T(0.0) : w;
+}
+
+// SteadyWheelSpeed at a PWM (0 for PWM 0: the bridge is off) [rad/s].
 double CruisingWheelSpeed(const core::VehicleSpec& vehicle, int pwm, double floor_friction);
 
 // Regularised Coulomb friction of a tyre (or caster) contact: force opposing

@@ -21,7 +21,6 @@ static_assert(sizeof(btScalar) == sizeof(double), "crashlab needs Bullet's doubl
 namespace crashlab::sim {
 namespace {
 
-constexpr double kGravityMps2 = 9.81;
 constexpr double kWallThicknessM = 0.02;
 constexpr double kWallHeightM = 0.10;
 // Collision margin of the chassis boxes. Bullet rounds box corners by the
@@ -239,12 +238,9 @@ World::World(const core::Scenario& sc)
     v.body->setLinearVelocity(btVector3(spec.start.speed_mps * c, spec.start.speed_mps * s, 0));
     world_->addRigidBody(v.body.get());
 
-    // Static normal loads: moment balance about the centre of mass.
-    const double weight = spec.mass_kg * kGravityMps2;
-    const double xa = spec.wheels.axle_x_m, xc = spec.caster.x_m;
-    const double axle_load = weight * xc / (xc - xa);
-    v.wheel_normal_n = 0.5 * axle_load;
-    v.caster_normal_n = weight - axle_load;
+    const NormalLoads loads = StaticLoads(spec);
+    v.wheel_normal_n = loads.wheel_n;
+    v.caster_normal_n = loads.caster_n;
     v.heading_unwrapped = spec.start.heading_rad;
     for (int side = 0; side < 2; ++side) {
       v.noise[side] = core::Rng(sc.seed, core::RandomStream::kSensorNoise, 2 * i + side);

@@ -105,7 +105,8 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       estimation::ParseTracksCsv(video::TracksCsv(names, tracked), name + "/tracks.csv");
 
   // Kinematic reconstruction.
-  const estimation::Reconstruction rec = estimation::Reconstruct(tracks, sc.vehicles, name);
+  const estimation::Reconstruction rec =
+      estimation::Reconstruct(tracks, sc.vehicles, name, {}, &sc);
   const double frame_s = 1.0 / render.fps;
   std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", label.c_str(),
               rec.impact.t_s, impact.t_s, std::abs(rec.impact.t_s - impact.t_s) / frame_s);
@@ -121,10 +122,10 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
     const double heading_err =
         std::abs(std::remainder(rv.initial.heading_rad.value - heading, 2 * M_PI)) * 180 / M_PI;
     std::printf(
-        "%s %s: initial speed %.4f +- %.4f m/s (true %.4f, %.2f %%), heading %.3f deg "
+        "%s %s: initial speed (%s) %.4f +- %.4f m/s (true %.4f, %.2f %%), heading %.3f deg "
         "(true %.3f, %.3f deg off)\n",
-        label.c_str(), rv.name.c_str(), rv.initial.speed_mps.value,
-        rv.initial.speed_mps.sigma.value_or(-1), speed, 100 * speed_err,
+        label.c_str(), rv.name.c_str(), estimation::MotionModelName(rv.initial_fit.selected),
+        rv.initial.speed_mps.value, rv.initial.speed_mps.sigma.value_or(-1), speed, 100 * speed_err,
         rv.initial.heading_rad.value * 180 / M_PI, heading * 180 / M_PI, heading_err);
     EXPECT_LT(speed_err, 0.01) << name << " " << rv.name;
     EXPECT_LT(heading_err, 0.5) << name << " " << rv.name;
