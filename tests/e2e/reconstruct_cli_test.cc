@@ -45,6 +45,11 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
     std::printf(
         "%s puck: before %.4f +- %.4f m/s at %.1f deg, after %.4f +- %.4f m/s at %.1f deg\n", name,
         before, sb, hb * 180 / M_PI, after, sa, ha * 180 / M_PI);
+    // Pucks from a vehicles-only file: no Braitenberg model, and the reason says so.
+    const std::string why = v["model_selection"]["pre_impact"];
+    EXPECT_NE(why.find("braitenberg not fitted: the vehicles file is not a whole scenario"),
+              std::string::npos)
+        << why;
     EXPECT_GT(before, 0.2);
     EXPECT_GT(after, 0.2);
     EXPECT_GT(sb, 0.0);

@@ -49,11 +49,19 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
     EXPECT_NEAR(pre["vy_mps"].get<double>(), before["vy_mps"].get<double>(), 0.005) << name;
     EXPECT_NEAR(rec["vehicles"][name]["initial"]["t_s"].get<double>(), 0.0, 1e-9);
   }
-  // The start pose. (Not the start speed: the motors take red from 0.25 to
-  // 0.40 m/s within ~0.1 s, faster than any polynomial over the 0.5 s window
-  // can follow, so "initial" speed is the early cruising speed.)
+  // The start pose and speed; t-bone.yaml starts both robots cruising: red
+  // (love) at 0.4254 m/s, blue (constant PWM) at 0.3359 m/s, trajectory.csv's
+  // first rows. Within 0.5 %: the tyres' 0.1 % slip, and the love robot's
+  // integer PWM, which the models see only on average.
   EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["x_m"].get<double>(), -0.8, 0.01);
   EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["y_m"].get<double>(), -0.78, 0.01);
+  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["speed_mps"].get<double>(), 0.4254, 0.002);
+  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["speed_mps"].get<double>(), 0.3359, 0.0017);
+  // A whole scenario makes the Braitenberg model a candidate before the impact.
+  for (const char* name : {"red", "blue"}) {
+    const std::string why = rec["vehicles"][name]["model_selection"]["pre_impact"];
+    EXPECT_NE(why.find("(Braitenberg, 4)"), std::string::npos) << why;
+  }
   // The positions see the whole contact episode (the vehicles keep pushing),
   // so only a broad agreement of delta-v with the impulsive phase is expected.
   EXPECT_GT(impact["delta_v_mps"]["red"].get<double>(),
