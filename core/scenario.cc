@@ -456,17 +456,35 @@ Scenario LoadScenario(const std::string& path) {
   return ParseScenario(ReadText(path, "scenario file"), path);
 }
 
+namespace {
+
+// A vehicles file's text and YAML, and whether it is a whole scenario.
+struct VehiclesFileText {
+  std::string text;
+  YAML::Node root;
+  bool whole = false;
+};
+
+VehiclesFileText ReadVehiclesFile(const std::string& path) {
+  VehiclesFileText f;
+  f.text = ReadText(path, "vehicles file");
+  f.root = ParseYaml(f.text, path);
+  f.whole = f.root.IsMap() && f.root["duration_s"];
+  return f;
+}
+
+}  // namespace
+
 std::optional<Scenario> LoadIfWholeScenario(const std::string& path) {
-  const std::string text = ReadText(path, "vehicles file");
-  const YAML::Node root = ParseYaml(text, path);
-  if (root.IsMap() && root["duration_s"]) return ParseScenario(text, path);
+  const VehiclesFileText f = ReadVehiclesFile(path);
+  if (f.whole) return ParseScenario(f.text, path);
   return std::nullopt;
 }
 
 std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
-  if (std::optional<Scenario> whole = LoadIfWholeScenario(path)) return whole->vehicles;
-  const std::string text = ReadText(path, "vehicles file");
-  const YAML::Node root = ParseYaml(text, path);
+  const VehiclesFileText f = ReadVehiclesFile(path);
+  if (f.whole) return ParseScenario(f.text, path).vehicles;
+  const YAML::Node& root = f.root;
   MapReader top(root, path, "");
   top.String("name", std::string());
   const YAML::Node list = top.Child("vehicles");

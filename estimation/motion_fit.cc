@@ -39,6 +39,31 @@ ceres::Solver::Options SolverOptions(const MotionFitOptions& options) {
   return so;
 }
 
+ceres::Covariance::Options CovarianceOptions() {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  return co;
+}
+
+// A solved fit's chi2 (2 x the robust cost), BIC, rms residual and outliers,
+// from its final cost and raw errors (x, y per point, metres).
+void SetFitStatistics(double final_cost, const std::vector<double>& error,
+                      const std::vector<double>& sigma, double huber_scale, MotionFit* fit) {
+  const std::size_t n = sigma.size();
+  fit->chi2 = 2.0 * final_cost;
+  fit->bic = fit->chi2 + fit->parameters * std::log(2.0 * static_cast<double>(n));
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ex = error[2 * i], ey = error[2 * i + 1];
+    sum_sq += ex * ex + ey * ey;
+    if (huber_scale > 0.0 && std::max(std::abs(ex), std::abs(ey)) > huber_scale * sigma[i]) {
+      ++fit->outliers;
+    }
+  }
+  fit->rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(n)));
+}
+
 // Huber's loss folded into a whitened 2-vector residual e: scaled so that
 // |e'|^2 = rho(|e|^2), rho(s) = s for s <= k^2, else 2 k sqrt(s) - k^2 (as
 // ceres::HuberLoss(k)). Least squares on e' minimises the robust cost.
@@ -111,13 +136,12 @@ MotionFit SolveBraitenberg(const std::shared_ptr<const internal::RobotDynamics>&
   }
   p[3] = std::clamp(cv_speed / unit_speed, 0.1, 5.0);
 
-  auto make_cost = [&](const std::vector<double>* s, double k) {
-    return new ceres::AutoDiffCostFunction<BraitenbergResidual, ceres::DYNAMIC, 4>(
-        new BraitenbergResidual{robot.get(), &track, s, k}, 2 * static_cast<int>(track.size()));
-  };
   ceres::Problem problem;
-  problem.AddResidualBlock(make_cost(&sigma, huber_scale), nullptr, p);
-  // The supply scale stays where a battery can be (a tenth to five times nominal).
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BraitenbergResidual, ceres::DYNAMIC, 4>(
+                               new BraitenbergResidual{robot.get(), &track, &sigma, huber_scale},
+                               2 * static_cast<int>(track.size())),
+                           nullptr, p);
+  // The supply scale stays within a twentieth to ten times nominal.
   problem.SetParameterLowerBound(p, 3, 0.05);
   problem.SetParameterUpperBound(p, 3, 10.0);
   ceres::Solver::Summary summary;
@@ -125,25 +149,11 @@ MotionFit SolveBraitenberg(const std::shared_ptr<const internal::RobotDynamics>&
   fit.fitted = true;
   p[2] = std::remainder(p[2], 2.0 * std::numbers::pi);
   fit.state = {p[0], p[1], p[2], p[3], 0.0, 0.0};
-  fit.chi2 = 2.0 * summary.final_cost;
-  fit.bic = fit.chi2 + fit.parameters * std::log(2.0 * static_cast<double>(track.size()));
-
   std::vector<double> error(2 * track.size());
   BraitenbergResidual{robot.get(), &track, nullptr, 0.0}(p, error.data());
-  double sum_sq = 0.0;
-  for (std::size_t i = 0; i < track.size(); ++i) {
-    const double ex = error[2 * i], ey = error[2 * i + 1];
-    sum_sq += ex * ex + ey * ey;
-    if (huber_scale > 0.0 && std::max(std::abs(ex), std::abs(ey)) > huber_scale * sigma[i]) {
-      ++fit.outliers;
-    }
-  }
-  fit.rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(track.size())));
+  SetFitStatistics(summary.final_cost, error, sigma, huber_scale, &fit);
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
+  ceres::Covariance covariance(CovarianceOptions());
   double c[16];
   const std::vector<std::pair<const double*, const double*>> block = {{p, p}};
   fit.covariance_ok = 2 * fit.points > fit.parameters && covariance.Compute(block, &problem) &&
@@ -201,25 +211,15 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
   ceres::Solver::Summary summary;
   ceres::Solve(SolverOptions(options), &problem, &summary);
   fit.state = {p0[0], p0[1], v[0], v[1], a[0], a[1]};
-  fit.chi2 = 2.0 * summary.final_cost;
-  fit.bic = fit.chi2 + fit.parameters * std::log(2.0 * static_cast<double>(track.size()));
-
-  double sum_sq = 0.0;
+  std::vector<double> error(2 * track.size());
   for (std::size_t i = 0; i < track.size(); ++i) {
     const double tau = track[i].t_s - t_ref_s;
-    const double ex = p0[0] + v[0] * tau + 0.5 * a[0] * tau * tau - track[i].x_m;
-    const double ey = p0[1] + v[1] * tau + 0.5 * a[1] * tau * tau - track[i].y_m;
-    sum_sq += ex * ex + ey * ey;
-    if (huber_scale > 0.0 && std::max(std::abs(ex), std::abs(ey)) > huber_scale * sigma[i]) {
-      ++fit.outliers;
-    }
+    error[2 * i] = p0[0] + v[0] * tau + 0.5 * a[0] * tau * tau - track[i].x_m;
+    error[2 * i + 1] = p0[1] + v[1] * tau + 0.5 * a[1] * tau * tau - track[i].y_m;
   }
-  fit.rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(track.size())));
+  SetFitStatistics(summary.final_cost, error, sigma, huber_scale, &fit);
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
+  ceres::Covariance covariance(CovarianceOptions());
   std::vector<const double*> blocks = {p0, v};
   if (model == MotionModel::kConstantAcceleration) blocks.push_back(a);
   std::vector<std::pair<const double*, const double*>> pairs;

@@ -83,7 +83,7 @@ struct MotionFit {
   int parameters = 0;  // 4 (CV), 6 (CA), 4 (Braitenberg)
   // CV, CA: x, y [m], vx, vy [m/s], ax, ay [m/s^2] at t_ref_s (ax = ay = 0 for
   // CV). Braitenberg: x, y [m], chassis heading [rad] at t_ref_s, the motors'
-  // supply voltage over the vehicle file's supply_v [-] (0, 0): the robot
+  // supply voltage over the vehicle file's supply_v [-], then 0, 0; the robot
   // cruises at t_ref_s (each wheel at the steady speed of its command).
   std::array<double, 6> state{};
   // Covariance of `state`, row-major (unused rows and columns 0).
