@@ -21,8 +21,10 @@
 // Power balance: d/dt (M_v v^2 + M_w w^2) / 2 = v Q_v + w Q_w.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.h"
