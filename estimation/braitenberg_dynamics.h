@@ -2,16 +2,21 @@
 // (internal to estimation/: used by motion_fit.cc and its tests). Templated so
 // that Ceres differentiates it automatically (T = double or a ceres::Jet).
 //
-// The robot of sim/ without what a position fit cannot see: a unicycle (the
-// tyres do not slip) whose two wheels are driven by the DC motors of
+// The robot of sim/ without what a position fit cannot see: a unicycle (no
+// sideways slip) whose two wheels are driven by the DC motors of
 // core::MotorSpec (the electrical lag L/R = 0.5 ms is neglected, the
 // mechanical lag of ~45 ms is not), commanded by the controller's mean PWM
 // (sim::MeanPwm) from the noise-free light sensors (sim::LightContribution,
 // no shadowing by the other vehicle). Rolling resistance acts at the wheels
-// and the caster as in the simulator.
+// and the caster as in the simulator, and each tyre slips forward as its
+// small-slip stiffness k (sim::TyreStiffness) needs to pass the motor's
+// torque: quasi-statically, slip = traction / k, which the motor's damping
+// B (back-EMF and gearbox, d torque / d wheel speed) answers, so the wheel
+// passes r^2 k / (r^2 k + B) of the torque it would at no slip.
 //
-// Equations of motion (Lagrange-d'Alembert with the no-slip constraint at the
-// axle midpoint, which lies d = axle_x_m ahead of the centre of mass):
+// Equations of motion (Lagrange-d'Alembert with the no-sideways-slip
+// constraint at the axle midpoint, which lies d = axle_x_m ahead of the
+// centre of mass):
 //   M_v v'  = Q_v - m d w^2,        M_v = m + 2 J / r^2
 //   M_w w'  = Q_w + m d v w,        M_w = I_z + m d^2 + 2 J b^2 / r^2
 //   theta' = w,  centre' = v u - d w u_perp,
@@ -57,6 +62,13 @@ class RobotDynamics {
     const sim::NormalLoads loads = sim::StaticLoads(v_);
     wheel_rr_n_ = std::min(v_.wheels.rolling_resistance, mu_) * loads.wheel_n;
     caster_rr_n_ = std::min(v_.caster.rolling_resistance, mu_) * loads.caster_n;
+    cruising_slip_ = sim::CruisingSlip(v_, mu_);
+    const double rrk = r * r * sim::TyreStiffness(v_, mu_);
+    const core::MotorSpec& mo = v_.motor;
+    const double damping_on =
+        mo.torque_nm_per_a * mo.back_emf_v_s_per_rad / mo.resistance_ohm + mo.viscous_nm_s_per_rad;
+    traction_share_[0] = rrk > 0.0 ? rrk / (rrk + mo.viscous_nm_s_per_rad) : 0.0;  // coasting
+    traction_share_[1] = rrk > 0.0 ? rrk / (rrk + damping_on) : 0.0;               // driven
     const double a = v_.sensors.angle_deg * M_PI / 180.0;
     axis_cos_ = std::cos(a);
     axis_sin_ = std::sin(a);
@@ -87,19 +99,21 @@ class RobotDynamics {
   }
 
   // Forward speed and yaw rate {v, w} of the robot cruising at the pose: each
-  // wheel at its steady speed for its command, as the simulator starts a
-  // robot at `speed_mps: cruise`. The motors' supply voltage is scaled by
-  // `supply_scale`.
+  // wheel at its steady speed for its command, its tyre slipping by
+  // sim::CruisingSlip, as the simulator starts a robot at `speed_mps:
+  // cruise`. The motors' supply voltage is scaled by `supply_scale`.
   template <typename T>
   std::array<T, 2> Cruising(const T* pose, const T& supply_scale) const {
     const std::array<T, 2> pwm = Pwm(pose);
-    T w[2];
-    for (int side = 0; side < 2; ++side) {
-      w[side] = pwm[side] > 0.0 ? sim::SteadyWheelSpeed(v_, Voltage(pwm[side], supply_scale), mu_)
-                                : T(0.0);
-    }
     const double r = v_.wheels.radius_m;
-    return {0.5 * r * (w[0] + w[1]), r * (w[1] - w[0]) / v_.wheels.track_m};
+    T ground[2];
+    for (int side = 0; side < 2; ++side) {
+      const T w = pwm[side] > 0.0 ? sim::SteadyWheelSpeed(v_, Voltage(pwm[side], supply_scale), mu_)
+                                  : T(0.0);
+      ground[side] = w > 0.0 ? r * w - cruising_slip_ : T(0.0);
+      if (ground[side] < 0.0) ground[side] = T(0.0);
+    }
+    return {0.5 * (ground[0] + ground[1]), (ground[1] - ground[0]) / v_.wheels.track_m};
   }
 
   // d state / dt.
@@ -115,14 +129,15 @@ class RobotDynamics {
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? -1.0 : 1.0;  // left wheel at -b along the yaw
       const T ground = v + sign * b_ * w;          // the wheel's contact point, forward
-      const T wheel = ground / r;
+      const T wheel = ground / r;                  // at no slip
       T torque = -m.viscous_nm_s_per_rad * wheel;
-      if (pwm[side] > 0.0) {  // PWM 0: the bridge is off, no current (coasting)
+      const bool driven = pwm[side] > 0.0;  // PWM 0: the bridge is off, no current (coasting)
+      if (driven) {
         torque += m.torque_nm_per_a *
                   (Voltage(pwm[side], supply_scale) - m.back_emf_v_s_per_rad * wheel) /
                   m.resistance_ohm;
       }
-      const T force = torque / r - wheel_rr_n_ * Saturate(ground);
+      const T force = traction_share_[driven ? 1 : 0] * torque / r - wheel_rr_n_ * Saturate(ground);
       q_v += force;
       q_w += sign * b_ * force;
     }
@@ -199,6 +214,8 @@ class RobotDynamics {
   double b_ = 0.0, d_ = 0.0, caster_arm_ = 0.0;
   double mass_v_ = 0.0, mass_w_ = 0.0;
   double wheel_rr_n_ = 0.0, caster_rr_n_ = 0.0;
+  double cruising_slip_ = 0.0;
+  double traction_share_[2] = {1.0, 1.0};  // coasting, driven
   double axis_cos_ = 1.0, axis_sin_ = 0.0;
 };
 

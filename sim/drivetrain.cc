@@ -50,4 +50,13 @@ double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps) {
   return mu_times_normal_n / std::max(std::abs(slip_speed_mps), kSlipRegularisationMps);
 }
 
+double TyreStiffness(const core::VehicleSpec& v, double floor_friction) {
+  return std::max(floor_friction, 0.0) * StaticLoads(v).wheel_n / kSlipRegularisationMps;
+}
+
+double CruisingSlip(const core::VehicleSpec& v, double floor_friction) {
+  const double k = TyreStiffness(v, floor_friction);
+  return k > 0.0 ? RollingResistancePerWheel(v, floor_friction) / k : 0.0;
+}
+
 }  // namespace crashlab::sim

@@ -40,8 +40,8 @@ double RollingResistancePerWheel(const core::VehicleSpec& vehicle, double floor_
 
 // Steady-state wheel speed of a vehicle driving straight with `voltage` on
 // its motor (> 0; PWM p applies supply_v p / 255): motor torque balances
-// rolling resistance [rad/s], never negative. The tyre slip this load needs
-// (~0.1 % of the speed) is neglected. A template for the Braitenberg motion
+// rolling resistance [rad/s], never negative (the chassis runs CruisingSlip
+// slower than the wheel's rim). A template for the Braitenberg motion
 // model's derivatives (T = double or a ceres::Jet).
 template <typename T>
 T SteadyWheelSpeed(const core::VehicleSpec& v, const T& voltage, double floor_friction) {
@@ -63,5 +63,16 @@ double CruisingWheelSpeed(const core::VehicleSpec& vehicle, int pwm, double floo
 // stiffness k [N s/m] such that force = -k * slip for the slip given.
 inline constexpr double kSlipRegularisationMps = 0.01;
 double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps);
+
+// A drive wheel's tyre at small slip, at its static load: traction k (r w - v)
+// [N s/m], k = mu N / kSlipRegularisationMps; 0 on a frictionless floor.
+double TyreStiffness(const core::VehicleSpec& vehicle, double floor_friction);
+
+// The forward slip r w - v [m/s] of a driven wheel in steady straight running:
+// its tyre pulls the rolling resistance (RollingResistancePerWheel), so the
+// chassis runs this much slower than the rim (~0.35 mm/s for the bundled
+// robot, whatever its speed; 0 on a frictionless floor, which has no rolling
+// resistance).
+double CruisingSlip(const core::VehicleSpec& vehicle, double floor_friction);
 
 }  // namespace crashlab::sim

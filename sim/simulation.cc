@@ -280,19 +280,25 @@ World::World(const core::Scenario& sc)
   // The Arduino has run once before t = 0: the motors are already driven, and
   // the armature current is in steady state for the start speed. A cruising
   // robot starts at the steady speed of that first command (turning if the
-  // two sides differ).
+  // two sides differ), each driven tyre already slipping as much as it must
+  // to pull the rolling resistance, so that it does not settle in its first
+  // milliseconds.
   for (Vehicle& v : vehicles_) {
     ReadSensorsAndControl(v);
     if (v.spec->start.cruising) {
       const double r = v.spec->wheels.radius_m;
-      const double wl = CruisingWheelSpeed(*v.spec, v.command.left, sc.floor_friction);
-      const double wr = CruisingWheelSpeed(*v.spec, v.command.right, sc.floor_friction);
-      v.wheel_speed_radps[0] = wl;
-      v.wheel_speed_radps[1] = wr;
-      const double speed = 0.5 * r * (wl + wr);
+      const double slip = CruisingSlip(*v.spec, sc.floor_friction);
+      double ground[2];
+      const int pwm[2] = {v.command.left, v.command.right};
+      for (int side = 0; side < 2; ++side) {
+        const double w = CruisingWheelSpeed(*v.spec, pwm[side], sc.floor_friction);
+        v.wheel_speed_radps[side] = w;
+        ground[side] = w > 0.0 ? std::max(0.0, r * w - slip) : 0.0;
+      }
+      const double speed = 0.5 * (ground[0] + ground[1]);
       const double h = v.spec->start.heading_rad;
       v.body->setLinearVelocity(btVector3(speed * std::cos(h), speed * std::sin(h), 0));
-      v.body->setAngularVelocity(btVector3(0, 0, r * (wr - wl) / v.spec->wheels.track_m));
+      v.body->setAngularVelocity(btVector3(0, 0, (ground[1] - ground[0]) / v.spec->wheels.track_m));
     }
     const int pwm[2] = {v.command.left, v.command.right};
     for (int side = 0; side < 2; ++side) {

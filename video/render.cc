@@ -195,9 +195,18 @@ struct Pose {
   double x, y, heading;
 };
 
-// Pose of vehicle `v` at time t, interpolated between physics samples.
+// Pose of vehicle `v` at time t, interpolated between physics samples. Before
+// the first sample and after the last (a frame's exposure can reach past
+// them), the vehicle carries on at that sample's velocity and yaw rate: a
+// robot that starts cruising was already moving.
 Pose PoseAt(const std::vector<core::TrajectorySample>& traj, int n, int v, double dt, double t) {
   const long last = static_cast<long>(traj.size() / n) - 1;
+  const double beyond = t < 0.0 ? t : std::max(0.0, t - last * dt);
+  if (beyond != 0.0) {
+    const auto& e = traj[(t < 0.0 ? 0 : last) * n + v];
+    return {e.x_m + e.vx_mps * beyond, e.y_m + e.vy_mps * beyond,
+            e.heading_rad + e.omega_radps * beyond};
+  }
   const double s = std::clamp(t / dt, 0.0, static_cast<double>(last));
   const long i0 = std::min(static_cast<long>(std::floor(s)), last);
   const long i1 = std::min(i0 + 1, last);
@@ -506,11 +515,10 @@ RenderResult RenderFootage(const core::Scenario& sc,
     for (int s = 0; s < subs; ++s) {
       const double ts =
           options.exposure_s > 0.0 ? t_k + options.exposure_s * ((s + 0.5) / subs - 0.5) : t_k;
-      const double t = std::clamp(ts, 0.0, duration);
       std::vector<Pose> poses(n);
       cv::Rect roi;
       for (int i = 0; i < n; ++i) {
-        poses[i] = PoseAt(traj, n, i, dt, t);
+        poses[i] = PoseAt(traj, n, i, dt, ts);
         const cv::Rect b = VehicleBox(proj, sc.vehicles[i], poses[i], size);
         roi = roi.area() == 0 ? b : (roi | b);
       }

@@ -26,16 +26,21 @@ core::VehicleSpec ConstantPwm(int pwm) {
 
 // Driving straight at a constant PWM the model is linear: the speed relaxes
 // exponentially to the cruising speed with the motor's mechanical time
-// constant tau = (m r^2 / 2 + J) / (k_t k_e / R + b).
+// constant tau = (m r^2 / 2 + J) / (s B), B = k_t k_e / R + b the motor's
+// damping and s = r^2 k / (r^2 k + B) the share of it the slipping tyre
+// (stiffness k) passes on. The cruising speed is the rim's less the slip.
 TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant) {
   const core::VehicleSpec v = ConstantPwm(200);
   const RobotDynamics robot(v, {}, 0.8);
   const double r = v.wheels.radius_m;
   const core::MotorSpec& m = v.motor;
+  const double damping =
+      m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad;
+  const double rrk = r * r * sim::TyreStiffness(v, 0.8);
   const double tau =
-      (0.5 * v.mass_kg * r * r + v.wheels.inertia_kg_m2) /
-      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
-  const double cruise = r * sim::CruisingWheelSpeed(v, 200, 0.8);
+      (0.5 * v.mass_kg * r * r + v.wheels.inertia_kg_m2) / (damping * rrk / (rrk + damping));
+  const double slip = sim::CruisingSlip(v, 0.8);
+  const double cruise = r * sim::CruisingWheelSpeed(v, 200, 0.8) - slip;
   const double v0 = 0.1;
   double s[5] = {0.0, 0.0, 0.0, v0, 0.0};
   double t = 0.0;
@@ -46,22 +51,29 @@ TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant
     EXPECT_NEAR(s[3], cruise + (v0 - cruise) * std::exp(-k), 1e-6 * (cruise - v0))
         << "at t = " << k << " tau";
   }
-  std::printf("motor time constant %.1f ms, cruising speed %.4f m/s\n", 1e3 * tau, cruise);
+  std::printf("motor time constant %.2f ms, cruising speed %.5f m/s (tyre slip %.3f mm/s)\n",
+              1e3 * tau, cruise, 1e3 * slip);
+  EXPECT_GT(slip, 0.0);
   EXPECT_NEAR(s[1], 0.0, 1e-15);
   EXPECT_NEAR(s[4], 0.0, 1e-15);
   // The cruising state the fit starts from is that speed, and a fixed point.
   EXPECT_NEAR(robot.Cruising(s, 1.0)[0], cruise, 1e-12);
 }
 
-// Coasting (PWM 0) on a frictionless floor only the gearboxes' viscous
-// friction takes energy: d/dt (M_v v^2 + M_w w^2) / 2 = -(b / r^2) sum of the
-// wheels' ground speeds squared. The centre of mass off the axle couples v and
-// w (m d w^2, m d v w); those terms exchange energy without making or losing
-// any, so a sign error in them would break this balance.
+// Coasting (PWM 0) without rolling resistance only the gearboxes' viscous
+// friction b takes energy, through tyres that pass s = r^2 k / (r^2 k + b) of
+// it: d/dt (M_v v^2 + M_w w^2) / 2 = -s (b / r^2) sum of the wheels' ground
+// speeds squared. The centre of mass off the axle couples v and w (m d w^2,
+// m d v w); those terms exchange energy without making or losing any, so a
+// sign error in them would break this balance.
 TEST(BraitenbergDynamics, CoastingLosesExactlyTheViscousWork) {
-  const core::VehicleSpec v = ConstantPwm(0);
-  const RobotDynamics robot(v, {}, 0.0);
+  core::VehicleSpec v = ConstantPwm(0);
+  v.wheels.rolling_resistance = 0.0;
+  v.caster.rolling_resistance = 0.0;
+  const RobotDynamics robot(v, {}, 0.8);
   const double m = v.mass_kg, r = v.wheels.radius_m, J = v.wheels.inertia_kg_m2;
+  const double rrk = r * r * sim::TyreStiffness(v, 0.8);
+  const double share = rrk / (rrk + v.motor.viscous_nm_s_per_rad);
   const double b = 0.5 * v.wheels.track_m, d = v.wheels.axle_x_m;
   const double i_z = m * (v.length_m * v.length_m + v.width_m * v.width_m) / 12.0;
   const double mass_v = m + 2.0 * J / (r * r);
@@ -71,7 +83,7 @@ TEST(BraitenbergDynamics, CoastingLosesExactlyTheViscousWork) {
   };
   auto dissipation = [&](const double* s) {
     const double wl = (s[3] - b * s[4]) / r, wr = (s[3] + b * s[4]) / r;
-    return v.motor.viscous_nm_s_per_rad * (wl * wl + wr * wr);
+    return share * v.motor.viscous_nm_s_per_rad * (wl * wl + wr * wr);
   };
   double s[5] = {0.0, 0.0, 0.0, 0.3, 2.0};  // moving and turning
   const double e0 = energy(s);

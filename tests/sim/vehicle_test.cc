@@ -1,7 +1,9 @@
 // The vehicle on its own: straight driving, and the Braitenberg behaviours.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sim/simulation.h"
 #include "sim_fixtures.h"
@@ -38,10 +40,14 @@ TEST(Vehicle, NoneDrivesAStraightLineAtTheClosedFormSpeed) {
   const double w =
       (m.torque_nm_per_a * voltage / m.resistance_ohm - v.wheels.radius_m * resist) /
       (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
-  const double expected = w * v.wheels.radius_m;
-  // Slip at this load is ~0.1 % of the speed; 0.5 % covers it.
-  EXPECT_NEAR(Speed(At(r, 2.0)), expected, 0.005 * expected);
-  EXPECT_NEAR(Speed(At(r, 4.0)), expected, 0.005 * expected);
+  // Each tyre pulls `resist` at small slip, where its force is mu N_w slip / 0.01 m/s.
+  const double slip = resist * 0.01 / (sc.floor_friction * axle_load / 2);
+  const double expected = w * v.wheels.radius_m - slip;
+  std::printf("steady speed %.6f m/s, closed form %.6f m/s (tyre slip %.3f mm/s)\n",
+              Speed(At(r, 4.0)), expected, 1e3 * slip);
+  // 1e-5: the implicit wheel update's first-order lag at 1 kHz.
+  EXPECT_NEAR(Speed(At(r, 2.0)), expected, 1e-5 * expected);
+  EXPECT_NEAR(Speed(At(r, 4.0)), expected, 1e-5 * expected);
   // Straight: heading unchanged, the path stays on its line.
   for (const auto& s : r.trajectory) {
     ASSERT_NEAR(s.heading_rad, M_PI / 6, 1e-9) << s.t_s;
@@ -57,7 +63,12 @@ TEST(Vehicle, ACruisingStartHasNoTransient) {
   const SimResult r = Simulate(sc);
   const double v0 = Speed(r.trajectory.front());
   EXPECT_GT(v0, 0.2);
-  for (const auto& s : r.trajectory) ASSERT_NEAR(Speed(s), v0, 0.002 * v0) << s.t_s;
+  // The tyres start slipping as much as the cruise needs (sim::CruisingSlip):
+  // without that the speed would settle ~0.35 mm/s lower in the first 50 ms.
+  double worst = 0.0;
+  for (const auto& s : r.trajectory) worst = std::max(worst, std::abs(Speed(s) - v0));
+  std::printf("cruising start at %.6f m/s: largest deviation %.2e m/s\n", v0, worst);
+  EXPECT_LT(worst, 2e-6 * v0);
 }
 
 TEST(Vehicle, LoveTurnsTowardALampAndSlowsNearIt) {

@@ -59,6 +59,7 @@ struct Accuracy {
   int frames = 0;
   std::vector<int> found;
   std::vector<double> rmse_mm, rmse_px, heading_rmse_deg, worst_mm;
+  std::vector<double> first_mm;  // in the first frame, whose exposure starts before t = 0
   std::vector<int> worst_frame, swaps, heading_rows;
   int missing_near_impact = 0;
 };
@@ -76,6 +77,7 @@ Accuracy Compare(const TrackResult& r, const std::vector<TruthSample>& truth, in
   a.heading_rows.assign(n, 0);
   a.worst_frame.assign(n, -1);
   a.worst_mm.assign(n, 0.0);
+  a.first_mm.assign(n, -1.0);
   std::vector<double> se(n, 0.0), se_px(n, 0.0), se_h(n, 0.0);
   for (const TrackPoint& p : r.points) {
     if (p.quality == TrackQuality::kTruncated) continue;
@@ -88,6 +90,7 @@ Accuracy Compare(const TrackResult& r, const std::vector<TruthSample>& truth, in
     ++a.found[p.vehicle];
     const double d = std::hypot(p.floor_m->x - own.x_m, p.floor_m->y - own.y_m);
     se[p.vehicle] += d * d;
+    if (p.frame == 0) a.first_mm[p.vehicle] = d * 1e3;
     se_px[p.vehicle] += std::pow(p.u_px - own.u_px, 2) + std::pow(p.v_px - own.v_px, 2);
     if (d > a.worst_mm[p.vehicle] * 1e-3) {
       a.worst_mm[p.vehicle] = d * 1e3;
@@ -178,16 +181,21 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
     for (int v = 0; v < n; ++v) {
       std::printf(
           "[ rendered ] %-13s tilt %2.0f %-5s %-4s: RMSE %.2f mm (%.2f px), worst %.2f mm at frame "
-          "%d, heading RMSE %.3f deg (%d rows), tracked %d/%d, swaps %d\n",
+          "%d, first frame %.2f mm, heading RMSE %.3f deg (%d rows), tracked %d/%d, swaps %d\n",
           stem.c_str(), tilt_deg, run.mode, vehicles[v].name.c_str(), a.rmse_mm[v], a.rmse_px[v],
-          a.worst_mm[v], a.worst_frame[v], a.heading_rmse_deg[v], a.heading_rows[v], a.found[v],
-          a.frames, a.swaps[v]);
+          a.worst_mm[v], a.worst_frame[v], a.first_mm[v], a.heading_rmse_deg[v], a.heading_rows[v],
+          a.found[v], a.frames, a.swaps[v]);
       EXPECT_EQ(a.swaps[v], 0);
       EXPECT_GE(a.found[v], 0.99 * a.frames);
       if (run.track_mode == TrackMode::kAruco) {
         EXPECT_LE(a.rmse_mm[v], 2.0);
         EXPECT_LE(a.heading_rmse_deg[v], 1.0);
         EXPECT_EQ(a.heading_rows[v], a.found[v]) << "a tag gives a heading in every row";
+        // The first frame is as good as the rest: its exposure shows the
+        // robot moving before t = 0, as a camera would, not parked at its
+        // start (which put a cruising tag ~0.6 mm ahead).
+        EXPECT_GE(a.first_mm[v], 0.0);
+        EXPECT_LE(a.first_mm[v], 3.0 * a.rmse_mm[v] + 0.05);
       } else {
         EXPECT_LE(a.rmse_mm[v], 5.0);
       }
