@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.h"
@@ -60,5 +61,10 @@ T LightContribution(const core::SensorSpec& spec, const T sensor_xyz[3], const T
 
 // The ADC: adds noise (in counts), rounds to the nearest count, clamps to 0..1023.
 int Adc(double counts, double noise_counts);
+
+// What Adc(counts, noise) reads when the noise is Gaussian with sigma
+// `noise_sigma_counts` (0: no noise): each possible reading with its
+// probability (those above 1e-12; they sum to 1 within 1e-11).
+std::vector<std::pair<int, double>> AdcDistribution(double counts, double noise_sigma_counts);
 
 }  // namespace crashlab::sim

@@ -4,6 +4,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -144,6 +145,9 @@ class World {
 
  private:
   void ReadSensorsAndControl(Vehicle& v);
+  // The light each sensor receives [counts], before the ADC's noise.
+  std::array<double, 2> SensorCounts(const Vehicle& v) const;
+  std::array<double, 2> CruisingWheelSpeeds(const Vehicle& v) const;
   bool Shadowed(const Vehicle& self, const btVector3& p, const core::Light& light) const;
   std::array<double, 3> ApplyFloorForces(Vehicle& v);
   void ScanContacts(long step);
@@ -279,19 +283,19 @@ World::World(const core::Scenario& sc)
 
   // The Arduino has run once before t = 0: the motors are already driven, and
   // the armature current is in steady state for the start speed. A cruising
-  // robot starts at the steady speed of that first command (turning if the
-  // two sides differ), each driven tyre already slipping as much as it must
-  // to pull the rolling resistance, so that it does not settle in its first
-  // milliseconds.
+  // robot starts at the steady speed of its program's mean command there
+  // (CruisingWheelSpeeds; turning if the two sides differ), each driven tyre
+  // already slipping as much as it must to pull the rolling resistance, so
+  // that it does not settle in its first milliseconds.
   for (Vehicle& v : vehicles_) {
     ReadSensorsAndControl(v);
     if (v.spec->start.cruising) {
       const double r = v.spec->wheels.radius_m;
       const double slip = CruisingSlip(*v.spec, sc.floor_friction);
       double ground[2];
-      const int pwm[2] = {v.command.left, v.command.right};
+      const std::array<double, 2> wheel = CruisingWheelSpeeds(v);
       for (int side = 0; side < 2; ++side) {
-        const double w = CruisingWheelSpeed(*v.spec, pwm[side], sc.floor_friction);
+        const double w = wheel[side];
         v.wheel_speed_radps[side] = w;
         ground[side] = w > 0.0 ? std::max(0.0, r * w - slip) : 0.0;
       }
@@ -339,7 +343,17 @@ bool World::Shadowed(const Vehicle& self, const btVector3& p, const core::Light&
 }
 
 void World::ReadSensorsAndControl(Vehicle& v) {
+  const std::array<double, 2> counts = SensorCounts(v);
+  const double sigma = v.spec->sensors.noise_counts;
+  for (int side = 0; side < 2; ++side) {
+    v.sensor[side] = Adc(counts[side], sigma > 0.0 ? sigma * v.noise[side].Normal() : 0.0);
+  }
+  v.command = ControllerStep(v.spec->controller, v.sensor[0], v.sensor[1]);
+}
+
+std::array<double, 2> World::SensorCounts(const Vehicle& v) const {
   const core::SensorSpec& s = v.spec->sensors;
+  std::array<double, 2> out{};
   const btTransform& tf = v.body->getCenterOfMassTransform();
   const double fx = tf.getBasis()[0][0], fy = tf.getBasis()[1][0];  // forward
   for (int side = 0; side < 2; ++side) {
@@ -355,10 +369,29 @@ void World::ReadSensorsAndControl(Vehicle& v) {
       const double c = LightContribution(s, pos, axis, light);
       if (c > 0.0 && !Shadowed(v, p, light)) counts += c;
     }
-    v.sensor[side] =
-        Adc(counts, s.noise_counts > 0.0 ? s.noise_counts * v.noise[side].Normal() : 0.0);
+    out[side] = counts;
   }
-  v.command = ControllerStep(v.spec->controller, v.sensor[0], v.sensor[1]);
+  return out;
+}
+
+// The robot has been running before t = 0, its program commanding a noisy
+// PWM every pass; the ~45 ms motor lag averages that, so each wheel turns at
+// the mean of the steady speeds of those commands, over the ADC's noise at
+// the start pose (the first pass's draw alone would start it up to a count
+// of PWM off, and then it would settle).
+std::array<double, 2> World::CruisingWheelSpeeds(const Vehicle& v) const {
+  const std::array<double, 2> counts = SensorCounts(v);
+  const double sigma = v.spec->sensors.noise_counts;
+  const auto left = AdcDistribution(counts[0], sigma), right = AdcDistribution(counts[1], sigma);
+  std::array<double, 2> w{};
+  for (const auto& [sl, pl] : left) {
+    for (const auto& [sr, pr] : right) {
+      const MotorCommand c = ControllerStep(v.spec->controller, sl, sr);
+      w[0] += pl * pr * CruisingWheelSpeed(*v.spec, c.left, sc_.floor_friction);
+      w[1] += pl * pr * CruisingWheelSpeed(*v.spec, c.right, sc_.floor_friction);
+    }
+  }
+  return w;
 }
 
 std::array<double, 3> World::ApplyFloorForces(Vehicle& v) {

@@ -3,20 +3,22 @@
 // tracked (ArUco tags 1 and 2), and reconstructed; compared with the
 // simulator's truth:
 //   - initial speed within 1 % and heading within 0.5 deg (the fit of the
-//     tracks' opening window, robots cruising);
+//     tracks' opening window, robots cruising), and within 6 of their sigmas
+//     (measured: speeds 0.005-0.23 %, 0.5-4.2 sigma; headings 0.000-0.029
+//     deg, 0.0-4.5 sigma; rms over the 14 robots 1.8 and 1.5 sigma);
 //   - impact time within one frame;
 //   - restitution by simulation in the loop (restitution free, the footage's
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
 //     is met where the footage holds the answer: measured (value [95 %
-//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.230,
-//     0.394] (0.300; 0.042), T-bone 0.333 [0.098, 0.457] (0.303; 0.063),
-//     glancing 0.334 [0.298, 0.367] (0.325; 0.017), dark crossing 0.321
-//     [0, 0.423] (0.300; 0.052), and the rear-end filmed at 120 fps 0.282
-//     [0, 0.489] (0.300; 0.091). It is not in the rear-end at 30 fps, 0.422
-//     [0, 0.934] (0.300; 0.261), where red's motor catches blue again within
-//     a frame, nor in love-lamp, 0.402 [0, 1] (0.299; 1.4), where both robots
-//     steer into each other: both "weakly determined".
+//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.223,
+//     0.402] (0.300; 0.046), T-bone 0.323 [0.003, 0.528] (0.303; 0.105),
+//     glancing 0.353 [0.287, 0.389] (0.325; 0.018), dark crossing 0.322
+//     [0.203, 0.421] (0.300; 0.050), and the rear-end filmed at 120 fps 0.269
+//     [0, 0.510] (0.300; 0.123). It is not in the rear-end at 30 fps, 0.471
+//     [0, 0.803] (0.300; 0.169), where red's motor catches blue again within
+//     a frame, nor in love-lamp, 0.614 [0, 0.876] (0.299; 0.133), where both
+//     robots steer into each other: both "weakly determined".
 //     Asserted: the interval covers the truth, and a determined value lies
 //     within 0.1 of it; the printed numbers say how close each came.
 // Under AddressSanitizer (several times slower) only the T-bone at 30 fps runs, unless
@@ -122,13 +124,20 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
     const double heading_err =
         std::abs(std::remainder(rv.initial.heading_rad.value - heading, 2 * M_PI)) * 180 / M_PI;
     std::printf(
-        "%s %s: initial speed (%s) %.4f +- %.4f m/s (true %.4f, %.2f %%), heading %.3f deg "
-        "(true %.3f, %.3f deg off)\n",
+        "%s %s: initial speed (%s) %.5f +- %.5f m/s (true %.5f, %.3f %%, %.1f sigma), heading "
+        "%.3f +- %.3f deg (true %.3f, %.3f deg off, %.1f sigma)\n",
         label.c_str(), rv.name.c_str(), estimation::MotionModelName(rv.initial_fit.selected),
         rv.initial.speed_mps.value, rv.initial.speed_mps.sigma.value_or(-1), speed, 100 * speed_err,
-        rv.initial.heading_rad.value * 180 / M_PI, heading * 180 / M_PI, heading_err);
+        speed_err * speed / rv.initial.speed_mps.sigma.value_or(NAN),
+        rv.initial.heading_rad.value * 180 / M_PI,
+        rv.initial.heading_rad.sigma.value_or(NAN) * 180 / M_PI, heading * 180 / M_PI, heading_err,
+        heading_err * M_PI / 180 / rv.initial.heading_rad.sigma.value_or(NAN));
     EXPECT_LT(speed_err, 0.01) << name << " " << rv.name;
     EXPECT_LT(heading_err, 0.5) << name << " " << rv.name;
+    ASSERT_TRUE(rv.initial.speed_mps.sigma && rv.initial.heading_rad.sigma);
+    EXPECT_LT(speed_err * speed, 6.0 * *rv.initial.speed_mps.sigma) << name << " " << rv.name;
+    EXPECT_LT(heading_err * M_PI / 180, 6.0 * *rv.initial.heading_rad.sigma)
+        << name << " " << rv.name;
   }
 
   // Simulation in the loop for the restitution.

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "core/random.h"
 #include "sim/light_sensor.h"
 
 namespace crashlab::sim {
@@ -88,6 +90,40 @@ TEST(Adc, QuantisesAndClamps) {
   EXPECT_EQ(Adc(511.6, 0.0), 512);
   EXPECT_EQ(Adc(5000.0, 0.0), 1023);
   EXPECT_EQ(Adc(1.0, -3.0), 0);
+}
+
+// The distribution of the noisy ADC's readings against a million draws of
+// Adc itself: mid-range (where the mean reading is the light's counts) and
+// in the dark (where clamping at 0 lifts the mean above the light's 0).
+TEST(Adc, DistributionMatchesTheNoisyAdc) {
+  core::Rng rng(7, core::RandomStream::kMonteCarlo);
+  for (const double counts : {500.3, 0.0, 1.4}) {
+    const auto dist = AdcDistribution(counts, 2.0);
+    double total = 0.0, mean = 0.0;
+    for (const auto& [k, p] : dist) {
+      total += p;
+      mean += p * k;
+    }
+    const int draws = 1000000;
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < draws; ++i) {
+      const double r = Adc(counts, 2.0 * rng.Normal());
+      sum += r;
+      sum2 += r * r;
+    }
+    const double mc = sum / draws, se = std::sqrt((sum2 / draws - mc * mc) / draws);
+    std::printf("counts %.1f, noise 2: mean reading %.5f (1e6 draws: %.5f +- %.5f)\n", counts, mean,
+                mc, se);
+    EXPECT_NEAR(total, 1.0, 1e-11);
+    EXPECT_NEAR(mean, mc, 4.0 * se);
+  }
+  const std::size_t support = AdcDistribution(500.3, 2.0).size();  // +-7 sigma or so
+  EXPECT_GE(support, 25u);
+  EXPECT_LE(support, 35u);
+  const auto exact = AdcDistribution(511.6, 0.0);
+  ASSERT_EQ(exact.size(), 1u);
+  EXPECT_EQ(exact[0].first, 512);
+  EXPECT_EQ(exact[0].second, 1.0);
 }
 
 }  // namespace

@@ -71,6 +71,29 @@ TEST(Vehicle, ACruisingStartHasNoTransient) {
   EXPECT_LT(worst, 2e-6 * v0);
 }
 
+// A light lover in the dark reads 0-5 counts of ADC noise, which its map()
+// turns into PWM 255 or 254. Cruising, it starts at the mean of that (not at
+// its first draw's command, which could be a count low) and so holds its
+// speed: on average to 2e-5, and within 3e-4 of the dither of a count now and
+// then, where starting at PWM 254 would put it 4e-3 off.
+TEST(Vehicle, ACruisingStartInTheDarkIsTheMeanOfTheNoisyProgram) {
+  core::Scenario sc = Scene(1.0);
+  sc.vehicles.push_back(Vehicle("v", 0, 0, 0, 0.0, ControllerKind::kLove));
+  sc.vehicles[0].start.cruising = true;
+  ASSERT_GT(sc.vehicles[0].sensors.noise_counts, 0.0);
+  const SimResult r = Simulate(sc);
+  const double v0 = Speed(r.trajectory.front());
+  double mean = 0.0, worst = 0.0;
+  for (const auto& s : r.trajectory) {
+    mean += Speed(s) / r.trajectory.size();
+    worst = std::max(worst, std::abs(Speed(s) - v0));
+  }
+  std::printf("love in the dark: start %.6f m/s, mean over 1 s %.6f, largest deviation %.2e\n", v0,
+              mean, worst);
+  EXPECT_NEAR(mean, v0, 2e-5 * v0);
+  EXPECT_LT(worst, 3e-4 * v0);
+}
+
 TEST(Vehicle, LoveTurnsTowardALampAndSlowsNearIt) {
   core::Scenario sc = Scene(8.0);
   sc.lights.push_back({0.6, 0.35, 0.05, 1.0});
