@@ -713,13 +713,15 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     // best, linearly between profile points; open where the profile stays
     // flat to the end of the scanned range.
     std::size_t scanned = 0;
-    auto scanned_scalar = [&](std::size_t b, const char* what, std::optional<double> sigma_bound) {
+    auto scanned_scalar = [&](std::size_t b, const char* what, std::optional<double> sigma_bound,
+                              std::vector<std::pair<double, double>>* profile_out) {
       const Profile& profile = profiles[scanned];
       const double upper = scalar_upper[scanned++];
       const double best_value = best_params[b][0];
       std::vector<std::pair<double, double>> pts = profile.points;  // value, delta chi-square
       for (auto& [v, c] : pts) c = std::max(0.0, 2.0 * (c - best_cost) / chi2_scale());
       std::sort(pts.begin(), pts.end());
+      *profile_out = pts;
       const auto centre = std::min_element(
           pts.begin(), pts.end(), [](const auto& p, const auto& q) { return p.second < q.second; });
       bool open = false;
@@ -772,10 +774,11 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       return e;
     };
     if (options.fit_floor_friction)
-      result.floor_friction =
-          scanned_scalar(k++, "floor friction", result.floor_friction_sigma_bound);
+      result.floor_friction = scanned_scalar(
+          k++, "floor friction", result.floor_friction_sigma_bound, &result.floor_friction_profile);
     if (options.fit_restitution) {
-      result.restitution = scanned_scalar(k++, "restitution", result.restitution_sigma_bound);
+      result.restitution = scanned_scalar(k++, "restitution", result.restitution_sigma_bound,
+                                          &result.restitution_profile);
       // What the fitted simulation's impact shows at the contact point (as
       // events.json reports it), with the parameter's interval.
       core::Scenario probe = result.fitted;
@@ -824,6 +827,17 @@ std::string SimFitJson(const SimFitResult& fit) {
   if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
   if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
   if (fit.restitution_sigma_bound) j["restitution_sigma_bound"] = *fit.restitution_sigma_bound;
+  auto profile = [](const std::vector<std::pair<double, double>>& pts) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const auto& [value, rise] : pts) a.push_back({value, rise});
+    return a;
+  };
+  if (!fit.restitution_profile.empty()) {
+    j["restitution_profile"] = profile(fit.restitution_profile);
+  }
+  if (!fit.floor_friction_profile.empty()) {
+    j["floor_friction_profile"] = profile(fit.floor_friction_profile);
+  }
   if (fit.floor_friction) j["floor_friction"] = est(*fit.floor_friction, 1.0);
   if (fit.floor_friction_sigma_bound) {
     j["floor_friction_sigma_bound"] = *fit.floor_friction_sigma_bound;

@@ -112,6 +112,12 @@ struct SimFitResult {
   // collision whose rebound the motors do not at once undo, shows more).
   std::optional<double> restitution_sigma_bound;
   std::optional<double> floor_friction_sigma_bound;
+  // The profiles behind those intervals, sorted by value: {value, rise of
+  // the chi-square above the best} with every other parameter refitted at
+  // each value (0 at the best; 1 is one sigma, 3.84 the 95 % limit). A
+  // profile that stays under 1 over a range says the tracks fit as well
+  // anywhere in it.
+  std::vector<std::pair<double, double>> restitution_profile, floor_friction_profile;
   core::Scenario fitted;        // the scenario with the fitted values
   double rms_residual_m = 0.0;  // of the best solution, over the observations fitted
   // Of the fitted simulation over every observation, also those after the

@@ -25,6 +25,7 @@
 // CRASHLAB_RENDERED_ALL=1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -169,6 +170,26 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       "Cramer-Rao bound on its sigma %.3f\n",
       label.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err, covered ? "covers" : "MISSES",
       sf.restitution_sigma_bound.value_or(-1));
+  // The profile behind the interval: where the tracks fit as well (a rise
+  // under 1) the footage cannot tell the restitution.
+  std::string profile;
+  double below_one_lo = 1.0, below_one_hi = 0.0;
+  for (const auto& [value, rise] : sf.restitution_profile) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %.2f:%.2f", value, rise);
+    profile += buf;
+    if (rise < 1.0) {
+      below_one_lo = std::min(below_one_lo, value);
+      below_one_hi = std::max(below_one_hi, value);
+    }
+  }
+  std::printf("%s: restitution profile (parameter: chi-square rise)%s; under 1 from %.2f to %.2f\n",
+              label.c_str(), profile.c_str(), below_one_lo, below_one_hi);
+  ASSERT_GE(sf.restitution_profile.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(sf.restitution_profile.begin(), sf.restitution_profile.end()));
+  EXPECT_TRUE(std::any_of(
+      sf.restitution_profile.begin(), sf.restitution_profile.end(),
+      [&](const auto& p) { return p.first == sf.restitution->value && p.second == 0.0; }));
   ASSERT_TRUE(sf.restitution_sigma_bound.has_value());
   EXPECT_GE(sf.restitution->value, 0.0);
   EXPECT_LE(sf.restitution->value, 1.0);
