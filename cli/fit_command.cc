@@ -134,11 +134,21 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
   }
   core::WriteFileAtomically(out / "reconstruction.json",
                             estimation::ReconstructionJson(output.reconstruction));
+  const std::filesystem::path sim_fit_path = out / "simulation_fit.json";
+  bool removed_stale = false;
   if (output.simulation) {
-    core::WriteFileAtomically(out / "simulation_fit.json",
-                              estimation::SimFitJson(*output.simulation));
+    core::WriteFileAtomically(sim_fit_path, estimation::SimFitJson(*output.simulation));
+  } else {
+    // A previous run's would sit beside this reconstruction as if it were of
+    // these tracks.
+    std::error_code ec;
+    removed_stale = std::filesystem::remove(sim_fit_path, ec);
   }
   if (quiet) return output;
+  if (removed_stale) {
+    std::printf("removed %s: a previous run's simulation fit, not of these tracks\n",
+                sim_fit_path.string().c_str());
+  }
   const estimation::Reconstruction& rec = output.reconstruction;
   const auto& im = rec.impact;
   std::printf(

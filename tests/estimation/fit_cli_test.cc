@@ -121,6 +121,17 @@ TEST(FitCli, SimulationFitRecoversTheTBoneStarts) {
   }
   EXPECT_GT(fit["observations"].get<int>(), 100);
   EXPECT_LT(fit["rms_residual_m"].get<double>(), 0.001);
+
+  // Rerun into the same directory without --simulation-fit: the old
+  // simulation_fit.json goes, rather than sit beside the new reconstruction
+  // as if it were of its tracks.
+  const RunResult again =
+      RunCrashlab("fit " + (sim / "trajectory.csv").string() +
+                  " --vehicles datasets/scenarios/t-bone.yaml --out " + out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(fs::exists(out / "reconstruction.json"));
+  EXPECT_FALSE(fs::exists(out / "simulation_fit.json"));
+  EXPECT_NE(again.output.find("removed"), std::string::npos) << again.output;
 }
 
 TEST(FitCli, SimulationFitNeedsAWholeScenario) {
