@@ -481,6 +481,28 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     rec.warnings.push_back(
         "the vehicles were not closing along the line of centres: restitution is undefined");
   }
+  {
+    // Vehicles that stay together after the impact (pushing, sliding along
+    // each other, a rebound the motors undo within a frame or two) show the
+    // pair's motion in the post-impact window, not the rebound: a restitution
+    // near 0 or below, while they stay within contact distance.
+    const double from = t_impact + options.exclude_s;
+    const double to = std::min(t_impact + options.post_window_s, t_hi);
+    int rows = 0, together = 0;
+    for (const auto& p : a.points) {
+      if (p.t_s < from || p.t_s > to) continue;
+      const auto other = Interpolate(b, p.t_s);
+      ++rows;
+      if (std::hypot(other[0] - p.x_m, other[1] - p.y_m) <= contact_m) ++together;
+    }
+    if (rows > 0 && together == rows && impact.restitution.value < 0.1) {
+      rec.warnings.push_back(Format(
+          "restitution %.3f: the vehicles do not move apart in the post-impact window (%.3f to "
+          "%.3f s; centres within the contact distance %.3f m throughout), so it is the "
+          "window's, not the rebound's; --simulation-fit --fit-restitution models the rebound",
+          impact.restitution.value, from, to, contact_m));
+    }
+  }
   impact.energy_lost_j = estimate(q[3], sigma[3]);
   impact.impulse_ns = estimate(q[4], sigma[4]);
   const double jax = ma * (v[4] - v[0]), jay = ma * (v[5] - v[1]);

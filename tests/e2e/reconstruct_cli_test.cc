@@ -34,6 +34,10 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "tracks.csv"));
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  // The pucks fly apart: their restitution is the rebound's, no warning.
+  for (const auto& w : j["warnings"]) {
+    EXPECT_EQ(w.get<std::string>().find("not the rebound's"), std::string::npos) << w;
+  }
   double px_before = 0, py_before = 0, px_after = 0, py_after = 0;
   for (const char* name : {"blue", "red"}) {
     const auto& v = j["vehicles"][name];

@@ -50,13 +50,21 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
     EXPECT_NEAR(rec["vehicles"][name]["initial"]["t_s"].get<double>(), 0.0, 1e-9);
   }
   // The start pose and speed; t-bone.yaml starts both robots cruising: red
-  // (love) at 0.4254 m/s, blue (constant PWM) at 0.3359 m/s, trajectory.csv's
-  // first rows. Within 0.5 %: the tyres' 0.1 % slip, and the love robot's
-  // integer PWM, which the models see only on average.
+  // (love) at 0.42452 m/s, blue (constant PWM) at 0.33555 m/s, trajectory.csv's
+  // first rows. Blue's model is exact (measured: 1e-7); red's within 0.1 %:
+  // its integer PWM, which the model sees only on average (measured: 0.06 %).
   EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["x_m"].get<double>(), -0.8, 0.01);
   EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["y_m"].get<double>(), -0.78, 0.01);
-  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["speed_mps"].get<double>(), 0.4254, 0.002);
-  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["speed_mps"].get<double>(), 0.3359, 0.0017);
+  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["speed_mps"].get<double>(), 0.42452, 0.0004);
+  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["speed_mps"].get<double>(), 0.33555, 0.00001);
+  // The robots keep pushing after the impact, and the fit says that its
+  // restitution is the post-impact window's, not the rebound's.
+  bool says_window = false;
+  for (const auto& w : rec["warnings"]) {
+    says_window =
+        says_window || w.get<std::string>().find("not the rebound's") != std::string::npos;
+  }
+  EXPECT_TRUE(says_window) << r.output;
   // A whole scenario makes the Braitenberg model a candidate before the impact.
   for (const char* name : {"red", "blue"}) {
     const std::string why = rec["vehicles"][name]["model_selection"]["pre_impact"];
