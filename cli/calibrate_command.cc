@@ -57,6 +57,15 @@ void RunCalibrate(const CalibrateArgs& a) {
     const video::TrkProject project = video::LoadTrk(a.trk, options);
     camera = video::CameraFromTrk(project, 0, w, h);
     report.push_back("from the Tracker project's calibration at frame 0");
+    const video::Point2 scale = project.ScaleToVideo(w, h);
+    if (scale.x != 1.0 || scale.y != 1.0) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the project was calibrated on %.0fx%.0f frames: scaled to %dx%d (x %.4f, "
+                    "y %.4f), as for a resized clip",
+                    project.width_px, project.height_px, w, h, scale.x, scale.y);
+      report.push_back(buf);
+    }
   } else {
     bool intrinsics_known = false;
     if (!a.intrinsics.empty()) {

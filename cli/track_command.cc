@@ -111,6 +111,16 @@ TrackingOutput RunTracking(const TrackArgs& args) {
     video::TrkOptions trk_options;
     trk_options.length_unit = args.trk_unit;
     trk = video::LoadTrk(args.trk, trk_options);
+    const video::VideoInfo info = video::ProbeVideo(args.video);
+    const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
+    if (!args.quiet && (scale.x != 1.0 || scale.y != 1.0)) {
+      std::fprintf(stderr,
+                   "crashlab: note: %s was calibrated and marked on %.0fx%.0f frames, the video is "
+                   "%dx%d: its coordinates are scaled to the video (x %.4f, y %.4f), as for a "
+                   "resized clip (a cropped one needs a new calibration)\n",
+                   args.trk.c_str(), trk->width_px, trk->height_px, info.width_px, info.height_px,
+                   scale.x, scale.y);
+    }
   }
   if (camera) {
     const video::VideoInfo info = video::ProbeVideo(args.video);

@@ -60,6 +60,12 @@ crashlab_add_test(calibration_tests
   SOURCES video/calibration_test.cc video/markers_test.cc
   LIBS crashlab::video opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco)
 
+# The real two-carts clip: motion tracking with Tracker's calibration, and the
+# motion fit's choice of model, against Tracker's hand marks.
+crashlab_add_test(real_footage_tests
+  SOURCES e2e/real_carts_test.cc
+  LIBS crashlab::estimation crashlab::video)
+
 # Reconstruction from rendered footage against the simulator's truth (a subset
 # under sanitizers, see the test's header).
 crashlab_add_test(rendered_reconstruction_tests

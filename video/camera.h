@@ -77,9 +77,11 @@ std::array<double, 9> ImageFromFloorHomography(const Camera& camera);
 // pinhole camera whose height and focal length are fixed only in ratio
 // (f / height = pixels per metre); `height_m` picks one (the default 1 m is a
 // convention, not a measurement). Uses the calibration at `frame`, the image
-// size of the video, and the project's convention for pixel positions (see
-// kTrackerPixelOffsetPx in trk.h). Throws core::InputError for unequal x and y
-// scales with a rotated axis (not a pinhole camera looking down).
+// size of the video (the project's coordinates scaled to it where Tracker
+// recorded another frame size: TrkProject::ScaleToVideo), and the project's
+// convention for pixel positions (see kTrackerPixelOffsetPx in trk.h). Throws
+// core::InputError for unequal x and y scales with a rotated axis (not a
+// pinhole camera looking down).
 Camera CameraFromTrk(const TrkProject& project, int frame, int width_px, int height_px,
                      double height_m = 1.0);
 

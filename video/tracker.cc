@@ -1620,10 +1620,11 @@ void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, Tr
 
 void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
                       TrackResult& result) {
+  const Point2 scale = project.ScaleToVideo(result.summary.width_px, result.summary.height_px);
   MapPoints(
       [&](const TrackPoint& p, Point2 px) -> std::optional<Point2> {
-        return project.FloorFromImage(p.frame,
-                                      {px.x + kTrackerPixelOffsetPx, px.y + kTrackerPixelOffsetPx});
+        return project.FloorFromImage(p.frame, {(px.x + kTrackerPixelOffsetPx) / scale.x,
+                                                (px.y + kTrackerPixelOffsetPx) / scale.y});
       },
       min_speed_for_heading_mps, result);
 }

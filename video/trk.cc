@@ -190,6 +190,13 @@ Point2 TrkProject::ImageFromFloor(int frame, Point2 floor_m) const {
   return {c.xorigin_px + cs * sx + sn * sy, c.yorigin_px - sn * sx + cs * sy};
 }
 
+Point2 TrkProject::ScaleToVideo(int video_width_px, int video_height_px) const {
+  if (!(width_px > 0.0 && height_px > 0.0) || video_width_px <= 0 || video_height_px <= 0) {
+    return {1.0, 1.0};
+  }
+  return {video_width_px / width_px, video_height_px / height_px};
+}
+
 const TrkTrack* TrkProject::FindTrack(const std::string& name) const {
   for (const auto& t : tracks) {
     if (t.name == name) return &t;

@@ -97,6 +97,13 @@ struct TrkProject {
   Point2 ImageFromFloor(int frame, Point2 floor_m) const;
   // The track named `name`, or nullptr.
   const TrkTrack* FindTrack(const std::string& name) const;
+  // Factors {x, y} from this project's image coordinates to those of a video
+  // `width` x `height` pixels. Tracker records the frame size it calibrated
+  // and marked on (width_px, height_px); a clip re-encoded at another size
+  // (resized, e.g. to a multiple of 16 pixels) shows the same scene scaled,
+  // so its pixel (corner convention) is the project's times these. {1, 1}
+  // when the project records no size or the sizes agree.
+  Point2 ScaleToVideo(int video_width_px, int video_height_px) const;
 };
 
 // Metres per unit for a length unit name, or nullopt if unknown.

@@ -266,14 +266,29 @@ TEST(CameraTest, CameraFromTrkReproducesTrackerCalibration) {
   }
   // And it survives camera.yaml.
   EXPECT_EQ(ParseCamera(CameraToYaml(c), "camera.yaml"), c);
-  // The carts project: angle 0, scale in metres.
+  // The carts project: angle 0, scale in metres, marked on 642x480 frames
+  // of a clip that reached us re-encoded at 656x480 (its 1 m stick spans
+  // 613.5 of the project's pixels and 626.5 of the video's): a pixel of the
+  // video is the project's scaled by 656 / 642 across.
   const TrkProject carts = LoadTrk(testing::kCartsTrk.string());
+  EXPECT_DOUBLE_EQ(carts.width_px, 642.0);
+  const Point2 scale = carts.ScaleToVideo(656, 480);
+  EXPECT_DOUBLE_EQ(scale.x, 656.0 / 642.0);
+  EXPECT_DOUBLE_EQ(scale.y, 1.0);
   const Camera cc = CameraFromTrk(carts, 0, 656, 480);
   const Point2 e = carts.FloorFromImage(0, {552.5, 139.0});
-  const auto g = FloorFromImage(cc, {552.0, 138.5});
+  const auto g = FloorFromImage(cc, {552.5 * scale.x - 0.5, 138.5});
   ASSERT_TRUE(g.has_value());
   EXPECT_NEAR(g->x, e.x, 1e-12);
   EXPECT_NEAR(g->y, e.y, 1e-12);
+  // The stick's ends, in the video, are 1 m apart on the floor (to the
+  // half-pixel an end can be read to, 0.8 mm).
+  const auto left = FloorFromImage(cc, {12.0, 195.0}), right = FloorFromImage(cc, {638.5, 195.0});
+  ASSERT_TRUE(left && right);
+  EXPECT_NEAR(right->x - left->x, 1.0, 0.002);
+  // Same-size projects are unscaled.
+  EXPECT_EQ(p.ScaleToVideo(320, 240).x, 1.0);
+  EXPECT_EQ(p.ScaleToVideo(320, 240).y, 1.0);
 }
 
 TEST(CameraTest, CameraFromTrkUnequalScales) {
