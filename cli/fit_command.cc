@@ -143,6 +143,11 @@ FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string
     // these tracks.
     std::error_code ec;
     removed_stale = std::filesystem::remove(sim_fit_path, ec);
+    if (ec) {
+      std::fprintf(stderr,
+                   "crashlab: warning: a previous run's %s is left: cannot remove it (%s)\n",
+                   sim_fit_path.string().c_str(), ec.message().c_str());
+    }
   }
   if (quiet) return output;
   if (removed_stale) {

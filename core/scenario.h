@@ -90,7 +90,8 @@ struct StartState {
   double heading_rad = 0.0;  // forward axis from +x, counter-clockwise
   double speed_mps = 0.0;    // along the heading at t = 0 (unused when cruising)
   // `speed_mps: cruise` in the file: the robot is already running at the
-  // steady speed its motors hold at the controller's first command.
+  // steady speed its motors hold under its program at the start pose (the
+  // mean over the sensors' noise, the tyres slipping as cruising needs).
   bool cruising = false;
   bool operator==(const StartState&) const = default;
 };

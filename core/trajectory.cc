@@ -1,5 +1,6 @@
 #include "core/trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -27,6 +28,24 @@ std::string TrajectoryCsv(const std::vector<std::string>& vehicle_names,
     out.append(line, n);
   }
   return out;
+}
+
+Pose PoseAt(const std::vector<TrajectorySample>& samples, int n, int v, double dt_s, double t_s) {
+  const long last = static_cast<long>(samples.size() / n) - 1;
+  const double beyond = t_s < 0.0 ? t_s : std::max(0.0, t_s - last * dt_s);
+  if (beyond != 0.0) {
+    const TrajectorySample& e = samples[(t_s < 0.0 ? 0 : last) * n + v];
+    return {e.x_m + e.vx_mps * beyond, e.y_m + e.vy_mps * beyond,
+            e.heading_rad + e.omega_radps * beyond};
+  }
+  const double s = std::clamp(t_s / dt_s, 0.0, static_cast<double>(last));
+  const long i0 = std::min(static_cast<long>(std::floor(s)), last);
+  const long i1 = std::min(i0 + 1, last);
+  const double f = s - i0;
+  const TrajectorySample& a = samples[i0 * n + v];
+  const TrajectorySample& b = samples[i1 * n + v];
+  return {a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m),
+          a.heading_rad + f * (b.heading_rad - a.heading_rad)};
 }
 
 }  // namespace crashlab::core

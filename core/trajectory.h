@@ -23,6 +23,19 @@ struct TrajectorySample {
   int sensor_right = 0;
 };
 
+// A vehicle's planar pose.
+struct Pose {
+  double x = 0.0, y = 0.0;  // [m]
+  double heading = 0.0;     // [rad], unwrapped
+};
+
+// Pose of vehicle `v` at time t from `samples` taken every `dt_s` from t = 0
+// (n vehicles' rows per step, as Simulate writes them), linear between
+// samples. Before the first and after the last (a camera's exposure can reach
+// past them) the vehicle carries on at that sample's velocity and yaw rate:
+// a robot that starts cruising was already moving.
+Pose PoseAt(const std::vector<TrajectorySample>& samples, int n, int v, double dt_s, double t_s);
+
 // trajectory.csv text: header
 // t_s,vehicle,x_m,y_m,heading_deg,vx_mps,vy_mps,omega_dps,pwm_left,pwm_right,sensor_left,sensor_right
 // then one row per sample, vehicle by name, fixed decimals (0.1 um, 1 um/s, 1e-6 deg).

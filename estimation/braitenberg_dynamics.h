@@ -9,21 +9,23 @@
 // (sim::MeanPwm) from the noise-free light sensors (sim::LightContribution,
 // no shadowing by the other vehicle). Rolling resistance acts at the wheels
 // and the caster as in the simulator, and each tyre slips forward as its
-// small-slip stiffness k (sim::TyreStiffness) needs to pass the motor's
-// torque: quasi-statically, slip = traction / k, which the motor's damping
-// B (back-EMF and gearbox, d torque / d wheel speed) answers, so the wheel
-// passes r^2 k / (r^2 k + B) of the torque it would at no slip.
+// small-slip stiffness k (sim::TyreStiffness) needs to pass its traction F:
+// quasi-statically, slip = F / k, which the motor's damping B
+// (sim::DrivenDamping; b alone while coasting) answers, so that
+//   F = s (tau_0 - J a / r) / r,   s = r^2 k / (r^2 k + B),
+// tau_0 the shaft torque at no slip and a the contact point's acceleration:
+// the wheel passes the share s of its torque and of its inertia.
 //
 // Equations of motion (Lagrange-d'Alembert with the no-sideways-slip
 // constraint at the axle midpoint, which lies d = axle_x_m ahead of the
-// centre of mass):
-//   M_v v'  = Q_v - m d w^2,        M_v = m + 2 J / r^2
-//   M_w w'  = Q_w + m d v w,        M_w = I_z + m d^2 + 2 J b^2 / r^2
+// centre of mass), with the wheels' shares s_l, s_r and j = J / r^2:
+//   [m + (s_l + s_r) j      (s_r - s_l) b j          ] [v']   [Q_v - m d w^2]
+//   [(s_r - s_l) b j        I_z + m d^2 + (s_l + s_r) b^2 j] [w'] = [Q_w + m d v w]
 //   theta' = w,  centre' = v u - d w u_perp,
 // v the axle midpoint's forward speed, w the yaw rate, b half the track, J a
 // wheel's inertia, u = (cos theta, sin theta), u_perp = u turned +90 degrees;
-// Q_v, Q_w the generalised forces of the motor torques and rolling resistance.
-// Power balance: d/dt (M_v v^2 + M_w w^2) / 2 = v Q_v + w Q_w.
+// Q_v, Q_w the generalised forces of the shared motor torques and rolling
+// resistance. Power balance (equal shares): d/dt (M v.v) / 2 = v Q_v + w Q_w.
 #pragma once
 
 #include <algorithm>
@@ -45,7 +47,7 @@ inline constexpr int kRobotStateSize = 5;
 
 class RobotDynamics {
  public:
-  // Largest integration step [s]: against the ~43 ms motor lag RK4's error
+  // Largest integration step [s]: against the ~45 ms motor lag RK4's error
   // at 5 ms is ~3e-7 of a speed change (tests/estimation/braitenberg_model_test.cc).
   static constexpr double kMaxStepS = 0.005;
 
@@ -57,18 +59,15 @@ class RobotDynamics {
     d_ = v_.wheels.axle_x_m;
     caster_arm_ = v_.wheels.axle_x_m - v_.caster.x_m;
     const double i_z = m * (v_.length_m * v_.length_m + v_.width_m * v_.width_m) / 12.0;
-    mass_v_ = m + 2.0 * J / (r * r);
-    mass_w_ = i_z + m * d_ * d_ + 2.0 * J * b_ * b_ / (r * r);
+    inertia_body_ = i_z + m * d_ * d_;
+    wheel_j_ = J / (r * r);
     const sim::NormalLoads loads = sim::StaticLoads(v_);
     wheel_rr_n_ = std::min(v_.wheels.rolling_resistance, mu_) * loads.wheel_n;
     caster_rr_n_ = std::min(v_.caster.rolling_resistance, mu_) * loads.caster_n;
-    cruising_slip_ = sim::CruisingSlip(v_, mu_);
     const double rrk = r * r * sim::TyreStiffness(v_, mu_);
-    const core::MotorSpec& mo = v_.motor;
-    const double damping_on =
-        mo.torque_nm_per_a * mo.back_emf_v_s_per_rad / mo.resistance_ohm + mo.viscous_nm_s_per_rad;
-    traction_share_[0] = rrk > 0.0 ? rrk / (rrk + mo.viscous_nm_s_per_rad) : 0.0;  // coasting
-    traction_share_[1] = rrk > 0.0 ? rrk / (rrk + damping_on) : 0.0;               // driven
+    const double coasting = v_.motor.viscous_nm_s_per_rad, driven = sim::DrivenDamping(v_.motor);
+    traction_share_[0] = rrk > 0.0 ? rrk / (rrk + coasting) : 0.0;
+    traction_share_[1] = rrk > 0.0 ? rrk / (rrk + driven) : 0.0;
     const double a = v_.sensors.angle_deg * M_PI / 180.0;
     axis_cos_ = std::cos(a);
     axis_sin_ = std::sin(a);
@@ -105,13 +104,11 @@ class RobotDynamics {
   template <typename T>
   std::array<T, 2> Cruising(const T* pose, const T& supply_scale) const {
     const std::array<T, 2> pwm = Pwm(pose);
-    const double r = v_.wheels.radius_m;
     T ground[2];
     for (int side = 0; side < 2; ++side) {
       const T w = pwm[side] > 0.0 ? sim::SteadyWheelSpeed(v_, Voltage(pwm[side], supply_scale), mu_)
                                   : T(0.0);
-      ground[side] = w > 0.0 ? r * w - cruising_slip_ : T(0.0);
-      if (ground[side] < 0.0) ground[side] = T(0.0);
+      ground[side] = sim::CruisingGroundSpeed(v_, w, mu_);
     }
     return {0.5 * (ground[0] + ground[1]), (ground[1] - ground[0]) / v_.wheels.track_m};
   }
@@ -126,6 +123,7 @@ class RobotDynamics {
     const std::array<T, 2> pwm = Pwm(s);
     const T v = s[3], w = s[4];
     T q_v(0.0), q_w(0.0);
+    double share[2];
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? -1.0 : 1.0;  // left wheel at -b along the yaw
       const T ground = v + sign * b_ * w;          // the wheel's contact point, forward
@@ -137,7 +135,8 @@ class RobotDynamics {
                   (Voltage(pwm[side], supply_scale) - m.back_emf_v_s_per_rad * wheel) /
                   m.resistance_ohm;
       }
-      const T force = traction_share_[driven ? 1 : 0] * torque / r - wheel_rr_n_ * Saturate(ground);
+      share[side] = traction_share_[driven ? 1 : 0];
+      const T force = share[side] * torque / r - wheel_rr_n_ * Saturate(ground);
       q_v += force;
       q_w += sign * b_ * force;
     }
@@ -155,8 +154,13 @@ class RobotDynamics {
     ds[0] = v * c + d_ * w * sn;
     ds[1] = v * sn - d_ * w * c;
     ds[2] = w;
-    ds[3] = (q_v - md * w * w) / mass_v_;
-    ds[4] = (q_w + md * v * w) / mass_w_;
+    const double sum = share[0] + share[1], diff = share[1] - share[0];
+    const double a11 = v_.mass_kg + sum * wheel_j_, a12 = diff * b_ * wheel_j_;
+    const double a22 = inertia_body_ + sum * b_ * b_ * wheel_j_;
+    const double det = a11 * a22 - a12 * a12;
+    const T f1 = q_v - md * w * w, f2 = q_w + md * v * w;
+    ds[3] = (a22 * f1 - a12 * f2) / det;
+    ds[4] = (a11 * f2 - a12 * f1) / det;
   }
 
   // Advances `s` by dt (either sign) in equal RK4 steps of at most kMaxStepS.
@@ -212,9 +216,9 @@ class RobotDynamics {
   std::vector<core::Light> lights_;
   double mu_;
   double b_ = 0.0, d_ = 0.0, caster_arm_ = 0.0;
-  double mass_v_ = 0.0, mass_w_ = 0.0;
+  double inertia_body_ = 0.0;  // I_z + m d^2 [kg m^2]
+  double wheel_j_ = 0.0;       // a wheel's J / r^2 [kg]
   double wheel_rr_n_ = 0.0, caster_rr_n_ = 0.0;
-  double cruising_slip_ = 0.0;
   double traction_share_[2] = {1.0, 1.0};  // coasting, driven
   double axis_cos_ = 1.0, axis_sin_ = 0.0;
 };

@@ -378,8 +378,8 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     v.initial_fit = FitMotion(pieces[0].pts, source, options.fit, driving, no_world);
     v.pre_fit = FitMotion(pieces[1].pts, source, options.fit, driving, no_world);
     v.post_fit = FitMotion(pieces[2].pts, source, options.fit, nullptr,
-                           robot ? "after the impact the robots push and slide, and the model's "
-                                   "tyres do not slip"
+                           robot ? "after the impact the robots push and slide sideways, which "
+                                   "the model's tyres do not"
                                  : no_world);
     v.initial = StateAt(v.initial_fit.Selected(), t0, state_options);
     v.pre_impact = StateAt(v.pre_fit.Selected(), t_impact, state_options);

@@ -92,7 +92,7 @@ struct Reconstruction {
 // when the vehicles file is a whole one; its lights and floor make the
 // Braitenberg model (the robot driven by its own sensors and controller) a
 // candidate for the initial and pre-impact windows. (Not after the impact:
-// there the robots push and slide, and the model's tyres do not slip.)
+// there the robots push and slide sideways, which the model's tyres do not.)
 // Throws core::InputError (naming the tracks file, and the line where there
 // is one) for a vehicle name the vehicles file does not define, a number of
 // vehicles other than two, vehicles that never come within contact distance,

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/trajectory.h"
 #include "sim/simulation.h"
 
 namespace crashlab::estimation {
@@ -76,24 +77,11 @@ class SimResidual {
     }
     ++*counter_;
     const std::size_t n = sc.vehicles.size();
-    const long last = static_cast<long>(r.trajectory.size() / n) - 1;
     const double rate = sc.physics_rate_hz;
     auto at = [&](double tau_s, int vehicle) {
-      // Linear between physics steps; before the first and after the last
-      // (an exposure reaching past them) at that step's velocity, as the
-      // renderer shows it.
-      const double beyond = tau_s < 0.0 ? tau_s : std::max(0.0, tau_s - last / rate);
-      if (beyond != 0.0) {
-        const auto& e = r.trajectory[(tau_s < 0.0 ? 0 : last) * n + vehicle];
-        return std::pair{e.x_m + e.vx_mps * beyond, e.y_m + e.vy_mps * beyond};
-      }
-      const double s = std::clamp(tau_s * rate, 0.0, static_cast<double>(last));
-      const long i0 = std::min(static_cast<long>(std::floor(s)), last);
-      const long i1 = std::min(i0 + 1, last);
-      const double f = s - i0;
-      const auto& a = r.trajectory[i0 * n + vehicle];
-      const auto& b = r.trajectory[i1 * n + vehicle];
-      return std::pair{a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m)};
+      const core::Pose pose =
+          core::PoseAt(r.trajectory, static_cast<int>(n), vehicle, 1.0 / rate, tau_s);
+      return std::pair{pose.x, pose.y};
     };
     // A motion-blurred frame shows the average position over its exposure
     // (centred on the frame's time), as the renderer integrates it and a

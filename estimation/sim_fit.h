@@ -30,7 +30,8 @@ enum class StartSpeedModel {
   // from a shift of the start position, so it is weakly determined.
   kFree,
   // The robot is already cruising: its start speed is the steady speed of its
-  // motors at the first command, and what is fitted is each robot's motor
+  // motors under its program at the start pose (as `speed_mps: cruise`
+  // starts it), and what is fitted is each robot's motor
   // supply voltage (battery charge is the usual unknown). Every observation
   // before the impact then informs the speed.
   kCruising,

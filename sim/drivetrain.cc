@@ -56,7 +56,28 @@ double TyreStiffness(const core::VehicleSpec& v, double floor_friction) {
 
 double CruisingSlip(const core::VehicleSpec& v, double floor_friction) {
   const double k = TyreStiffness(v, floor_friction);
-  return k > 0.0 ? RollingResistancePerWheel(v, floor_friction) / k : 0.0;
+  // Beyond kSlipRegularisationMps the tyre pulls at most mu N whatever it
+  // slips (a floor too slippery for the rolling resistance: no cruise).
+  return k > 0.0
+             ? std::min(RollingResistancePerWheel(v, floor_friction) / k, kSlipRegularisationMps)
+             : 0.0;
+}
+
+double DitheredWheelSpeed(const core::VehicleSpec& v, const std::array<double, 256>& share,
+                          double floor_friction) {
+  const core::MotorSpec& m = v.motor;
+  // Mean torque k_t (V_on - k_e w on) / R - b w = r RR, with V_on and `on`
+  // the PWM's voltage and the bridge's on-time averaged over the shares.
+  double volts = 0.0, on = 0.0;
+  for (int p = 1; p < 256; ++p) {
+    volts += share[p] * m.supply_v * p / 255.0;
+    on += share[p];
+  }
+  const double w =
+      (m.torque_nm_per_a * volts / m.resistance_ohm -
+       v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
+      (on * m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
+  return std::max(0.0, w);
 }
 
 }  // namespace crashlab::sim

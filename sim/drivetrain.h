@@ -2,6 +2,8 @@
 // Pure functions on plain state so each can be tested against closed forms.
 #pragma once
 
+#include <array>
+
 #include "core/scenario.h"
 
 namespace crashlab::sim {
@@ -38,6 +40,12 @@ NormalLoads StaticLoads(const core::VehicleSpec& vehicle);
 // half the caster's (none on a frictionless floor) [N].
 double RollingResistancePerWheel(const core::VehicleSpec& vehicle, double floor_friction);
 
+// How the wheel's shaft torque falls with its speed while the bridge is on,
+// -d torque / d wheel speed = k_t k_e / R + b [N m s/rad] (with it off, b).
+inline double DrivenDamping(const core::MotorSpec& m) {
+  return m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad;
+}
+
 // Steady-state wheel speed of a vehicle driving straight with `voltage` on
 // its motor (> 0; PWM p applies supply_v p / 255): motor torque balances
 // rolling resistance [rad/s], never negative (the chassis runs CruisingSlip
@@ -46,15 +54,21 @@ double RollingResistancePerWheel(const core::VehicleSpec& vehicle, double floor_
 template <typename T>
 T SteadyWheelSpeed(const core::VehicleSpec& v, const T& voltage, double floor_friction) {
   const core::MotorSpec& m = v.motor;
-  const T w =
-      (m.torque_nm_per_a * voltage / m.resistance_ohm -
-       v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
-      (m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
+  const T w = (m.torque_nm_per_a * voltage / m.resistance_ohm -
+               v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
+              DrivenDamping(m);
   return w < 0.0 ? T(0.0) : w;
 }
 
 // SteadyWheelSpeed at a PWM (0 for PWM 0: the bridge is off) [rad/s].
 double CruisingWheelSpeed(const core::VehicleSpec& vehicle, int pwm, double floor_friction);
+
+// The steady wheel speed under a PWM that changes fast against the motor's
+// lag: `share[p]` is the fraction of the time at PWM p (summing to 1); the
+// mean shaft torque balances the rolling resistance [rad/s], never negative.
+// CruisingWheelSpeed when one PWM has it all.
+double DitheredWheelSpeed(const core::VehicleSpec& vehicle, const std::array<double, 256>& share,
+                          double floor_friction);
 
 // Regularised Coulomb friction of a tyre (or caster) contact: force opposing
 // the slip velocity, magnitude mu * N once the slip exceeds kSlipRegularisation,
@@ -74,5 +88,15 @@ double TyreStiffness(const core::VehicleSpec& vehicle, double floor_friction);
 // robot, whatever its speed; 0 on a frictionless floor, which has no rolling
 // resistance).
 double CruisingSlip(const core::VehicleSpec& vehicle, double floor_friction);
+
+// The forward speed of a driven wheel's contact point cruising with its rim
+// at r w: the rim's less CruisingSlip, 0 for a wheel that does not turn,
+// never negative [m/s]. A template for the Braitenberg motion model.
+template <typename T>
+T CruisingGroundSpeed(const core::VehicleSpec& v, const T& wheel_radps, double floor_friction) {
+  if (!(wheel_radps > 0.0)) return T(0.0);
+  const T ground = v.wheels.radius_m * wheel_radps - CruisingSlip(v, floor_friction);
+  return ground < 0.0 ? T(0.0) : ground;
+}
 
 }  // namespace crashlab::sim

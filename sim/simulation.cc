@@ -290,14 +290,11 @@ World::World(const core::Scenario& sc)
   for (Vehicle& v : vehicles_) {
     ReadSensorsAndControl(v);
     if (v.spec->start.cruising) {
-      const double r = v.spec->wheels.radius_m;
-      const double slip = CruisingSlip(*v.spec, sc.floor_friction);
       double ground[2];
       const std::array<double, 2> wheel = CruisingWheelSpeeds(v);
       for (int side = 0; side < 2; ++side) {
-        const double w = wheel[side];
-        v.wheel_speed_radps[side] = w;
-        ground[side] = w > 0.0 ? std::max(0.0, r * w - slip) : 0.0;
+        v.wheel_speed_radps[side] = wheel[side];
+        ground[side] = CruisingGroundSpeed(*v.spec, wheel[side], sc.floor_friction);
       }
       const double speed = 0.5 * (ground[0] + ground[1]);
       const double h = v.spec->start.heading_rad;
@@ -376,22 +373,23 @@ std::array<double, 2> World::SensorCounts(const Vehicle& v) const {
 
 // The robot has been running before t = 0, its program commanding a noisy
 // PWM every pass; the ~45 ms motor lag averages that, so each wheel turns at
-// the mean of the steady speeds of those commands, over the ADC's noise at
-// the start pose (the first pass's draw alone would start it up to a count
-// of PWM off, and then it would settle).
+// the steady speed of the mean drive, over the ADC's noise at the start pose
+// (the first pass's draw alone would start it up to a count of PWM off, and
+// then it would settle).
 std::array<double, 2> World::CruisingWheelSpeeds(const Vehicle& v) const {
   const std::array<double, 2> counts = SensorCounts(v);
   const double sigma = v.spec->sensors.noise_counts;
   const auto left = AdcDistribution(counts[0], sigma), right = AdcDistribution(counts[1], sigma);
-  std::array<double, 2> w{};
+  std::array<double, 256> share_left{}, share_right{};
   for (const auto& [sl, pl] : left) {
     for (const auto& [sr, pr] : right) {
       const MotorCommand c = ControllerStep(v.spec->controller, sl, sr);
-      w[0] += pl * pr * CruisingWheelSpeed(*v.spec, c.left, sc_.floor_friction);
-      w[1] += pl * pr * CruisingWheelSpeed(*v.spec, c.right, sc_.floor_friction);
+      share_left[c.left] += pl * pr;
+      share_right[c.right] += pl * pr;
     }
   }
-  return w;
+  return {DitheredWheelSpeed(*v.spec, share_left, sc_.floor_friction),
+          DitheredWheelSpeed(*v.spec, share_right, sc_.floor_friction)};
 }
 
 std::array<double, 3> World::ApplyFloorForces(Vehicle& v) {

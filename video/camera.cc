@@ -138,18 +138,18 @@ std::array<double, 9> ImageFromFloorHomography(const Camera& camera) {
 Camera CameraFromTrk(const TrkProject& project, int frame, int width_px, int height_px,
                      double height_m) {
   const TrkCoords& c = project.CoordsAt(frame);
-  // In the video's pixels, which may be the project's resized.
+  const double kx = c.xscale_px_per_unit / project.metres_per_unit;  // project px per m
+  const double ky = c.yscale_px_per_unit / project.metres_per_unit;
+  // The video's pixels are the project's scaled along the image axes (a
+  // resized clip), which the pinhole's fx and fy take.
   const Point2 scale = project.ScaleToVideo(width_px, height_px);
-  const double kx = scale.x * c.xscale_px_per_unit / project.metres_per_unit;  // px per m
-  const double ky = scale.y * c.yscale_px_per_unit / project.metres_per_unit;
   const double sn = std::sin(c.angle_rad);
   const double cs = std::cos(c.angle_rad);
   const bool rotated = std::fabs(sn * cs) > 1e-12;
   if (rotated && std::fabs(kx - ky) > 1e-9 * kx) {
     throw core::InputError(project.source, c.line, "coords.framedata.xscale",
-                           "unequal x and y scales (in the video's pixels) with a rotated axis are "
-                           "not a camera looking straight down; crashlab cannot represent this "
-                           "calibration");
+                           "unequal x and y scales with a rotated axis are not a camera looking "
+                           "straight down; crashlab cannot represent this calibration");
   }
   if (!(height_m > 0.0)) throw core::InputError("", 0, "height_m", "expected > 0");
   Camera cam;
@@ -163,8 +163,8 @@ Camera CameraFromTrk(const TrkProject& project, int frame, int width_px, int hei
   // With unequal scales the angle is a multiple of 90 degrees, where the
   // scales commute with the rotation up to a swap.
   const bool swapped = std::fabs(sn) > std::fabs(cs);
-  cam.fx_px = (swapped ? ky : kx) * height_m;
-  cam.fy_px = (swapped ? kx : ky) * height_m;
+  cam.fx_px = scale.x * (swapped ? ky : kx) * height_m;
+  cam.fy_px = scale.y * (swapped ? kx : ky) * height_m;
   // R(-a) = [[cs, sn], [-sn, cs]]; times diag(1, -1):
   const double m00 = cs, m01 = -sn, m10 = -sn, m11 = -cs;
   cam.rotation_camera_from_world = {m00, m01, 0.0, m10, m11, 0.0, 0.0, 0.0, -1.0};

@@ -191,31 +191,8 @@ cv::Mat TagTexture(int id) {
 
 // ------------------------------------------------------------------ vehicles
 
-struct Pose {
-  double x, y, heading;
-};
-
-// Pose of vehicle `v` at time t, interpolated between physics samples. Before
-// the first sample and after the last (a frame's exposure can reach past
-// them), the vehicle carries on at that sample's velocity and yaw rate: a
-// robot that starts cruising was already moving.
-Pose PoseAt(const std::vector<core::TrajectorySample>& traj, int n, int v, double dt, double t) {
-  const long last = static_cast<long>(traj.size() / n) - 1;
-  const double beyond = t < 0.0 ? t : std::max(0.0, t - last * dt);
-  if (beyond != 0.0) {
-    const auto& e = traj[(t < 0.0 ? 0 : last) * n + v];
-    return {e.x_m + e.vx_mps * beyond, e.y_m + e.vy_mps * beyond,
-            e.heading_rad + e.omega_radps * beyond};
-  }
-  const double s = std::clamp(t / dt, 0.0, static_cast<double>(last));
-  const long i0 = std::min(static_cast<long>(std::floor(s)), last);
-  const long i1 = std::min(i0 + 1, last);
-  const double f = s - i0;
-  const auto& a = traj[i0 * n + v];
-  const auto& b = traj[i1 * n + v];
-  return {a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m),
-          a.heading_rad + f * (b.heading_rad - a.heading_rad)};
-}
+using core::Pose;
+using core::PoseAt;
 
 cv::Point3d Local(const Pose& p, double lx, double ly, double z) {
   const double c = std::cos(p.heading), s = std::sin(p.heading);

@@ -12,8 +12,10 @@
 // speed from the tracks came out 2.2 % high.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -42,7 +44,10 @@ double Along(const estimation::MotionFit& f) {  // acceleration along the motion
 double SigmaOf(const estimation::MotionFit& f, int i) { return std::sqrt(f.covariance[7 * i]); }
 
 TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  if (!std::filesystem::exists(kCartsTrk) || !std::filesystem::exists(kCartsVideo)) {
+    GTEST_SKIP() << "the two-carts clip is not at " << std::filesystem::absolute(kCartsTrk)
+                 << " (it lives in ../shared/datasets/real beside the project)";
+  }
   const video::TrkProject project = video::LoadTrk(kCartsTrk.string());
   const char* names[2] = {"cart 1", "cart 2"};
   video::TrackerOptions options;

@@ -4,21 +4,21 @@
 // simulator's truth:
 //   - initial speed within 1 % and heading within 0.5 deg (the fit of the
 //     tracks' opening window, robots cruising), and within 6 of their sigmas
-//     (measured: speeds 0.005-0.23 %, 0.5-4.2 sigma; headings 0.000-0.029
-//     deg, 0.0-4.5 sigma; rms over the 14 robots 1.8 and 1.5 sigma);
+//     (measured: speeds 0.003-0.20 %, 0.2-4.0 sigma; headings 0.000-0.029
+//     deg, 0.0-4.5 sigma; rms over the 14 robots 1.7 and 1.5 sigma);
 //   - impact time within one frame;
 //   - restitution by simulation in the loop (restitution free, the footage's
 //     exposure modelled, the 0.3 s after the impact fitted), as the fitted
 //     simulation's impact shows it, against the simulator's. The 0.05 target
 //     is met where the footage holds the answer: measured (value [95 %
-//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.223,
-//     0.402] (0.300; 0.046), T-bone 0.323 [0.003, 0.528] (0.303; 0.105),
-//     glancing 0.353 [0.287, 0.389] (0.325; 0.018), dark crossing 0.322
-//     [0.203, 0.421] (0.300; 0.050), and the rear-end filmed at 120 fps 0.269
-//     [0, 0.510] (0.300; 0.123). It is not in the rear-end at 30 fps, 0.471
-//     [0, 0.803] (0.300; 0.169), where red's motor catches blue again within
-//     a frame, nor in love-lamp, 0.614 [0, 0.876] (0.299; 0.133), where both
-//     robots steer into each other: both "weakly determined".
+//     interval], truth; Cramer-Rao bound on the sigma) head-on 0.312 [0.230,
+//     0.394] (0.300; 0.042), T-bone 0.323 [0.003, 0.528] (0.303; 0.105),
+//     glancing 0.339 [0.284, 0.378] (0.325; 0.020), dark crossing 0.322
+//     [0.203, 0.416] (0.300; 0.048). It is not in the rear-end, 0.479 [0,
+//     0.751] (0.300; 0.139) at 30 fps and 0.176 [0, 1] (0.300; 0.436) at 120
+//     fps, where red's motor catches blue again within 20 ms, nor in
+//     love-lamp, 0.614 [0, 0.876] (0.299; 0.133), where both robots steer
+//     into each other: all three "weakly determined", their profiles flat.
 //     Asserted: the interval covers the truth, and a determined value lies
 //     within 0.1 of it; the printed numbers say how close each came.
 // Under AddressSanitizer (several times slower) only the T-bone at 30 fps runs, unless

@@ -2,6 +2,7 @@
 // power balance, and its fit against the simulator it models.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -26,9 +27,10 @@ core::VehicleSpec ConstantPwm(int pwm) {
 
 // Driving straight at a constant PWM the model is linear: the speed relaxes
 // exponentially to the cruising speed with the motor's mechanical time
-// constant tau = (m r^2 / 2 + J) / (s B), B = k_t k_e / R + b the motor's
-// damping and s = r^2 k / (r^2 k + B) the share of it the slipping tyre
-// (stiffness k) passes on. The cruising speed is the rim's less the slip.
+// constant tau = (m r^2 / 2 + s J) / (s B), B = k_t k_e / R + b the motor's
+// damping and s = r^2 k / (r^2 k + B) the share of torque and wheel inertia
+// the slipping tyre (stiffness k) passes on. The cruising speed is the rim's
+// less the slip.
 TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant) {
   const core::VehicleSpec v = ConstantPwm(200);
   const RobotDynamics robot(v, {}, 0.8);
@@ -37,8 +39,8 @@ TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant
   const double damping =
       m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad;
   const double rrk = r * r * sim::TyreStiffness(v, 0.8);
-  const double tau =
-      (0.5 * v.mass_kg * r * r + v.wheels.inertia_kg_m2) / (damping * rrk / (rrk + damping));
+  const double share = rrk / (rrk + damping);
+  const double tau = (0.5 * v.mass_kg * r * r + share * v.wheels.inertia_kg_m2) / (share * damping);
   const double slip = sim::CruisingSlip(v, 0.8);
   const double cruise = r * sim::CruisingWheelSpeed(v, 200, 0.8) - slip;
   const double v0 = 0.1;
@@ -60,6 +62,41 @@ TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant
   EXPECT_NEAR(robot.Cruising(s, 1.0)[0], cruise, 1e-12);
 }
 
+// The same step response from the simulator itself (Bullet, the tyres'
+// slip dynamics, the 0.5 ms electrical lag the model leaves out): a robot
+// launched at 0.1 m/s at PWM 200 reaches its cruise as the model says,
+// within 2 % of the speed change. Measured: 1.4 % at the simulator's 1 kHz,
+// 0.7 % at 4 and 10 kHz; the simulator's step is coarse against the 1.2 ms
+// mode of wheel and tyre, and at 1 kHz its robot accelerates as if its tyres
+// did not slip (lag 42.9 ms, where the continuous equations give 44.1-44.7).
+TEST(BraitenbergDynamics, StepResponseMatchesTheSimulator) {
+  core::Scenario sc;
+  sc.name = "step";
+  sc.duration_s = 0.3;
+  sc.seed = 1;
+  sc.floor_friction = 0.8;
+  sc.output_rate_hz = sc.physics_rate_hz;
+  core::VehicleSpec v = ConstantPwm(200);
+  v.start = {0.0, 0.0, 0.0, 0.1};
+  sc.vehicles.push_back(v);
+  const sim::SimResult r = sim::Simulate(sc);
+  const RobotDynamics robot(v, {}, sc.floor_friction);
+  double s[5] = {0.0, 0.0, 0.0, 0.1, 0.0};
+  double t = 0.0, worst = 0.0;
+  const double cruise = robot.Cruising(s, 1.0)[0];
+  for (const auto& row : r.trajectory) {
+    if (row.t_s < 0.01 || std::abs(row.t_s * 100 - std::lround(row.t_s * 100)) > 1e-6) continue;
+    robot.Advance(s, 1.0, row.t_s - t);
+    t = row.t_s;
+    worst = std::max(worst, std::abs(std::hypot(row.vx_mps, row.vy_mps) - s[3]));
+  }
+  std::printf(
+      "step 0.1 -> %.4f m/s: the model within %.2e m/s of the simulator (%.2f %% of the "
+      "change)\n",
+      cruise, worst, 100 * worst / (cruise - 0.1));
+  EXPECT_LT(worst, 0.02 * (cruise - 0.1));
+}
+
 // Coasting (PWM 0) without rolling resistance only the gearboxes' viscous
 // friction b takes energy, through tyres that pass s = r^2 k / (r^2 k + b) of
 // it: d/dt (M_v v^2 + M_w w^2) / 2 = -s (b / r^2) sum of the wheels' ground
@@ -76,8 +113,8 @@ TEST(BraitenbergDynamics, CoastingLosesExactlyTheViscousWork) {
   const double share = rrk / (rrk + v.motor.viscous_nm_s_per_rad);
   const double b = 0.5 * v.wheels.track_m, d = v.wheels.axle_x_m;
   const double i_z = m * (v.length_m * v.length_m + v.width_m * v.width_m) / 12.0;
-  const double mass_v = m + 2.0 * J / (r * r);
-  const double mass_w = i_z + m * d * d + 2.0 * J * b * b / (r * r);
+  const double mass_v = m + 2.0 * share * J / (r * r);
+  const double mass_w = i_z + m * d * d + 2.0 * share * J * b * b / (r * r);
   auto energy = [&](const double* s) {
     return 0.5 * mass_v * s[3] * s[3] + 0.5 * mass_w * s[4] * s[4];
   };
@@ -157,12 +194,13 @@ TEST(BraitenbergModel, FitsTheSimulatedLoveRobotAndIsSelected) {
         100 * speed_err, heading_err, r.braitenberg.state[3], r.selection_reason.c_str());
     EXPECT_EQ(r.selected, MotionModel::kBraitenberg);
     EXPECT_LT(r.braitenberg.rms_residual_m, 0.2 * r.constant_velocity.rms_residual_m);
-    // The smooth model's limits: the robot's PWM is an integer (up to half a
-    // count, 0.25 % of the speed, from the mean the model uses), and the
-    // simulator's tyres slip by 0.1 % of the speed.
-    EXPECT_LT(std::abs(speed_err), 0.004);
-    EXPECT_LT(std::abs(heading_err), 0.1);
-    EXPECT_NEAR(r.braitenberg.state[3], 1.0, 0.005);
+    // The smooth model's limits: the robot's PWM is an integer, up to half a
+    // count (0.25 % of the speed) from the mean the model uses at any
+    // instant; over the window it averages out (measured: speed 0.02-0.04 %,
+    // heading 0.000-0.010 deg, supply scale 1.0000-1.0006).
+    EXPECT_LT(std::abs(speed_err), 0.001);
+    EXPECT_LT(std::abs(heading_err), 0.05);
+    EXPECT_NEAR(r.braitenberg.state[3], 1.0, 0.002);
   }
 }
 

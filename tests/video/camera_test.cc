@@ -310,5 +310,32 @@ TEST(CameraTest, CameraFromTrkUnequalScales) {
   EXPECT_THROW(CameraFromTrk(p, 0, 320, 240), core::InputError);
 }
 
+// A project marked on 642x480 frames, its clip resized to 656x480: a video
+// pixel is the project's scaled across, at any angle of Tracker's axes (the
+// resize acts on the image, after the rotation).
+TEST(CameraTest, CameraFromTrkOnAResizedClip) {
+  TrkProject p;
+  p.metres_per_unit = 1.0;
+  p.width_px = 642;
+  p.height_px = 480;
+  const double sx = 656.0 / 642.0;
+  struct Case {
+    double angle_rad, xscale, yscale;
+  };
+  for (const Case c : {Case{0.0, 600, 600}, Case{0.5, 600, 600}, Case{M_PI / 2, 600, 550},
+                       Case{-M_PI / 2, 580, 600}}) {
+    p.coords = {{0, 300, 200, c.angle_rad, c.xscale, c.yscale, 1}};
+    const Camera cam = CameraFromTrk(p, 0, 656, 480);
+    for (const Point2 video_px : {Point2{10, 20}, Point2{600, 400}, Point2{327.5, 239.5}}) {
+      const Point2 want =
+          p.FloorFromImage(0, {(video_px.x + kTrackerPixelOffsetPx) / sx, video_px.y + 0.5});
+      const auto got = FloorFromImage(cam, video_px);
+      ASSERT_TRUE(got.has_value());
+      EXPECT_NEAR(got->x, want.x, 1e-9) << c.angle_rad;
+      EXPECT_NEAR(got->y, want.y, 1e-9) << c.angle_rad;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace crashlab::video
