@@ -115,11 +115,17 @@ void RunDemo(const DemoArgs& a) {
   if (!scene.result.collisions.empty()) {
     const core::ContactEvent& e = scene.result.collisions.front();
     std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact.t_s, "-");
+    const std::string window = rec.impact.restitution_of_window ? " *" : "";
     std::printf("%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
-                PlusMinus(rec.impact.restitution, 1.0, 3).c_str(),
+                (PlusMinus(rec.impact.restitution, 1.0, 3) + window).c_str(),
                 sim_fit && sim_fit->impact_restitution
                     ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3).c_str()
                     : "-");
+    if (!window.empty()) {
+      std::printf(
+          "  * of the post-impact window, where the robots stay together: not the "
+          "rebound's\n");
+    }
   }
   for (const auto& w : rec.warnings) std::printf("warning (fit): %s\n", w.c_str());
   if (sim_fit) {

@@ -495,7 +495,8 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
       ++rows;
       if (std::hypot(other[0] - p.x_m, other[1] - p.y_m) <= contact_m) ++together;
     }
-    if (rows > 0 && together == rows && impact.restitution.value < 0.1) {
+    impact.restitution_of_window = rows > 0 && together == rows && impact.restitution.value < 0.1;
+    if (impact.restitution_of_window) {
       rec.warnings.push_back(Format(
           "restitution %.3f: the vehicles do not move apart in the post-impact window (%.3f to "
           "%.3f s; centres within the contact distance %.3f m throughout), so it is the "
@@ -590,6 +591,7 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   ji["delta_v_mps"] = dv;
   ji["pdof_deg"] = pdof;
   ji["restitution"] = Number(im.restitution.value);
+  ji["restitution_of_window"] = im.restitution_of_window;
   ji["energy_lost_J"] = im.energy_lost_j.value;
   ji["impulse_Ns"] = im.impulse_ns.value;
   ji["momentum_residual"] = im.momentum_residual_ns;

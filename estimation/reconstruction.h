@@ -69,13 +69,17 @@ struct VehicleReconstruction {
 
 struct ImpactEstimate {
   double t_s = 0.0;
-  std::array<double, 2> point_m{};          // midpoint of the two centres at the impact
-  std::array<double, 2> normal{};           // line of centres, unit, from vehicle 0 to vehicle 1
-  std::array<Estimate, 2> delta_v_mps;      // |v_after - v_before| per vehicle
-  std::array<double, 2> pdof_rad{};         // direction the force comes from, vehicle frame
-                                            // (0 frontal, +90 deg from the left), as events.json
-  Estimate impulse_ns;                      // |impulse|, mean of the two vehicles' momentum changes
-  Estimate restitution;                     // -(closing speed after) / (before) along the normal
+  std::array<double, 2> point_m{};      // midpoint of the two centres at the impact
+  std::array<double, 2> normal{};       // line of centres, unit, from vehicle 0 to vehicle 1
+  std::array<Estimate, 2> delta_v_mps;  // |v_after - v_before| per vehicle
+  std::array<double, 2> pdof_rad{};     // direction the force comes from, vehicle frame
+                                        // (0 frontal, +90 deg from the left), as events.json
+  Estimate impulse_ns;                  // |impulse|, mean of the two vehicles' momentum changes
+  Estimate restitution;                 // -(closing speed after) / (before) along the normal
+  // The vehicles stay together after the impact (restitution under 0.1,
+  // centres within contact distance through the post-impact window): the
+  // restitution is the window's, not the rebound's (a warning says so).
+  bool restitution_of_window = false;
   Estimate energy_lost_j;                   // translational kinetic energy before - after
   double momentum_residual_ns = 0.0;        // |m0 dv0 + m1 dv1|
   double momentum_residual_relative = 0.0;  // / impulse

@@ -35,6 +35,7 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   ASSERT_TRUE(fs::exists(out / "tracks.csv"));
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
   // The pucks fly apart: their restitution is the rebound's, no warning.
+  EXPECT_FALSE(j["impact"]["restitution_of_window"].get<bool>());
   for (const auto& w : j["warnings"]) {
     EXPECT_EQ(w.get<std::string>().find("not the rebound's"), std::string::npos) << w;
   }

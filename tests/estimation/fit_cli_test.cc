@@ -65,6 +65,7 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
         says_window || w.get<std::string>().find("not the rebound's") != std::string::npos;
   }
   EXPECT_TRUE(says_window) << r.output;
+  EXPECT_TRUE(impact["restitution_of_window"].get<bool>());
   // A whole scenario makes the Braitenberg model a candidate before the impact.
   for (const char* name : {"red", "blue"}) {
     const std::string why = rec["vehicles"][name]["model_selection"]["pre_impact"];
