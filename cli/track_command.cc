@@ -111,7 +111,9 @@ TrackingOutput RunTracking(const TrackArgs& args) {
     video::TrkOptions trk_options;
     trk_options.length_unit = args.trk_unit;
     trk = video::LoadTrk(args.trk, trk_options);
-    const video::VideoInfo info = video::ProbeVideo(args.video);
+  }
+  const video::VideoInfo info = video::ProbeVideo(args.video);
+  if (trk) {
     const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
     if (!args.quiet && (scale.x != 1.0 || scale.y != 1.0)) {
       std::fprintf(stderr,
@@ -123,7 +125,6 @@ TrackingOutput RunTracking(const TrackArgs& args) {
     }
   }
   if (camera) {
-    const video::VideoInfo info = video::ProbeVideo(args.video);
     if (camera->width_px != info.width_px || camera->height_px != info.height_px) {
       throw core::InputError(args.camera, 0, "image_width",
                              "the camera is for " + std::to_string(camera->width_px) + "x" +

@@ -41,11 +41,6 @@ double RollingResistancePerWheel(const core::VehicleSpec& v, double floor_fricti
          std::min(v.caster.rolling_resistance, floor_friction) * 0.5 * loads.caster_n;
 }
 
-double CruisingWheelSpeed(const core::VehicleSpec& v, int pwm, double floor_friction) {
-  if (pwm <= 0) return 0.0;
-  return SteadyWheelSpeed(v, v.motor.supply_v * static_cast<double>(pwm) / 255.0, floor_friction);
-}
-
 double FrictionStiffness(double mu_times_normal_n, double slip_speed_mps) {
   return mu_times_normal_n / std::max(std::abs(slip_speed_mps), kSlipRegularisationMps);
 }
@@ -65,19 +60,14 @@ double CruisingSlip(const core::VehicleSpec& v, double floor_friction) {
 
 double DitheredWheelSpeed(const core::VehicleSpec& v, const std::array<double, 256>& share,
                           double floor_friction) {
-  const core::MotorSpec& m = v.motor;
-  // Mean torque k_t (V_on - k_e w on) / R - b w = r RR, with V_on and `on`
-  // the PWM's voltage and the bridge's on-time averaged over the shares.
+  // The voltage and the bridge's on-time averaged over the shares (PWM 0:
+  // off, no voltage).
   double volts = 0.0, on = 0.0;
   for (int p = 1; p < 256; ++p) {
-    volts += share[p] * m.supply_v * p / 255.0;
+    volts += share[p] * v.motor.supply_v * p / 255.0;
     on += share[p];
   }
-  const double w =
-      (m.torque_nm_per_a * volts / m.resistance_ohm -
-       v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
-      (on * m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm + m.viscous_nm_s_per_rad);
-  return std::max(0.0, w);
+  return SteadyWheelSpeed(v, volts, floor_friction, on);
 }
 
 }  // namespace crashlab::sim

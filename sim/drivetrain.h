@@ -49,24 +49,26 @@ inline double DrivenDamping(const core::MotorSpec& m) {
 // Steady-state wheel speed of a vehicle driving straight with `voltage` on
 // its motor (> 0; PWM p applies supply_v p / 255): motor torque balances
 // rolling resistance [rad/s], never negative (the chassis runs CruisingSlip
-// slower than the wheel's rim). A template for the Braitenberg motion
-// model's derivatives (T = double or a ceres::Jet).
+// slower than the wheel's rim). With the bridge on for only `on_fraction` of
+// the time, `voltage` is the mean over all of it:
+//   k_t (V - on k_e w) / R - b w = r RR.
+// A template for the Braitenberg motion model's derivatives (T = double or a
+// ceres::Jet).
 template <typename T>
-T SteadyWheelSpeed(const core::VehicleSpec& v, const T& voltage, double floor_friction) {
+T SteadyWheelSpeed(const core::VehicleSpec& v, const T& voltage, double floor_friction,
+                   double on_fraction = 1.0) {
   const core::MotorSpec& m = v.motor;
   const T w = (m.torque_nm_per_a * voltage / m.resistance_ohm -
                v.wheels.radius_m * RollingResistancePerWheel(v, floor_friction)) /
-              DrivenDamping(m);
+              (on_fraction * m.torque_nm_per_a * m.back_emf_v_s_per_rad / m.resistance_ohm +
+               m.viscous_nm_s_per_rad);
   return w < 0.0 ? T(0.0) : w;
 }
-
-// SteadyWheelSpeed at a PWM (0 for PWM 0: the bridge is off) [rad/s].
-double CruisingWheelSpeed(const core::VehicleSpec& vehicle, int pwm, double floor_friction);
 
 // The steady wheel speed under a PWM that changes fast against the motor's
 // lag: `share[p]` is the fraction of the time at PWM p (summing to 1); the
 // mean shaft torque balances the rolling resistance [rad/s], never negative.
-// CruisingWheelSpeed when one PWM has it all.
+// SteadyWheelSpeed at supply_v p / 255 when one PWM p > 0 has it all.
 double DitheredWheelSpeed(const core::VehicleSpec& vehicle, const std::array<double, 256>& share,
                           double floor_friction);
 

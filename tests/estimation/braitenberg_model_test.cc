@@ -42,7 +42,7 @@ TEST(BraitenbergDynamics, SpeedRelaxesToTheCruisingSpeedWithTheMotorTimeConstant
   const double share = rrk / (rrk + damping);
   const double tau = (0.5 * v.mass_kg * r * r + share * v.wheels.inertia_kg_m2) / (share * damping);
   const double slip = sim::CruisingSlip(v, 0.8);
-  const double cruise = r * sim::CruisingWheelSpeed(v, 200, 0.8) - slip;
+  const double cruise = r * sim::SteadyWheelSpeed(v, m.supply_v * 200 / 255.0, 0.8) - slip;
   const double v0 = 0.1;
   double s[5] = {0.0, 0.0, 0.0, v0, 0.0};
   double t = 0.0;
