@@ -54,6 +54,7 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(video)
 add_subdirectory(estimation)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 if(CRASHLAB_BUILD_TESTS)

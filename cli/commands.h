@@ -1,19 +1,46 @@
 // The crashlab subcommands. Each Add*Command registers its flags on the app
-// and the callback that runs it; the callbacks only parse, call the library
-// and print.
+// and the callback that runs it; a callback fills the pipeline stage's
+// options, calls it once and prints its result (cli/print.h).
+//
+// Two executables share them: `crashlab` holds the commands that need no
+// video (it starts without loading OpenCV) and hands every other command to
+// `crashlab-video` beside it, which holds them all.
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string_view>
 
 namespace crashlab::cli {
 
+struct CommandInfo {
+  const char* name;
+  const char* description;
+  bool video;  // needs the video stack: run by crashlab-video
+};
+
+// Every command, in the order --help lists them.
+const CommandInfo* FindCommand(std::string_view name);
+extern const CommandInfo kCommands[];
+extern const int kCommandCount;
+
+// A subcommand of `app` named `name`, with its description from kCommands.
+CLI::App* AddSubcommand(CLI::App& app, std::string_view name);
+
+// Parses and runs; returns the exit code. Bad input (core::InputError, a
+// flag CLI11 rejects) gives 2, an internal error or any other exception 1
+// with the command being run; never an abort.
+int RunApp(CLI::App& app, int argc, char** argv);
+
+// The app's name and description, the same in both executables.
+void DescribeApp(CLI::App& app);
+
 void AddSimulateCommand(CLI::App& app);
+void AddMomentumCommand(CLI::App& app);
+void AddFitCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddCalibrateCommand(CLI::App& app);
 void AddMarkersCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
-void AddMomentumCommand(CLI::App& app);
-void AddFitCommand(CLI::App& app);
 void AddReconstructCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 

@@ -1,33 +1,61 @@
 // crashlab: forensic analysis of robot car crashes. See README.md.
-#include <CLI/CLI.hpp>
+//
+// This executable holds the commands that need no video, so that they start
+// in milliseconds; the others run in crashlab-video beside it (the video
+// stack loads hundreds of shared libraries).
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <exception>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/interrupt.h"
+
+namespace {
+
+// Replaces this process by crashlab-video with the same arguments.
+int RunInVideoExecutable(char** argv) {
+  std::string self(4096, '\0');
+  const ssize_t n = ::readlink("/proc/self/exe", self.data(), self.size() - 1);
+  if (n <= 0) {
+    std::fprintf(stderr, "crashlab: internal error: cannot find my own executable: %s\n",
+                 std::strerror(errno));
+    return crashlab::core::kExitInternalError;
+  }
+  self.resize(static_cast<std::size_t>(n));
+  const std::string video = self.substr(0, self.rfind('/') + 1) + "crashlab-video";
+  ::execv(video.c_str(), argv);
+  std::fprintf(stderr, "crashlab: internal error: cannot run %s: %s\n", video.c_str(),
+               std::strerror(errno));
+  return crashlab::core::kExitInternalError;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "crashlab: stage, film, track and reconstruct crashes between two Braitenberg robots.\n"
-      "Run 'crashlab COMMAND --help' for a command's options."};
-  app.require_subcommand(1);
-  crashlab::cli::AddSimulateCommand(app);
-  crashlab::cli::AddRenderCommand(app);
-  crashlab::cli::AddCalibrateCommand(app);
-  crashlab::cli::AddMarkersCommand(app);
-  crashlab::cli::AddTrackCommand(app);
-  crashlab::cli::AddMomentumCommand(app);
-  crashlab::cli::AddFitCommand(app);
-  crashlab::cli::AddReconstructCommand(app);
-  crashlab::cli::AddDemoCommand(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : crashlab::core::kExitBadInput;
-  } catch (const crashlab::core::InputError& e) {
-    std::fprintf(stderr, "crashlab: error: %s\n", e.what());
-    return crashlab::core::kExitBadInput;
+  using namespace crashlab::cli;
+  if (argc > 1) {
+    const CommandInfo* command = FindCommand(argv[1]);
+    if (command && command->video) return RunInVideoExecutable(argv);
   }
-  return 0;
+  crashlab::core::InstallInterruptCleanup();
+  CLI::App app;
+  DescribeApp(app);
+  for (int i = 0; i < kCommandCount; ++i) {
+    const CommandInfo& c = kCommands[i];
+    if (c.video) {
+      AddSubcommand(app, c.name);  // listed by --help; run by crashlab-video
+    } else if (std::string(c.name) == "simulate") {
+      AddSimulateCommand(app);
+    } else if (std::string(c.name) == "momentum") {
+      AddMomentumCommand(app);
+    } else if (std::string(c.name) == "fit") {
+      AddFitCommand(app);
+    }
+  }
+  return RunApp(app, argc, argv);
 }

@@ -1,41 +1,34 @@
-// crashlab reconstruct: track the vehicles in footage, then fit the collision.
+// crashlab reconstruct VIDEO ...: track, then fit, into one output folder.
 #include <memory>
 
 #include "cli/commands.h"
-#include "cli/fitting.h"
-#include "cli/tracking.h"
-#include "estimation/reconstruction.h"
-#include "video/tracker.h"
+#include "cli/options.h"
+#include "cli/print.h"
+#include "cli/progress.h"
+#include "pipeline/reconstruct.h"
 
 namespace crashlab::cli {
-namespace {
-
-struct ReconstructArgs {
-  TrackArgs track;
-  FittingArgs fit;
-};
-
-void RunReconstruct(const ReconstructArgs& a) {
-  // A vehicles-only file fails simulation in the loop: say so before tracking.
-  if (a.fit.simulation.enabled) LoadScenarioForSimulationFit(a.track.vehicles);
-  const TrackingOutput tracked = RunTracking(a.track);
-  const estimation::TracksFile tracks = estimation::ParseTracksCsv(
-      video::TracksCsv(tracked.names, tracked.result), a.track.out + "/tracks.csv");
-  RunFitting(tracks, a.track.vehicles, a.fit, a.track.out, a.track.quiet);
-}
-
-}  // namespace
 
 void AddReconstructCommand(CLI::App& app) {
-  auto a = std::make_shared<ReconstructArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "reconstruct",
-      "Track the vehicles in footage (every option of 'track'), then reconstruct the collision "
-      "(every option of 'fit'); write tracks.csv and reconstruction.json (and "
-      "simulation_fit.json with --simulation-fit)");
-  AddTrackOptions(cmd, a->track);
-  AddFitOptions(cmd, a->fit);
-  cmd->callback([a] { RunReconstruct(*a); });
+  struct Args {
+    pipeline::ReconstructOptions options;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = AddSubcommand(app, "reconstruct");
+  AddTrackOptions(cmd, a->options.track);
+  cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
+  AddFitOptions(cmd, a->options.fit);
+  cmd->callback([a] {
+    pipeline::ReconstructOutput output;
+    {
+      ProgressBars bars(a->quiet);
+      output = pipeline::Reconstruct(a->options, bars.Callback());
+    }
+    const pipeline::TrackOptions& t = a->options.track;
+    PrintTrack(output.tracked, t.video, t.out, t.overlay, a->quiet);
+    if (!a->quiet) PrintFit(output.fitted, t.out);
+  });
 }
 
 }  // namespace crashlab::cli

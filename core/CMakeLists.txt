@@ -1,7 +1,9 @@
 add_library(crashlab_core
-  atomic_file.cc
   error.cc
   events.cc
+  input_file.cc
+  interrupt.cc
+  output_dir.cc
   random.cc
   scenario.cc
   trajectory.cc
@@ -12,4 +14,4 @@ target_include_directories(crashlab_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(crashlab_core PUBLIC cxx_std_20)
 target_link_libraries(crashlab_core
   PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE crashlab_build_flags)
+  PRIVATE Threads::Threads crashlab_build_flags)

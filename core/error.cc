@@ -1,8 +1,5 @@
 #include "core/error.h"
 
-#include <cstdio>
-#include <cstdlib>
-
 namespace crashlab::core {
 namespace {
 
@@ -10,9 +7,11 @@ std::string Compose(const std::string& file, int line, const std::string& field,
                     const std::string& message) {
   // Appends one piece at a time (GCC 12 warns falsely on chains of operator+).
   std::string text;
-  text.append(file.empty() ? "<input>" : file.c_str());
-  if (line > 0) text.append(":").append(std::to_string(line));
-  text.append(": ");
+  if (!file.empty()) {
+    text.append(file);
+    if (line > 0) text.append(":").append(std::to_string(line));
+    text.append(": ");
+  }
   if (!field.empty()) text.append(field).append(": ");
   text.append(message);
   return text;
@@ -28,9 +27,10 @@ InputError::InputError(std::string file, int line, std::string field, std::strin
       message_(std::move(message)) {}
 
 void CheckFailed(const char* condition, const char* file, int line, const std::string& message) {
-  std::fprintf(stderr, "crashlab internal error: %s:%d: check failed: %s: %s\n", file, line,
-               condition, message.c_str());
-  std::abort();
+  std::string text = "check failed at ";
+  text.append(file).append(":").append(std::to_string(line)).append(": ");
+  text.append(condition).append(": ").append(message);
+  throw InternalError(text);
 }
 
 }  // namespace crashlab::core

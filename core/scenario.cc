@@ -9,12 +9,19 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/units.h"
 #include "core/yaml_reader.h"
 
 namespace crashlab::core {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+// Where positions may lie on the floor, and how far a start heading may be
+// unwrapped (docs/scenario.md).
+constexpr double kMaxPositionM = 1000.0;
+constexpr double kMaxHeadingDeg = 3600.0;
+
+constexpr double kDegToRad = kRadPerDeg;
 
 struct NamedController {
   const char* name;
@@ -158,10 +165,10 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
       v.Fail("name", "must not contain commas, quotes or line breaks (it is a CSV field)");
     }
   }
-  spec.mass_kg = v.Number("mass_kg", spec.mass_kg, Positive());
-  spec.length_m = v.Number("length_m", spec.length_m, Positive());
-  spec.width_m = v.Number("width_m", spec.width_m, Positive());
-  spec.height_m = v.Number("height_m", spec.height_m, Positive());
+  spec.mass_kg = v.Number("mass_kg", spec.mass_kg, InRange(1e-3, 1e3));
+  spec.length_m = v.Number("length_m", spec.length_m, InRange(1e-3, 10.0));
+  spec.width_m = v.Number("width_m", spec.width_m, InRange(1e-3, 10.0));
+  spec.height_m = v.Number("height_m", spec.height_m, InRange(1e-3, 10.0));
   if (v.Has("marker")) {
     MapReader r(v.Child("marker"), v.file(), v.FieldPath("marker"));
     spec.marker = ParseMarker(r);
@@ -186,9 +193,10 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
   if (require_start || v.Has("start")) {
     if (!v.Has("start")) v.Fail("start", "missing required map {x_m, y_m, heading_deg, speed_mps}");
     MapReader r(v.Child("start"), v.file(), v.FieldPath("start"));
-    spec.start.x_m = r.Number("x_m");
-    spec.start.y_m = r.Number("y_m");
-    spec.start.heading_rad = r.Number("heading_deg") * kDegToRad;
+    spec.start.x_m = r.Number("x_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+    spec.start.y_m = r.Number("y_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+    spec.start.heading_rad =
+        r.Number("heading_deg", std::nullopt, InRange(-kMaxHeadingDeg, kMaxHeadingDeg)) * kDegToRad;
     if (r.Has("speed_mps") && r.Child("speed_mps").IsScalar() &&
         r.Child("speed_mps").Scalar() == "cruise") {
       spec.start.cruising = true;
@@ -318,7 +326,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   }
   if (top.Has("output")) {
     MapReader r(top.Child("output"), source_name, "output");
-    sc.output_rate_hz = r.Number("rate_hz", sc.output_rate_hz, Positive());
+    sc.output_rate_hz = r.Number("rate_hz", sc.output_rate_hz, InRange(1e-3, 100000.0));
     r.Finish();
   }
   if (sc.output_rate_hz > sc.physics_rate_hz) {
@@ -345,10 +353,11 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
       for (std::size_t i = 0; i < segs.size(); ++i) {
         MapReader s(segs[i], source_name, "walls.segments[" + std::to_string(i) + "]");
         WallSegment w;
-        w.x1_m = s.Number("x1_m");
-        w.y1_m = s.Number("y1_m");
-        w.x2_m = s.Number("x2_m");
-        w.y2_m = s.Number("y2_m");
+        const auto on_floor = InRange(-kMaxPositionM, kMaxPositionM);
+        w.x1_m = s.Number("x1_m", std::nullopt, on_floor);
+        w.y1_m = s.Number("y1_m", std::nullopt, on_floor);
+        w.x2_m = s.Number("x2_m", std::nullopt, on_floor);
+        w.y2_m = s.Number("y2_m", std::nullopt, on_floor);
         s.Finish();
         if (std::hypot(w.x2_m - w.x1_m, w.y2_m - w.y1_m) < 1e-3) {
           s.Fail("x2_m", "a wall segment must be at least 1 mm long");
@@ -364,9 +373,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
     for (std::size_t i = 0; i < list.size(); ++i) {
       MapReader r(list[i], source_name, "lights[" + std::to_string(i) + "]");
       Light l;
-      l.x_m = r.Number("x_m");
-      l.y_m = r.Number("y_m");
-      l.z_m = r.Number("z_m", l.z_m, NonNegative());
+      l.x_m = r.Number("x_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+      l.y_m = r.Number("y_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+      l.z_m = r.Number("z_m", l.z_m, InRange(0.0, kMaxPositionM));
       l.intensity = r.Number("intensity", l.intensity, NonNegative());
       r.Finish();
       sc.lights.push_back(l);
@@ -392,11 +401,16 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
         } catch (const YAML::Exception&) {
           r.Fail("distortion", "expected numbers");
         }
+        if (!std::isfinite(c.distortion.back()) || std::abs(c.distortion.back()) > 100.0) {
+          r.Fail("distortion", "expected finite coefficients of magnitude at most 100");
+        }
       }
     }
     if (r.Has("look_at")) {
       MapReader l(r.Child("look_at"), source_name, "camera.look_at");
-      c.look_at_m = std::array<double, 2>{l.Number("x_m"), l.Number("y_m")};
+      c.look_at_m = std::array<double, 2>{
+          l.Number("x_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM)),
+          l.Number("y_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM))};
       l.Finish();
     }
     r.Finish();
@@ -443,11 +457,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 namespace {
 
 std::string ReadText(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", std::string("cannot open ") + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return ReadInputFile(path, what);
 }
 
 }  // namespace
@@ -475,15 +485,15 @@ VehiclesFileText ReadVehiclesFile(const std::string& path) {
 
 }  // namespace
 
-std::optional<Scenario> LoadIfWholeScenario(const std::string& path) {
+VehiclesFile LoadVehiclesFile(const std::string& path) {
   const VehiclesFileText f = ReadVehiclesFile(path);
-  if (f.whole) return ParseScenario(f.text, path);
-  return std::nullopt;
-}
-
-std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
-  const VehiclesFileText f = ReadVehiclesFile(path);
-  if (f.whole) return ParseScenario(f.text, path).vehicles;
+  VehiclesFile file;
+  file.path = path;
+  if (f.whole) {
+    file.scenario = ParseScenario(f.text, path);
+    file.vehicles = file.scenario->vehicles;
+    return file;
+  }
   const YAML::Node& root = f.root;
   MapReader top(root, path, "");
   top.String("name", std::string());
@@ -492,15 +502,14 @@ std::vector<VehicleSpec> LoadVehicles(const std::string& path) {
     top.Fail("vehicles", "expected a list of at least one vehicle");
   }
   top.Finish();
-  std::vector<VehicleSpec> vehicles;
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     MapReader r(list[i], path, "vehicles[" + std::to_string(i) + "]");
     VehicleSpec v = ParseVehicle(r, /*require_start=*/false);
     if (!names.insert(v.name).second) r.Fail("name", "duplicate vehicle name '" + v.name + "'");
-    vehicles.push_back(std::move(v));
+    file.vehicles.push_back(std::move(v));
   }
-  return vehicles;
+  return file;
 }
 
 std::string ScenarioToYaml(const Scenario& sc) {

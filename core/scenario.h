@@ -189,15 +189,18 @@ Scenario LoadScenario(const std::string& path);
 // The same from text; `source_name` is used in error messages.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name);
 
-// The vehicles of a scenario file, or of a vehicles-only file (the same
-// `vehicles:` list, where `start` may be left out: footage of anything that
-// collides on a plane, pucks or carts, needs names, masses, sizes and markers
-// but no start pose). Throws InputError like LoadScenario.
-std::vector<VehicleSpec> LoadVehicles(const std::string& path);
+// A vehicles file: a whole scenario (it has duration_s), or a vehicles-only
+// file (the same `vehicles:` list, where `start` may be left out: footage of
+// anything that collides on a plane, pucks or carts, needs names, masses,
+// sizes and markers but no start pose).
+struct VehiclesFile {
+  std::string path;
+  std::optional<Scenario> scenario;  // a whole scenario: its lights, floor, robots
+  std::vector<VehicleSpec> vehicles;
+};
 
-// The scenario at `path` when the file is a whole scenario (it has
-// duration_s), nullopt for a vehicles-only file. Throws like LoadScenario.
-std::optional<Scenario> LoadIfWholeScenario(const std::string& path);
+// Reads and parses a vehicles file once. Throws InputError like LoadScenario.
+VehiclesFile LoadVehiclesFile(const std::string& path);
 
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
 // equal Scenario.

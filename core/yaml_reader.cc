@@ -1,18 +1,56 @@
 #include "core/yaml_reader.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 
 namespace crashlab::core {
 
+namespace {
+
+// Throws for a map that holds a key twice (yaml-cpp keeps both and reads the
+// first: a silent surprise). Nesting is bounded, so the walk is too.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int depth) {
+  if (depth > 64) throw InputError(source, NodeLine(node), "", "nested deeper than 64 levels");
+  if (node.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) {
+        throw InputError(source, NodeLine(entry.first), "", "a key must be plain text");
+      }
+      if (!keys.insert(entry.first.Scalar()).second) {
+        throw InputError(source, NodeLine(entry.first), entry.first.Scalar(),
+                         "duplicate key (each key may appear once in a map)");
+      }
+      RejectDuplicateKeys(entry.second, source, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) RejectDuplicateKeys(item, source, depth + 1);
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(source, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line + 1, "", "not valid YAML: " + e.msg);
   }
+  if (documents.size() > 1) {
+    throw InputError(source, NodeLine(documents[1]), "",
+                     "holds " + std::to_string(documents.size()) +
+                         " YAML documents; expected one (no second '---')");
+  }
+  if (documents.empty()) return YAML::Node();
+  RejectDuplicateKeys(documents[0], source, 0);
+  return documents[0];
 }
 
 int NodeLine(const YAML::Node& node) {
@@ -24,8 +62,10 @@ int NodeLine(const YAML::Node& node) {
 MapReader::MapReader(const YAML::Node& node, const std::string& file, std::string path)
     : node_(node), file_(file), path_(std::move(path)) {
   if (!node_.IsMap()) {
-    throw InputError(file_, NodeLine(node_), path_.empty() ? "<top level>" : path_,
-                     "expected a map of fields (key: value)");
+    throw InputError(file_, NodeLine(node_), path_.empty() ? "" : path_,
+                     node_.IsDefined() && !node_.IsNull()
+                         ? std::string("expected a map of fields (key: value)")
+                         : std::string("empty; expected a map of fields (key: value)"));
   }
 }
 
@@ -76,6 +116,9 @@ double MapReader::Number(const std::string& key, std::optional<double> fallback,
     Fail(key,
          "expected a number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
   if (!std::isfinite(value)) Fail(key, "expected a finite number");
+  if (std::abs(value) > kMaxNumberMagnitude) {
+    Fail(key, "expected a number of magnitude at most 1e6, got " + child.Scalar());
+  }
   if (check) {
     const std::string expected = check(value);
     if (!expected.empty()) {

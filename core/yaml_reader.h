@@ -5,11 +5,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
 
 namespace crashlab::core {
+
+// Every number read from a file is finite and at most this in magnitude;
+// fields state tighter ranges of their own (docs/scenario.md).
+inline constexpr double kMaxNumberMagnitude = 1e6;
 
 // Reads the fields of one YAML map. Call Finish() after the last field: it
 // throws for any key that no Get/Has call asked for (a typo is an error, not
@@ -51,8 +56,9 @@ class MapReader {
   std::set<std::string> known_;
 };
 
-// Parses YAML text. Throws InputError naming `source` and the line for text
-// that is not YAML.
+// Parses YAML text: one document, each map's keys unique, nested at most 64
+// levels. Throws InputError naming `source` and the line for text that is
+// not YAML, a second document, a duplicate key or a non-text key.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 
 // Line (1-based) of a node, 0 if it has none.

@@ -7,7 +7,7 @@
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
 
-#include "core/atomic_file.h"
+#include "core/output_dir.h"
 #include "core/error.h"
 #include "video/trk.h"
 
@@ -196,7 +196,7 @@ std::string CameraToYaml(const Camera& camera) {
 }
 
 void SaveCamera(const std::filesystem::path& path, const Camera& camera) {
-  core::WriteFileAtomically(path, CameraToYaml(camera));
+  core::WriteOutputFile(path, CameraToYaml(camera), path.string());
 }
 
 Camera LoadCamera(const std::filesystem::path& path) {

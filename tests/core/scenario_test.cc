@@ -139,7 +139,7 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
        "expected a number"},
       {"missing field", Replace(kTBone, "duration_s: 4.0\n", ""), 1, "duration_s", "missing"},
       {"negative mass", Replace(kTBone, "mass_kg: 0.6", "mass_kg: -1"), 11, "vehicles[0].mass_kg",
-       "> 0"},
+       "[0.001, 1000]"},
       {"zero duration", Replace(kTBone, "duration_s: 4.0", "duration_s: 0"), 2, "duration_s",
        "> 0"},
       {"overlap", Replace(kTBone, "{x_m: 0.0, y_m: -0.8", "{x_m: -0.75, y_m: 0.05"), 13,
@@ -179,7 +179,7 @@ TEST(Vehicles, LoadsAVehiclesOnlyFileWithoutStartPoses) {
     f << "vehicles:\n  - {name: blue, mass_kg: 0.05, length_m: 0.1, marker: {color: blue}}\n"
          "  - {name: red, mass_kg: 0.05, length_m: 0.1, marker: {color: red}}\n";
   }
-  const std::vector<VehicleSpec> v = LoadVehicles(path);
+  const std::vector<VehicleSpec> v = LoadVehiclesFile(path).vehicles;
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[0].name, "blue");
   EXPECT_EQ(v[0].marker.color, "blue");
@@ -187,7 +187,7 @@ TEST(Vehicles, LoadsAVehiclesOnlyFileWithoutStartPoses) {
 }
 
 TEST(Vehicles, LoadsTheVehiclesOfAScenario) {
-  const std::vector<VehicleSpec> v = LoadVehicles("datasets/scenarios/t-bone.yaml");
+  const std::vector<VehicleSpec> v = LoadVehiclesFile("datasets/scenarios/t-bone.yaml").vehicles;
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[0].name, "red");
 }

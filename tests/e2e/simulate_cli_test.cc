@@ -82,7 +82,7 @@ TEST(SimulateCli, BadInputExitsTwoAndWritesNothing) {
       {"wrong type", "duration_s: 4.0", "duration_s: four", "duration_s: expected a number"},
       {"missing field", "duration_s: 4.0\n", "", "duration_s: missing required number"},
       {"negative mass", "mass_kg: 0.6", "mass_kg: -0.6",
-       "vehicles[0].mass_kg: expected a number > 0"},
+       "vehicles[0].mass_kg: expected a number in [0.001, 1000]"},
       {"zero duration", "duration_s: 4.0", "duration_s: 0", "duration_s: expected a number > 0"},
       {"overlap", "{x_m: 0.0, y_m: -0.78,", "{x_m: -0.8, y_m: 0.05,", "overlaps vehicle 'red'"},
       {"light inside", "[{x_m: 1.5, y_m: 0.1,", "[{x_m: -0.8, y_m: 0.0,", "inside vehicle 'red'"},

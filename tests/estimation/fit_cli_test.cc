@@ -153,7 +153,8 @@ TEST(FitCli, SimulationFitNeedsAWholeScenario) {
                                   (dir / "vehicles.yaml").string() + " --simulation-fit --out " +
                                   (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("vehicles.yaml:1: duration_s: missing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vehicles.yaml: duration_s: a vehicles-only file"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
       << r.output;
   // Nothing is written, not even the kinematic reconstruction.

@@ -1,0 +1,101 @@
+// What both executables share: the command table and the error handling.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace crashlab::cli {
+
+const CommandInfo kCommands[] = {
+    {"simulate",
+     "Simulate a scenario with Bullet; write trajectory.csv, events.json and "
+     "scenario.resolved.yaml",
+     false},
+    {"render",
+     "Simulate a scenario and render it to realistic footage: footage.mp4 (H.264), camera.yaml "
+     "(OpenCV FileStorage) and truth.csv, plus the simulation's trajectory.csv and events.json",
+     true},
+    {"calibrate",
+     "Write camera.yaml: intrinsics from a checkerboard, the pose above the floor from floor "
+     "points (u_px,v_px,x_m,y_m) or ArUco floor tags (id,x_m,y_m,side_m[,heading_deg]), or a "
+     "Tracker project's calibration",
+     true},
+    {"markers",
+     "Printable sheets (SVG, true size): the vehicles' ArUco tags, floor tags at known "
+     "positions, a ChArUco calibration board",
+     true},
+    {"track",
+     "Track the vehicles in footage; write tracks.csv (floor metres) and, with --overlay, "
+     "overlay.mp4",
+     true},
+    {"momentum",
+     "Solve a 2D momentum-conservation problem (textbook or homework); print JSON with every "
+     "body's speed and heading before and after, energy lost and residuals",
+     false},
+    {"fit",
+     "Reconstruct a two-vehicle collision from tracks (trajectory.csv or tracks.csv): impact "
+     "time, speeds and headings before and after, delta-v, restitution; write "
+     "reconstruction.json",
+     false},
+    {"reconstruct",
+     "Track the vehicles in footage (every option of 'track'), then reconstruct the collision "
+     "(every option of 'fit'); write tracks.csv and reconstruction.json (and "
+     "simulation_fit.json with --simulation-fit)",
+     true},
+    {"demo",
+     "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
+     "the recovered initial speeds, headings and impact beside the truth",
+     true},
+};
+const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
+
+const CommandInfo* FindCommand(std::string_view name) {
+  for (const CommandInfo& c : kCommands) {
+    if (name == c.name) return &c;
+  }
+  return nullptr;
+}
+
+CLI::App* AddSubcommand(CLI::App& app, std::string_view name) {
+  const CommandInfo* info = FindCommand(name);
+  return app.add_subcommand(std::string(name), info ? info->description : "");
+}
+
+void DescribeApp(CLI::App& app) {
+  app.name("crashlab");
+  app.description(
+      "crashlab: stage, film, track and reconstruct crashes between two Braitenberg robots.\n"
+      "Run 'crashlab COMMAND --help' for a command's options.");
+  app.require_subcommand(1);
+}
+
+int RunApp(CLI::App& app, int argc, char** argv) {
+  const std::string doing =
+      argc > 1 ? std::string("running 'crashlab ") + argv[1] + "'" : std::string("starting");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : core::kExitBadInput;
+  } catch (const core::InputError& e) {
+    std::fprintf(stderr, "crashlab: error: %s\n", e.what());
+    return core::kExitBadInput;
+  } catch (const core::InternalError& e) {
+    std::fprintf(stderr, "crashlab: internal error while %s: %s\n", doing.c_str(), e.what());
+    return core::kExitInternalError;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "crashlab: internal error while %s: out of memory\n", doing.c_str());
+    return core::kExitInternalError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "crashlab: internal error while %s: %s\n", doing.c_str(), e.what());
+    return core::kExitInternalError;
+  } catch (...) {
+    std::fprintf(stderr, "crashlab: internal error while %s: unknown exception\n", doing.c_str());
+    return core::kExitInternalError;
+  }
+  return 0;
+}
+
+}  // namespace crashlab::cli

@@ -1,0 +1,21 @@
+// crashlab-video: every crashlab command, the video ones included; `crashlab`
+// hands it the commands that need video (cli/main.cc).
+#include "cli/commands.h"
+#include "core/interrupt.h"
+
+int main(int argc, char** argv) {
+  using namespace crashlab::cli;
+  crashlab::core::InstallInterruptCleanup();
+  CLI::App app;
+  DescribeApp(app);
+  AddSimulateCommand(app);
+  AddRenderCommand(app);
+  AddCalibrateCommand(app);
+  AddMarkersCommand(app);
+  AddTrackCommand(app);
+  AddMomentumCommand(app);
+  AddFitCommand(app);
+  AddReconstructCommand(app);
+  AddDemoCommand(app);
+  return RunApp(app, argc, argv);
+}

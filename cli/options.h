@@ -1,0 +1,21 @@
+// Flags shared by several commands, registered onto the pipeline's options.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "pipeline/fit.h"
+
+namespace crashlab::pipeline {
+struct TrackOptions;
+}
+
+namespace crashlab::cli {
+
+// The options of `crashlab fit` (fit windows, noise, simulation in the loop).
+void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options);
+
+// The options of `crashlab track` (video, --camera/--trk, --vehicles, --mode,
+// --count, --out, --overlay).
+void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& options);
+
+}  // namespace crashlab::cli

@@ -1,0 +1,27 @@
+// What the commands print: the results of the pipeline's stages, in words.
+#pragma once
+
+#include <string>
+
+#include "pipeline/fit.h"
+#include "pipeline/simulate.h"
+
+namespace crashlab::pipeline {
+struct TrackOutput;
+}
+
+namespace crashlab::cli {
+
+// The simulation's summary and every contact.
+void PrintSimulation(const pipeline::SimulateOutput& output);
+
+// The reconstruction (and the simulation fit): impact, each vehicle, the
+// warnings; `out` is the output folder.
+void PrintFit(const pipeline::FitOutput& output, const std::string& out);
+
+// The tracking's summary; notes and gaps go to stderr (printed even when
+// quiet, as warnings).
+void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
+                const std::string& out, bool overlay, bool quiet);
+
+}  // namespace crashlab::cli

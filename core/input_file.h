@@ -1,0 +1,27 @@
+// Reading an input file whole, safely: every file a user or a student hands
+// crashlab (scenarios, vehicles, tracks, cameras, Tracker projects, momentum
+// problems) goes through here.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace crashlab::core {
+
+// The largest input file read by default [bytes]: far above any real
+// scenario, tracks file or Tracker project, far below what would exhaust
+// memory. Video is streamed, never read whole.
+inline constexpr std::size_t kMaxInputFileBytes = 64u << 20;
+
+// The file's bytes, with a UTF-8 byte-order mark removed. `what` says what
+// the file is for the messages ("scenario file"). Throws InputError naming
+// `path` for a missing or unreadable file, a directory, and a file (or a
+// device, a pipe) longer than `max_bytes` (read no further than that).
+std::string ReadInputFile(const std::string& path, const std::string& what,
+                          std::size_t max_bytes = kMaxInputFileBytes);
+
+// `text` without a leading UTF-8 byte-order mark.
+std::string_view WithoutByteOrderMark(std::string_view text);
+
+}  // namespace crashlab::core

@@ -1,0 +1,215 @@
+#include "core/output_dir.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+
+namespace crashlab::core {
+namespace fs = std::filesystem;
+namespace {
+
+// `path` exists and is not a regular file or a directory, or is a directory
+// where a file was meant: what it is, else empty.
+std::string NotAPlainFile(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status s = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(s)) return {};
+  if (fs::is_symlink(s)) {
+    const fs::file_status target = fs::status(path, ec);
+    if (!ec && fs::is_regular_file(target)) return {};
+    return "a symbolic link to something that is not a regular file";
+  }
+  if (fs::is_regular_file(s)) return {};
+  if (fs::is_directory(s)) return "a directory";
+  if (fs::is_character_file(s) || fs::is_block_file(s)) return "a device";
+  if (fs::is_fifo(s)) return "a pipe";
+  if (fs::is_socket(s)) return "a socket";
+  return "not a regular file";
+}
+
+// Writes `contents` to a new file at `path`, flushed to disk.
+void WriteNewFile(const fs::path& path, std::string_view contents, const std::string& name) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(name, 0, "", std::string("cannot write: ") + std::strerror(errno));
+  std::size_t done = 0;
+  int error = 0;
+  while (done < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    throw InputError(name, 0, "", std::string("write failed: ") + std::strerror(error));
+  }
+}
+
+// A fresh, empty folder `.<name>.<what>.<pid>` beside `target`, or, when
+// the target's parent does not exist yet, in its nearest existing ancestor
+// (the same file system; nothing is made until the outputs are complete).
+fs::path MakeStagingFolder(const fs::path& target, const char* what) {
+  const fs::path absolute = fs::absolute(target).lexically_normal();
+  fs::path parent = absolute.parent_path();
+  std::string name = absolute.filename().string();
+  if (name.empty()) {  // "out/" normalises to "out/" with an empty filename
+    name = parent.filename().string();
+    parent = parent.parent_path();
+  }
+  std::error_code ec;
+  while (!fs::exists(parent, ec) && parent.has_parent_path() && parent != parent.parent_path()) {
+    parent = parent.parent_path();
+  }
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(parent.string(), 0, "", "is not a folder; cannot write the output under it");
+  }
+  const fs::path staging =
+      parent / ("." + name + "." + what + "." + std::to_string(static_cast<long>(::getpid())));
+  fs::remove_all(staging, ec);
+  RegisterTemporaryPath(staging.string());
+  if (!fs::create_directory(staging, ec) || ec) {
+    ReleaseTemporaryPath(staging.string());
+    throw InputError(parent.string(), 0, "",
+                     "cannot write the output here: " +
+                         (ec ? ec.message() : std::string("staging folder exists")));
+  }
+  return staging;
+}
+
+// Makes the folders above `path` that are missing.
+void MakeParents(const fs::path& path) {
+  const fs::path parent = fs::absolute(path).lexically_normal().parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(parent.string(), 0, "", "cannot create folder: " + ec.message());
+}
+
+}  // namespace
+
+OutputDir::OutputDir(fs::path out, std::string flag) : out_(std::move(out)) {
+  if (out_.empty()) throw InputError("", 0, flag, "empty; expected an output folder");
+  const std::string what = NotAPlainFile(out_);
+  std::error_code ec;
+  if (fs::exists(out_, ec) && !fs::is_directory(out_, ec)) {
+    throw InputError("", 0, flag,
+                     "'" + out_.string() + "' is " + (what.empty() ? "a file" : what) +
+                         "; expected an output folder (it is never replaced)");
+  }
+  staging_ = MakeStagingFolder(out_, "staging");
+}
+
+OutputDir::~OutputDir() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  ReleaseTemporaryPath(staging_.string());
+}
+
+fs::path OutputDir::Path(const std::string& name) const { return staging_ / name; }
+
+fs::path OutputDir::Folder(const std::string& name) const {
+  std::error_code ec;
+  fs::create_directories(staging_ / name, ec);
+  if (ec) throw InputError((out_ / name).string(), 0, "", "cannot create folder: " + ec.message());
+  return staging_ / name;
+}
+
+void OutputDir::Write(const std::string& name, std::string_view contents) {
+  const fs::path path = Path(name);
+  if (path.has_parent_path()) Folder(fs::path(name).parent_path().string());
+  WriteNewFile(path, contents, (out_ / name).string());
+}
+
+std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale) {
+  std::vector<std::string> removed;
+  WithoutInterrupts([&] {
+    std::error_code ec;
+    if (!fs::exists(out_, ec)) {
+      MakeParents(out_);
+      // One rename: the whole set appears at once.
+      fs::rename(staging_, out_, ec);
+      if (ec) throw InputError(out_.string(), 0, "", "cannot move into place: " + ec.message());
+      committed_ = true;
+      ReleaseTemporaryPath(staging_.string());
+      return;
+    }
+    if (!fs::is_directory(out_, ec)) {
+      throw InputError(out_.string(), 0, "", "is no longer a folder; nothing written");
+    }
+    std::vector<fs::path> files;
+    for (const fs::directory_entry& e : fs::directory_iterator(staging_, ec)) {
+      files.push_back(e.path().filename());
+    }
+    // Check every target first, so that nothing moves unless everything can.
+    for (const fs::path& f : files) {
+      const bool folder = fs::is_directory(staging_ / f, ec);
+      const std::string what = NotAPlainFile(out_ / f);
+      if (folder && (what.empty() || what == "a directory")) continue;  // a subfolder of outputs
+      if (!what.empty()) {
+        throw InputError((out_ / f).string(), 0, "",
+                         "is " + what + "; an output never replaces one (nothing written)");
+      }
+    }
+    for (const fs::path& f : files) {
+      // A subfolder of outputs (the demo's render/) replaces the previous run's whole.
+      if (fs::is_directory(staging_ / f, ec) && fs::is_directory(out_ / f, ec)) {
+        fs::remove_all(out_ / f, ec);
+      } else if (fs::is_directory(staging_ / f, ec) && fs::exists(out_ / f, ec)) {
+        fs::remove(out_ / f, ec);
+      }
+      fs::rename(staging_ / f, out_ / f, ec);
+      if (ec) {
+        throw InputError((out_ / f).string(), 0, "", "cannot move into place: " + ec.message());
+      }
+    }
+    for (const std::string& s : stale) {
+      if (std::find(files.begin(), files.end(), fs::path(s)) != files.end()) continue;
+      if (fs::is_regular_file(out_ / s, ec) && fs::remove(out_ / s, ec)) removed.push_back(s);
+    }
+    fs::remove(staging_, ec);
+    committed_ = true;
+    ReleaseTemporaryPath(staging_.string());
+  });
+  return removed;
+}
+
+void WriteOutputFile(const fs::path& path, std::string_view contents, const std::string& flag) {
+  if (path.empty()) throw InputError("", 0, flag, "empty; expected an output file");
+  const std::string what = NotAPlainFile(path);
+  if (!what.empty()) {
+    throw InputError(
+        "", 0, flag,
+        "'" + path.string() + "' is " + what + "; expected a regular file (it is never replaced)");
+  }
+  const fs::path staging = MakeStagingFolder(path, "partial");
+  const fs::path tmp = staging / path.filename();
+  std::error_code ec;
+  try {
+    WriteNewFile(tmp, contents, path.string());
+    WithoutInterrupts([&] {
+      MakeParents(path);
+      fs::rename(tmp, path, ec);
+      if (ec) throw InputError(path.string(), 0, "", "cannot move into place: " + ec.message());
+    });
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    ReleaseTemporaryPath(staging.string());
+    throw;
+  }
+  fs::remove_all(staging, ec);
+  ReleaseTemporaryPath(staging.string());
+}
+
+}  // namespace crashlab::core

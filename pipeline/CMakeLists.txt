@@ -1,0 +1,36 @@
+# The pipeline: the stages the commands chain (simulate, render, track, fit,
+# reconstruct, the demo), each an Options struct with Check() and a result.
+# Outputs are staged (core/output_dir.h); progress is a callback.
+file(READ ${PROJECT_SOURCE_DIR}/datasets/scenarios/t-bone.yaml TBONE_YAML)
+configure_file(bundled_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/bundled_scenarios.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/datasets/scenarios/t-bone.yaml)
+
+# The stages that need no video: the `crashlab` executable links only these,
+# so it starts without loading OpenCV.
+add_library(crashlab_pipeline
+  fit.cc
+  momentum.cc
+  simulate.cc
+)
+add_library(crashlab::pipeline ALIAS crashlab_pipeline)
+target_compile_features(crashlab_pipeline PUBLIC cxx_std_20)
+target_link_libraries(crashlab_pipeline
+  PUBLIC crashlab::core crashlab::sim crashlab::estimation
+  PRIVATE crashlab_build_flags)
+
+# The stages on footage.
+add_library(crashlab_pipeline_video
+  calibrate.cc
+  demo.cc
+  markers.cc
+  reconstruct.cc
+  render.cc
+  track.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/bundled_scenarios.cc
+)
+add_library(crashlab::pipeline_video ALIAS crashlab_pipeline_video)
+target_compile_features(crashlab_pipeline_video PUBLIC cxx_std_20)
+target_link_libraries(crashlab_pipeline_video
+  PUBLIC crashlab::pipeline crashlab::video
+  PRIVATE crashlab_build_flags)

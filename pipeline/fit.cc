@@ -1,0 +1,100 @@
+#include "pipeline/fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace crashlab::pipeline {
+namespace {
+
+constexpr const char* kSimulationFitFile = "simulation_fit.json";
+
+estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
+                                          const core::Scenario& scenario,
+                                          const SimulationFitOptions& args,
+                                          const Progress& progress) {
+  estimation::SimFitOptions options;
+  if (args.start_speed == "auto") {
+    const bool all_cruising =
+        std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(),
+                    [](const core::VehicleSpec& v) { return v.start.cruising; });
+    options.start_speed =
+        all_cruising ? estimation::StartSpeedModel::kCruising : estimation::StartSpeedModel::kFree;
+  } else {
+    options.start_speed = args.start_speed == "cruising" ? estimation::StartSpeedModel::kCruising
+                                                         : estimation::StartSpeedModel::kFree;
+  }
+  options.fit_restitution = args.fit_restitution;
+  options.fit_floor_friction = args.fit_friction;
+  options.exposure_s = args.exposure_s;
+  options.starts = args.starts;
+  if (progress) {
+    options.progress = [&progress](int done, int total) {
+      progress("simulation fit", done, total);
+    };
+  }
+  return estimation::FitBySimulation(scenario, tracks.vehicles, tracks.source, options);
+}
+
+}  // namespace
+
+void SimulationFitOptions::Check() const {
+  if (start_speed != "auto" && start_speed != "cruising" && start_speed != "free") {
+    throw core::InputError("", 0, "--start-speed",
+                           "expected auto, cruising or free, got '" + start_speed + "'");
+  }
+  if (!std::isfinite(exposure_s) || exposure_s < 0.0 || exposure_s > 1.0) {
+    throw core::InputError("", 0, "--exposure-ms", "expected a finite time in [0, 1000] ms");
+  }
+  if (starts < 1 || starts > 20) throw core::InputError("", 0, "--starts", "expected 1-20");
+}
+
+void FitOptions::Check() const {
+  if (const std::string e = kinematic.Check(); !e.empty()) {
+    throw core::InputError("", 0, "fit options", e);
+  }
+  simulation.Check();
+}
+
+const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles) {
+  if (!vehicles.scenario) {
+    throw core::InputError(vehicles.path, 0, "duration_s",
+                           "a vehicles-only file: simulation in the loop needs a whole scenario "
+                           "(the robots' motors, controllers, lights and floor; see "
+                           "docs/scenario.md)");
+  }
+  return *vehicles.scenario;
+}
+
+FitOutput FitTracks(const estimation::TracksFile& tracks, const core::VehiclesFile& vehicles,
+                    const FitOptions& options, core::OutputDir& out, const Progress& progress) {
+  options.Check();
+  if (options.simulation.enabled) ScenarioForSimulationFit(vehicles);
+  // Everything is read and computed before anything is written. A whole
+  // scenario also gives the Braitenberg model its lights and floor.
+  const core::Scenario* world = vehicles.scenario ? &*vehicles.scenario : nullptr;
+  FitOutput output{
+      estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, options.kinematic, world),
+      std::nullopt,
+      {}};
+  if (options.simulation.enabled) {
+    output.simulation = RunSimulationFit(tracks, *world, options.simulation, progress);
+  }
+  out.Write("reconstruction.json", estimation::ReconstructionJson(output.reconstruction));
+  if (output.simulation) out.Write(kSimulationFitFile, estimation::SimFitJson(*output.simulation));
+  return output;
+}
+
+FitOutput Fit(const std::string& tracks_path, const std::string& vehicles_path,
+              const FitOptions& options, const std::string& out_path, const Progress& progress) {
+  options.Check();
+  const estimation::TracksFile tracks = estimation::LoadTracksCsv(tracks_path);
+  const core::VehiclesFile vehicles = core::LoadVehiclesFile(vehicles_path);
+  core::OutputDir out(out_path);
+  FitOutput output = FitTracks(tracks, vehicles, options, out, progress);
+  output.removed_stale = out.Commit({kSimulationFitFile});
+  return output;
+}
+
+}  // namespace crashlab::pipeline

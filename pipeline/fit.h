@@ -1,0 +1,63 @@
+// crashlab fit: the collision reconstructed from tracks (reconstruction.json)
+// and, on request, the simulation fitted to them (simulation_fit.json).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/output_dir.h"
+#include "core/scenario.h"
+#include "estimation/reconstruction.h"
+#include "estimation/sim_fit.h"
+#include "pipeline/progress.h"
+
+namespace crashlab::pipeline {
+
+// Simulation in the loop (estimation/sim_fit.h), off unless asked for.
+struct SimulationFitOptions {
+  bool enabled = false;
+  bool fit_restitution = false;
+  bool fit_friction = false;
+  // "auto": cruising when every vehicle of the scenario starts cruising
+  // (`speed_mps: cruise`), else "free"; or "cruising".
+  std::string start_speed = "auto";
+  double exposure_s = 0.0;  // the camera's exposure, modelled as motion blur [s]
+  int starts = 3;           // Levenberg-Marquardt starts
+  // Throws core::InputError naming the flag for a value out of range.
+  void Check() const;
+};
+
+struct FitOptions {
+  estimation::ReconstructionOptions kinematic;
+  SimulationFitOptions simulation;
+  // Throws core::InputError naming the option for a value out of range.
+  void Check() const;
+};
+
+struct FitOutput {
+  estimation::Reconstruction reconstruction;
+  std::optional<estimation::SimFitResult> simulation;
+  // A previous run's simulation_fit.json removed (not of these tracks).
+  std::vector<std::string> removed_stale;
+};
+
+// Reconstructs the collision in `tracks` with the vehicles (masses, sizes)
+// of `vehicles`, and with simulation in the loop the scenario there;
+// computes everything, then stages reconstruction.json (and
+// simulation_fit.json) in `out`. Throws core::InputError for bad input, a
+// vehicles-only file for simulation in the loop included.
+FitOutput FitTracks(const estimation::TracksFile& tracks, const core::VehiclesFile& vehicles,
+                    const FitOptions& options, core::OutputDir& out, const Progress& progress);
+
+// Reads the tracks file and the vehicles file, FitTracks into `out_path`,
+// committed (removing a previous run's simulation_fit.json when none is
+// written).
+FitOutput Fit(const std::string& tracks_path, const std::string& vehicles_path,
+              const FitOptions& options, const std::string& out_path, const Progress& progress);
+
+// The scenario of `vehicles` for simulation in the loop; throws
+// core::InputError saying that a whole scenario is needed otherwise.
+const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles);
+
+}  // namespace crashlab::pipeline

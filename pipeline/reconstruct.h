@@ -1,0 +1,30 @@
+// crashlab reconstruct: track the vehicles in footage, then fit the
+// collision, into one output folder.
+#pragma once
+
+#include <string>
+
+#include "pipeline/fit.h"
+#include "pipeline/progress.h"
+#include "pipeline/track.h"
+
+namespace crashlab::pipeline {
+
+struct ReconstructOptions {
+  TrackOptions track;  // track.out is the output folder
+  FitOptions fit;
+  void Check() const;
+};
+
+struct ReconstructOutput {
+  TrackOutput tracked;
+  FitOutput fitted;
+};
+
+// Tracks, fits and commits tracks.csv, reconstruction.json (and
+// simulation_fit.json) together. Throws core::InputError for bad input (a
+// vehicles-only file for simulation in the loop before tracking); nothing is
+// written then.
+ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress& progress);
+
+}  // namespace crashlab::pipeline

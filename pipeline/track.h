@@ -1,0 +1,49 @@
+// crashlab track: follow the vehicles through footage and map them to the
+// floor (tracks.csv, and overlay.mp4 on request).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/output_dir.h"
+#include "core/scenario.h"
+#include "estimation/reconstruction.h"
+#include "pipeline/progress.h"
+#include "video/tracker.h"
+
+namespace crashlab::pipeline {
+
+struct TrackOptions {
+  std::string video;           // footage (time from its container timestamps)
+  std::string camera;          // camera.yaml; or:
+  std::string trk;             // a Tracker project whose calibration maps pixels to the floor
+  std::string trk_unit;        // the .trk's length unit when it names none
+  std::string vehicles;        // scenario or vehicles-only file: names, markers, heights
+  std::string mode = "color";  // color, aruco or motion
+  int count = 0;               // motion mode: objects to follow; 0: as many as vehicles
+  std::string out;             // output folder
+  bool overlay = false;        // also write overlay.mp4
+  // Throws core::InputError naming the flag for a missing or contradictory value.
+  void Check() const;
+};
+
+struct TrackOutput {
+  std::vector<std::string> names;  // vehicle names, in the vehicles file's order
+  video::TrackResult result;       // pixels and floor positions
+  // The tracks as `crashlab fit` reads them back from tracks.csv (the same
+  // numbers, to the file's decimals), so a fit of the file and of these agree.
+  estimation::TracksFile tracks;
+  std::vector<std::string> notes;  // what was adjusted on the way (a resized clip)
+};
+
+// Validates everything, tracks, maps to the floor and stages tracks.csv (and
+// overlay.mp4) in `out`. Throws core::InputError for bad input, and for a
+// truncated video after staging the tracks up to the failure.
+TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& vehicles,
+                      core::OutputDir& out, const Progress& progress);
+
+// TrackClip into options.out, committed; a truncated video's tracks are
+// committed, then its InputError is thrown.
+TrackOutput Track(const TrackOptions& options, const Progress& progress);
+
+}  // namespace crashlab::pipeline
