@@ -1,9 +1,11 @@
 // What both executables share: the command table and the error handling.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "core/error.h"
 
 namespace crashlab::cli {
@@ -63,6 +65,20 @@ CLI::App* AddSubcommand(CLI::App& app, std::string_view name) {
   return app.add_subcommand(std::string(name), info ? info->description : "");
 }
 
+CLI::Validator FiniteRange(double lo, double hi) {
+  const std::string range = "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || value < lo ||
+            value > hi) {
+          return "expected a finite number in " + range + ", got " + text;
+        }
+        return std::string();
+      },
+      "NUMBER in " + range);
+}
+
 void DescribeApp(CLI::App& app) {
   app.name("crashlab");
   app.description(
@@ -77,8 +93,11 @@ int RunApp(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : core::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "crashlab: error: %s\nRun '%s --help' for the options.\n", e.what(),
+                 argc > 1 && FindCommand(argv[1]) ? (std::string("crashlab ") + argv[1]).c_str()
+                                                  : "crashlab");
+    return core::kExitBadInput;
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "crashlab: error: %s\n", e.what());
     return core::kExitBadInput;

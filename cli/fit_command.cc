@@ -15,18 +15,18 @@ void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options) {
   estimation::ReconstructionOptions& o = options.kinematic;
   cmd->add_option("--pre-window-s", o.pre_window_s, "Fit window before the impact [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteRange(1e-3, 60.0));
   cmd->add_option("--post-window-s", o.post_window_s, "Fit window after the impact [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteRange(1e-3, 60.0));
   cmd->add_option("--exclude-s", o.exclude_s,
                   "Leave out points this close to the impact (blurred frames) [s]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteRange(0.0, 10.0));
   cmd->add_option("--noise-sigma-m", o.fit.noise_sigma_m,
                   "Position noise per axis [m]; 0 estimates it from the residuals")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteRange(0.0, 1.0));
   pipeline::SimulationFitOptions& s = options.simulation;
   CLI::Option* sim = cmd->add_flag(
       "--simulation-fit", s.enabled,
@@ -50,7 +50,7 @@ void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options) {
          "Simulation fit: the camera's exposure time, modelled as motion blur (crashlab "
          "render's default is 8.333) [ms]; 0: instants")
       ->default_str("0")
-      ->check(CLI::Range(0.0, 1000.0))
+      ->check(FiniteRange(0.0, 1000.0))
       ->needs(sim);
   cmd->add_option("--starts", s.starts,
                   "Simulation fit: Levenberg-Marquardt starts against local minima")

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -43,6 +45,9 @@ int main(int argc, char** argv) {
     if (command && command->video) return RunInVideoExecutable(argv);
   }
   crashlab::core::InstallInterruptCleanup();
+  // A file-size limit (ulimit -f) makes writes fail (EFBIG), like a full
+  // disk, instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app;
   DescribeApp(app);
   for (int i = 0; i < kCommandCount; ++i) {

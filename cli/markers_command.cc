@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "pipeline/markers.h"
 
 namespace crashlab::cli {
@@ -20,7 +21,7 @@ void AddMarkersCommand(CLI::App& app) {
   cmd->add_option("--tag-side-m", o.tag_side_m,
                   "Side of the vehicles' tags, black border included [m] (the renderer's size)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteRange(1e-3, 2.0));
   cmd->add_option("--floor-tags", o.floor_tags, "Floor tags CSV: id,x_m,y_m,side_m[,heading_deg]");
   cmd->add_option("--charuco", o.charuco, "ChArUco board COLSxROWS:SQUARE_M:MARKER_M");
   cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");

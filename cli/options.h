@@ -11,6 +11,9 @@ struct TrackOptions;
 
 namespace crashlab::cli {
 
+// A number that is finite and within [lo, hi] (CLI11's Range lets NaN through).
+CLI::Validator FiniteRange(double lo, double hi);
+
 // The options of `crashlab fit` (fit windows, noise, simulation in the loop).
 void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options);
 

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "cli/progress.h"
 #include "pipeline/render.h"
 
@@ -30,13 +31,16 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--distortion", o.distortion, "Lens distortion k1,k2,p1,p2[,k3] (OpenCV)")
       ->delimiter(',');
   cmd->add_option("--exposure-ms", a->exposure_ms, "Exposure time for motion blur [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteRange(0.0, 1000.0));
   cmd->add_option("--subframes", o.render.subframes, "Sub-frames integrated per exposure")
       ->capture_default_str();
   cmd->add_option("--noise", o.render.noise_sigma, "Sensor noise, 1 sigma [grey levels]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteRange(0.0, 255.0));
   cmd->add_option("--vignetting", o.render.vignetting, "Darkening at the image corners, 0..1")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(FiniteRange(0.0, 1.0));
   cmd->add_option("--jpeg-quality", o.render.jpeg_quality,
                   "Extra compression: JPEG round trip per frame at this quality (0: off)")
       ->capture_default_str();

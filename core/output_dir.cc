@@ -98,15 +98,29 @@ void MakeParents(const fs::path& path) {
 
 }  // namespace
 
-OutputDir::OutputDir(fs::path out, std::string flag) : out_(std::move(out)) {
-  if (out_.empty()) throw InputError("", 0, flag, "empty; expected an output folder");
-  const std::string what = NotAPlainFile(out_);
+void CheckOutputFolder(const fs::path& path, const std::string& flag) {
+  if (path.empty()) throw InputError("", 0, flag, "empty; expected an output folder");
+  const std::string what = NotAPlainFile(path);
   std::error_code ec;
-  if (fs::exists(out_, ec) && !fs::is_directory(out_, ec)) {
+  if (fs::exists(path, ec) && !fs::is_directory(path, ec)) {
     throw InputError("", 0, flag,
-                     "'" + out_.string() + "' is " + (what.empty() ? "a file" : what) +
+                     "'" + path.string() + "' is " + (what.empty() ? "a file" : what) +
                          "; expected an output folder (it is never replaced)");
   }
+}
+
+void CheckOutputFile(const fs::path& path, const std::string& flag) {
+  if (path.empty()) throw InputError("", 0, flag, "empty; expected an output file");
+  const std::string what = NotAPlainFile(path);
+  if (!what.empty()) {
+    throw InputError("", 0, flag,
+                     "'" + path.string() + "' is " + what +
+                         "; expected a regular file (it is never replaced)");
+  }
+}
+
+OutputDir::OutputDir(fs::path out, std::string flag) : out_(std::move(out)) {
+  CheckOutputFolder(out_, flag);
   staging_ = MakeStagingFolder(out_, "staging");
 }
 

@@ -48,6 +48,13 @@ class OutputDir {
   bool committed_ = false;
 };
 
+// Throws InputError naming `flag` when `path` cannot be an output folder:
+// empty, or an existing file, device or anything but a folder. No side effect.
+void CheckOutputFolder(const std::filesystem::path& path, const std::string& flag = "--out");
+// The same for an output file: empty, a folder, a device, anything that is
+// not a regular file.
+void CheckOutputFile(const std::filesystem::path& path, const std::string& flag = "--out");
+
 // One output file (calibrate --out camera.yaml): written beside `path` and
 // renamed into place. Throws InputError naming `flag` when `path` is empty, a
 // directory or anything but a regular file, and naming `path` when it cannot

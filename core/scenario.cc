@@ -40,7 +40,7 @@ constexpr NamedController kControllers[] = {
 
 MotorSpec ParseMotor(MapReader& r) {
   MotorSpec m;
-  m.supply_v = r.Number("supply_v", m.supply_v, Positive());
+  m.supply_v = r.Number("supply_v", m.supply_v, InRange(1e-3, 1000.0));
   m.resistance_ohm = r.Number("resistance_ohm", m.resistance_ohm, Positive());
   m.inductance_h = r.Number("inductance_h", m.inductance_h, Positive());
   m.back_emf_v_s_per_rad = r.Number("back_emf_v_s_per_rad", m.back_emf_v_s_per_rad, Positive());

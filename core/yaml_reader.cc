@@ -11,10 +11,19 @@ namespace crashlab::core {
 
 namespace {
 
+// At most this many nodes are walked: aliases (*a) repeat a node without
+// copying it, so a few lines can name billions of nodes.
+constexpr long kMaxYamlNodes = 1000000;
+
 // Throws for a map that holds a key twice (yaml-cpp keeps both and reads the
-// first: a silent surprise). Nesting is bounded, so the walk is too.
-void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int depth) {
+// first: a silent surprise). Nesting and size are bounded, so the walk is too.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int depth,
+                         long& nodes) {
   if (depth > 64) throw InputError(source, NodeLine(node), "", "nested deeper than 64 levels");
+  if (++nodes > kMaxYamlNodes) {
+    throw InputError(source, NodeLine(node), "",
+                     "more than a million values (aliases repeating aliases?)");
+  }
   if (node.IsMap()) {
     std::set<std::string> keys;
     for (const auto& entry : node) {
@@ -25,10 +34,10 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int 
         throw InputError(source, NodeLine(entry.first), entry.first.Scalar(),
                          "duplicate key (each key may appear once in a map)");
       }
-      RejectDuplicateKeys(entry.second, source, depth + 1);
+      RejectDuplicateKeys(entry.second, source, depth + 1, nodes);
     }
   } else if (node.IsSequence()) {
-    for (const auto& item : node) RejectDuplicateKeys(item, source, depth + 1);
+    for (const auto& item : node) RejectDuplicateKeys(item, source, depth + 1, nodes);
   }
 }
 
@@ -49,7 +58,8 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
                          " YAML documents; expected one (no second '---')");
   }
   if (documents.empty()) return YAML::Node();
-  RejectDuplicateKeys(documents[0], source, 0);
+  long nodes = 0;
+  RejectDuplicateKeys(documents[0], source, 0, nodes);
   return documents[0];
 }
 

@@ -45,7 +45,7 @@ void ParseSize(const std::string& text, int* w, int* h) {
 }  // namespace
 
 void CalibrateOptions::Check() const {
-  if (out.empty()) throw core::InputError("", 0, "--out", "empty; expected camera.yaml to write");
+  core::CheckOutputFile(out);
   if (fov_deg && (!std::isfinite(*fov_deg) || *fov_deg <= 0.0 || *fov_deg >= 180.0)) {
     throw core::InputError("", 0, "--fov-deg", "expected a field of view in (0, 180) degrees");
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/output_dir.h"
 #include "pipeline/bundled_scenarios.h"
 
 namespace crashlab::pipeline {
@@ -28,7 +29,7 @@ core::VehiclesFile DemoScenario(const std::string& path) {
 }  // namespace
 
 void DemoOptions::Check() const {
-  if (out.empty()) throw core::InputError("", 0, "--out", "empty; expected an output folder");
+  core::CheckOutputFolder(out);
   if (!std::isfinite(tilt_deg) || tilt_deg < 0.0 || tilt_deg > 80.0) {
     throw core::InputError("", 0, "--tilt-deg", "expected 0-80 degrees");
   }

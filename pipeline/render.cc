@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/output_dir.h"
 #include "core/events.h"
 #include "core/trajectory.h"
 #include "pipeline/simulate.h"
@@ -32,7 +33,7 @@ core::Scenario ScenarioWithCamera(const RenderOptions& a) {
 
 void RenderOptions::Check() const {
   if (scenario.empty()) throw core::InputError("", 0, "scenario", "give a scenario file");
-  if (out.empty()) throw core::InputError("", 0, "--out", "empty; expected an output folder");
+  core::CheckOutputFolder(out);
   if (!distortion.empty() && distortion.size() != 4 && distortion.size() != 5) {
     throw core::InputError("", 0, "--distortion", "expected k1,k2,p1,p2 or k1,k2,p1,p2,k3");
   }
@@ -49,6 +50,16 @@ RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOpt
                           const std::string& source, core::OutputDir& out,
                           const std::string& prefix, const Progress& progress) {
   options.Check();
+  for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
+    const core::VehicleSpec& v = scenario.vehicles[i];
+    if (!v.marker.color.empty() && !video::ParseMarkerColor(v.marker.color)) {
+      throw core::InputError(source, v.source_line,
+                             "vehicles[" + std::to_string(i) + "].marker.color",
+                             "unknown colour '" + v.marker.color +
+                                 "'; expected red, orange, yellow, green, cyan, blue, purple, "
+                                 "magenta or hsv(H1-H2, S1-S2, V1-V2)");
+    }
+  }
   RenderedScene scene;
   // The renderer needs every physics step; the written trajectory keeps the
   // scenario's output rate.

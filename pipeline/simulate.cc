@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/output_dir.h"
 #include "core/events.h"
 #include "core/trajectory.h"
 
@@ -10,7 +11,7 @@ namespace crashlab::pipeline {
 
 void SimulateOptions::Check() const {
   if (scenario.empty()) throw core::InputError("", 0, "scenario", "give a scenario file");
-  if (out.empty()) throw core::InputError("", 0, "--out", "empty; expected an output folder");
+  core::CheckOutputFolder(out);
 }
 
 sim::SimResult SimulateChecked(const core::Scenario& scenario, const std::string& source) {

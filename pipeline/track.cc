@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/output_dir.h"
 #include "video/camera.h"
 #include "video/trk.h"
 
@@ -111,7 +112,7 @@ void TrackOptions::Check() const {
     throw core::InputError("", 0, "--mode", "expected color, aruco or motion, got '" + mode + "'");
   }
   if (count < 0 || count > 6) throw core::InputError("", 0, "--count", "expected 1-6");
-  if (out.empty()) throw core::InputError("", 0, "--out", "empty; expected an output folder");
+  core::CheckOutputFolder(out);
 }
 
 TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& file,

@@ -409,7 +409,7 @@ Camera CameraForScene(const core::CameraSpec& spec, const std::vector<core::Vehi
 
 void RenderOptions::Check() const {
   auto fail = [](const char* field, const std::string& what) {
-    throw core::InputError("render options", 0, field, what);
+    throw core::InputError("", 0, std::string("--") + field, what);
   };
   if (!(fps > 0.0 && fps <= 1000.0)) fail("fps", "expected 0 < fps <= 1000");
   // (A part in 1e9 over: "8.333 ms" at 120 fps is the whole interval, not

@@ -1,0 +1,329 @@
+#!/usr/bin/env bash
+# Replays malformed and hostile inputs against every crashlab command and
+# prints a table: tried / clean / crash / hang / partial output / accepted-bad
+# / unclear message. Every case must end clean: bad input exits 2 with
+# "crashlab: error: ..." naming the file or flag (and nothing written: no
+# staging or temporary files left, a previous run's output untouched), an
+# interrupt exits 128+signal leaving nothing behind, and a good-but-odd input
+# exits 0 with finite numbers. Exits 1 if any case does not.
+#
+# Usage: scripts/hostile_inputs.sh [BUILD_DIR] [--quick]
+#   BUILD_DIR  where crashlab was built (default: build)
+#   --quick    leave out the slow cases (rendering whole scenes, the demo)
+# Run by the test suite (ctest -R HostileInputs) and by hand for the table.
+set -u
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+BUILD=build
+QUICK=0
+for arg in "$@"; do
+  case "$arg" in
+    --quick) QUICK=1 ;;
+    *) BUILD=$arg ;;
+  esac
+done
+BIN=$(cd "$BUILD" && pwd)/crashlab
+[ -x "$BIN" ] || { echo "hostile_inputs: no executable $BIN (build first)" >&2; exit 2; }
+TIMEOUT_S=${HOSTILE_TIMEOUT_S:-60}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/crashlab_hostile.XXXXXX")
+trap 'chmod -R u+w "$WORK" 2>/dev/null; rm -rf "$WORK"' EXIT
+
+TBONE=$ROOT/datasets/scenarios/t-bone.yaml
+PUCKS=$ROOT/datasets/vehicles/pucks.yaml
+tried=0 clean=0 crash=0 hang=0 partial=0 accepted=0 unclear=0
+failures=()
+CASE="" D=""
+
+# begin NAME: a fresh folder $D for the case (inputs in $D, outputs in $D/out).
+begin() {
+  [ -n "$CASE" ] && [ -n "${HOSTILE_VERBOSE:-}" ] && echo "$(date +%s.%N | cut -c1-14) done: $CASE" >&2
+  CASE=$1
+  tried=$((tried + 1))
+  D=$WORK/case$tried
+  mkdir -p "$D"
+}
+
+# A fingerprint of a folder's names and contents (empty if it does not exist).
+fingerprint() {
+  [ -e "$1" ] || { echo none; return; }
+  [ -d "$1" ] || { sha1sum <"$1"; return; }
+  (cd "$1" && find . -print0 | sort -z | xargs -0 -r sha1sum 2>/dev/null; find . | sort) | sha1sum
+}
+
+# Leftovers of a staged write or a temporary file anywhere under $D.
+leftovers() {
+  find "$D" \( -name '.*.staging.*' -o -name '.*.partial.*' -o -name '*.tmp.*' \
+    -o -name '*.partial*' \) -print 2>/dev/null | head -n 3
+}
+
+fail() {
+  failures+=("$CASE: $1")
+}
+
+# expect CODE WANT ARGS...: runs crashlab ARGS in $D. CODE 2: the input must
+# be refused with a message containing WANT ("" for any) and $D/out left as it
+# was; CODE 0: accepted, every output number finite.
+expect() {
+  local code=$1 want=$2
+  shift 2
+  local before
+  before=$(fingerprint "$D/out")
+  (cd "$D" && timeout -k 5 "$TIMEOUT_S" "$BIN" "$@" >"$D/.stdout" 2>"$D/.stderr" </dev/null)
+  classify "$?" "$code" "$want" "$before"
+}
+
+# classify RC CODE WANT BEFORE: counts the case in one column.
+classify() {
+  local rc=$1 code=$2 want=$3 before=$4
+  local err
+  err=$(head -c 2000 "$D/.stderr" 2>/dev/null)
+  if [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ]; then
+    hang=$((hang + 1)); fail "hang (over ${TIMEOUT_S} s)"; return
+  fi
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 2 ] && [ "$rc" -ne "$code" ] ||
+    grep -q -e 'AddressSanitizer' -e 'runtime error:' -e 'internal error' "$D/.stderr"; then
+    crash=$((crash + 1)); fail "crash (exit $rc): $(echo "$err" | tail -n 2)"; return
+  fi
+  local left
+  left=$(leftovers)
+  if [ -n "$left" ]; then
+    partial=$((partial + 1)); fail "left behind: $left"; return
+  fi
+  if [ "$code" -ne 0 ]; then
+    if [ "$rc" -eq 0 ]; then
+      accepted=$((accepted + 1)); fail "accepted (exit 0)"; return
+    fi
+    if [ "$(fingerprint "$D/out")" != "$before" ]; then
+      partial=$((partial + 1)); fail "the output folder changed"; return
+    fi
+    if [ "$rc" -ne "$code" ]; then
+      crash=$((crash + 1)); fail "exit $rc, expected $code: $err"; return
+    fi
+    if [ "$code" -eq 2 ] && ! grep -q '^crashlab: error: ' "$D/.stderr"; then
+      unclear=$((unclear + 1)); fail "no 'crashlab: error:' line: $err"; return
+    fi
+    if [ -n "$want" ] && ! grep -qF -- "$want" "$D/.stderr"; then
+      unclear=$((unclear + 1)); fail "message lacks '$want': $err"; return
+    fi
+  else
+    if [ "$rc" -ne 0 ]; then
+      crash=$((crash + 1)); fail "refused a good input (exit $rc): $err"; return
+    fi
+    if [ -d "$D/out" ] && grep -rIliwq -e 'nan' -e '-nan' -e 'inf' "$D/out" 2>/dev/null; then
+      accepted=$((accepted + 1)); fail "wrote non-finite numbers"; return
+    fi
+  fi
+  clean=$((clean + 1))
+}
+
+# interrupt SIGNAL ARGS...: starts crashlab ARGS, sends SIGNAL after a second;
+# it must exit 128+SIGNAL (or finish first) and leave no temporary file.
+interrupt() {
+  local sig=$1
+  shift
+  (cd "$D" && exec "$BIN" "$@" >"$D/.stdout" 2>"$D/.stderr" </dev/null) &
+  local pid=$!
+  sleep 1.5
+  kill -s "$sig" "$pid" 2>/dev/null
+  local rc=0
+  wait "$pid" || rc=$?
+  local want_rc=0
+  case "$sig" in INT) want_rc=130 ;; TERM) want_rc=143 ;; HUP) want_rc=129 ;; esac
+  if [ "$rc" -eq 0 ]; then rm -rf "$D/out"; fi  # finished before the signal: fine
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne "$want_rc" ]; then
+    crash=$((crash + 1)); fail "exit $rc on SIG$sig, expected $want_rc"; return
+  fi
+  local left
+  left=$(leftovers)
+  if [ -n "$left" ] || { [ "$rc" -ne 0 ] && [ -e "$D/out" ]; }; then
+    partial=$((partial + 1)); fail "left behind after SIG$sig: ${left:-$D/out}"; return
+  fi
+  clean=$((clean + 1))
+}
+
+# with FILE SED: writes $D/FILE from the bundled T-bone with a sed edit.
+tbone_with() {
+  sed -e "$2" "$TBONE" >"$D/$1"
+}
+
+# ------------------------------------------------------------------ fixtures
+FIX=$WORK/fixtures
+mkdir -p "$FIX"
+"$BIN" simulate "$TBONE" -q --out "$FIX/sim" || { echo "hostile_inputs: simulate failed" >&2; exit 1; }
+TRAJ=$FIX/sim/trajectory.csv
+cat >"$FIX/momentum.yaml" <<'EOF'
+bodies:
+  - name: car1
+    mass_kg: 1200
+    before: {speed_mps: 8.0, heading_deg: -90}
+    after: {joined: car2}
+  - name: car2
+    mass_kg: 850
+    before: {speed_mps: 17.0, heading_deg: 180}
+    after: {speed_mps: unknown, heading_deg: unknown}
+EOF
+printf 'u_px,v_px,x_m,y_m\n100,400,0,0\n500,400,1,0\n500,100,1,1\n100,100,0,1\n' >"$FIX/points.csv"
+"$BIN" render "$TBONE" -q --width 640 --height 360 --out "$FIX/r" || { echo "hostile_inputs: render failed" >&2; exit 1; }
+CAM=$FIX/r/camera.yaml
+FOOTAGE=$FIX/r/footage.mp4
+
+# ------------------------------------------------------------------ the cases
+# Every parser: scenario / vehicles YAML.
+begin "scenario: /dev/zero"; expect 2 "/dev/zero" simulate /dev/zero --out out
+begin "scenario: a directory"; mkdir -p "$D/dir"; expect 2 "is a directory" simulate dir --out out
+begin "scenario: missing"; expect 2 "no such file" simulate nope.yaml --out out
+begin "scenario: empty"; : >"$D/s.yaml"; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: binary"; head -c 4096 /dev/urandom >"$D/s.yaml"; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: 70 MB"; head -c 70000000 /dev/zero | tr '\0' '#' >"$D/s.yaml"; expect 2 "MiB" simulate s.yaml --out out
+begin "scenario: a list"; echo "[1, 2, 3]" >"$D/s.yaml"; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: duplicate key"; tbone_with s.yaml 's/^seed: 7/seed: 7\nseed: 8/'; expect 2 "duplicate key" simulate s.yaml --out out
+begin "scenario: two documents"; { cat "$TBONE"; echo "---"; cat "$TBONE"; } >"$D/s.yaml"; expect 2 "documents" simulate s.yaml --out out
+begin "scenario: UTF-8 BOM"; { printf '\xef\xbb\xbf'; cat "$TBONE"; } >"$D/s.yaml"; expect 0 "" simulate s.yaml --out out
+begin "scenario: deep nesting"; { printf 'name: '; printf '[%.0s' $(seq 200); printf ']%.0s' $(seq 200); echo; } >"$D/s.yaml"; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: billion laughs"; {
+  echo 'a: &a [x, x, x, x, x, x, x, x, x, x]'
+  prev=a
+  for l in b c d e f g h i; do echo "$l: &$l [*$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev, *$prev]"; prev=$l; done
+  echo 'duration_s: 1'
+} >"$D/s.yaml"; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: heading 1e12"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" simulate s.yaml --out out
+begin "scenario: heading 1e12 (render)"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" render s.yaml --out out
+begin "scenario: heading 1e12 (sim fit)"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" fit "$TRAJ" --vehicles s.yaml --simulation-fit --out out
+begin "scenario: mass 1e308"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: 1e308/'; expect 2 "mass_kg" simulate s.yaml --out out
+begin "scenario: mass 1e-300"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: 1e-300/'; expect 2 "mass_kg" simulate s.yaml --out out
+begin "scenario: mass nan"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: .nan/'; expect 2 "mass_kg" simulate s.yaml --out out
+begin "scenario: speed inf"; tbone_with s.yaml 's/speed_mps: cruise}/speed_mps: .inf}/'; expect 2 "speed_mps" simulate s.yaml --out out
+begin "scenario: x 1e300"; tbone_with s.yaml 's/x_m: -0.8/x_m: -1e300/'; expect 2 "x_m" simulate s.yaml --out out
+begin "scenario: light at 1e9"; tbone_with s.yaml 's/x_m: 1.5/x_m: 1e9/'; expect 2 "x_m" simulate s.yaml --out out
+begin "scenario: huge seed"; tbone_with s.yaml 's/^seed: 7/seed: 99999999999999999999999/'; expect 2 "seed" simulate s.yaml --out out
+begin "scenario: duration 1e9"; tbone_with s.yaml 's/duration_s: 4.0/duration_s: 1e9/'; expect 2 "duration_s" simulate s.yaml --out out
+begin "scenario: rate 1e-300"; tbone_with s.yaml 's/rate_hz: 1000}/rate_hz: 1000}\noutput: {rate_hz: 1e-300}/'; expect 2 "rate_hz" simulate s.yaml --out out
+begin "scenario: key of a map"; tbone_with s.yaml 's/^seed: 7/? [a, b]\n: 1/'; expect 2 "s.yaml" simulate s.yaml --out out
+begin "scenario: unknown colour (render)"; tbone_with s.yaml 's/color: red/color: chartreuse/'; expect 2 "marker.color" render s.yaml --out out
+begin "scenario: motor 1e6 V"; tbone_with s.yaml 's/    mass_kg: 0.6/    mass_kg: 0.6\n    motor: {supply_v: 1e6}/'; expect 2 "s.yaml" simulate s.yaml --out out
+begin "vehicles: not a map"; echo "- a" >"$D/v.yaml"; expect 2 "v.yaml" fit "$TRAJ" --vehicles v.yaml --out out
+begin "vehicles: a directory"; mkdir -p "$D/v.yaml"; expect 2 "is a directory" fit "$TRAJ" --vehicles v.yaml --out out
+
+# Tracks CSV.
+csv_case() {  # csv_case NAME WANT CONTENT
+  begin "tracks: $1"; printf '%b' "$3" >"$D/t.csv"; expect 2 "$2" fit t.csv --vehicles "$TBONE" --out out
+}
+csv_case "empty" "t.csv" ""
+csv_case "header only" "t.csv" "t_s,vehicle,x_m,y_m\n"
+csv_case "missing column" "x_m" "t_s,vehicle,y_m\n0,red,1\n"
+csv_case "text for a number" "t.csv:2" "t_s,vehicle,x_m,y_m\n0,red,abc,1\n"
+csv_case "nan" "t.csv:2" "t_s,vehicle,x_m,y_m\n0,red,nan,1\n"
+csv_case "1e308" "t.csv:2" "t_s,vehicle,x_m,y_m\n0,red,1e308,1\n"
+csv_case "too many fields" "t.csv:2" "t_s,vehicle,x_m,y_m\n0,red,1,1,1,1\n"
+csv_case "time backwards" "t_s" "t_s,vehicle,x_m,y_m\n1,red,0,0\n0.5,red,0,0\n"
+csv_case "binary" "t.csv" "\x00\x01\x02\xff\xfe,\n\x00"
+csv_case "one vehicle" "t.csv" "t_s,vehicle,x_m,y_m\n0,red,0,0\n0.1,red,0.1,0\n"
+begin "tracks: sigma_m 1e-200"; awk -F, 'NR==1{print $0",sigma_m"; next}{print $0",1e-200"}' "$TRAJ" >"$D/t.csv"; expect 2 "sigma_m" fit t.csv --vehicles "$TBONE" --out out
+begin "tracks: UTF-8 BOM"; { printf '\xef\xbb\xbf'; cat "$TRAJ"; } >"$D/t.csv"; expect 0 "" fit t.csv --vehicles "$TBONE" --out out
+begin "tracks: /dev/zero"; expect 2 "/dev/zero" fit /dev/zero --vehicles "$TBONE" --out out
+
+# Fit flags.
+begin "fit: --noise-sigma-m 1e-200"; expect 2 "noise" fit "$TRAJ" --vehicles "$TBONE" --noise-sigma-m 1e-200 --out out
+begin "fit: --exposure-ms nan"; expect 2 "exposure" fit "$TRAJ" --vehicles "$TBONE" --simulation-fit --exposure-ms nan --out out
+begin "fit: --pre-window-s inf"; expect 2 "window" fit "$TRAJ" --vehicles "$TBONE" --pre-window-s inf --out out
+begin "fit: --out empty"; expect 2 "--out" fit "$TRAJ" --vehicles "$TBONE" --out ""
+begin "fit: --out is a file"; echo keep >"$D/out"; expect 2 "--out" fit "$TRAJ" --vehicles "$TBONE" --out out
+begin "fit: --out under a file"; echo keep >"$D/f"; expect 2 "f" fit "$TRAJ" --vehicles "$TBONE" --out f/out
+begin "fit: --out /dev/null"; expect 2 "--out" fit "$TRAJ" --vehicles "$TBONE" --out /dev/null
+begin "fit: failing fit keeps the last good output"; mkdir -p "$D/out"; echo '{"previous": true}' >"$D/out/reconstruction.json"; printf 't_s,vehicle,x_m,y_m\n0,red,0,0\n0.1,red,0.1,0\n0,blue,5,5\n0.1,blue,5,5.1\n' | awk 'NR==1||1' >"$D/t.csv"; expect 2 "t.csv" fit t.csv --vehicles "$TBONE" --out out
+if [ "$(id -u)" -ne 0 ]; then
+  begin "fit: --out read-only"; mkdir -p "$D/ro"; chmod a-w "$D/ro"; expect 2 "ro" fit "$TRAJ" --vehicles "$TBONE" --out ro/out
+fi
+
+# Momentum problems.
+mom_case() {  # mom_case NAME WANT SED
+  begin "momentum: $1"; sed -e "$3" "$FIX/momentum.yaml" >"$D/p.yaml"; expect 2 "$2" momentum p.yaml
+}
+mom_case "mass 1e308" "mass_kg" 's/mass_kg: 1200/mass_kg: 1e308/'
+mom_case "speed 1e160" "speed_mps" 's/speed_mps: 8.0/speed_mps: 1e160/'
+mom_case "mass 0" "mass_kg" 's/mass_kg: 1200/mass_kg: 0/'
+mom_case "heading nan" "heading_deg" 's/heading_deg: -90/heading_deg: .nan/'
+mom_case "joined to itself" "joined" 's/joined: car2/joined: car1/'
+mom_case "duplicate key" "duplicate key" 's/mass_kg: 1200/mass_kg: 1200\n    mass_kg: 1300/'
+begin "momentum: binary"; head -c 3000 /dev/urandom >"$D/p.yaml"; expect 2 "p.yaml" momentum p.yaml
+begin "momentum: --out /dev/full"; expect 2 "/dev/full" momentum "$FIX/momentum.yaml" --out /dev/full
+begin "momentum: --out a directory"; mkdir -p "$D/out"; expect 2 "--out" momentum "$FIX/momentum.yaml" --out out
+
+# Calibration.
+begin "calibrate: checkerboard 99999x99999"; expect 2 "--checkerboard" calibrate --checkerboard 99999x99999:0.01 --views x.png --out cam.yaml
+begin "calibrate: checkerboard nan square"; expect 2 "--checkerboard" calibrate --checkerboard 9x6:nan --views x.png --out cam.yaml
+for fov in 0 nan -10 1e9; do
+  begin "calibrate: --fov-deg $fov"; expect 2 "--fov-deg" calibrate --points "$FIX/points.csv" --image-size 640x480 --fov-deg "$fov" --out cam.yaml
+done
+begin "calibrate: --image-size bad"; expect 2 "--image-size" calibrate --points "$FIX/points.csv" --image-size 640y480 --out cam.yaml
+begin "calibrate: --image-size huge"; expect 2 "--image-size" calibrate --points "$FIX/points.csv" --image-size 999999x999999 --out cam.yaml
+begin "calibrate: --out /dev/full"; expect 2 "/dev/full" calibrate --points "$FIX/points.csv" --image-size 640x480 --out /dev/full
+begin "calibrate: --out a directory"; mkdir -p "$D/out"; expect 2 "--out" calibrate --points "$FIX/points.csv" --image-size 640x480 --out out
+begin "calibrate: points binary"; head -c 2000 /dev/urandom >"$D/p.csv"; expect 2 "p.csv" calibrate --points p.csv --image-size 640x480 --out cam.yaml
+begin "calibrate: points nan"; printf 'u_px,v_px,x_m,y_m\nnan,1,0,0\n1,1,1,0\n2,2,1,1\n3,3,0,1\n' >"$D/p.csv"; expect 2 "p.csv" calibrate --points p.csv --image-size 640x480 --out cam.yaml
+begin "calibrate: trk billion laughs"; {
+  echo '<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol">'
+  echo '<!ENTITY lol2 "&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;">'
+  echo '<!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;">'
+  echo '<!ENTITY lol4 "&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;">'
+  echo '<!ENTITY lol5 "&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;">]>'
+  echo '<object class="org.opensourcephysics.cabrillo.tracker.TrackerPanel"><property name="x">&lol5;</property></object>'
+} >"$D/p.trk"; expect 2 "p.trk" calibrate --trk p.trk --image-size 640x480 --out cam.yaml
+begin "calibrate: trk binary"; head -c 5000 /dev/urandom >"$D/p.trk"; expect 2 "p.trk" calibrate --trk p.trk --image-size 640x480 --out cam.yaml
+begin "calibrate: trk /dev/zero"; expect 2 "/dev/zero" calibrate --trk /dev/zero --image-size 640x480 --out cam.yaml
+
+# Camera files and tracking.
+begin "track: camera translation 1e308"; printf '%%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\ndistortion: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [0, 0, 0, 0, 0]\nrvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\ntvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0, 0, 1e308]\n' >"$D/cam.yaml"; expect 2 "cam.yaml" track x.mp4 --camera cam.yaml --vehicles "$TBONE" --out out
+begin "track: camera binary"; head -c 3000 /dev/urandom >"$D/cam.yaml"; expect 2 "cam.yaml" track x.mp4 --camera cam.yaml --vehicles "$TBONE" --out out
+begin "track: video missing"; expect 2 "nope.mp4" track nope.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: video is text"; cp "$TBONE" "$D/v.mp4"; expect 2 "v.mp4" track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: video is a directory"; mkdir -p "$D/v.mp4"; expect 2 "v.mp4" track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: camera of another size"; expect 2 "image_width" track "$ROOT/../shared/datasets/real/pucks_collide/videos/PucksCollide.mp4" --camera "$CAM" --vehicles "$PUCKS" --out out
+begin "track: --out is a file"; echo keep >"$D/out"; expect 2 "--out" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: --trk-unit without --trk"; expect 2 "--trk-unit" track x.mp4 --camera c.yaml --trk-unit cm --vehicles "$TBONE" --out out
+begin "track: two vehicles of one colour"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "s.yaml" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --out out
+begin "track: aruco without ids"; expect 2 "aruco_id" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --mode aruco --out out
+begin "markers: charuco 99999x99999"; expect 2 "--charuco" markers --charuco 99999x99999:0.03:0.02 --out out
+begin "markers: nothing to print"; expect 2 "--vehicles" markers --out out
+begin "markers: tag side nan"; expect 2 "--tag-side-m" markers --vehicles "$TBONE" --tag-side-m nan --out out
+
+# The command line.
+begin "cli: unknown command"; expect 2 "" frobnicate
+begin "cli: unknown flag"; expect 2 "" simulate "$TBONE" --out out --frob
+begin "cli: no command"; expect 2 "" 
+begin "simulate: --out empty"; expect 2 "--out" simulate "$TBONE" --out ""
+begin "simulate: --out /dev/full"; expect 2 "--out" simulate "$TBONE" --out /dev/full
+begin "simulate: keeps the last good output"; mkdir -p "$D/out"; echo previous >"$D/out/trajectory.csv"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: -1/'; expect 2 "mass_kg" simulate s.yaml --out out
+begin "simulate: odd but good (heading 3600)"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 3600,/'; expect 0 "" simulate s.yaml --out out
+begin "render: --out is a file"; echo keep >"$D/out"; expect 2 "--out" render "$TBONE" --out out
+begin "render: --out under a file"; echo keep >"$D/f"; expect 2 "f" render "$TBONE" --out f/out
+begin "render: --out empty"; expect 2 "--out" render "$TBONE" --out ""
+begin "render: --fps nan"; expect 2 "fps" render "$TBONE" --fps nan --out out
+begin "render: --distortion of 3"; expect 2 "--distortion" render "$TBONE" --distortion 0.1,0.2,0.3 --out out
+begin "demo: --out is a file"; echo keep >"$D/out"; expect 2 "--out" demo --out out
+begin "demo: --tilt-deg nan"; expect 2 "--tilt-deg" demo --tilt-deg nan --out out
+begin "reconstruct: vehicles-only file for simulation fit"; expect 2 "pucks.yaml" reconstruct x.mp4 --camera c.yaml --vehicles "$PUCKS" --simulation-fit --out out
+
+if [ "$QUICK" -eq 0 ]; then
+  # A file-size limit stands in for a full disk: the footage cannot be written whole.
+  begin "render: disk full (ulimit -f)"
+  before=$(fingerprint "$D/out")
+  (cd "$D" && ulimit -f 20 && timeout -k 5 "$TIMEOUT_S" "$BIN" render "$TBONE" --out out >"$D/.stdout" 2>"$D/.stderr" </dev/null)
+  classify "$?" 2 "footage.mp4" "$before"
+  begin "render: SIGINT"; interrupt INT render "$TBONE" --out out
+  begin "render: SIGTERM"; interrupt TERM render "$TBONE" --out out
+  begin "track --overlay: SIGINT"; interrupt INT track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --overlay --out out
+  begin "reconstruct: failing fit writes no tracks"; mkdir -p "$D/out"; echo '{"previous": true}' >"$D/out/reconstruction.json"
+  expect 2 "" reconstruct "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --pre-window-s 0.01 --out out
+  begin "demo: run from another folder"; expect 0 "" demo --skip-simulation-fit --out out
+fi
+
+# ------------------------------------------------------------------ the table
+printf '\n%-7s %-6s %-6s %-5s %-15s %-13s %-16s\n' tried clean crash hang "partial output" accepted-bad "unclear message"
+printf '%-7s %-6s %-6s %-5s %-15s %-13s %-16s\n' "$tried" "$clean" "$crash" "$hang" "$partial" "$accepted" "$unclear"
+if ((${#failures[@]})); then
+  printf '\nnot clean:\n'
+  printf '  %s\n' "${failures[@]}"
+  exit 1
+fi
+exit 0
