@@ -7,10 +7,20 @@ add_library(crashlab_video
   markers.cc
   morphology.cc
   render.cc
-  tracker.cc
   tag_alignment.cc
   trk.cc
   xml_lite.cc
+  # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
+  tracker.cc
+  frame_reader.cc
+  search_windows.cc
+  marker_color.cc
+  color_detector.cc
+  aruco_detector.cc
+  motion_detector.cc
+  track_overlay.cc
+  floor_mapping.cc
+  tracks_csv.cc
 )
 add_library(crashlab::video ALIAS crashlab_video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)

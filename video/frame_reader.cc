@@ -1,0 +1,129 @@
+// Frames in: opening a video, decoding ahead on a thread of its own, each
+// frame's time from the container's timestamps, and ProbeVideo.
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <system_error>
+
+#include "core/error.h"
+#include "video/tracker.h"
+#include "video/tracker_internal.h"
+
+namespace crashlab::video {
+
+cv::VideoCapture OpenVideo(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw core::InputError(path, 0, "", "no such video file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw core::InputError(path, 0, "", "not a regular file");
+  cv::VideoCapture cap;
+  try {
+    cap.open(path, cv::CAP_FFMPEG);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(path, 0, "", "cannot decode the video: " + e.msg);
+  }
+  if (!cap.isOpened()) {
+    throw core::InputError(path, 0, "",
+                           "cannot decode: not a video, or its header is damaged or missing (a "
+                           "truncated file whose index is at the end cannot be read at all)");
+  }
+  return cap;
+}
+
+bool ReadFrame(cv::VideoCapture& cap, Decoded& out) {
+  bool ok = false;
+  try {
+    ok = cap.read(out.bgr);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || out.bgr.empty()) return false;
+  if (out.bgr.channels() == 1) cv::cvtColor(out.bgr, out.bgr, cv::COLOR_GRAY2BGR);
+  out.t_s = cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+  return true;
+}
+
+FrameReader::FrameReader(cv::VideoCapture& cap) : cap_(cap), slots_(kSlots) {
+  for (int i = 0; i < kSlots; ++i) free_.push_back(i);
+  thread_ = std::thread([this] { Run(); });
+}
+
+FrameReader::~FrameReader() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+const Decoded* FrameReader::Next() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (current_ >= 0) free_.push_back(current_);
+  current_ = -1;
+  changed_.notify_all();
+  changed_.wait(lock, [this] { return !ready_.empty() || ended_; });
+  if (ready_.empty()) {
+    if (error_) std::rethrow_exception(error_);
+    return nullptr;
+  }
+  current_ = ready_.front();
+  ready_.pop_front();
+  return &slots_[static_cast<std::size_t>(current_)];
+}
+
+void FrameReader::Run() {
+  try {
+    for (;;) {
+      int slot = -1;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return !free_.empty() || stop_; });
+        if (stop_) break;
+        slot = free_.front();
+        free_.pop_front();
+      }
+      const bool ok = ReadFrame(cap_, slots_[static_cast<std::size_t>(slot)]);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!ok) break;
+      ready_.push_back(slot);
+      changed_.notify_all();
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    error_ = std::current_exception();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  ended_ = true;
+  changed_.notify_all();
+}
+
+std::optional<double> FrameTime(const std::vector<double>& container_times, int frame_index,
+                                double decoder_t_s, double previous_t_s) {
+  // The container's presentation time; OpenCV's own value where it has one
+  // (it is 0 for the frames drained from the decoder at the end).
+  const bool decoder_time_valid = frame_index == 0 || decoder_t_s > previous_t_s;
+  double t = decoder_t_s;
+  if (static_cast<std::size_t>(frame_index) < container_times.size()) {
+    const double ct = container_times[static_cast<std::size_t>(frame_index)];
+    if (!decoder_time_valid || std::fabs(ct - decoder_t_s) < 1e-3) t = ct;
+  } else if (!decoder_time_valid) {
+    return std::nullopt;
+  }
+  return t;
+}
+
+VideoInfo ProbeVideo(const std::string& video_path) {
+  cv::VideoCapture cap = OpenVideo(video_path);
+  VideoInfo info;
+  info.width_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
+  info.height_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
+  const double frames = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  info.frames = frames > 0 ? static_cast<int>(std::lround(frames)) : -1;
+  if (info.width_px <= 0 || info.height_px <= 0) {
+    throw core::InputError(video_path, 0, "", "the video names no image size");
+  }
+  return info;
+}
+
+}  // namespace crashlab::video

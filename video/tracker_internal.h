@@ -1,0 +1,258 @@
+// The stages of TrackVideo (video/tracker.h), internal to video/: not part of
+// the public API, included by no file outside video/ (it carries OpenCV
+// types). One file per stage:
+//   frame_reader.cc     opening a video, decoding ahead on a thread, each
+//                       frame's container timestamp, ProbeVideo;
+//   search_windows.cc   each vehicle's constant-velocity prediction and the
+//                       windows of the frame it is looked for in;
+//   marker_color.cc     named marker colours, ParseMarkerColor;
+//   color_detector.cc   colour mode: each vehicle's marker region;
+//   aruco_detector.cc   ArUco mode: each vehicle's tag;
+//   motion_detector.cc  motion mode: silhouettes against the median
+//                       background, assigned to vehicles, merged ones split;
+//   track_overlay.cc    the detections drawn on the footage;
+//   tracker.cc          the tracking loop (TrackVideo) and its summary.
+// MapTracksToFloor (floor_mapping.cc) uses DiagonalsCross only; TracksCsv
+// (tracks_csv.cc) the public types only.
+//
+// Pixels are OpenCV's (integers at pixel centres); times are container
+// timestamps in seconds; a frame index is 0-based in decoding order.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "video/tracker.h"
+
+namespace crashlab::video {
+
+// ---------------------------------------------------------------- frames (frame_reader.cc)
+
+struct Decoded {
+  cv::Mat bgr;       // always 3 channels
+  double t_s = 0.0;  // OpenCV's CAP_PROP_POS_MSEC, in seconds
+};
+
+// Opens a video for decoding. Throws core::InputError naming the file when it
+// is missing, not a regular file, or cannot be decoded.
+cv::VideoCapture OpenVideo(const std::string& path);
+
+// The next frame into `out` (grey frames converted to BGR); false at the end
+// or at the first frame that fails to decode.
+bool ReadFrame(cv::VideoCapture& cap, Decoded& out);
+
+// Decodes ahead on a thread of its own, so that decoding the next frames and
+// tracking this one overlap (on two cores, tracking then costs little more
+// than decoding). A few frame buffers circulate between the two threads,
+// reused, never copied. Reads from `cap`, which must outlive the reader and is
+// not to be used by anyone else while it lives.
+class FrameReader {
+ public:
+  explicit FrameReader(cv::VideoCapture& cap);
+  ~FrameReader();
+  FrameReader(const FrameReader&) = delete;
+  FrameReader& operator=(const FrameReader&) = delete;
+
+  // The next frame in decoding order, or nullptr after the last one (or the
+  // first that fails to decode). The frame returned before is given back.
+  // Rethrows what the decoding thread threw.
+  const Decoded* Next();
+
+ private:
+  static constexpr int kSlots = 6;
+
+  void Run();
+
+  cv::VideoCapture& cap_;
+  std::vector<Decoded> slots_;
+  std::deque<int> free_, ready_;  // slot indices
+  int current_ = -1;              // held by the consumer
+  bool stop_ = false, ended_ = false;
+  std::exception_ptr error_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::thread thread_;
+};
+
+// Frame `frame_index`'s time [s]: the container's presentation timestamp
+// (`container_times`, from ContainerFrameTimes), checked against the
+// decoder's own `decoder_t_s` where that is valid (later than the previous
+// frame's `previous_t_s`; OpenCV gives 0 for the frames drained from the
+// decoder at the end). nullopt when the frame has no valid timestamp at all.
+std::optional<double> FrameTime(const std::vector<double>& container_times, int frame_index,
+                                double decoder_t_s, double previous_t_s);
+
+// ---------------------------------------------------------------- prediction (search_windows.cc)
+
+// Constant velocity in the image, in pixels per second of container time.
+struct Predictor {
+  bool seen = false;
+  cv::Point2d position;
+  cv::Point2d velocity_px_per_s{0, 0};
+  double t_s = 0.0;
+  int frame = -1;
+  int updates = 0;
+  double area_px2 = 0.0;  // running silhouette area (unmerged detections)
+
+  cv::Point2d At(double t) const { return position + velocity_px_per_s * (t - t_s); }
+
+  void Update(cv::Point2d p, double t, int f) {
+    if (seen && t > t_s) {
+      const cv::Point2d v = (p - position) / (t - t_s);
+      // Smoothed a little: centroids of merged blobs are noisier.
+      velocity_px_per_s = updates == 0 ? v : 0.3 * velocity_px_per_s + 0.7 * v;
+      ++updates;
+    }
+    seen = true;
+    position = p;
+    t_s = t;
+    frame = f;
+  }
+};
+
+// A prediction younger than this many frames is trusted: the vehicle is
+// looked for near it (gated, and only a window of the frame is processed).
+inline constexpr int kRecentFrames = 5;
+
+bool Recent(const Predictor& p, int frame_index);
+
+// Where vehicle `p` is looked for, in turn, while its prediction is recent:
+// a window just big enough for its marker (from its running area), `pad_px`
+// around it and how far it may have strayed from the prediction (its motion
+// since it was seen, at least kStrayPx); then, if it is not found there whole,
+// the square of +-search_radius_px. Otherwise, the whole frame.
+inline constexpr double kStrayPx = 16.0;
+
+std::vector<cv::Rect> SearchWindows(const Predictor& p, double t, int frame_index,
+                                    double search_radius_px, double pad_px, cv::Size size);
+
+// Whether `box` (in the frame), grown by `margin_px`, lies within `window`
+// wherever it lies within the frame: then what was found in the window is
+// what the whole frame would give.
+bool Inside(cv::Rect box, int margin_px, cv::Rect window, cv::Size frame);
+
+// ---------------------------------------------------------------- colours (marker_color.cc)
+
+// Saturation and value floors of the named colours [0-1]: low enough for the
+// washed out colours of compressed footage, high enough to exclude grey and
+// black.
+inline constexpr double kSatMin = 0.18;
+inline constexpr double kValMin = 0.15;
+
+// A colour as a message shows it: "(hue 0 deg, saturation >= 0.18, ...)" or
+// "hsv(200-250, 0.2-1, 0.15-1)".
+std::string ColorText(const ColorRange& r);
+
+// ---------------------------------------------------------------- colour mode (color_detector.cc)
+
+// What the floor looks like, from every 8th pixel of the frame (the floor
+// fills most of a view from above): its median colour, and its hue when it
+// is itself coloured (a beige linoleum, not a black air table: its median
+// pixel is saturated and bright enough to pass for a marker colour), then the
+// most common hue of its saturated pixels.
+struct FloorLook {
+  cv::Scalar median_bgr;
+  std::optional<double> hue_deg;
+};
+
+// The floor changes slowly (lighting, a shadow): looked at again every
+// kFloorLookFrames frames.
+inline constexpr int kFloorLookFrames = 15;
+
+FloorLook LookAtFloor(const cv::Mat& bgr);
+
+// Colour mode, one frame: each vehicle's marker region, in the first of its
+// search windows that holds it whole; its row (rows[k], a gap row on entry)
+// filled where found; touching markers flagged "merged" (counted in
+// summary.merged_frames).
+void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
+                 const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
+                 int frame_index, const FloorLook& floor, std::vector<TrackPoint>& rows,
+                 TrackSummary& summary);
+
+// ---------------------------------------------------------------- ArUco mode (aruco_detector.cc)
+
+// Where a quadrilateral's diagonals cross: a tag's diagonals meet at the
+// projective image of its centre (a perspective map keeps lines and
+// incidence). The corners' mean when the diagonals are parallel.
+cv::Point2d DiagonalsCross(const cv::Point2d c[4]);
+
+// ArUco mode: each vehicle's tag, followed from frame to frame (the state:
+// each vehicle's tag in the previous frame, the detector's parameters, a
+// TagAligner per tag id).
+class ArucoDetector {
+ public:
+  ArucoDetector();
+  ~ArucoDetector();
+  ArucoDetector(const ArucoDetector&) = delete;
+  ArucoDetector& operator=(const ArucoDetector&) = delete;
+
+  // One frame: each vehicle's tag, looked for in its search windows while its
+  // prediction is recent, else (or when not there) in the whole frame; its
+  // row (rows[k], a gap row on entry) filled where found, with the tag's
+  // corners. The tag's id names the vehicle, so no gate applies.
+  void Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
+              const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
+              int frame_index, std::vector<TrackPoint>& rows);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------- motion mode (motion_detector.cc)
+
+// Median of at most about `samples` frames spread over the clip (read with a
+// capture of its own): the background that unmarked moving objects stand out
+// from. Throws core::InputError naming the video when no frame decodes.
+cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_container);
+
+// Motion mode, one frame (the same size as `background`): silhouettes
+// assigned to the vehicles (rows.size() of them; rows[k] a gap row on entry,
+// filled where found); a silhouette claimed by several is split between them
+// ("merged", counted in summary.merged_frames).
+void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOptions& options,
+                  const std::vector<Predictor>& predictors, double t, int frame_index,
+                  std::vector<TrackPoint>& rows, TrackSummary& summary);
+
+// ---------------------------------------------------------------- overlay (track_overlay.cc)
+
+// The overlay video (TrackerOptions::overlay_path), written to a temporary
+// file beside it and moved into place by Commit(); removed if never
+// committed. An empty path: disabled (enabled() is false, Commit() does
+// nothing).
+class Overlay {
+ public:
+  // Throws core::InputError naming `path` when the video cannot be written.
+  Overlay(const std::string& path, double fps, cv::Size size);
+  ~Overlay();
+  Overlay(const Overlay&) = delete;
+  Overlay& operator=(const Overlay&) = delete;
+
+  bool enabled() const { return !path_.empty(); }
+  void Write(const cv::Mat& frame) { writer_.write(frame); }
+  // Throws core::InputError naming the path when the file cannot be moved
+  // into place.
+  void Commit();
+
+ private:
+  std::string path_, tmp_;
+  cv::VideoWriter writer_;
+};
+
+// One frame's rows drawn on `frame`: a found vehicle's region (or tag) and
+// name, a missing one's prediction marked "(gap)", the frame's index and time.
+void DrawTracks(cv::Mat& frame, const std::vector<TrackPoint>& rows,
+                const std::vector<VehicleToTrack>& vehicles,
+                const std::vector<Predictor>& predictors, double t_s, int frame_index);
+
+}  // namespace crashlab::video
