@@ -80,9 +80,7 @@ void RunCalibrate(const CalibrateArgs& a) {
         throw core::InputError("--checkerboard", 0, "",
                                "expected COLSxROWS:SQUARE_M (inner corners), e.g. 9x6:0.025");
       }
-      if (const std::string e = board.Check(); !e.empty()) {
-        throw core::InputError("--checkerboard", 0, "", e);
-      }
+      board.Check();
       if (a.views.empty()) throw core::InputError("--views", 0, "", "give the board's images");
       const video::CalibrationResult r = video::CalibrateIntrinsics(a.views, board);
       camera = r.camera;

@@ -139,15 +139,20 @@ std::string CalibrationSummary::BriefReport() const {
   return text;
 }
 
-std::string FloorPoseOptions::Check() const {
-  return max_rms_px > 0.0 ? std::string() : std::string("max_rms_px must be > 0");
+void FloorPoseOptions::Check() const {
+  if (!(max_rms_px > 0.0)) throw core::InputError("", 0, "max_rms_px", "expected > 0 px");
 }
 
-std::string CheckerboardOptions::Check() const {
-  if (inner_cols < 2 || inner_rows < 2) return "the board needs at least 2x2 inner corners";
-  if (!(square_m > 0.0)) return "square_m must be > 0";
-  if (max_frames < 3) return "max_frames must be >= 3";
-  return {};
+void CheckerboardOptions::Check() const {
+  auto bad = [](const char* field, const std::string& what) {
+    throw core::InputError("", 0, field, what);
+  };
+  if (inner_cols < 2)
+    bad("inner_cols", "expected >= 2 (the board needs at least 2x2 inner corners)");
+  if (inner_rows < 2)
+    bad("inner_rows", "expected >= 2 (the board needs at least 2x2 inner corners)");
+  if (!(square_m > 0.0)) bad("square_m", "expected > 0 m");
+  if (max_frames < 3) bad("max_frames", "expected >= 3");
 }
 
 std::vector<FloorCorrespondence> LoadFloorPoints(const std::string& path) {
@@ -170,8 +175,7 @@ std::vector<FloorCorrespondence> LoadFloorPoints(const std::string& path) {
 CalibrationResult CalibrateFloorPose(const Camera& camera,
                                      const std::vector<FloorCorrespondence>& points,
                                      const FloorPoseOptions& options, const std::string& source) {
-  const std::string invalid = options.Check();
-  CRASHLAB_CHECK(invalid.empty(), invalid);
+  options.Check();
   if (points.size() < 4) {
     throw core::InputError(source, 0, "",
                            "need at least 4 floor points, got " + std::to_string(points.size()));
@@ -332,8 +336,7 @@ std::vector<FloorCorrespondence> DetectFloorTags(const std::string& image_path,
 
 CalibrationResult CalibrateIntrinsics(const std::vector<std::string>& paths,
                                       const CheckerboardOptions& options) {
-  const std::string invalid = options.Check();
-  CRASHLAB_CHECK(invalid.empty(), invalid);
+  options.Check();
   const cv::Size pattern(options.inner_cols, options.inner_rows);
   std::vector<cv::Point3f> board;
   for (int r = 0; r < options.inner_rows; ++r) {

@@ -37,7 +37,8 @@ struct FloorPoseOptions {
   bool intrinsics_known = true;
   double max_rms_px = 5.0;  // above this the solve is reported as failed
 
-  std::string Check() const;
+  // Throws core::InputError (field named) for a value out of range.
+  void Check() const;
 };
 
 struct CalibrationSummary {
@@ -57,7 +58,7 @@ struct CalibrationResult {
 // The camera's pose (and optionally focal length) from at least four floor
 // points. `camera` supplies the image size and, when known, the intrinsics
 // and distortion. Throws core::InputError (naming `source`) for fewer than
-// four points, or points all on one line.
+// four points, or points all on one line, and as options.Check() does.
 CalibrationResult CalibrateFloorPose(const Camera& camera,
                                      const std::vector<FloorCorrespondence>& points,
                                      const FloorPoseOptions& options, const std::string& source);
@@ -92,13 +93,16 @@ struct CheckerboardOptions {
   int inner_rows = 6;       // inner corners per column
   double square_m = 0.025;  // side of one square
   int max_frames = 40;      // from a video: at most this many views, evenly spaced
-  std::string Check() const;
+
+  // Throws core::InputError (field named) for a value out of range.
+  void Check() const;
 };
 
 // Intrinsics and distortion (k1, k2, p1, p2, k3) from images (files, or the
 // frames of a video) showing a checkerboard. The pose of the returned camera
 // is the default (straight down, 1 m). Throws core::InputError when fewer than
-// three views show the whole board, or the images differ in size.
+// three views show the whole board, or the images differ in size, and as
+// options.Check() does.
 CalibrationResult CalibrateIntrinsics(const std::vector<std::string>& image_or_video_paths,
                                       const CheckerboardOptions& options);
 

@@ -231,5 +231,47 @@ TEST(Calibration, BadPointFilesNameLineAndColumn) {
       std::string::npos);
 }
 
+TEST(Calibration, DefaultOptionsPass) {
+  EXPECT_NO_THROW(FloorPoseOptions{}.Check());
+  EXPECT_NO_THROW(CheckerboardOptions{}.Check());
+}
+
+// Each bad value throws an InputError naming its field.
+TEST(Calibration, BadOptionsNameTheField) {
+  auto field_of = [](const auto& options) -> std::string {
+    try {
+      options.Check();
+    } catch (const core::InputError& e) {
+      return e.field();
+    }
+    return "(nothing thrown)";
+  };
+  FloorPoseOptions pose;
+  pose.max_rms_px = 0.0;
+  EXPECT_EQ(field_of(pose), "max_rms_px");
+  pose.max_rms_px = std::nan("");
+  EXPECT_EQ(field_of(pose), "max_rms_px");
+  CheckerboardOptions board;
+  board.inner_cols = 1;
+  EXPECT_EQ(field_of(board), "inner_cols");
+  board = {};
+  board.inner_rows = 1;
+  EXPECT_EQ(field_of(board), "inner_rows");
+  board = {};
+  board.square_m = 0.0;
+  EXPECT_EQ(field_of(board), "square_m");
+  board = {};
+  board.max_frames = 2;
+  EXPECT_EQ(field_of(board), "max_frames");
+  // Bad options are bad input, checked before any work.
+  FloorPoseOptions bad_pose;
+  bad_pose.max_rms_px = -1.0;
+  EXPECT_THROW(CalibrateFloorPose(PhoneCamera(), GridPoints(PhoneCamera(), 0.0), bad_pose, "p.csv"),
+               core::InputError);
+  CheckerboardOptions bad_board;
+  bad_board.square_m = -0.025;
+  EXPECT_THROW(CalibrateIntrinsics({}, bad_board), core::InputError);
+}
+
 }  // namespace
 }  // namespace crashlab::video
