@@ -25,6 +25,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d a
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# pugixml reads Tracker (.trk) projects (video/trk.cc).
+find_package(pugixml REQUIRED)
 # libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
 # presentation timestamps (video/container_time.h).
 pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)

@@ -9,7 +9,6 @@ add_library(crashlab_video
   render.cc
   tag_alignment.cc
   trk.cc
-  xml_lite.cc
   # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
   tracker.cc
   frame_reader.cc
@@ -27,4 +26,5 @@ target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video
   PUBLIC crashlab::core
   PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
+          pugixml::pugixml
           crashlab_build_flags)

@@ -17,6 +17,7 @@
 // --trk-unit). crashlab never guesses it: LoadTrk throws without one.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -111,10 +112,17 @@ std::optional<double> MetresPerLengthUnit(const std::string& unit);
 // Kilograms per unit for a mass unit name, or nullopt if unknown.
 std::optional<double> KilogramsPerMassUnit(const std::string& unit);
 
+// The largest .trk read: a project is text, a few numbers per marked frame;
+// anything larger is refused before it is parsed (the file comes from
+// someone else's machine).
+inline constexpr std::size_t kMaxTrkBytes = std::size_t{64} << 20;  // 64 MiB
+
 // Reads a .trk file. Throws core::InputError naming the file, line and field
-// for unreadable or malformed XML, a file that is not a Tracker project, a
-// missing or non-numeric required value (the coordinate system, delta_t), a
-// non-positive scale, or a missing / conflicting length unit.
+// for unreadable or malformed XML (including binary data, and a document type
+// declaration's entities: they are never expanded, and a reference to one is
+// malformed), a file larger than kMaxTrkBytes, a file that is not a Tracker
+// project, a missing or non-numeric required value (the coordinate system,
+// delta_t), a non-positive scale, or a missing / conflicting length unit.
 TrkProject LoadTrk(const std::string& path, const TrkOptions& options = {});
 // The same from text; `source_name` is used in error messages.
 TrkProject ParseTrk(const std::string& xml_text, const std::string& source_name,

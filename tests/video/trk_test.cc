@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <random>
 
 #include "core/error.h"
 #include "tests/video/video_test_util.h"
@@ -141,6 +145,145 @@ TEST(TrkTest, MalformedXmlIsAnInputError) {
   EXPECT_THROW(ParseTrk("<object class=\"Other\"/>", "x.trk", o), core::InputError);
   EXPECT_THROW(ParseTrk("<a><b></a></b>", "x.trk", o), core::InputError);
   EXPECT_THROW(LoadTrk("/nonexistent/file.trk", o), core::InputError);
+}
+
+// Tracker projects come from other people's machines: hostile or broken files
+// are an InputError naming the file, never a crash, a hang or a huge
+// allocation.
+std::filesystem::path TempFile(const std::string& name, const std::string& bytes) {
+  const auto path = std::filesystem::path(::testing::TempDir()) / name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+TEST(TrkHostileTest, FileOverTheSizeCapIsRefusedUnread) {
+  const auto path = std::filesystem::path(::testing::TempDir()) / "huge.trk";
+  std::ofstream(path, std::ios::binary) << MiniTrk();
+  std::filesystem::resize_file(path, kMaxTrkBytes + 1);  // sparse: no 64 MiB written
+  try {
+    LoadTrk(path.string(), TrkOptions{"m", ""});
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_NE(e.message().find("too large"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_NE(ErrorOf([] {
+              ParseTrk(std::string(kMaxTrkBytes + 1, ' '), "big.trk", {"m", ""});
+            }).find("too large"),
+            std::string::npos);
+  // At the cap is not too large (white space padding a real project).
+  std::string padded = MiniTrk();
+  padded.resize(kMaxTrkBytes, ' ');
+  EXPECT_EQ(ParseTrk(padded, "padded.trk", {"m", ""}).tracks.size(), 1u);
+}
+
+TEST(TrkHostileTest, BillionLaughsIsRejectedUnexpanded) {
+  std::string dtd = "<!DOCTYPE object [\n  <!ENTITY lol \"lol\">\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string prev = i == 1 ? "lol" : "lol" + std::to_string(i - 1);
+    dtd += "  <!ENTITY lol" + std::to_string(i) + " \"";
+    for (int k = 0; k < 10; ++k) dtd += "&" + prev + ";";
+    dtd += "\">\n";
+  }
+  dtd += "]>\n";
+  std::string text = MiniTrk();
+  text.insert(text.find("<object"), dtd);  // after the XML declaration
+  // Declared but unused: the DTD is skipped, the project reads as before.
+  EXPECT_EQ(ParseTrk(text, "laughs.trk", {"m", ""}).tracks.at(0).name, "a & b");
+  // Used: never expanded (10^9 "lol"s), rejected where it is used.
+  const std::size_t name_at = text.find("a &amp; b");
+  ASSERT_NE(name_at, std::string::npos);
+  text.replace(name_at, 9, "&lol9;");
+  try {
+    ParseTrk(text, "laughs.trk", {"m", ""});
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), "laughs.trk");
+    EXPECT_EQ(e.line(), 1 + std::count(text.begin(), text.begin() + name_at, '\n'));
+    EXPECT_NE(e.message().find("unknown entity &lol9;"), std::string::npos) << e.what();
+  }
+  // An external entity (a file on the reader's machine) is never read either.
+  std::string external = MiniTrk();
+  external.insert(external.find("<object"),
+                  "<!DOCTYPE object [<!ENTITY x SYSTEM \"file:///etc/passwd\">]>\n");
+  external.replace(external.find("a &amp; b"), 9, "&x;");
+  EXPECT_NE(ErrorOf([&] {
+              ParseTrk(external, "xxe.trk", {"m", ""});
+            }).find("unknown entity &x;"),
+            std::string::npos);
+}
+
+TEST(TrkHostileTest, BinaryGarbageIsMalformed) {
+  std::mt19937 rng(20240611);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::string bytes(1 + rng() % 4096, '\0');
+    for (char& c : bytes) c = static_cast<char>(rng() & 0xFF);
+    if (trial % 2 == 1) bytes.insert(0, MiniTrk().substr(0, rng() % MiniTrk().size()));
+    const auto path = TempFile("garbage.trk", bytes);
+    try {
+      LoadTrk(path.string(), TrkOptions{"m", ""});
+      ADD_FAILURE() << "garbage parsed, trial " << trial;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.file(), path.string());
+    }
+  }
+  // A NUL byte anywhere, even after a whole project, is binary data.
+  const std::string with_nul = MiniTrk() + std::string(1, '\0');
+  EXPECT_NE(ErrorOf([&] {
+              ParseTrk(with_nul, "nul.trk", {"m", ""});
+            }).find("NUL"),
+            std::string::npos);
+}
+
+TEST(TrkHostileTest, EmptyFileIsMalformed) {
+  const auto path = TempFile("empty.trk", "");
+  try {
+    LoadTrk(path.string(), TrkOptions{"m", ""});
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_NE(e.message().find("malformed XML: expected the root element"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(ParseTrk("  \n", "blank.trk", {"m", ""}), core::InputError);
+  EXPECT_THROW(ParseTrk("<?xml version=\"1.0\"?>\n", "prolog.trk", {"m", ""}), core::InputError);
+}
+
+// What the XML reader refuses, each with the line it is on.
+TEST(TrkHostileTest, StrictXmlNamesTheLine) {
+  auto line_of = [](const std::string& text) {
+    try {
+      ParseTrk(text, "x.trk", {"m", ""});
+    } catch (const core::InputError& e) {
+      return e.line();
+    }
+    return -1;
+  };
+  const std::string mini = MiniTrk();
+  const int last = static_cast<int>(std::count(mini.begin(), mini.end(), '\n'));
+  EXPECT_EQ(line_of(mini + "junk"), last + 1);       // after the root
+  EXPECT_EQ(line_of(mini + "<object/>"), last + 1);  // a second root
+  EXPECT_EQ(line_of("junk\n" + mini), 1);            // before the root
+  EXPECT_EQ(line_of("<a b=\"1\" b=\"2\"/>"), 1);     // duplicate attribute
+  EXPECT_EQ(line_of("\n<a b=\"x<y\"/>"), 2);         // '<' in a value
+  EXPECT_EQ(line_of("<a>\n\n&bogus;</a>"), 3);       // unknown entity
+  EXPECT_EQ(line_of("<a>&#x110000;</a>"), 1);        // out of range
+  EXPECT_EQ(line_of("<a>\n&#xZZ;</a>"), 2);          // bad reference
+  EXPECT_EQ(line_of(std::string(300, '<')), 1);      // not XML
+  std::string deep;
+  for (int i = 0; i < 300; ++i) deep += "<a>\n";
+  for (int i = 0; i < 300; ++i) deep += "</a>";
+  EXPECT_EQ(line_of(deep), 257);  // elements nested too deeply
 }
 
 TEST(TrkRealTest, PucksProjectSettings) {
