@@ -2,13 +2,14 @@
 // the image.
 //
 // The detector's corners (OpenCV's corner refinement) look at a few pixels
-// about each corner and lock onto the pixel grid: errors of 0.1-0.4 px that
-// wander as a moving tag crosses pixels. Aligning the pattern (its cells and
-// half a cell of white quiet zone) uses every edge of it. The method is
-// inverse-compositional Gauss-Newton over a homography (Baker and Matthews,
-// "Lucas-Kanade 20 years on"), with the image's gain and offset solved in
-// closed form at each step, so lighting and print contrast do not matter; the
-// template's gradients and Gauss-Newton matrix are computed once per tag id.
+// about each corner and lock onto the pixel grid: their errors wander as a
+// moving tag crosses pixels (docs/tracking.md). Aligning the pattern (its
+// cells and half a cell of white quiet zone) uses every edge of it. The
+// method is inverse-compositional Gauss-Newton over a homography (Baker and
+// Matthews, "Lucas-Kanade 20 years on"), with the image's gain and offset
+// solved in closed form at each step, so lighting and print contrast do not
+// matter; the template's gradients and Gauss-Newton matrix are computed once
+// per tag id.
 #pragma once
 
 #include <array>
@@ -33,8 +34,7 @@ class TagAligner {
   // corners, OpenCV's order, in `gray`'s pixels). Empty if the pattern leaves
   // the image, the contrast vanishes or inverts, or Gauss-Newton does not
   // settle within max_iterations (on motion-blurred footage the perspective
-  // terms converge slowly: a quarter of the alignments take 15 or more; with
-  // 10 the result depended on the start by up to 0.15 px).
+  // terms converge slowly; the default's reason: docs/tracking.md).
   std::optional<TagAlignment> Align(const cv::Mat& gray, const std::array<cv::Point2d, 4>& start,
                                     int max_iterations = 20) const;
 

@@ -133,8 +133,8 @@ struct TrackerOptions {
   // Colour and ArUco modes: a vehicle whose prediction is recent (seen in the
   // last 5 frames) is looked for within this distance of it only, and only
   // that window of the frame is processed; 0: always the whole frame. Keep it
-  // above gate_px plus a marker's diameter and twice marker_grow_px (a tag
-  // of 45 px, a cap of 40 px in rendered 1280x720 footage) [px].
+  // above gate_px plus a marker's diameter in the image and twice
+  // marker_grow_px (the default's margin: docs/tracking.md) [px].
   double search_radius_px = 140.0;
   // Motion mode: at most this many frames sampled for the median background.
   int background_samples = 64;
