@@ -26,9 +26,7 @@ video::CheckerboardOptions ParseCheckerboard(const std::string& text) {
     throw core::InputError("", 0, "--checkerboard",
                            "expected 2-100 inner corners a side and a square of (0, 1] m");
   }
-  if (const std::string e = board.Check(); !e.empty()) {
-    throw core::InputError("", 0, "--checkerboard", e);
-  }
+  board.Check();
   return board;
 }
 
