@@ -475,9 +475,9 @@ struct VehiclesFileText {
   bool whole = false;
 };
 
-VehiclesFileText ReadVehiclesFile(const std::string& path) {
+VehiclesFileText ParseVehiclesText(std::string text, const std::string& path) {
   VehiclesFileText f;
-  f.text = ReadText(path, "vehicles file");
+  f.text = std::move(text);
   f.root = ParseYaml(f.text, path);
   f.whole = f.root.IsMap() && f.root["duration_s"];
   return f;
@@ -486,7 +486,11 @@ VehiclesFileText ReadVehiclesFile(const std::string& path) {
 }  // namespace
 
 VehiclesFile LoadVehiclesFile(const std::string& path) {
-  const VehiclesFileText f = ReadVehiclesFile(path);
+  return ParseVehiclesFile(ReadText(path, "vehicles file"), path);
+}
+
+VehiclesFile ParseVehiclesFile(const std::string& text, const std::string& path) {
+  const VehiclesFileText f = ParseVehiclesText(text, path);
   VehiclesFile file;
   file.path = path;
   if (f.whole) {

@@ -201,6 +201,8 @@ struct VehiclesFile {
 
 // Reads and parses a vehicles file once. Throws InputError like LoadScenario.
 VehiclesFile LoadVehiclesFile(const std::string& path);
+// The same from the file's text; `source` names it in messages.
+VehiclesFile ParseVehiclesFile(const std::string& text, const std::string& source);
 
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
 // equal Scenario.

@@ -273,7 +273,8 @@ begin "calibrate: trk binary"; head -c 5000 /dev/urandom >"$D/p.trk"; expect 2 "
 begin "calibrate: trk /dev/zero"; expect 2 "/dev/zero" calibrate --trk /dev/zero --image-size 640x480 --out cam.yaml
 
 # Camera files and tracking.
-begin "track: camera translation 1e308"; printf '%%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\ndistortion: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [0, 0, 0, 0, 0]\nrvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [3.14159, 0, 0]\ntvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [0, 0, 1e308]\n' >"$D/cam.yaml"; expect 2 "cam.yaml" track x.mp4 --camera cam.yaml --vehicles "$TBONE" --out out
+begin "track: camera translation 1e308"; awk '/camera_from_world_translation_m/{t=1} t&&/data:/{print "   data: [ 0., 0., 1e308 ]"; skip=1; next} skip&&/^ +[-0-9]/{next} {skip=0; print}' "$CAM" >"$D/cam.yaml"; expect 2 "cam.yaml" track "$FOOTAGE" --camera cam.yaml --vehicles "$TBONE" --out out
+begin "track: camera focal nan"; sed 's/data: \[ [0-9.e+-]*, 0\., /data: [ .nan, 0., /' "$CAM" >"$D/cam.yaml"; expect 2 "cam.yaml" track "$FOOTAGE" --camera cam.yaml --vehicles "$TBONE" --out out
 begin "track: camera binary"; head -c 3000 /dev/urandom >"$D/cam.yaml"; expect 2 "cam.yaml" track x.mp4 --camera cam.yaml --vehicles "$TBONE" --out out
 begin "track: video missing"; expect 2 "nope.mp4" track nope.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
 begin "track: video is text"; cp "$TBONE" "$D/v.mp4"; expect 2 "v.mp4" track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace crashlab::video {
 namespace {
@@ -37,9 +38,9 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return fields;
 }
 
-Csv ReadCsv(const std::string& path, const std::vector<std::string>& required) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, 0, "", "cannot open");
+Csv ParseCsv(const std::string& text, const std::string& path,
+             const std::vector<std::string>& required) {
+  std::istringstream in(text);
   Csv csv;
   std::string line;
   int number = 0;
@@ -156,7 +157,12 @@ void CheckerboardOptions::Check() const {
 }
 
 std::vector<FloorCorrespondence> LoadFloorPoints(const std::string& path) {
-  const Csv csv = ReadCsv(path, {"u_px", "v_px", "x_m", "y_m"});
+  return ParseFloorPoints(core::ReadInputFile(path, "floor points file"), path);
+}
+
+std::vector<FloorCorrespondence> ParseFloorPoints(const std::string& text,
+                                                  const std::string& path) {
+  const Csv csv = ParseCsv(text, path, {"u_px", "v_px", "x_m", "y_m"});
   std::vector<FloorCorrespondence> points;
   for (const auto& row : csv.rows) {
     FloorCorrespondence p;
@@ -269,7 +275,11 @@ void ImageSize(const std::string& path, int* width_px, int* height_px) {
 }
 
 std::vector<FloorTag> LoadFloorTags(const std::string& path) {
-  const Csv csv = ReadCsv(path, {"id", "x_m", "y_m", "side_m"});
+  return ParseFloorTags(core::ReadInputFile(path, "floor tags file"), path);
+}
+
+std::vector<FloorTag> ParseFloorTags(const std::string& text, const std::string& path) {
+  const Csv csv = ParseCsv(text, path, {"id", "x_m", "y_m", "side_m"});
   std::vector<FloorTag> tags;
   for (const auto& row : csv.rows) {
     FloorTag t;

@@ -28,6 +28,9 @@ struct FloorCorrespondence {
 // the file, line and column for a missing column, a bad number, fewer than 4
 // rows.
 std::vector<FloorCorrespondence> LoadFloorPoints(const std::string& path);
+// The same from the file's text; `source` names it in messages.
+std::vector<FloorCorrespondence> ParseFloorPoints(const std::string& text,
+                                                  const std::string& source);
 
 struct FloorPoseOptions {
   // Also estimate the focal length (one value, square pixels, principal point
@@ -79,6 +82,8 @@ void ImageSize(const std::string& image_or_video_path, int* width_px, int* heigh
 
 // Reads a floor-tags file: CSV with header id,x_m,y_m,side_m[,heading_deg].
 std::vector<FloorTag> LoadFloorTags(const std::string& path);
+// The same from the file's text; `source` names it in messages.
+std::vector<FloorTag> ParseFloorTags(const std::string& text, const std::string& source);
 
 // Finds the floor tags in `image_path` (an image, or the first frame of a
 // video) and returns their corners as floor correspondences (4 per tag found).

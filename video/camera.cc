@@ -9,6 +9,7 @@
 
 #include "core/output_dir.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "video/trk.h"
 
 namespace crashlab::video {
@@ -43,11 +44,13 @@ bool ValidDistortionSize(std::size_t n) {
 }
 
 void CheckAs(const Camera& c, const std::string& source) {
-  if (c.width_px <= 0) Bad(source, "image_width", "expected > 0");
-  if (c.height_px <= 0) Bad(source, "image_height", "expected > 0");
+  if (c.width_px <= 0 || c.width_px > 16384) Bad(source, "image_width", "expected 1-16384");
+  if (c.height_px <= 0 || c.height_px > 16384) Bad(source, "image_height", "expected 1-16384");
   const double k[] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px};
   for (double v : k) {
-    if (!std::isfinite(v)) Bad(source, "camera_matrix", "expected finite numbers");
+    if (!std::isfinite(v) || std::fabs(v) > 1e6) {
+      Bad(source, "camera_matrix", "expected finite numbers of magnitude at most 1e6 px");
+    }
   }
   if (!(c.fx_px > 0.0) || !(c.fy_px > 0.0)) Bad(source, "camera_matrix", "expected fx, fy > 0");
   if (!ValidDistortionSize(c.distortion.size())) {
@@ -55,7 +58,8 @@ void CheckAs(const Camera& c, const std::string& source) {
         "expected 0, 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(c.distortion.size()));
   }
   for (double v : c.distortion) {
-    if (!std::isfinite(v)) Bad(source, "distortion_coefficients", "expected finite numbers");
+    if (!std::isfinite(v) || std::fabs(v) > 1e6)
+      Bad(source, "distortion_coefficients", "expected finite numbers of magnitude at most 1e6");
   }
   const cv::Matx33d r = Rotation(c);
   const cv::Matx33d should_be_identity = r * r.t();
@@ -70,8 +74,9 @@ void CheckAs(const Camera& c, const std::string& source) {
     Bad(source, "camera_from_world_rotation", "expected determinant +1");
   const cv::Vec3d t = Translation(c);
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(t[i]))
-      Bad(source, "camera_from_world_translation_m", "expected finite numbers");
+    if (!std::isfinite(t[i]) || std::fabs(t[i]) > 1000.0)
+      Bad(source, "camera_from_world_translation_m",
+          "expected finite numbers of magnitude at most 1000 m");
   }
   if (!(c.CentreInWorld()[2] > 0.0)) {
     Bad(source, "camera_from_world_translation_m", "expected the camera above the floor (z > 0)");
@@ -200,11 +205,7 @@ void SaveCamera(const std::filesystem::path& path, const Camera& camera) {
 }
 
 Camera LoadCamera(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path.string(), 0, "", "cannot open the camera file for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return ParseCamera(s.str(), path.string());
+  return ParseCamera(core::ReadInputFile(path.string(), "camera file"), path.string());
 }
 
 Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {

@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace crashlab::video {
 namespace {
@@ -362,25 +363,6 @@ class Reader {
   std::string source_;
 };
 
-// The file's bytes, at most kMaxTrkBytes of them.
-std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path, 0, "", "cannot open the Tracker project for reading");
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxTrkBytes) TooLarge(path, size);
-  // Read up to one byte past the cap (a file that grows, or is no regular
-  // file, is caught here).
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxTrkBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  }
-  if (in.bad()) throw core::InputError(path, 0, "", "cannot read the Tracker project");
-  if (text.size() > kMaxTrkBytes) TooLarge(path, text.size());
-  return text;
-}
-
 // The unit a caller passes agrees with the file's, or fills it in.
 std::string ResolveUnit(const Reader& r, const std::string& from_file, int file_line,
                         const std::string& from_options, const std::string& field,
@@ -469,7 +451,7 @@ const TrkTrack* TrkProject::FindTrack(const std::string& name) const {
 }
 
 TrkProject LoadTrk(const std::string& path, const TrkOptions& options) {
-  return ParseTrk(ReadWholeFile(path), path, options);
+  return ParseTrk(core::ReadInputFile(path, "Tracker project", kMaxTrkBytes), path, options);
 }
 
 namespace {
