@@ -66,7 +66,8 @@ CLI::App* AddSubcommand(CLI::App& app, std::string_view name) {
 }
 
 CLI::Validator FiniteRange(double lo, double hi) {
-  const std::string range = "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  const std::string range =
+      "[" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
   return CLI::Validator(
       [lo, hi, range](std::string& text) {
         double value = 0.0;

@@ -6,12 +6,11 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <csignal>
 
 #include "cli/commands.h"
 #include "core/error.h"

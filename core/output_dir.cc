@@ -113,9 +113,9 @@ void CheckOutputFile(const fs::path& path, const std::string& flag) {
   if (path.empty()) throw InputError("", 0, flag, "empty; expected an output file");
   const std::string what = NotAPlainFile(path);
   if (!what.empty()) {
-    throw InputError("", 0, flag,
-                     "'" + path.string() + "' is " + what +
-                         "; expected a regular file (it is never replaced)");
+    throw InputError(
+        "", 0, flag,
+        "'" + path.string() + "' is " + what + "; expected a regular file (it is never replaced)");
   }
 }
 

@@ -1,8 +1,10 @@
 #include "core/yaml_reader.h"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "core/error.h"
@@ -41,9 +43,83 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int 
   }
 }
 
+// yaml-cpp 0.7 (Debian 12's) never returns on a ',' outside any [list] or
+// {map} where a node may start at the document's top: " ,", "[a] ,",
+// "\"a\"\n,", "a: 1\n...\n,", "&x ,". Such text is not YAML a crashlab file
+// holds, so it is refused before the parser sees it: a ',' in block context
+// at the start of a line or right after a closed [list], {map} or quoted
+// scalar; a top level that starts with an anchor or tag; a document-end
+// marker. Quoted scalars, comments and flow collections are followed so that
+// a ',' inside them is left alone.
+void RejectParserHangs(const std::string& text, const std::string& source) {
+  int line = 1;
+  int flow_depth = 0;
+  char quote = 0;
+  bool line_blank = true;     // only whitespace so far on this line (outside quotes)
+  char last = '\n';           // the last character outside whitespace on this line
+  bool seen_content = false;  // a node of the top level has begun
+  auto fail = [&](const std::string& what) {
+    throw InputError(source, line, "", "not valid YAML for crashlab: " + what);
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_blank = true;
+      last = '\n';
+      continue;
+    }
+    if (quote != 0) {
+      if (quote == '"' && c == '\\') {
+        ++i;
+      } else if (c == quote) {
+        if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+          ++i;
+        } else {
+          quote = 0;
+          last = c;
+        }
+      }
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    const bool token_start = line_blank || last == ' ' ||
+                             std::string_view("[{,:-?").find(last) != std::string_view::npos;
+    if (c == '#' && (line_blank || (i > 0 && (text[i - 1] == ' ' || text[i - 1] == '\t')))) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (line_blank && flow_depth == 0 && text.compare(i, 3, "...") == 0 &&
+        (i + 3 == text.size() || std::isspace(static_cast<unsigned char>(text[i + 3])))) {
+      fail("a document-end marker '...' (one document per file)");
+    }
+    if ((c == '"' || c == '\'') &&
+        (line_blank || i == 0 || text[i - 1] == ' ' ||
+         std::string_view("[{,:-?").find(text[i - 1]) != std::string_view::npos)) {
+      quote = c;
+      line_blank = false;
+      seen_content = true;
+      continue;
+    }
+    if (!seen_content && flow_depth == 0 && (c == '&' || c == '!') && token_start) {
+      fail("an anchor or tag on the top level (expected a map of fields)");
+    }
+    if (c == '[' || c == '{') ++flow_depth;
+    if ((c == ']' || c == '}') && flow_depth > 0) --flow_depth;
+    if (c == ',' && flow_depth == 0 &&
+        (line_blank || last == ']' || last == '}' || last == '"' || last == '\'')) {
+      fail("a ',' outside any [list] or {map}");
+    }
+    if (c != '-') seen_content = true;
+    line_blank = false;
+    last = c;
+  }
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  RejectParserHangs(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

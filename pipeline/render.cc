@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/output_dir.h"
 #include "core/events.h"
+#include "core/output_dir.h"
 #include "core/trajectory.h"
 #include "pipeline/simulate.h"
 #include "video/tracker.h"

@@ -15,7 +15,7 @@ target_link_libraries(crashlab_test_main PUBLIC GTest::gtest PRIVATE crashlab_bu
 target_compile_features(crashlab_test_main PUBLIC cxx_std_20)
 
 crashlab_add_test(core_tests
-  SOURCES core/scenario_test.cc core/random_test.cc
+  SOURCES core/scenario_test.cc core/random_test.cc core/output_dir_test.cc
   LIBS crashlab::core)
 
 crashlab_add_test(sim_tests
@@ -23,9 +23,15 @@ crashlab_add_test(sim_tests
   LIBS crashlab::sim)
 
 crashlab_add_test(e2e_tests
-  SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc
+  SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc e2e/robustness_cli_test.cc
   LIBS crashlab::core)
 add_dependencies(e2e_tests crashlab)
+
+# Every malformed and hostile input of scripts/hostile_inputs.sh (the quick
+# set: the slow renders are in .ci/run's full pass).
+add_test(NAME HostileInputs
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh ${PROJECT_BINARY_DIR} --quick)
+set_tests_properties(HostileInputs PROPERTIES TIMEOUT 900)
 
 # video: Tracker projects, camera model, tracking (real footage from ../shared when present).
 crashlab_add_test(video_tests

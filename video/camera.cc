@@ -7,9 +7,9 @@
 #include <opencv2/core/persistence.hpp>
 #include <sstream>
 
-#include "core/output_dir.h"
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/output_dir.h"
 #include "video/trk.h"
 
 namespace crashlab::video {
@@ -208,7 +208,9 @@ Camera LoadCamera(const std::filesystem::path& path) {
   return ParseCamera(core::ReadInputFile(path.string(), "camera file"), path.string());
 }
 
-Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
+namespace {
+
+Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& source_name) {
   cv::FileStorage fs;
   try {
     if (yaml_text.find_first_not_of(" \t\r\n") == std::string::npos) {
@@ -276,6 +278,18 @@ Camera ParseCamera(const std::string& yaml_text, const std::string& source_name)
   for (int i = 0; i < 3; ++i) c.translation_camera_from_world_m[i] = t.at<double>(i);
   CheckAs(c, source_name);
   return c;
+}
+
+}  // namespace
+
+Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
+  // OpenCV's FileStorage throws from any read of a malformed file, not only
+  // from open().
+  try {
+    return ParseCameraFileStorage(yaml_text, source_name);
+  } catch (const cv::Exception& e) {
+    Bad(source_name, "", "not an OpenCV FileStorage YAML camera (" + e.msg + ")");
+  }
 }
 
 }  // namespace crashlab::video
