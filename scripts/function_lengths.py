@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Longest function per C++ file: lines from a function body's opening brace to
-its closing brace (both included). Usage: function_lengths.py FILE... [--max N]
+its closing brace (both included). Usage:
+function_lengths.py FILE... [--max N] [--max-file M]
 Prints one line per file: lines, longest function, its length; exits 1 when a
-function is longer than --max (default 150)."""
+function is longer than --max (default 150) or a file longer than --max-file."""
 import re
 import sys
 
@@ -77,20 +78,30 @@ def functions(text):
 
 def main(argv):
     limit = 150
+    file_limit = None
     if "--max" in argv:
         i = argv.index("--max"); limit = int(argv[i + 1]); del argv[i:i + 2]
+    if "--max-file" in argv:
+        i = argv.index("--max-file"); file_limit = int(argv[i + 1]); del argv[i:i + 2]
     worst = 0
+    too_long = []
     for path in argv:
         text = open(path, encoding="utf-8").read()
         fs = functions(text)
         lines = text.count("\n")
+        if file_limit is not None and lines > file_limit:
+            too_long.append(f"{path}: {lines} lines, more than {file_limit}")
         if fs:
             n, name, start = max(fs)
             worst = max(worst, n)
             print(f"{path}: {lines} lines; longest function {name} (line {start}): {n} lines")
         else:
             print(f"{path}: {lines} lines; no function bodies")
-    return 1 if worst > limit else 0
+    for t in too_long:
+        print(t)
+    if worst > limit:
+        print(f"a function has {worst} lines, more than {limit}")
+    return 1 if worst > limit or too_long else 0
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config ccache git
+  clang libclang-rt-dev python3   # fuzz/ (libFuzzer), scripts/function_lengths.py
   libbullet-dev libbullet-extras-dev   # Bullet, with its double-precision (-float64) build
   libceres-dev libeigen3-dev
   libopencv-dev libopencv-contrib-dev ffmpeg
@@ -26,5 +27,7 @@ if ((${#missing[@]})); then
   $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# ccache keys on paths relative to the checkout, so clones elsewhere share it.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 cmake --build build -j"$(nproc)"

@@ -77,3 +77,17 @@ crashlab_add_test(real_footage_tests
 crashlab_add_test(rendered_reconstruction_tests
   SOURCES e2e/rendered_reconstruction_test.cc
   LIBS crashlab::estimation crashlab::video crashlab::sim)
+
+# No source file over 800 lines, no function over 150 (docs/layout.md).
+file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
+     ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
+     ${PROJECT_SOURCE_DIR}/video/*.cc ${PROJECT_SOURCE_DIR}/video/*.h
+     ${PROJECT_SOURCE_DIR}/estimation/*.cc ${PROJECT_SOURCE_DIR}/estimation/*.h
+     ${PROJECT_SOURCE_DIR}/pipeline/*.cc ${PROJECT_SOURCE_DIR}/pipeline/*.h
+     ${PROJECT_SOURCE_DIR}/cli/*.cc ${PROJECT_SOURCE_DIR}/cli/*.h
+     ${PROJECT_SOURCE_DIR}/fuzz/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc ${PROJECT_SOURCE_DIR}/tests/*.h
+     ${PROJECT_SOURCE_DIR}/bench/*.cc)
+add_test(NAME SourceSizes
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --max 150 --max-file 800
+                 ${crashlab_sources})
