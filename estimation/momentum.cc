@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/yaml_reader.h"
+#include "estimation/ceres_setup.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -429,17 +430,10 @@ std::vector<double> SolveFrom(const Model& model, std::vector<double> x,
     if (static_cast<int>(frozen.size()) == model.unknowns) return x;
     problem.SetManifold(x.data(), new ceres::SubsetManifold(model.unknowns, frozen));
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
+  // Tight tolerances: "exact" is judged on the residual afterwards.
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(internal::SolverOptions(options.max_iterations, {1e-16, 1e-16, 1e-14}), &problem,
+               &summary);
   return x;
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "estimation/braitenberg_dynamics.h"
+#include "estimation/ceres_setup.h"
 #include "estimation/motion_costs.h"
 
 namespace crashlab::estimation {
@@ -27,23 +28,9 @@ int ParameterCount(MotionModel model) {
   return model == MotionModel::kConstantAcceleration ? 6 : 4;
 }
 
+// The kinematic fits are convex and cheap: solved to machine precision.
 ceres::Solver::Options SolverOptions(const MotionFitOptions& options) {
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  return so;
-}
-
-ceres::Covariance::Options CovarianceOptions() {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  return co;
+  return internal::SolverOptions(options.max_iterations, {1e-14, 1e-14, 1e-14});
 }
 
 // A solved fit's chi2 (2 x the robust cost), BIC, rms residual and outliers,
@@ -153,10 +140,12 @@ MotionFit SolveBraitenberg(const std::shared_ptr<const internal::RobotDynamics>&
   BraitenbergResidual{robot.get(), &track, nullptr, 0.0}(p, error.data());
   SetFitStatistics(summary.final_cost, error, sigma, huber_scale, &fit);
 
-  ceres::Covariance covariance(CovarianceOptions());
+  ceres::Covariance covariance(internal::CovarianceOptions());
   double c[16];
   const std::vector<std::pair<const double*, const double*>> block = {{p, p}};
-  fit.covariance_ok = 2 * fit.points > fit.parameters && covariance.Compute(block, &problem) &&
+  fit.covariance_ok = 2 * fit.points > fit.parameters &&
+                      internal::ComputeCovariance(block, &problem, &covariance) ==
+                          internal::CovarianceOutcome::kComputed &&
                       covariance.GetCovarianceBlock(p, p, c);
   if (fit.covariance_ok) {
     for (int r = 0; r < 4; ++r) {
@@ -219,7 +208,7 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
   }
   SetFitStatistics(summary.final_cost, error, sigma, huber_scale, &fit);
 
-  ceres::Covariance covariance(CovarianceOptions());
+  ceres::Covariance covariance(internal::CovarianceOptions());
   std::vector<const double*> blocks = {p0, v};
   if (model == MotionModel::kConstantAcceleration) blocks.push_back(a);
   std::vector<std::pair<const double*, const double*>> pairs;
@@ -228,7 +217,9 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
   }
   const int n = fit.parameters;
   std::vector<double> c(static_cast<std::size_t>(n * n), 0.0);
-  fit.covariance_ok = 2 * fit.points >= n && covariance.Compute(pairs, &problem) &&
+  fit.covariance_ok = 2 * fit.points >= n &&
+                      internal::ComputeCovariance(pairs, &problem, &covariance) ==
+                          internal::CovarianceOutcome::kComputed &&
                       covariance.GetCovarianceMatrix(blocks, c.data());
   if (fit.covariance_ok) {
     for (int r = 0; r < n; ++r) {
@@ -457,12 +448,6 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
   const double vx = value(2), vy = value(3);
   const double speed = std::hypot(vx, vy);
   const double z = TwoSidedZ(options.confidence);
-  auto set = [z](Estimate& e, double v, std::optional<double> sigma) {
-    e.value = v;
-    e.sigma = sigma;
-    e.lower = sigma ? v - z * *sigma : v;
-    e.upper = sigma ? v + z * *sigma : v;
-  };
   std::optional<double> sx, sy, svx, svy, sspeed, sheading;
   if (fit.covariance_ok) {
     const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> c(fit.covariance.data());
@@ -484,12 +469,12 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
   } else {
     s.warnings.push_back("no valid covariance: uncertainties are not reported");
   }
-  set(s.x_m, value(0), sx);
-  set(s.y_m, value(1), sy);
-  set(s.vx_mps, vx, svx);
-  set(s.vy_mps, vy, svy);
-  set(s.speed_mps, speed, sspeed);
-  set(s.heading_rad, std::atan2(vy, vx), sheading);
+  s.x_m = MakeEstimate(value(0), sx, z);
+  s.y_m = MakeEstimate(value(1), sy, z);
+  s.vx_mps = MakeEstimate(vx, svx, z);
+  s.vy_mps = MakeEstimate(vy, svy, z);
+  s.speed_mps = MakeEstimate(speed, sspeed, z);
+  s.heading_rad = MakeEstimate(std::atan2(vy, vx), sheading, z);
   const double speed_sigma = sspeed.value_or(0.0);
   if (speed == 0.0 || speed < options.stationary_sigmas * speed_sigma) {
     s.heading_defined = false;

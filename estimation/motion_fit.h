@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "estimation/estimate.h"
 
 namespace crashlab::estimation {
 
@@ -97,14 +98,6 @@ struct MotionFit {
   int outliers = 0;  // points beyond the Huber scale
   // Braitenberg only: the robot's dynamics, for StateAt.
   std::shared_ptr<const internal::RobotDynamics> robot;
-};
-
-// A value with its 1-sigma and confidence interval (value +- z sigma). sigma
-// is unset when the fit has no valid covariance.
-struct Estimate {
-  double value = 0.0;
-  std::optional<double> sigma;
-  double lower = 0.0, upper = 0.0;  // = value when sigma is unset
 };
 
 // The fitted motion at one time.

@@ -464,14 +464,7 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
       sigma[static_cast<std::size_t>(r)] = std::sqrt(std::max(0.0, cq(r, r)));
   }
   const double z = TwoSidedZ(options.fit.confidence);
-  auto estimate = [z](double value, std::optional<double> s) {
-    Estimate e;
-    e.value = value;
-    e.sigma = s;
-    e.lower = s ? value - z * *s : value;
-    e.upper = s ? value + z * *s : value;
-    return e;
-  };
+  auto estimate = [z](double value, std::optional<double> s) { return MakeEstimate(value, s, z); };
   impact.delta_v_mps = {estimate(q[0], sigma[0]), estimate(q[1], sigma[1])};
   const double closing_before = (v[0] - v[2]) * n[0] + (v[1] - v[3]) * n[1];
   if (closing_before > 0.0) {

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "core/trajectory.h"
+#include "estimation/ceres_setup.h"
 #include "sim/simulation.h"
 
 namespace crashlab::estimation {
@@ -109,15 +110,6 @@ class SimResidual {
   int* counter_;
   double exposure_s_;
 };
-
-Estimate MakeEstimate(double value, std::optional<double> sigma, double z) {
-  Estimate e;
-  e.value = value;
-  e.sigma = sigma;
-  e.lower = sigma ? value - z * *sigma : value;
-  e.upper = sigma ? value + z * *sigma : value;
-  return e;
-}
 
 }  // namespace
 
@@ -286,12 +278,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
       out.problem->SetParameterLowerBound(out.blocks[k], 0, 0.0);
       out.problem->SetParameterUpperBound(out.blocks[k++], 0, 1.0);
     }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solve(so, out.problem.get(), &out.summary);
+    ceres::Solve(internal::SolverOptions(options.max_iterations), out.problem.get(), &out.summary);
     return out;
   };
 
@@ -647,17 +634,18 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
     for (auto& p : best_params) cost->AddParameterBlock(static_cast<int>(p.size()));
     cost->SetNumResiduals(s.functor->NumResiduals());
     ceres::Problem problem;
-    problem.AddResidualBlock(cost, nullptr, blocks);
+    // Memoized: ComputeCovariance's check of the Jacobian and Ceres' own
+    // evaluation share one set of simulations.
+    problem.AddResidualBlock(new internal::MemoizedCostFunction(cost), nullptr, blocks);
 
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    ceres::Covariance covariance(co);
+    ceres::Covariance covariance(internal::CovarianceOptions(/*pseudo_inverse=*/true));
     std::vector<std::pair<const double*, const double*>> pairs;
     for (double* b : blocks) pairs.emplace_back(b, b);
     const double reduced_chi2 = dof > 0 ? 2.0 * best_cost / dof : 1.0;
     const double scale = std::sqrt(chi2_scale());
-    const bool have_cov = covariance.Compute(pairs, &problem);
+    const internal::CovarianceOutcome outcome =
+        internal::ComputeCovariance(pairs, &problem, &covariance);
+    const bool have_cov = outcome == internal::CovarianceOutcome::kComputed;
     result.fitted = s.functor->ScenarioFor(blocks.data());
     result.fitted.duration_s = scenario.duration_s;
     result.vehicles.clear();
@@ -781,7 +769,10 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
         result.impact_restitution = e;
       }
     }
-    if (!have_cov) {
+    if (outcome == internal::CovarianceOutcome::kNotFinite) {
+      result.warnings.push_back(
+          "covariance not available: the Jacobian at the solution is not finite");
+    } else if (!have_cov) {
       result.warnings.push_back("covariance not available: a parameter is not observable");
     }
     if (reduced_chi2 > 4.0) {
