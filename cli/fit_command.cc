@@ -30,12 +30,22 @@ void RunFit(const FitArgs& args) {
   RunFitting(tracks, args.vehicles, args.fitting, args.out, args.quiet);
 }
 
+// The options of simulation in the loop that the flags set.
+estimation::SimFitOptions SimFitOptionsOf(const SimulationFitArgs& args) {
+  estimation::SimFitOptions options;
+  options.fit_restitution = args.fit_restitution;
+  options.fit_floor_friction = args.fit_friction;
+  options.exposure_s = args.exposure_s;
+  options.starts = args.starts;
+  return options;
+}
+
 // Simulation in the loop with `args` on the scenario at `path`.
 estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
                                           const std::string& path, const SimulationFitArgs& args,
                                           bool quiet) {
   const core::Scenario scenario = LoadScenarioForSimulationFit(path);
-  estimation::SimFitOptions options;
+  estimation::SimFitOptions options = SimFitOptionsOf(args);
   if (args.start_speed == "auto") {
     const bool all_cruising =
         std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(),
@@ -46,10 +56,6 @@ estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
     options.start_speed = args.start_speed == "cruising" ? estimation::StartSpeedModel::kCruising
                                                          : estimation::StartSpeedModel::kFree;
   }
-  options.fit_restitution = args.fit_restitution;
-  options.fit_floor_friction = args.fit_friction;
-  options.exposure_s = args.exposure_s;
-  options.starts = args.starts;
   ProgressBar bar("simulation fit");
   if (!quiet) options.progress = [&bar](int done, int total) { bar.Update(done, total); };
   return estimation::FitBySimulation(scenario, tracks.vehicles, tracks.source, options);
@@ -118,9 +124,9 @@ void AddFitOptions(CLI::App* cmd, FittingArgs& args) {
 
 FittingOutput RunFitting(const estimation::TracksFile& tracks, const std::string& vehicles_path,
                          const FittingArgs& args, const std::filesystem::path& out, bool quiet) {
-  if (const std::string e = args.kinematic.Check(); !e.empty()) {
-    throw core::InputError("", 0, "fit options", e);
-  }
+  // Every option is checked before any work.
+  args.kinematic.Check();
+  if (args.simulation.enabled) SimFitOptionsOf(args.simulation).Check();
   // Everything is read and computed before anything is written.
   // A whole scenario also gives the Braitenberg model its lights and floor.
   const std::optional<core::Scenario> world = core::LoadIfWholeScenario(vehicles_path);

@@ -2,6 +2,7 @@
 # in the .cc files (no Ceres type in a public header).
 add_library(crashlab_estimation
   ceres_setup.cc
+  check.cc
   momentum.cc
   motion_fit.cc
   reconstruction.cc

@@ -31,13 +31,12 @@ CovarianceOutcome ComputeCovariance(
     ceres::Covariance* covariance) {
   double cost = 0.0;
   ceres::CRSMatrix jacobian;
-  if (!problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &jacobian)) {
-    return CovarianceOutcome::kFailed;
-  }
+  const bool evaluated =
+      problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &jacobian);
   const bool finite =
       std::isfinite(cost) && std::all_of(jacobian.values.begin(), jacobian.values.end(),
                                          [](double v) { return std::isfinite(v); });
-  if (!finite) return CovarianceOutcome::kNotFinite;
+  if (!evaluated || !finite) return CovarianceOutcome::kNoFiniteJacobian;
   return covariance->Compute(blocks, problem) ? CovarianceOutcome::kComputed
                                               : CovarianceOutcome::kFailed;
 }

@@ -33,8 +33,11 @@ ceres::Covariance::Options CovarianceOptions(bool pseudo_inverse = false);
 
 enum class CovarianceOutcome {
   kComputed,
-  kNotFinite,  // the cost or the Jacobian at the parameters is NaN or infinite
-  kFailed,     // the evaluation failed, or Ceres found the Jacobian rank-deficient
+  // The Jacobian at the parameters could not be evaluated (a cost function
+  // failed; Ceres also fails one whose values are NaN or infinite), or is
+  // not finite.
+  kNoFiniteJacobian,
+  kFailed,  // Ceres' Compute failed (a rank-deficient Jacobian)
 };
 
 // covariance->Compute(blocks, problem), but only once the Jacobian at the

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/yaml_reader.h"
 #include "estimation/ceres_setup.h"
+#include "estimation/check.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -185,12 +186,11 @@ MomentumProblem LoadMomentumProblem(const std::string& path) {
   return ParseMomentumProblem(text.str(), path);
 }
 
-std::string MomentumOptions::Check() const {
-  if (!(gravity_mps2 > 0.0)) return "gravity_mps2 must be > 0";
-  if (starts < 1) return "starts must be >= 1";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(exact_tolerance > 0.0)) return "exact_tolerance must be > 0";
-  return {};
+void MomentumOptions::Check() const {
+  internal::CheckField(gravity_mps2 > 0.0, "gravity_mps2", gravity_mps2, "an acceleration > 0");
+  internal::CheckField(starts >= 1, "starts", starts, "at least 1");
+  internal::CheckField(max_iterations >= 1, "max_iterations", max_iterations, "at least 1");
+  internal::CheckField(exact_tolerance > 0.0, "exact_tolerance", exact_tolerance, "a number > 0");
 }
 
 namespace {
@@ -622,7 +622,7 @@ std::vector<MomentumBodyResult> BodyResults(const MomentumProblem& problem, cons
 }  // namespace
 
 MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOptions& options) {
-  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  options.Check();
   Model model = BuildModel(problem, options);
   MomentumSolution sol;
   sol.unknowns = model.unknowns;

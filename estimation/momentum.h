@@ -80,8 +80,9 @@ struct MomentumOptions {
   // solution counts as exact [-].
   double exact_tolerance = 1e-9;
 
-  // Empty if the options are valid, else what is wrong.
-  std::string Check() const;
+  // Throws core::InputError naming the field (e.g. "gravity_mps2") for a
+  // value out of range or not finite.
+  void Check() const;
 };
 
 // A solved or given velocity.
@@ -129,7 +130,8 @@ struct MomentumSolution {
 
 // Solves `problem`. Throws core::InputError (naming the problem's file and the
 // `bodies` line) when it is under-determined or its unknowns are not
-// determined by the equations (degenerate). CHECK-fails on invalid options.
+// determined by the equations (degenerate), and (options.Check()) for invalid
+// options.
 MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOptions& options = {});
 
 // The solution as JSON (docs/momentum.md): degrees for headings, unit suffixes

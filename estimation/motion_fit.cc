@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "estimation/braitenberg_dynamics.h"
 #include "estimation/ceres_setup.h"
+#include "estimation/check.h"
 #include "estimation/motion_costs.h"
 
 namespace crashlab::estimation {
@@ -256,34 +257,29 @@ const char* MotionModelName(MotionModel model) {
   return "unknown";
 }
 
-std::string MotionFitOptions::Check() const {
-  if (!(noise_sigma_m >= 0.0) || !std::isfinite(noise_sigma_m)) return "noise_sigma_m must be >= 0";
-  if (!(huber_sigmas > 0.0)) return "huber_sigmas must be > 0";
-  if (!(confidence > 0.0 && confidence < 1.0)) return "confidence must be in (0, 1)";
-  if (!(stationary_sigmas >= 0.0)) return "stationary_sigmas must be >= 0";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(extrapolation_warning_s >= 0.0)) return "extrapolation_warning_s must be >= 0";
-  return {};
+void MotionFitOptions::Check() const {
+  internal::CheckPositionSigma("noise_sigma_m", noise_sigma_m, "estimate it from the residuals");
+  internal::CheckField(huber_sigmas > 0.0, "huber_sigmas", huber_sigmas, "a number > 0");
+  internal::CheckField(confidence > 0.0 && confidence < 1.0, "confidence", confidence,
+                       "a level in (0, 1)");
+  internal::CheckField(stationary_sigmas >= 0.0, "stationary_sigmas", stationary_sigmas,
+                       "a number >= 0");
+  internal::CheckField(max_iterations >= 1, "max_iterations", max_iterations, "at least 1");
+  internal::CheckField(extrapolation_warning_s >= 0.0, "extrapolation_warning_s",
+                       extrapolation_warning_s, "a time >= 0 s");
 }
 
 MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
                           const MotionFitOptions& options, const BraitenbergRobot* robot,
                           const std::string& no_robot_reason) {
-  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  options.Check();
   if (track.size() < 2) {
     throw InputError(source, track.empty() ? 0 : track.front().line, "",
                      "a motion fit needs at least 2 points, got " + std::to_string(track.size()));
   }
   for (std::size_t i = 0; i < track.size(); ++i) {
     const TrackPoint& p = track[i];
-    if (!std::isfinite(p.t_s)) throw InputError(source, p.line, "t_s", "expected a finite time");
-    if (!std::isfinite(p.x_m))
-      throw InputError(source, p.line, "x_m", "expected a finite position");
-    if (!std::isfinite(p.y_m))
-      throw InputError(source, p.line, "y_m", "expected a finite position");
-    if (!std::isfinite(p.sigma_m) || p.sigma_m < 0.0) {
-      throw InputError(source, p.line, "sigma_m", "expected a finite sigma >= 0");
-    }
+    internal::CheckTrackPoint(p, source);
     if (i > 0 && !(p.t_s > track[i - 1].t_s)) {
       throw InputError(
           source, p.line, "t_s",
@@ -406,7 +402,7 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
 }
 
 MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& options) {
-  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  options.Check();
   MotionState s;
   s.t_s = t_s;
   s.confidence = options.confidence;

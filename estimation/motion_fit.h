@@ -53,9 +53,18 @@ struct BraitenbergRobot {
   double floor_friction = 0.8;
 };
 
+// The range of a position noise sigma wherever one enters (the options of
+// the fits, a track's sigma_m) [m]. Tracks carry positions to 0.1 um, and a
+// sigma far below that whitens the residuals past the solvers' arithmetic
+// (1e-200 m overflows to NaN); a sigma above a metre is no measurement of a
+// small robot on a floor.
+inline constexpr double kMinPositionSigmaM = 1e-7;
+inline constexpr double kMaxPositionSigmaM = 1.0;
+
 struct MotionFitOptions {
-  // Position noise for points without their own sigma_m [m]. 0: estimate it
-  // from the residuals (the richest model that leaves degrees of freedom).
+  // Position noise for points without their own sigma_m [m], in
+  // [kMinPositionSigmaM, kMaxPositionSigmaM]. 0: estimate it from the
+  // residuals (the richest model that leaves degrees of freedom).
   double noise_sigma_m = 0.0;
   // Huber loss scale in units of the noise sigma [-]. 2 keeps ~99% of least
   // squares' efficiency on Gaussian noise while bounding an outlier's pull.
@@ -67,8 +76,9 @@ struct MotionFitOptions {
   // StateAt warns when extrapolating more than this beyond the window [s].
   double extrapolation_warning_s = 0.0;
 
-  // Empty if the options are valid, else what is wrong.
-  std::string Check() const;
+  // Throws core::InputError naming the field (e.g. "noise_sigma_m") for a
+  // value out of range or not finite.
+  void Check() const;
 };
 
 // One fitted model.
@@ -136,8 +146,9 @@ struct MotionFitResult {
 // Fits the models to `track` (in time order): constant velocity, constant
 // acceleration, and with a `robot` the Braitenberg vehicle; selects one by
 // BIC. Throws core::InputError naming `source` and the point's line for fewer
-// than 2 points, a non-finite value, a negative sigma or time not strictly
-// increasing. CHECK-fails on invalid options. Fewer than 3 points, or a noise
+// than 2 points, a non-finite value, a sigma_m neither 0 nor in
+// [kMinPositionSigmaM, kMaxPositionSigmaM] or time not strictly increasing,
+// and (options.Check()) for invalid options. Fewer than 3 points, or a noise
 // sigma that cannot be estimated, give warnings (and covariance_ok = false
 // where it applies). Without a robot, `no_robot_reason` says why in the
 // selection reason.
@@ -151,7 +162,8 @@ double TwoSidedZ(double confidence);
 
 // The fitted motion at `t_s` (any time; outside the observed window the
 // result is an extrapolation and says so). Speed and heading sigmas are
-// propagated from the velocity covariance through their Jacobians.
+// propagated from the velocity covariance through their Jacobians. Throws
+// core::InputError for invalid options.
 MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& options = {});
 
 }  // namespace crashlab::estimation

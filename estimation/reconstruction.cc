@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "estimation/check.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -121,7 +122,7 @@ TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
     p.y_m = ParseNumber(field("y_m"), source, line_no, "y_m");
     if (column.count("sigma_m") && !field("sigma_m").empty()) {
       p.sigma_m = ParseNumber(field("sigma_m"), source, line_no, "sigma_m");
-      if (p.sigma_m < 0.0) throw InputError(source, line_no, "sigma_m", "expected a sigma >= 0");
+      internal::CheckPositionSigma("sigma_m", p.sigma_m, "not given", source, line_no);
     }
     double heading = kNaN;
     if (column.count("heading_deg") && !field("heading_deg").empty()) {
@@ -151,20 +152,22 @@ TracksFile LoadTracksCsv(const std::string& path) {
   return ParseTracksCsv(text.str(), path);
 }
 
-std::string ReconstructionOptions::Check() const {
-  if (const std::string e = fit.Check(); !e.empty()) return "fit: " + e;
+void ReconstructionOptions::Check() const {
+  try {
+    fit.Check();
+  } catch (const InputError& e) {
+    throw InputError(e.file(), e.line(), "fit." + e.field(), e.message());
+  }
   for (const auto& [name, v] : {std::pair{"initial_window_s", initial_window_s},
                                 {"pre_window_s", pre_window_s},
-                                {"post_window_s", post_window_s}}) {
-    if (!(v > 0.0)) return std::string(name) + " must be > 0";
+                                {"post_window_s", post_window_s},
+                                {"search_after_s", search_after_s},
+                                {"detect_window_s", detect_window_s}}) {
+    internal::CheckField(v > 0.0, name, v, "a time > 0 s");
   }
-  if (!(exclude_s >= 0.0)) return "exclude_s must be >= 0";
-  if (!(search_before_s >= 0.0) || !(search_after_s > 0.0)) {
-    return "search_before_s must be >= 0 and search_after_s > 0";
-  }
-  if (!(detect_window_s > 0.0)) return "detect_window_s must be > 0";
-  if (min_points < 3) return "min_points must be >= 3";
-  return {};
+  internal::CheckField(exclude_s >= 0.0, "exclude_s", exclude_s, "a time >= 0 s");
+  internal::CheckField(search_before_s >= 0.0, "search_before_s", search_before_s, "a time >= 0 s");
+  internal::CheckField(min_points >= 3, "min_points", min_points, "at least 3");
 }
 
 namespace {
@@ -235,7 +238,7 @@ void AddWarnings(std::vector<std::string>& out, const std::string& prefix,
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
                            const std::string& vehicles_source, const ReconstructionOptions& options,
                            const core::Scenario* world) {
-  CRASHLAB_CHECK(options.Check().empty(), options.Check());
+  options.Check();
   const std::string& source = tracks.source;
   // Every tracked vehicle must be defined; exactly two are reconstructed.
   std::vector<const core::VehicleSpec*> spec;

@@ -37,7 +37,8 @@ struct TracksFile {
 // or y_m, and rows whose quality is "merged" (a tracker's split of touching
 // blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError
 // naming the file, line and column for a missing column, a field that is not a number (NaN and inf
-// included), a wrong number of fields, or time not increasing for a vehicle.
+// included), a sigma_m neither 0 (not given) nor in [kMinPositionSigmaM, kMaxPositionSigmaM], a
+// wrong number of fields, or time not increasing for a vehicle.
 TracksFile ParseTracksCsv(const std::string& text, const std::string& source);
 TracksFile LoadTracksCsv(const std::string& path);
 
@@ -51,10 +52,11 @@ struct ReconstructionOptions {
   double search_before_s = 0.1;   // impact search: from this long before first possible
   double search_after_s = 1.0;    // contact to this long after it [s]
   double detect_window_s = 0.1;   // straight-line fits either side of a candidate impact [s]
-  int min_points = 4;             // per fit window [-]
+  int min_points = 4;             // per fit window [-], at least 3
 
-  // Empty if valid, else what is wrong.
-  std::string Check() const;
+  // Throws core::InputError naming the field ("pre_window_s", or under
+  // "fit." those of MotionFitOptions) for a value out of range or not finite.
+  void Check() const;
 };
 
 struct VehicleReconstruction {
@@ -100,8 +102,8 @@ struct Reconstruction {
 // Throws core::InputError (naming the tracks file, and the line where there
 // is one) for a vehicle name the vehicles file does not define, a number of
 // vehicles other than two, vehicles that never come within contact distance,
-// or a fit window with fewer than min_points points. CHECK-fails on invalid
-// options.
+// or a fit window with fewer than min_points points, and (options.Check())
+// for invalid options.
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
                            const std::string& vehicles_source,
                            const ReconstructionOptions& options = {},

@@ -17,6 +17,7 @@
 #include "core/random.h"
 #include "core/trajectory.h"
 #include "estimation/ceres_setup.h"
+#include "estimation/check.h"
 #include "sim/simulation.h"
 
 namespace crashlab::estimation {
@@ -113,23 +114,26 @@ class SimResidual {
 
 }  // namespace
 
-std::string SimFitOptions::Check() const {
-  if (starts < 1) return "starts must be >= 1";
-  if (!(initial_window_s > 0.0)) return "initial_window_s must be > 0";
-  if (!(position_sigma_m > 0.0)) return "position_sigma_m must be > 0";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  if (!(post_contact_window_s >= 0.0)) return "post_contact_window_s must be >= 0";
-  if (!(noise_floor_m >= 0.0)) return "noise_floor_m must be >= 0";
-  if (!(relative_step > 0.0 && relative_step < 0.1)) return "relative_step must be in (0, 0.1)";
-  if (!(exposure_s >= 0.0 && exposure_s <= 1.0)) return "exposure_s must be in [0, 1] s";
-  return {};
+void SimFitOptions::Check() const {
+  internal::CheckField(starts >= 1, "starts", starts, "at least 1");
+  internal::CheckField(initial_window_s > 0.0, "initial_window_s", initial_window_s,
+                       "a time > 0 s");
+  internal::CheckPositionSigma("position_sigma_m", position_sigma_m, "");
+  internal::CheckField(noise_floor_m >= 0.0 && noise_floor_m <= kMaxPositionSigmaM, "noise_floor_m",
+                       noise_floor_m, "a noise floor from 0 to 1 m");
+  internal::CheckField(post_contact_window_s >= 0.0, "post_contact_window_s", post_contact_window_s,
+                       "a time >= 0 s");
+  internal::CheckField(exposure_s >= 0.0 && exposure_s <= 1.0, "exposure_s", exposure_s,
+                       "an exposure from 0 to 1 s");
+  internal::CheckField(max_iterations >= 1, "max_iterations", max_iterations, "at least 1");
+  internal::CheckField(relative_step > 0.0 && relative_step < 0.1, "relative_step", relative_step,
+                       "a relative step in (0, 0.1)");
 }
 
 SimFitResult FitBySimulation(const core::Scenario& scenario,
                              const std::vector<VehicleTrack>& tracks, const std::string& source,
                              const SimFitOptions& options) {
-  const std::string invalid = options.Check();
-  CRASHLAB_CHECK(invalid.empty(), invalid);
+  options.Check();
   const std::size_t n = scenario.vehicles.size();
 
   // Match tracks to vehicles by name.
@@ -154,6 +158,7 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
           source, 0, "vehicle",
           "no track (or fewer than 3 points) for vehicle '" + scenario.vehicles[v].name + "'");
     }
+    for (const TrackPoint& p : track_of[v]->points) internal::CheckTrackPoint(p, source);
     t0 = std::min(t0, track_of[v]->points.front().t_s);
     t1 = std::max(t1, track_of[v]->points.back().t_s);
   }
@@ -769,9 +774,10 @@ SimFitResult FitBySimulation(const core::Scenario& scenario,
         result.impact_restitution = e;
       }
     }
-    if (outcome == internal::CovarianceOutcome::kNotFinite) {
+    if (outcome == internal::CovarianceOutcome::kNoFiniteJacobian) {
       result.warnings.push_back(
-          "covariance not available: the Jacobian at the solution is not finite");
+          "covariance not available: the Jacobian at the solution is not finite (or a "
+          "simulation failed)");
     } else if (!have_cov) {
       result.warnings.push_back("covariance not available: a parameter is not observable");
     }

@@ -50,7 +50,8 @@ struct SimFitOptions {
   // tracks 0.05-0.12 mm from the truth, residuals 0.02-0.06 mm), and the
   // simulation's own roughness (a contact begins on a physics step) adds to
   // it: fitted restitutions moved by 0.01-0.07 under sub-pixel changes of the
-  // tracks.
+  // tracks. position_sigma_m in [kMinPositionSigmaM, kMaxPositionSigmaM],
+  // noise_floor_m in [0, kMaxPositionSigmaM].
   double position_sigma_m = 0.002;
   double noise_floor_m = 0.00025;
   // Observations later than this after the first possible contact (centres
@@ -65,7 +66,7 @@ struct SimFitOptions {
   double post_contact_window_s = 0.3;
   // The camera's exposure time: a motion-blurred frame shows the average
   // position over it, which matters at the impact (the velocity jumps within
-  // one exposure); 0: instants [s].
+  // one exposure); 0: instants [s], at most 1 s.
   double exposure_s = 0.0;
   int max_iterations = 30;  // Levenberg-Marquardt iterations per start
   // Numeric differentiation step, relative to each parameter (with a floor of
@@ -81,8 +82,9 @@ struct SimFitOptions {
   // scan) with the steps done and the steps in all; may be empty.
   std::function<void(int done, int total)> progress;
 
-  // Empty if valid, else what is wrong.
-  std::string Check() const;
+  // Throws core::InputError naming the field (e.g. "exposure_s") for a value
+  // out of range or not finite.
+  void Check() const;
 };
 
 struct SimFitVehicle {
@@ -137,8 +139,10 @@ struct SimFitResult {
 
 // Fits `scenario`'s vehicle starts (and optionally friction and restitution)
 // to `tracks`, matched to the scenario's vehicles by name. Throws
-// core::InputError (naming `source`) for a track of an unknown vehicle, a
-// vehicle without a track, or too few points for the initial guess.
+// core::InputError for invalid options (options.Check(), before any work),
+// and (naming `source`) for a track of an unknown vehicle, a vehicle without
+// a track, a point that MotionFitOptions would reject (not finite, or a
+// sigma_m out of range), or too few points for the initial guess.
 SimFitResult FitBySimulation(const core::Scenario& scenario,
                              const std::vector<VehicleTrack>& tracks, const std::string& source,
                              const SimFitOptions& options = {});

@@ -91,6 +91,43 @@ TEST(FitCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
 }
 
+// Values that once crashed `crashlab fit` (a segmentation fault in the
+// covariance's SVD for a noise sigma of 1e-200 m, from the flag or the
+// tracks' sigma_m; an abort on an internal check for --exposure-ms nan) are
+// bad input: exit code 2, the field named, nothing written.
+TEST(FitCli, ValuesThatCrashedAreBadInput) {
+  const fs::path dir = TempDir("fit_crashers");
+  const fs::path sim = dir / "sim";
+  ASSERT_EQ(
+      RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + sim.string()).exit_code, 0);
+  const std::string trajectory = (sim / "trajectory.csv").string();
+  const std::string rest =
+      " --vehicles datasets/scenarios/t-bone.yaml --out " + (dir / "out").string();
+
+  const RunResult noise = RunCrashlab("fit " + trajectory + " --noise-sigma-m 1e-200" + rest);
+  EXPECT_EQ(noise.exit_code, 2) << noise.output;
+  EXPECT_NE(noise.output.find("fit.noise_sigma_m: expected 0"), std::string::npos) << noise.output;
+
+  // The trajectory with a sigma_m column of 1e-200 m.
+  std::istringstream rows(ReadFile(sim / "trajectory.csv"));
+  std::string line, tiny;
+  for (int n = 0; std::getline(rows, line); ++n)
+    tiny += line + (n == 0 ? ",sigma_m\n" : ",1e-200\n");
+  WriteFile(dir / "tracks.csv", tiny);
+  const RunResult column = RunCrashlab("fit " + (dir / "tracks.csv").string() + rest);
+  EXPECT_EQ(column.exit_code, 2) << column.output;
+  EXPECT_NE(column.output.find("tracks.csv:2: sigma_m: expected 0 (not given)"), std::string::npos)
+      << column.output;
+
+  const RunResult exposure =
+      RunCrashlab("fit " + trajectory + " --simulation-fit --exposure-ms nan" + rest);
+  EXPECT_EQ(exposure.exit_code, 2) << exposure.output;
+  EXPECT_NE(exposure.output.find("exposure_s: expected an exposure from 0 to 1 s, got nan"),
+            std::string::npos)
+      << exposure.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
+}
+
 // --simulation-fit on the simulator's own trajectory (noise-free, 100 Hz):
 // simulation_fit.json beside reconstruction.json, the starts recovered.
 TEST(FitCli, SimulationFitRecoversTheTBoneStarts) {

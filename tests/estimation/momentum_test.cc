@@ -38,7 +38,24 @@ bodies:
     after: {speed_mps: unknown, heading_deg: unknown}
 )";
 
-TEST(Momentum, DefaultOptionsAreValid) { EXPECT_EQ(MomentumOptions{}.Check(), ""); }
+TEST(Momentum, DefaultOptionsAreValid) { EXPECT_NO_THROW(MomentumOptions{}.Check()); }
+
+TEST(Momentum, BadOptionsNameTheirField) {
+  MomentumOptions o;
+  o.gravity_mps2 = NAN;
+  try {
+    SolveMomentum(ParseMomentumProblem(kCarsStick, "problem.yaml"), o);
+    ADD_FAILURE() << "no InputError for gravity_mps2 NaN";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "gravity_mps2") << e.what();
+  }
+  o = {};
+  o.exact_tolerance = INFINITY;
+  EXPECT_THROW(o.Check(), core::InputError);
+  o = {};
+  o.starts = 0;
+  EXPECT_THROW(o.Check(), core::InputError);
+}
 
 // Serway & Jewett-style perfectly inelastic 2D problem: a 1200 kg car at
 // 8.00 m/s south and an 850 kg car at 17.0 m/s west stick together. Published

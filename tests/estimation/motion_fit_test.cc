@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "estimation/ceres_setup.h"
 #include "estimation/motion_costs.h"
 
 namespace crashlab::estimation {
@@ -21,7 +22,104 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-TEST(MotionFit, DefaultOptionsAreValid) { EXPECT_EQ(MotionFitOptions{}.Check(), ""); }
+TEST(MotionFit, DefaultOptionsAreValid) { EXPECT_NO_THROW(MotionFitOptions{}.Check()); }
+
+void ExpectBadField(const MotionFitOptions& o, const std::string& field) {
+  try {
+    o.Check();
+    ADD_FAILURE() << "no InputError for " << field;
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+// Every double field must be finite, not only in range; a noise sigma is 0
+// (estimate) or within [1e-7, 1] m.
+TEST(MotionFit, BadOptionsNameTheirField) {
+  for (double sigma : {double{NAN}, double{INFINITY}, -0.001, 1e-200, 2.0}) {
+    MotionFitOptions o;
+    o.noise_sigma_m = sigma;
+    ExpectBadField(o, "noise_sigma_m");
+  }
+  MotionFitOptions o;
+  o.noise_sigma_m = kMinPositionSigmaM;
+  EXPECT_NO_THROW(o.Check());
+  o.noise_sigma_m = kMaxPositionSigmaM;
+  EXPECT_NO_THROW(o.Check());
+  o = {};
+  o.huber_sigmas = INFINITY;
+  ExpectBadField(o, "huber_sigmas");
+  o = {};
+  o.confidence = NAN;
+  ExpectBadField(o, "confidence");
+  o = {};
+  o.stationary_sigmas = INFINITY;
+  ExpectBadField(o, "stationary_sigmas");
+  o = {};
+  o.extrapolation_warning_s = NAN;
+  ExpectBadField(o, "extrapolation_warning_s");
+  o = {};
+  o.max_iterations = 0;
+  ExpectBadField(o, "max_iterations");
+}
+
+std::vector<TrackPoint> StraightTrack(int n) {
+  std::vector<TrackPoint> track;
+  core::Rng rng(3, core::RandomStream::kMonteCarlo, 0);
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.1 * i;
+    track.push_back({t, 0.3 * t + 0.001 * rng.Normal(), 0.001 * rng.Normal(), 0.0, i + 2});
+  }
+  return track;
+}
+
+// A noise sigma of 1e-200 m whitened the residuals past what doubles hold
+// (NaN), and Ceres' covariance, which does not check, died in the SVD of the
+// NaN Jacobian. It is an InputError where it enters: the option, or a
+// point's sigma_m (naming its line).
+TEST(MotionFit, TinyNoiseSigmaIsAnInputError) {
+  const std::vector<TrackPoint> track = StraightTrack(10);
+  MotionFitOptions options;
+  options.noise_sigma_m = 1e-200;
+  EXPECT_THROW(FitMotion(track, "tracks.csv", options), core::InputError);
+  std::vector<TrackPoint> tiny = track;
+  tiny[4].sigma_m = 1e-200;
+  try {
+    FitMotion(tiny, "tracks.csv");
+    ADD_FAILURE() << "no InputError for sigma_m 1e-200";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), "tracks.csv");
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_EQ(e.field(), "sigma_m");
+  }
+}
+
+// A residual whose Jacobian is NaN at the parameters.
+struct NanJacobianResidual {
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    using std::sqrt;
+    residual[0] = sqrt(x[0]);  // d/dx at 0 is infinite, and 0 * inf is NaN
+    residual[1] = x[0] * T(0.0);
+    return true;
+  }
+};
+
+// Ceres' covariance takes whatever Jacobian it evaluates (its dense SVD of a
+// NaN one crashes); internal::ComputeCovariance looks first and declines.
+TEST(MotionFit, CovarianceOfANonFiniteJacobianIsDeclined) {
+  double x[1] = {0.0};
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<NanJacobianResidual, 2, 1>(new NanJacobianResidual), nullptr,
+      x);
+  ceres::Covariance covariance(internal::CovarianceOptions());
+  EXPECT_EQ(internal::ComputeCovariance({{x, x}}, &problem, &covariance),
+            internal::CovarianceOutcome::kNoFiniteJacobian);
+  x[0] = 4.0;  // finite there: computed
+  EXPECT_EQ(internal::ComputeCovariance({{x, x}}, &problem, &covariance),
+            internal::CovarianceOutcome::kComputed);
+}
 
 // (a) Autodiff Jacobians against Ceres' numerical differentiation (central).
 TEST(MotionFit, ResidualJacobiansMatchCentralDifferences) {

@@ -55,7 +55,34 @@ std::string SyntheticCsv(std::uint64_t seed) {
   return csv.str();
 }
 
-TEST(Reconstruction, DefaultOptionsAreValid) { EXPECT_EQ(ReconstructionOptions{}.Check(), ""); }
+TEST(Reconstruction, DefaultOptionsAreValid) { EXPECT_NO_THROW(ReconstructionOptions{}.Check()); }
+
+void ExpectBadField(const ReconstructionOptions& o, const std::string& field) {
+  try {
+    o.Check();
+    ADD_FAILURE() << "no InputError for " << field;
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+TEST(Reconstruction, BadOptionsNameTheirField) {
+  ReconstructionOptions o;
+  o.pre_window_s = INFINITY;
+  ExpectBadField(o, "pre_window_s");
+  o = {};
+  o.exclude_s = NAN;
+  ExpectBadField(o, "exclude_s");
+  o = {};
+  o.search_after_s = 0.0;
+  ExpectBadField(o, "search_after_s");
+  o = {};
+  o.fit.noise_sigma_m = 1e-200;  // the options of every window's fit, under "fit."
+  ExpectBadField(o, "fit.noise_sigma_m");
+  o = {};
+  o.min_points = 2;
+  ExpectBadField(o, "min_points");
+}
 
 TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
   const TracksFile tracks = ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
@@ -150,6 +177,11 @@ TEST(Reconstruction, BadInputNamesFileLineAndColumn) {
   ExpectCsvError(with_line(3, "0.0000,0,green,0.07,0.0,,,,0.9"), 3, "vehicle",
                  "no vehicle named 'green'");
   ExpectCsvError(with_line(4, "0.0100,1,red,0.1"), 4, "", "expected 9 fields");
+  // A sigma_m of 1e-200 m once overflowed the fits' whitened residuals and
+  // crashed the covariance; 0 means not given.
+  ExpectCsvError("t_s,vehicle,x_m,y_m,sigma_m\n0,red,0,0,0.001\n0.1,red,0,0,1e-200\n", 3, "sigma_m",
+                 "0 (not given) or a sigma from 1e-07 to 1 m");
+  ExpectCsvError("t_s,vehicle,x_m,y_m,sigma_m\n0,red,0,0,2\n", 2, "sigma_m", "got 2");
   // Too few points: only the first 5 rows.
   std::istringstream in(good);
   std::string line, shortcsv;

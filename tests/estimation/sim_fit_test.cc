@@ -105,6 +105,42 @@ TEST(SimFit, FreeStartSpeedIsWeaklyDetermined) {
   ExpectRecovers("datasets/scenarios/t-bone.yaml", StartSpeedModel::kFree);
 }
 
+TEST(SimFit, DefaultOptionsAreValid) { EXPECT_NO_THROW(SimFitOptions{}.Check()); }
+
+// Non-finite options are an InputError naming the field, before any work
+// (an exposure of NaN once passed the range check and aborted deep inside on
+// an internal check).
+TEST(SimFit, NonFiniteOptionsAreAnInputError) {
+  const core::Scenario sc = core::LoadScenario("datasets/scenarios/t-bone.yaml");
+  const auto tracks = SyntheticTracks(sc, 30.0, 0.002);
+  auto expect_bad = [&](const SimFitOptions& o, const std::string& field) {
+    try {
+      FitBySimulation(sc, tracks, "tracks.csv", o);
+      ADD_FAILURE() << "no InputError for " << field;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  SimFitOptions o;
+  o.exposure_s = NAN;
+  expect_bad(o, "exposure_s");
+  o = {};
+  o.initial_window_s = INFINITY;
+  expect_bad(o, "initial_window_s");
+  o = {};
+  o.position_sigma_m = 1e-200;
+  expect_bad(o, "position_sigma_m");
+  o = {};
+  o.noise_floor_m = NAN;
+  expect_bad(o, "noise_floor_m");
+  o = {};
+  o.post_contact_window_s = INFINITY;
+  expect_bad(o, "post_contact_window_s");
+  o = {};
+  o.relative_step = NAN;
+  expect_bad(o, "relative_step");
+}
+
 TEST(SimFit, UnknownVehicleIsAnInputError) {
   const core::Scenario sc = core::LoadScenario("datasets/scenarios/t-bone.yaml");
   auto tracks = SyntheticTracks(sc, 30.0, 0.002);
