@@ -4,6 +4,9 @@ add_library(crashlab_estimation
   ceres_setup.cc
   check.cc
   momentum.cc
+  momentum_json.cc
+  momentum_model.cc
+  momentum_problem.cc
   motion_fit.cc
   reconstruction.cc
   sim_fit.cc

@@ -1,0 +1,63 @@
+// The solution of a momentum problem as JSON (docs/momentum.md).
+#include <nlohmann/json.hpp>
+
+#include "estimation/momentum.h"
+#include "estimation/momentum_model.h"
+
+namespace crashlab::estimation {
+namespace {
+
+using internal::kDegPerRad;
+
+nlohmann::ordered_json VelocityJson(const MomentumVelocity& v) {
+  nlohmann::ordered_json j;
+  j["speed_mps"] = v.speed_mps;
+  j["heading_deg"] = v.heading_rad * kDegPerRad;
+  if (v.speed_sigma_mps) j["speed_sigma_mps"] = *v.speed_sigma_mps;
+  if (v.heading_sigma_rad) j["heading_sigma_deg"] = *v.heading_sigma_rad * kDegPerRad;
+  nlohmann::ordered_json solved = nlohmann::ordered_json::array();
+  if (v.speed_solved) solved.push_back("speed_mps");
+  if (v.heading_solved) solved.push_back("heading_deg");
+  j["solved"] = solved;
+  return j;
+}
+
+nlohmann::ordered_json BodiesJson(const std::vector<MomentumBodyResult>& bodies) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& b : bodies) {
+    nlohmann::ordered_json j;
+    j["name"] = b.name;
+    j["mass_kg"] = b.mass_kg;
+    j["before"] = VelocityJson(b.before);
+    j["after"] = VelocityJson(b.after);
+    list.push_back(j);
+  }
+  return list;
+}
+
+}  // namespace
+
+std::string MomentumSolutionJson(const MomentumSolution& s) {
+  nlohmann::ordered_json j;
+  j["determination"] = s.determination;
+  j["unknowns"] = s.unknowns;
+  j["equations"] = s.equations;
+  j["elastic"] = s.elastic;
+  j["bodies"] = BodiesJson(s.bodies);
+  j["energy_before_J"] = s.energy_before_j;
+  j["energy_after_J"] = s.energy_after_j;
+  j["energy_lost_J"] = s.energy_lost_j;
+  if (s.energy_lost_sigma_j) j["energy_lost_sigma_J"] = *s.energy_lost_sigma_j;
+  j["momentum_residual"] = {{"x_kg_mps", s.momentum_residual_x_kg_mps},
+                            {"y_kg_mps", s.momentum_residual_y_kg_mps},
+                            {"norm_kg_mps", s.momentum_residual_kg_mps},
+                            {"relative", s.momentum_residual_relative}};
+  if (s.energy_residual_j) j["energy_residual_J"] = *s.energy_residual_j;
+  nlohmann::ordered_json alternatives = nlohmann::ordered_json::array();
+  for (const auto& a : s.alternatives) alternatives.push_back(BodiesJson(a));
+  j["alternatives"] = alternatives;
+  j["warnings"] = s.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace crashlab::estimation
