@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -140,6 +141,13 @@ std::vector<MomentumBodyResult> BodyResults(const MomentumProblem& problem, cons
   return bodies;
 }
 
+// Equations that overflow (values beyond those the parser accepts).
+InputError NotFinite(const MomentumProblem& problem) {
+  return InputError(problem.source, problem.bodies_line, "bodies",
+                    "no solution: the conservation equations are not finite for the values given "
+                    "(a mass or speed far beyond the limits of docs/momentum.md?)");
+}
+
 // Under-determined by count: more unknowns than equations.
 void RequireEnoughEquations(const MomentumProblem& problem, const Model& model, int equations) {
   if (model.unknowns <= equations) return;
@@ -182,10 +190,13 @@ std::vector<Candidate> SolveFromEveryStart(const Model& model, const MomentumOpt
 // headings, bodies actually interacting, smallest residual; ties broken by
 // the velocities themselves so that the choice is deterministic. `exact`:
 // whether the best is an exact solution.
-std::vector<Candidate> BestFirst(const Model& model, std::vector<Candidate> found,
-                                 double typical_speed, double tolerance_cost, bool* exact) {
-  double best_cost = found.front().cost;
+// Throws core::InputError when no candidate's cost is finite.
+std::vector<Candidate> BestFirst(const MomentumProblem& problem, const Model& model,
+                                 std::vector<Candidate> found, double typical_speed,
+                                 double tolerance_cost, bool* exact) {
+  double best_cost = std::numeric_limits<double>::infinity();
   for (const auto& c : found) best_cost = std::min(best_cost, c.cost);
+  if (!std::isfinite(best_cost)) throw NotFinite(problem);
   *exact = best_cost <= tolerance_cost;
   std::vector<Candidate> keep;
   for (auto& c : found) {
@@ -244,10 +255,10 @@ void RequireDetermined(const MomentumProblem& problem, const Model& model,
                        const std::vector<double>& x) {
   int free_unknowns = 0;
   for (bool f : model.frozen) free_unknowns += f ? 0 : 1;
-  if (model.unknowns == 0 ||
-      internal::Rank(internal::JacobianX(model, x), model.frozen) >= free_unknowns) {
-    return;
-  }
+  if (model.unknowns == 0) return;
+  const Eigen::MatrixXd j = internal::JacobianX(model, x);
+  if (!j.allFinite()) throw NotFinite(problem);  // Eigen's SVD of a NaN matrix may crash
+  if (internal::Rank(j, model.frozen) >= free_unknowns) return;
   std::string names;
   for (const auto& n : model.unknown_names) names += (names.empty() ? "" : ", ") + n;
   throw InputError(problem.source, problem.bodies_line, "bodies",
@@ -301,7 +312,7 @@ MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOpt
 
   bool exact = false;
   const std::vector<Candidate> keep =
-      BestFirst(model, SolveFromEveryStart(model, options, typical_speed), typical_speed,
+      BestFirst(problem, model, SolveFromEveryStart(model, options, typical_speed), typical_speed,
                 tolerance_cost, &exact);
   const Candidate& best = keep.front();
   std::vector<double> x = best.x;
@@ -323,7 +334,13 @@ MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOpt
   bool any_sigma = false;
   for (double s : model.g_sigma) any_sigma = any_sigma || s > 0.0;
   Eigen::MatrixXd cov;
-  if (any_sigma) cov = internal::OutputCovariance(model, x);
+  if (any_sigma) {
+    cov = internal::OutputCovariance(model, x);
+    if (!cov.allFinite()) {
+      any_sigma = false;
+      sol.warnings.push_back("the uncertainties are not finite: no sigmas are reported");
+    }
+  }
   sol.bodies = BodyResults(problem, model, x, any_sigma ? &cov : nullptr);
   for (std::size_t i = 1; i < keep.size(); ++i) {
     sol.alternatives.push_back(BodyResults(problem, model, keep[i].x, nullptr));

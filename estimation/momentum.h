@@ -22,6 +22,16 @@
 
 namespace crashlab::estimation {
 
+// The range of a problem's values, checked where they are read
+// (docs/momentum.md). Far beyond any collision a problem describes, the sums
+// of m v^2 leave the range of doubles (a mass of 1e308 kg, or a speed of
+// 1e160 m/s in an elastic problem, made every residual NaN).
+inline constexpr double kMaxMassKg = 1e6;          // a loaded freight wagon: 1e5 kg
+inline constexpr double kMaxSpeedMps = 1e4;        // a rifle bullet: 1e3 m/s
+inline constexpr double kMaxHeadingDeg = 360.0;    // |heading_deg|; its sigma up to half that
+inline constexpr double kMaxSlideDistanceM = 1e4;  // and its sigma
+inline constexpr double kMaxFriction = 10.0;       // and its sigma
+
 // One body's velocity before or after the collision, as the problem states it.
 struct MomentumMotion {
   enum class Kind {
@@ -67,8 +77,9 @@ struct MomentumProblem {
 
 // Reads a problem file (docs/momentum.md). Throws core::InputError naming the
 // file, line and field for an unknown key, a missing or wrong-typed field, a
-// negative mass or speed, a join to an unknown body or to itself, or a sigma on
-// an unknown value.
+// value that is not finite or outside its range (a mass in (0, kMaxMassKg],
+// speeds in [0, kMaxSpeedMps], ...), a join to an unknown body or to itself,
+// or a sigma on an unknown value.
 MomentumProblem LoadMomentumProblem(const std::string& path);
 MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::string& source_name);
 
@@ -129,9 +140,10 @@ struct MomentumSolution {
 };
 
 // Solves `problem`. Throws core::InputError (naming the problem's file and the
-// `bodies` line) when it is under-determined or its unknowns are not
-// determined by the equations (degenerate), and (options.Check()) for invalid
-// options.
+// `bodies` line) when it is under-determined, its unknowns are not determined
+// by the equations (degenerate), a join names a body it does not have, or its
+// equations are not finite (values beyond those LoadMomentumProblem accepts),
+// and (options.Check()) for invalid options.
 MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOptions& options = {});
 
 // The solution as JSON (docs/momentum.md): degrees for headings, unit suffixes

@@ -1,6 +1,7 @@
 #include "estimation/momentum_model.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "core/error.h"
 
@@ -25,7 +26,9 @@ Model BuildModel(const MomentumProblem& problem, const MomentumOptions& options)
     for (std::size_t i = 0; i < n; ++i) {
       if (problem.bodies[i].name == name) return static_cast<int>(i);
     }
-    CRASHLAB_CHECK(false, "join to an unknown body survived parsing");
+    // The parser rejects this; a problem built in code may not have been parsed.
+    throw core::InputError(problem.source, problem.bodies_line, "bodies",
+                           "a join to '" + name + "', which is not a body of the problem");
   };
   double momentum_scale = 0.0, energy_scale = 0.0, mass_total = 0.0;
   std::vector<std::array<double, 2>> known_speed_of(n, {-1.0, -1.0});
@@ -200,6 +203,10 @@ Eigen::MatrixXd OutputCovariance(const Model& model, const std::vector<double>& 
     Residuals(model, x.data(), gp, rp);
     Residuals(model, x.data(), gm, rm);
     for (int r = 0; r < m; ++r) jg(r, i) = (rp[r] - rm[r]) / (2.0 * h);
+  }
+  if (!jx.allFinite() || !jg.allFinite()) {  // a decomposition of NaNs may crash: NaN sigmas
+    const auto no = static_cast<Eigen::Index>(Outputs(model, x, model.g).size());
+    return Eigen::MatrixXd::Constant(no, no, std::numeric_limits<double>::quiet_NaN());
   }
   Eigen::MatrixXd dxdg = Eigen::MatrixXd::Zero(model.unknowns, ng);
   if (!free_cols.empty()) {

@@ -110,7 +110,8 @@ struct ConservationFunctor {
 
 inline int Equations(const Model& model) { return model.elastic ? 3 : 2; }
 
-// The equations of `problem` (parsed: its joins name its bodies).
+// The equations of `problem`. Throws core::InputError (naming the problem's
+// file and `bodies` line) for a join to a body it does not have.
 Model BuildModel(const MomentumProblem& problem, const MomentumOptions& options);
 
 // Every body's velocity components, before and after: what tells solutions
@@ -137,7 +138,8 @@ std::vector<double> Outputs(const Model& model, const std::vector<double>& x,
 
 // Linear propagation of the given sigmas to the outputs: x(g) is defined by
 // minimising |r(x, g)|, so dx/dg = -J_x^+ J_g (exact for a square system,
-// Gauss-Newton for least squares); then dO/dg = O_g + O_x dx/dg.
+// Gauss-Newton for least squares); then dO/dg = O_g + O_x dx/dg. NaN where
+// the Jacobians are not finite.
 Eigen::MatrixXd OutputCovariance(const Model& model, const std::vector<double>& x);
 
 }  // namespace crashlab::estimation::internal

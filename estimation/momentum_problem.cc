@@ -17,6 +17,16 @@ using core::MapReader;
 using core::ParseYaml;
 using internal::kDegPerRad;
 
+// A check for MapReader::Number: `lo` <= v (< v when `lo_open`) and v <= `hi`,
+// else what is `expected`.
+std::function<std::string(double)> Within(double lo, bool lo_open, double hi,
+                                          const std::string& expected) {
+  return [=](double v) {
+    const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
+    return ok ? std::string() : expected;
+  };
+}
+
 // A number, or the word `unknown`.
 std::optional<double> NumberOrUnknown(MapReader& r, const std::string& key,
                                       const std::function<std::string(double)>& check = {}) {
@@ -33,9 +43,11 @@ std::optional<double> NumberOrUnknown(MapReader& r, const std::string& key,
   return r.Number(key, std::nullopt, check);
 }
 
-// A 1-sigma for `value_key`; only allowed when that value is given.
-double Sigma(MapReader& r, const std::string& key, bool value_given, const std::string& value_key) {
-  const double sigma = r.Number(key, 0.0, core::NonNegative());
+// A 1-sigma for `value_key`, at most `max` (`unit`); only allowed when that
+// value is given.
+double Sigma(MapReader& r, const std::string& key, bool value_given, const std::string& value_key,
+             double max, const std::string& unit) {
+  const double sigma = r.Number(key, 0.0, Within(0.0, false, max, "a sigma from 0 to " + unit));
   if (sigma > 0.0 && !value_given) {
     r.Fail(key, "a sigma needs a given " + value_key + ", not 'unknown'");
   }
@@ -57,31 +69,40 @@ MomentumMotion ParseMotion(MapReader& m, bool after) {
   if (slide) {
     motion.kind = MomentumMotion::Kind::kSlide;
     MapReader s(m.Child("slide"), m.file(), m.FieldPath("slide"));
-    motion.slide_distance_m = s.Number("distance_m", std::nullopt, core::NonNegative());
-    motion.slide_distance_sigma_m = s.Number("distance_sigma_m", 0.0, core::NonNegative());
-    motion.friction = s.Number("friction", std::nullopt, core::Positive());
-    motion.friction_sigma = s.Number("friction_sigma", 0.0, core::NonNegative());
-    motion.end_speed_mps = s.Number("end_speed_mps", 0.0, core::NonNegative());
-    motion.end_speed_sigma_mps = s.Number("end_speed_sigma_mps", 0.0, core::NonNegative());
+    const auto distance = Within(0.0, false, kMaxSlideDistanceM, "a distance from 0 to 1e4 m");
+    const auto speed = Within(0.0, false, kMaxSpeedMps, "a speed from 0 to 1e4 m/s");
+    motion.slide_distance_m = s.Number("distance_m", std::nullopt, distance);
+    motion.slide_distance_sigma_m = s.Number("distance_sigma_m", 0.0, distance);
+    motion.friction = s.Number("friction", std::nullopt,
+                               Within(0.0, true, kMaxFriction, "a friction > 0 and at most 10"));
+    motion.friction_sigma =
+        s.Number("friction_sigma", 0.0, Within(0.0, false, kMaxFriction, "a sigma from 0 to 10"));
+    motion.end_speed_mps = s.Number("end_speed_mps", 0.0, speed);
+    motion.end_speed_sigma_mps = s.Number("end_speed_sigma_mps", 0.0, speed);
     s.Finish();
     if (m.Has("speed_mps")) m.Fail("speed_mps", "a slide gives the speed: remove speed_mps");
     if (m.Has("speed_sigma_mps")) m.Fail("speed_sigma_mps", "a slide gives the speed");
   } else {
     const auto speed = NumberOrUnknown(m, "speed_mps", [](double v) {
-      return v >= 0.0 ? std::string() : std::string("a speed >= 0 (turn the heading instead)");
+      if (v < 0.0) return std::string("a speed >= 0 (turn the heading instead)");
+      return v <= kMaxSpeedMps ? std::string() : std::string("a speed of at most 1e4 m/s");
     });
     motion.speed_mps = speed;
-    motion.speed_sigma_mps = Sigma(m, "speed_sigma_mps", speed.has_value(), "speed_mps");
+    motion.speed_sigma_mps =
+        Sigma(m, "speed_sigma_mps", speed.has_value(), "speed_mps", kMaxSpeedMps, "1e4 m/s");
   }
   const bool at_rest = motion.kind == MomentumMotion::Kind::kVelocity && motion.speed_mps &&
                        *motion.speed_mps == 0.0 && motion.speed_sigma_mps == 0.0;
   if (at_rest && !m.Has("heading_deg")) {
     motion.heading_rad = 0.0;  // a body at rest has no heading to give
   } else {
-    const auto heading_deg = NumberOrUnknown(m, "heading_deg");
+    const auto heading_deg = NumberOrUnknown(
+        m, "heading_deg",
+        Within(-kMaxHeadingDeg, false, kMaxHeadingDeg, "a heading from -360 to 360 deg"));
     if (heading_deg) motion.heading_rad = *heading_deg / kDegPerRad;
-    motion.heading_sigma_rad =
-        Sigma(m, "heading_sigma_deg", heading_deg.has_value(), "heading_deg") / kDegPerRad;
+    motion.heading_sigma_rad = Sigma(m, "heading_sigma_deg", heading_deg.has_value(), "heading_deg",
+                                     0.5 * kMaxHeadingDeg, "180 deg") /
+                               kDegPerRad;
   }
   m.Finish();
   return motion;
@@ -115,8 +136,10 @@ MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::st
     for (const auto& other : problem.bodies) {
       if (other.name == body.name) b.Fail("name", "duplicate body name '" + body.name + "'");
     }
-    body.mass_kg = b.Number("mass_kg", std::nullopt, core::Positive());
-    body.mass_sigma_kg = b.Number("mass_sigma_kg", 0.0, core::NonNegative());
+    body.mass_kg = b.Number("mass_kg", std::nullopt,
+                            Within(0.0, true, kMaxMassKg, "a mass > 0 and at most 1e6 kg"));
+    body.mass_sigma_kg =
+        b.Number("mass_sigma_kg", 0.0, Within(0.0, false, kMaxMassKg, "a sigma from 0 to 1e6 kg"));
     for (const bool after : {false, true}) {
       const std::string key = after ? "after" : "before";
       if (!b.Has(key)) b.Fail(key, "missing required map (speed_mps, heading_deg, ...)");

@@ -52,5 +52,19 @@ TEST(MomentumCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "solution.json"));
 }
 
+// A mass of 1e308 kg once ended in a segmentation fault (every residual NaN).
+TEST(MomentumCli, ValuesBeyondTheLimitsExitTwo) {
+  const fs::path dir = TempDir("momentum_huge");
+  std::string text = kProblem;
+  text.replace(text.find("mass_kg: 1200"), 13, "mass_kg: 1e308");
+  WriteFile(dir / "problem.yaml", text);
+  const RunResult r = RunCrashlab("momentum " + (dir / "problem.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("problem.yaml:3: bodies[0].mass_kg: expected a mass > 0 and at most 1e6 "
+                          "kg, got 1e308"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace crashlab::e2e

@@ -300,6 +300,51 @@ TEST(Momentum, BadInputNamesFileLineAndField) {
                    "bodies[1].before.slide", "only allowed in 'after'");
 }
 
+// A mass of 1e308 kg, or a speed of 1e160 m/s in an elastic problem, made
+// every residual NaN, and the solver then took the first of no candidates (a
+// segmentation fault). Values beyond the documented limits are bad input,
+// named where they are read; at the limits the problem solves.
+TEST(Momentum, ValuesBeyondTheLimitsAreAnInputError) {
+  ExpectInputError(Edit(kCarsStick, "mass_kg: 1200", "mass_kg: 1e308"), "bodies[0].mass_kg",
+                   "a mass > 0 and at most 1e6 kg, got 1e308");
+  ExpectInputError(Edit(kCarsStick, "speed_mps: 8.0", "speed_mps: 1e160"),
+                   "bodies[0].before.speed_mps", "at most 1e4 m/s");
+  ExpectInputError(Edit(kCarsStick, "speed_mps: 8.0", "speed_mps: 8.0, speed_sigma_mps: 1e300"),
+                   "bodies[0].before.speed_sigma_mps", "a sigma from 0 to 1e4 m/s");
+  ExpectInputError(Edit(kCarsStick, "heading_deg: -90", "heading_deg: 1e300"),
+                   "bodies[0].before.heading_deg", "from -360 to 360 deg");
+  ExpectInputError(Edit(kCarsStick, "mass_kg: 850", "mass_kg: 850\n    mass_sigma_kg: 1e300"),
+                   "bodies[1].mass_sigma_kg", "a sigma from 0 to 1e6 kg");
+  ExpectInputError(Edit(kCarsStick, "after: {speed_mps: unknown, heading_deg: unknown}",
+                        "after: {slide: {distance_m: 1e300, friction: 0.5}, heading_deg: unknown}"),
+                   "bodies[1].after.slide.distance_m", "a distance from 0 to 1e4 m");
+  const MomentumSolution at_limits = Solve(
+      Edit(Edit(kCarsStick, "mass_kg: 1200", "mass_kg: 1e6"), "speed_mps: 8.0", "speed_mps: 1e4"));
+  EXPECT_EQ(at_limits.determination, "exactly determined");
+  EXPECT_TRUE(std::isfinite(at_limits.energy_lost_j));
+}
+
+// The solver itself, handed such a problem in code (no parser in between),
+// says so instead of indexing an empty list of candidates.
+TEST(Momentum, NonFiniteEquationsAreAnInputError) {
+  for (const bool elastic : {false, true}) {
+    MomentumProblem p = ParseMomentumProblem(kCarsStick, "problem.yaml");
+    if (elastic) {
+      p.elastic = true;
+      p.bodies[0].before.speed_mps = 1e160;  // the energy scale overflows
+    } else {
+      p.bodies[0].mass_kg = 1e308;  // the momentum scale overflows
+    }
+    try {
+      SolveMomentum(p);
+      ADD_FAILURE() << "no InputError, elastic " << elastic;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), "bodies") << e.what();
+      EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Momentum, DegenerateUnknownsAreUnderDetermined) {
   // Two unknown speeds along the same heading: 2 unknowns for 2 equations by
   // count, but only their sum is fixed (the y equation says 0 = 0).
