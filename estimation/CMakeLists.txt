@@ -10,6 +10,11 @@ add_library(crashlab_estimation
   motion_fit.cc
   reconstruction.cc
   sim_fit.cc
+  sim_fit_json.cc
+  sim_fit_layout.cc
+  sim_fit_residual.cc
+  sim_fit_solve.cc
+  sim_fit_uncertainty.cc
 )
 add_library(crashlab::estimation ALIAS crashlab_estimation)
 target_compile_features(crashlab_estimation PUBLIC cxx_std_20)

@@ -1,0 +1,341 @@
+// Simulation in the loop: the noise level, the profiles of friction and
+// restitution, their Cramer-Rao bounds, the covariance of the starts, and the
+// result.
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "estimation/ceres_setup.h"
+#include "estimation/sim_fit_stages.h"
+#include "sim/simulation.h"
+
+namespace crashlab::estimation::internal {
+
+double SimulationFit::ChiSquareScale() const {
+  // The noise: the rows' own sigma_m where every row has one, else estimated
+  // from the residuals (the reduced chi-square of the best solution, whose
+  // cost is in units of the assumed position_sigma_m), never below the floor.
+  const double reduced = dof_ > 0 ? 2.0 * best_cost_ / dof_ : 1.0;
+  const double floor = std::pow(options_.noise_floor_m / options_.position_sigma_m, 2);
+  return correlation_ *
+         (rows_have_sigma_ ? std::max(1.0, reduced) : std::max({reduced, floor, 1e-12}));
+}
+
+double SimulationFit::CorrelationFactor(const ParameterBlocks& params) {
+  // Residuals of neighbouring frames are correlated (a tracker's error
+  // drifts; the simulation's contact roughness spans frames): the chi-square
+  // of n correlated residuals carries the information of fewer. For lag-one
+  // correlation rho, as an AR(1) process, n (1 - rho) / (1 + rho) of them.
+  const std::vector<double> r = ResidualsAt(base_, obs_, params);
+  if (r.empty()) return 1.0;
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i + 1 < obs_.size(); ++i) {
+    if (obs_[i + 1].vehicle != obs_[i].vehicle) continue;
+    for (std::size_t a = 0; a < 2; ++a) {
+      num += r[2 * i + a] * r[2 * i + 2 + a];
+      den += r[2 * i + a] * r[2 * i + a];
+    }
+  }
+  const double rho = den > 0.0 ? std::clamp(num / den, 0.0, 0.95) : 0.0;
+  return (1.0 + rho) / (1.0 - rho);
+}
+
+void SimulationFit::ProfileScalars() {
+  // The cost in friction and restitution is rough and has several valleys (a
+  // change of the impact can be traded for sub-millimetre shifts of the
+  // starts, which move the first contact by a physics step), so each point
+  // is refitted from two seeds (the best solution, and the starts fitted
+  // before any contact) and the lower cost kept. The curvature at the best
+  // value alone (the Jacobian's view) would be far too optimistic.
+  for (SceneScalar scalar : layout_.scalars()) {
+    const double upper = ParameterLayout::Upper(scalar);
+    Profile profile{scalar, {}};
+    const double centre = layout_.Scalar(best_, scalar);
+    profile.points.emplace_back(centre, best_cost_);
+    for (double offset : {-0.3, -0.2, -0.1, -0.05, 0.05, 0.1, 0.2, 0.3}) {
+      const double value = std::clamp(centre + offset, 0.0, upper);
+      if (std::any_of(profile.points.begin(), profile.points.end(),
+                      [&](const auto& q) { return std::abs(q.first - value) < 1e-9; })) {
+        Step(2);
+        continue;  // the centre, or an offset clamped to the same end of the range
+      }
+      double lowest = 1e300;
+      ParameterBlocks lowest_params;
+      for (const ParameterBlocks* seed : {&std::as_const(best_), &std::as_const(stage1_)}) {
+        ParameterBlocks params = *seed;
+        for (SceneScalar s : layout_.scalars()) {
+          layout_.SetScalar(&params, s, layout_.Scalar(best_, s));
+        }
+        layout_.SetScalar(&params, scalar, value);
+        const double c = Solve(obs_, &params, base_.duration_s, scalar).final_cost;
+        Step();
+        if (c < lowest) {
+          lowest = c;
+          lowest_params = params;
+        }
+      }
+      profile.points.emplace_back(value, lowest);
+      if (lowest < best_cost_) {  // a deeper valley: the best solution moves there
+        best_cost_ = lowest;
+        best_ = lowest_params;
+        result_.warnings.push_back("the profile found a better solution than the fit (" +
+                                   std::string(ParameterLayout::ShortName(scalar)) + " " +
+                                   std::to_string(value) + ")");
+      }
+    }
+    profiles_.push_back(profile);
+  }
+}
+
+void SimulationFit::CramerRaoBounds() {
+  // The Fisher matrix of every parameter from central secants at the best
+  // solution (one-sided at the end of a scalar's range), wide enough to step
+  // over the contact's roughness.
+  const std::vector<ParameterLayout::Secant> columns = layout_.Secants(best_);
+  Eigen::MatrixXd jacobian(2 * static_cast<Eigen::Index>(obs_.size()),
+                           static_cast<Eigen::Index>(columns.size()));
+  bool ok = true;
+  for (std::size_t c = 0; c < columns.size() && ok; ++c) {
+    const ParameterLayout::Secant& col = columns[c];
+    const double x = best_[col.block][col.index];
+    const double lo = std::max(col.lower, x - col.step), hi = std::min(col.upper, x + col.step);
+    ParameterBlocks a = best_, b = best_;
+    a[col.block][col.index] = lo;
+    b[col.block][col.index] = hi;
+    const std::vector<double> ra = ResidualsAt(base_, obs_, a), rb = ResidualsAt(base_, obs_, b);
+    ok = !ra.empty() && !rb.empty() && hi > lo;
+    for (std::size_t i = 0; ok && i < ra.size(); ++i) {
+      jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+          (rb[i] - ra[i]) / (hi - lo);
+    }
+  }
+  // Residuals are in units of position_sigma_m: the noise's variance in
+  // those units is ChiSquareScale().
+  const Eigen::MatrixXd fisher =
+      ok ? Eigen::MatrixXd(jacobian.transpose() * jacobian / ChiSquareScale()) : Eigen::MatrixXd();
+  if (ok && !fisher.allFinite()) {  // Eigen's SVD of NaNs may crash
+    ok = false;
+    result_.warnings.push_back("no Cramer-Rao bound: the Fisher matrix is not finite");
+  }
+  if (ok) {
+    // Scaled to unit diagonal for conditioning. Where the matrix is singular
+    // (a parameter the tracks do not tell apart from others), a scalar with
+    // a share in its null space has no finite bound.
+    const Eigen::VectorXd d = fisher.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd scaled = d.asDiagonal() * fisher * d.asDiagonal();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeFullV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    const double tolerance = 1e-9 * sv(0);
+    auto bound = [&](SceneScalar s) -> std::optional<double> {
+      if (!layout_.Fits(s)) return std::nullopt;
+      // The scalars' columns follow the vehicles', in block order.
+      const auto i =
+          static_cast<Eigen::Index>(ParameterLayout::kVehicleBlockSize * layout_.vehicles() +
+                                    (layout_.BlockOf(s) - layout_.vehicles()));
+      double var = 0.0;
+      for (Eigen::Index j = 0; j < sv.size(); ++j) {
+        const double v = svd.matrixV()(i, j);
+        if (sv(j) > tolerance) {
+          var += v * v / sv(j);
+        } else if (std::abs(v) > 1e-6) {
+          return std::numeric_limits<double>::infinity();
+        }
+      }
+      return std::sqrt(var) * d(i);
+    };
+    result_.floor_friction_sigma_bound = bound(SceneScalar::kFloorFriction);
+    result_.restitution_sigma_bound = bound(SceneScalar::kRestitution);
+  }
+  Step();
+}
+
+void SimulationFit::WholeTrackResidual() {
+  core::Scenario whole = base_;
+  whole.duration_s = whole_duration_s_;
+  const std::vector<double> r = ResidualsAt(whole, all_obs_, best_);
+  double ss = 0.0;
+  for (double x : r) ss += x * x;
+  if (!r.empty()) {
+    result_.rms_residual_whole_m =
+        options_.position_sigma_m * std::sqrt(ss / static_cast<double>(r.size()));
+  }
+}
+
+SimFitVehicle SimulationFit::VehicleEstimate(std::size_t v, const double* cov, double scale) {
+  constexpr std::size_t kSize = ParameterLayout::kVehicleBlockSize;
+  auto sigma = [&](std::size_t i) -> std::optional<double> {
+    if (cov == nullptr || !(cov[i * kSize + i] >= 0.0)) return std::nullopt;
+    return scale * std::sqrt(cov[i * kSize + i]);
+  };
+  const VehicleStart best = layout_.Start(best_, v);
+  SimFitVehicle fv;
+  fv.name = scenario_.vehicles[v].name;
+  fv.x_m = MakeEstimate(best.x_m, sigma(ParameterLayout::kX), z_);
+  fv.y_m = MakeEstimate(best.y_m, sigma(ParameterLayout::kY), z_);
+  fv.heading_rad = MakeEstimate(std::remainder(best.heading_rad, 2 * M_PI),
+                                sigma(ParameterLayout::kHeading), z_);
+  const std::optional<double> drive_sigma = sigma(ParameterLayout::kDrive);
+  if (!layout_.cruising()) {
+    fv.speed_mps = MakeEstimate(best.drive, drive_sigma, z_);
+    return fv;
+  }
+  // The start speed the fitted voltage gives, and its sigma through
+  // d(speed)/d(voltage), both from the simulator.
+  fv.supply_v = MakeEstimate(best.drive, drive_sigma, z_);
+  auto speed_at_start = [&](double supply_v) {
+    core::Scenario probe = result_.fitted;
+    probe.duration_s = 2.0 / scenario_.physics_rate_hz;
+    probe.vehicles[v].motor.supply_v = supply_v;
+    const core::TrajectorySample s0 = sim::Simulate(probe).trajectory[v];
+    return std::hypot(s0.vx_mps, s0.vy_mps);
+  };
+  const double vs = best.drive;
+  const double speed = speed_at_start(vs);
+  const double slope = (speed_at_start(vs * 1.01) - speed_at_start(vs * 0.99)) / (0.02 * vs);
+  fv.speed_mps = MakeEstimate(
+      speed, drive_sigma ? std::optional<double>(std::abs(slope) * *drive_sigma) : std::nullopt,
+      z_);
+  return fv;
+}
+
+Estimate SimulationFit::ScalarEstimate(const Profile& profile, std::optional<double> sigma_bound,
+                                       std::vector<std::pair<double, double>>* profile_out) {
+  // The interval from the profile (the Jacobian sees only roughness): where
+  // the chi-square rises by 1 (1 sigma) and by 3.84 (95 %) above the best,
+  // linearly between profile points; open where the profile stays flat to
+  // the end of the scanned range.
+  const double upper = ParameterLayout::Upper(profile.scalar);
+  const double best_value = layout_.Scalar(best_, profile.scalar);
+  std::vector<std::pair<double, double>> pts = profile.points;  // value, delta chi-square
+  for (auto& [v, c] : pts) c = std::max(0.0, 2.0 * (c - best_cost_) / ChiSquareScale());
+  std::sort(pts.begin(), pts.end());
+  *profile_out = pts;
+  const auto centre = std::min_element(
+      pts.begin(), pts.end(), [](const auto& p, const auto& q) { return p.second < q.second; });
+  bool open = false;
+  auto bound = [&](double threshold, int direction) {
+    auto i = centre;
+    for (;;) {
+      auto next = direction > 0 ? i + 1 : (i == pts.begin() ? pts.end() : i - 1);
+      if (next == pts.end()) {
+        // Flat to the end of the profile: nothing is known beyond it.
+        const bool at_limit = direction > 0 ? i->first >= upper : i->first <= 0.0;
+        if (!at_limit) open = true;
+        return direction > 0 ? upper : 0.0;
+      }
+      if (next->second > threshold) {
+        // Linear in the square root of the chi-square rise: exact for a
+        // parabola about the best value.
+        const double r0 = std::sqrt(i->second), r1 = std::sqrt(next->second);
+        const double f = (std::sqrt(threshold) - r0) / (r1 - r0);
+        return i->first + std::clamp(f, 0.0, 1.0) * (next->first - i->first);
+      }
+      i = next;
+    }
+  };
+  Estimate e;
+  e.value = best_value;
+  const double lo1 = bound(1.0, -1), hi1 = bound(1.0, +1);
+  e.sigma = 0.5 * (hi1 - lo1);
+  e.lower = bound(z_ * z_, -1);
+  e.upper = bound(z_ * z_, +1);
+  // Never narrower than the Fisher information allows: a profile over the
+  // rough cost can rise faster than the tracks' information.
+  bool little_information = false;
+  if (sigma_bound) {
+    e.sigma = std::max(*e.sigma, *sigma_bound);
+    e.lower = std::min(e.lower, std::max(0.0, best_value - z_ * *sigma_bound));
+    e.upper = std::max(e.upper, std::min(upper, best_value + z_ * *sigma_bound));
+    little_information = z_ * *sigma_bound >= 0.5 * upper;
+  }
+  if (open || little_information) {
+    result_.warnings.push_back(
+        std::string(ParameterLayout::Name(profile.scalar)) +
+        " is weakly determined by the tracks: " +
+        (open ? "the fit is about as good to the end of the scanned range"
+         : std::isinf(*sigma_bound)
+             ? std::string("they do not tell it apart from the other parameters")
+             : "they hold too little information on it (Cramer-Rao bound on its "
+               "sigma " +
+                   std::to_string(*sigma_bound) + ")") +
+        "; 95 % interval " + std::to_string(e.lower) + " to " + std::to_string(e.upper));
+  }
+  return e;
+}
+
+void SimulationFit::AssembleResult() {
+  // The problem at the best solution, for the covariance. A secant ten times
+  // wider than the solver's: the covariance needs the slope of the cost
+  // valley, not of its step-to-step roughness.
+  std::vector<double*> blocks;
+  for (auto& p : best_) blocks.push_back(p.data());
+  auto* functor = new SimResidual(base_, obs_, layout_, &result_.simulations, options_.exposure_s);
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 10.0 * options_.relative_step;
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
+      functor, ceres::TAKE_OWNERSHIP, nd);
+  for (auto& p : best_) cost->AddParameterBlock(static_cast<int>(p.size()));
+  cost->SetNumResiduals(functor->NumResiduals());
+  ceres::Problem problem;
+  // Memoized: ComputeCovariance's check of the Jacobian and Ceres' own
+  // evaluation share one set of simulations.
+  problem.AddResidualBlock(new MemoizedCostFunction(cost), nullptr, blocks);
+  ceres::Covariance covariance(CovarianceOptions(/*pseudo_inverse=*/true));
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (double* b : blocks) pairs.emplace_back(b, b);
+  const double reduced_chi2 = dof_ > 0 ? 2.0 * best_cost_ / dof_ : 1.0;
+  const double scale = std::sqrt(ChiSquareScale());
+  const CovarianceOutcome outcome = ComputeCovariance(pairs, &problem, &covariance);
+  const bool have_cov = outcome == CovarianceOutcome::kComputed;
+
+  result_.fitted = functor->ScenarioFor(blocks.data());
+  result_.fitted.duration_s = scenario_.duration_s;
+  result_.vehicles.clear();
+  for (std::size_t v = 0; v < layout_.vehicles(); ++v) {
+    double cov[ParameterLayout::kVehicleBlockSize * ParameterLayout::kVehicleBlockSize] = {};
+    const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[v], blocks[v], cov);
+    result_.vehicles.push_back(VehicleEstimate(v, ok ? cov : nullptr, scale));
+  }
+  for (const Profile& profile : profiles_) {
+    if (profile.scalar == SceneScalar::kFloorFriction) {
+      result_.floor_friction = ScalarEstimate(profile, result_.floor_friction_sigma_bound,
+                                              &result_.floor_friction_profile);
+      continue;
+    }
+    result_.restitution =
+        ScalarEstimate(profile, result_.restitution_sigma_bound, &result_.restitution_profile);
+    // What the fitted simulation's impact shows at the contact point (as
+    // events.json reports it), with the parameter's interval.
+    core::Scenario probe = result_.fitted;
+    probe.duration_s = base_.duration_s;
+    const sim::SimResult r = sim::Simulate(probe);
+    if (!r.collisions.empty()) {
+      const double shift = r.collisions.front().restitution - result_.restitution->value;
+      Estimate e = *result_.restitution;
+      e.value += shift;
+      e.lower += shift;
+      e.upper += shift;
+      result_.impact_restitution = e;
+    }
+  }
+  if (outcome == CovarianceOutcome::kNoFiniteJacobian) {
+    result_.warnings.push_back(
+        "covariance not available: the Jacobian at the solution is not finite (or a "
+        "simulation failed)");
+  } else if (!have_cov) {
+    result_.warnings.push_back("covariance not available: a parameter is not observable");
+  }
+  if (reduced_chi2 > 4.0) {
+    result_.warnings.push_back("the fit is poor (reduced chi-square " +
+                               std::to_string(reduced_chi2) +
+                               "): the model or the noise level does not match the tracks");
+  }
+}
+
+}  // namespace crashlab::estimation::internal
