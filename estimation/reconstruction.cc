@@ -233,14 +233,13 @@ void AddWarnings(std::vector<std::string>& out, const std::string& prefix,
   for (const auto& w : warnings) out.push_back(prefix + w);
 }
 
-}  // namespace
-
-Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
-                           const std::string& vehicles_source, const ReconstructionOptions& options,
-                           const core::Scenario* world) {
-  options.Check();
+// Every tracked vehicle defined, exactly two, each with enough points: their
+// specs, in the tracks' order.
+std::vector<const core::VehicleSpec*> MatchVehicles(const TracksFile& tracks,
+                                                    const std::vector<core::VehicleSpec>& vehicles,
+                                                    const std::string& vehicles_source,
+                                                    const ReconstructionOptions& options) {
   const std::string& source = tracks.source;
-  // Every tracked vehicle must be defined; exactly two are reconstructed.
   std::vector<const core::VehicleSpec*> spec;
   for (const auto& track : tracks.vehicles) {
     const auto it = std::find_if(vehicles.begin(), vehicles.end(),
@@ -259,51 +258,73 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
                      "a reconstruction needs the tracks of exactly two vehicles, found " +
                          std::to_string(tracks.vehicles.size()));
   }
-  const VehicleTrack& a = tracks.vehicles[0];
-  const VehicleTrack& b = tracks.vehicles[1];
-  for (const auto* track : {&a, &b}) {
-    if (static_cast<int>(track->points.size()) < 2 * options.min_points) {
-      throw InputError(source, track->points.empty() ? 0 : track->points.back().line, "vehicle",
-                       "too few points for '" + track->name +
-                           "': " + std::to_string(track->points.size()) + ", need at least " +
+  for (const VehicleTrack& track : tracks.vehicles) {
+    if (static_cast<int>(track.points.size()) < 2 * options.min_points) {
+      throw InputError(source, track.points.empty() ? 0 : track.points.back().line, "vehicle",
+                       "too few points for '" + track.name +
+                           "': " + std::to_string(track.points.size()) + ", need at least " +
                            std::to_string(2 * options.min_points));
     }
   }
+  return spec;
+}
 
-  // 1. First possible contact: centres closer than the sum of half-diagonals.
-  const double contact_m = 0.5 * (std::hypot(spec[0]->length_m, spec[0]->width_m) +
-                                  std::hypot(spec[1]->length_m, spec[1]->width_m));
+// The first possible contact: centres closer than the sum of half-diagonals.
+struct Contact {
+  double distance_m = 0.0;  // the sum of the half-diagonals
+  double t_s = 0.0;         // the first tracked time within it
+  double t_hi = 0.0;        // the end of the span that both vehicles are tracked
+};
+
+Contact FirstPossibleContact(const VehicleTrack& a, const VehicleTrack& b,
+                             const std::vector<const core::VehicleSpec*>& spec,
+                             const std::string& source) {
+  Contact contact;
+  contact.distance_m = 0.5 * (std::hypot(spec[0]->length_m, spec[0]->width_m) +
+                              std::hypot(spec[1]->length_m, spec[1]->width_m));
   const double t_lo = std::max(a.points.front().t_s, b.points.front().t_s);
-  const double t_hi = std::min(a.points.back().t_s, b.points.back().t_s);
+  contact.t_hi = std::min(a.points.back().t_s, b.points.back().t_s);
   double t_contact = kNaN, closest = std::numeric_limits<double>::infinity(), t_closest = 0.0;
   for (const auto& p : a.points) {
-    if (p.t_s < t_lo || p.t_s > t_hi) continue;
+    if (p.t_s < t_lo || p.t_s > contact.t_hi) continue;
     const auto q = Interpolate(b, p.t_s);
     const double d = std::hypot(q[0] - p.x_m, q[1] - p.y_m);
     if (d < closest) {
       closest = d;
       t_closest = p.t_s;
     }
-    if (d <= contact_m && std::isnan(t_contact)) t_contact = p.t_s;
+    if (d <= contact.distance_m && std::isnan(t_contact)) t_contact = p.t_s;
   }
   if (std::isnan(t_contact)) {
     throw InputError(source, 0, "",
                      Format("the vehicles never come within contact distance: closest %.3f m at "
                             "t = %.3f s, contact needs <= %.3f m (sum of half-diagonals)",
-                            closest, t_closest, contact_m));
+                            closest, t_closest, contact.distance_m));
   }
+  contact.t_s = t_contact;
+  return contact;
+}
 
-  // 2. The impact: the split time at which short straight-line fits before
-  // and after it show the largest momentum change, summed over both vehicles
-  // (sum of m |v_after - v_before|). Away from the impact both windows see
-  // smooth motion and the change is small; straddling it, a window is
-  // contaminated and the change is less than the full jump.
-  double best_score = -1.0, t_impact = kNaN;
-  const double search_from = t_contact - options.search_before_s;
-  const double search_to = t_contact + options.search_after_s;
+// The impact: the split time at which short straight-line fits before and
+// after it show the largest momentum change, summed over both vehicles (sum
+// of m |v_after - v_before|). Away from the impact both windows see smooth
+// motion and the change is small; straddling it, a window is contaminated
+// and the change is less than the full jump.
+struct ImpactTime {
+  double t_s = kNaN;
+  double score = -1.0;              // sum of m |dv| there [N s]
+  double from_s = 0.0, to_s = 0.0;  // the span searched
+};
+
+ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::VehicleSpec*>& spec,
+                      double t_contact, const ReconstructionOptions& options) {
+  ImpactTime impact;
+  impact.from_s = t_contact - options.search_before_s;
+  impact.to_s = t_contact + options.search_after_s;
+  const VehicleTrack& a = tracks.vehicles[0];
   for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
     const double s = 0.5 * (a.points[k].t_s + a.points[k + 1].t_s);
-    if (s < search_from || s > search_to) continue;
+    if (s < impact.from_s || s > impact.to_s) continue;
     double score = 0.0;
     bool feasible = true;
     for (std::size_t i = 0; i < 2 && feasible; ++i) {
@@ -317,105 +338,119 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
       const auto v0 = LineVelocity(pre), v1 = LineVelocity(post);
       score += spec[i]->mass_kg * std::hypot(v1[0] - v0[0], v1[1] - v0[1]);
     }
-    if (feasible && score > best_score) {
-      best_score = score;
-      t_impact = s;
+    if (feasible && score > impact.score) {
+      impact.score = score;
+      impact.t_s = s;
     }
   }
-  if (std::isnan(t_impact)) {
-    throw InputError(source, 0, "",
+  if (std::isnan(impact.t_s)) {
+    throw InputError(tracks.source, 0, "",
                      Format("too few points around the possible contact at t = %.3f s to find the "
                             "impact (need 2 within %.3f s on each side)",
                             t_contact, options.detect_window_s));
   }
+  return impact;
+}
 
-  Reconstruction rec;
-  ImpactEstimate& impact = rec.impact;
-  impact.t_s = t_impact;
-  impact.detection = Format(
-      "largest momentum change between straight-line fits %.3f s either side: at t = %.4f s "
-      "(searched %.3f..%.3f s around the first possible contact at %.3f s",
-      options.detect_window_s, t_impact, search_from, search_to, t_contact);
-  impact.detection +=
-      Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact_m, best_score);
-
-  // 3. Fits before and after, and the initial state.
-  for (std::size_t i = 0; i < 2; ++i) {
-    const VehicleTrack& track = tracks.vehicles[i];
-    VehicleReconstruction v;
-    v.name = track.name;
-    v.mass_kg = spec[i]->mass_kg;
-    MotionFitOptions state_options = options.fit;
-    state_options.extrapolation_warning_s = options.exclude_s + 2.0 * MedianSpacing(track);
-    const double t0 = track.points.front().t_s;
-    struct Piece {
-      const char* what;
-      std::vector<TrackPoint> pts;
-      double from, to;
-    };
-    const double pre_from = t_impact - options.pre_window_s;
-    const double cut_before = t_impact - options.exclude_s;
-    const double cut_after = t_impact + options.exclude_s;
-    const double post_to = t_impact + options.post_window_s;
-    const double initial_to = std::min(t0 + options.initial_window_s, cut_before);
-    Piece pieces[3] = {
-        {"initial", Window(track, t0, initial_to, true, false), t0, initial_to},
-        {"pre-impact", Window(track, pre_from, cut_before, true, false), pre_from, cut_before},
-        {"post-impact", Window(track, cut_after, post_to, false, true), cut_after, post_to},
-    };
-    for (const Piece& piece : pieces) {
-      if (static_cast<int>(piece.pts.size()) < options.min_points) {
-        const int line = piece.pts.empty() ? track.points.front().line : piece.pts.front().line;
-        throw InputError(source, line, "vehicle",
-                         "'" + track.name + "': " + std::to_string(piece.pts.size()) +
-                             " points in the " + piece.what +
-                             Format(" window [%.3f, %.3f] s", piece.from, piece.to) +
-                             ", need at least " + std::to_string(options.min_points));
-      }
+// One vehicle's fits before and after the impact at `t_impact`, and its
+// initial state; their warnings go to `warnings`.
+VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleSpec& spec,
+                                 double t_impact, const ReconstructionOptions& options,
+                                 const core::Scenario* world, const std::string& source,
+                                 std::vector<std::string>* warnings) {
+  VehicleReconstruction v;
+  v.name = track.name;
+  v.mass_kg = spec.mass_kg;
+  MotionFitOptions state_options = options.fit;
+  state_options.extrapolation_warning_s = options.exclude_s + 2.0 * MedianSpacing(track);
+  const double t0 = track.points.front().t_s;
+  struct Piece {
+    const char* what;
+    std::vector<TrackPoint> pts;
+    double from, to;
+  };
+  const double pre_from = t_impact - options.pre_window_s;
+  const double cut_before = t_impact - options.exclude_s;
+  const double cut_after = t_impact + options.exclude_s;
+  const double post_to = t_impact + options.post_window_s;
+  const double initial_to = std::min(t0 + options.initial_window_s, cut_before);
+  Piece pieces[3] = {
+      {"initial", Window(track, t0, initial_to, true, false), t0, initial_to},
+      {"pre-impact", Window(track, pre_from, cut_before, true, false), pre_from, cut_before},
+      {"post-impact", Window(track, cut_after, post_to, false, true), cut_after, post_to},
+  };
+  for (const Piece& piece : pieces) {
+    if (static_cast<int>(piece.pts.size()) < options.min_points) {
+      const int line = piece.pts.empty() ? track.points.front().line : piece.pts.front().line;
+      throw InputError(source, line, "vehicle",
+                       "'" + track.name + "': " + std::to_string(piece.pts.size()) +
+                           " points in the " + piece.what +
+                           Format(" window [%.3f, %.3f] s", piece.from, piece.to) +
+                           ", need at least " + std::to_string(options.min_points));
     }
-    std::optional<BraitenbergRobot> robot;
-    if (world != nullptr) robot = BraitenbergRobot{*spec[i], world->lights, world->floor_friction};
-    const BraitenbergRobot* driving = robot ? &*robot : nullptr;
-    const std::string no_world =
-        "the vehicles file is not a whole scenario, so the robot's lights and floor are unknown";
-    v.initial_fit = FitMotion(pieces[0].pts, source, options.fit, driving, no_world);
-    v.pre_fit = FitMotion(pieces[1].pts, source, options.fit, driving, no_world);
-    v.post_fit = FitMotion(pieces[2].pts, source, options.fit, nullptr,
-                           robot ? "after the impact the robots push and slide sideways, which "
-                                   "the model's tyres do not"
-                                 : no_world);
-    v.initial = StateAt(v.initial_fit.Selected(), t0, state_options);
-    v.pre_impact = StateAt(v.pre_fit.Selected(), t_impact, state_options);
-    v.post_impact = StateAt(v.post_fit.Selected(), t_impact, state_options);
-    AddWarnings(rec.warnings, v.name + " initial fit: ", v.initial_fit.warnings);
-    AddWarnings(rec.warnings, v.name + " pre-impact fit: ", v.pre_fit.warnings);
-    AddWarnings(rec.warnings, v.name + " post-impact fit: ", v.post_fit.warnings);
-    AddWarnings(rec.warnings, v.name + " initial: ", v.initial.warnings);
-    AddWarnings(rec.warnings, v.name + " pre-impact: ", v.pre_impact.warnings);
-    AddWarnings(rec.warnings, v.name + " post-impact: ", v.post_impact.warnings);
-    // Heading at the impact: the last observed heading before it, else the
-    // direction of travel (a pushed vehicle can slide sideways: less good).
-    v.heading_at_impact_rad = v.pre_impact.heading_rad.value;
-    bool from_column = false;
-    for (std::size_t k = track.points.size(); k-- > 0;) {
-      if (track.points[k].t_s < t_impact && !std::isnan(track.heading_rad[k])) {
-        v.heading_at_impact_rad = WrapPi(track.heading_rad[k]);
-        from_column = true;
-        break;
-      }
-      if (track.points[k].t_s < t_impact - options.pre_window_s) break;
-    }
-    if (!from_column) {
-      rec.warnings.push_back(v.name +
-                             ": no heading_deg column near the impact; pdof uses the direction "
-                             "of travel before the impact as the vehicle's heading");
-    }
-    rec.vehicles.push_back(std::move(v));
   }
+  std::optional<BraitenbergRobot> robot;
+  if (world != nullptr) robot = BraitenbergRobot{spec, world->lights, world->floor_friction};
+  const BraitenbergRobot* driving = robot ? &*robot : nullptr;
+  const std::string no_world =
+      "the vehicles file is not a whole scenario, so the robot's lights and floor are unknown";
+  v.initial_fit = FitMotion(pieces[0].pts, source, options.fit, driving, no_world);
+  v.pre_fit = FitMotion(pieces[1].pts, source, options.fit, driving, no_world);
+  v.post_fit = FitMotion(pieces[2].pts, source, options.fit, nullptr,
+                         robot ? "after the impact the robots push and slide sideways, which "
+                                 "the model's tyres do not"
+                               : no_world);
+  v.initial = StateAt(v.initial_fit.Selected(), t0, state_options);
+  v.pre_impact = StateAt(v.pre_fit.Selected(), t_impact, state_options);
+  v.post_impact = StateAt(v.post_fit.Selected(), t_impact, state_options);
+  AddWarnings(*warnings, v.name + " initial fit: ", v.initial_fit.warnings);
+  AddWarnings(*warnings, v.name + " pre-impact fit: ", v.pre_fit.warnings);
+  AddWarnings(*warnings, v.name + " post-impact fit: ", v.post_fit.warnings);
+  AddWarnings(*warnings, v.name + " initial: ", v.initial.warnings);
+  AddWarnings(*warnings, v.name + " pre-impact: ", v.pre_impact.warnings);
+  AddWarnings(*warnings, v.name + " post-impact: ", v.post_impact.warnings);
+  // Heading at the impact: the last observed heading before it, else the
+  // direction of travel (a pushed vehicle can slide sideways: less good).
+  v.heading_at_impact_rad = v.pre_impact.heading_rad.value;
+  bool from_column = false;
+  for (std::size_t k = track.points.size(); k-- > 0;) {
+    if (track.points[k].t_s < t_impact && !std::isnan(track.heading_rad[k])) {
+      v.heading_at_impact_rad = WrapPi(track.heading_rad[k]);
+      from_column = true;
+      break;
+    }
+    if (track.points[k].t_s < t_impact - options.pre_window_s) break;
+  }
+  if (!from_column) {
+    warnings->push_back(v.name +
+                        ": no heading_deg column near the impact; pdof uses the direction "
+                        "of travel before the impact as the vehicle's heading");
+  }
+  return v;
+}
 
-  // 4. Impact quantities from the four velocities at the impact time.
-  const VehicleReconstruction& ra = rec.vehicles[0];
-  const VehicleReconstruction& rb = rec.vehicles[1];
+// Whether the vehicles stay within contact distance of each other at every
+// row of `a` from `from_s` to `to_s` (and there is one).
+bool StayTogether(const VehicleTrack& a, const VehicleTrack& b, double from_s, double to_s,
+                  double contact_m) {
+  int rows = 0, together = 0;
+  for (const auto& p : a.points) {
+    if (p.t_s < from_s || p.t_s > to_s) continue;
+    const auto other = Interpolate(b, p.t_s);
+    ++rows;
+    if (std::hypot(other[0] - p.x_m, other[1] - p.y_m) <= contact_m) ++together;
+  }
+  return rows > 0 && together == rows;
+}
+
+// The impact quantities from the four velocities at the impact time (the
+// fits of rec->vehicles), with their sigmas; the warnings go to rec.
+void EstimateImpact(const TracksFile& tracks, const Contact& contact,
+                    const ReconstructionOptions& options, Reconstruction* rec) {
+  ImpactEstimate& impact = rec->impact;
+  const double t_impact = impact.t_s;
+  const VehicleReconstruction& ra = rec->vehicles[0];
+  const VehicleReconstruction& rb = rec->vehicles[1];
   const double pa[2] = {ra.pre_impact.x_m.value, ra.pre_impact.y_m.value};
   const double pb[2] = {rb.pre_impact.x_m.value, rb.pre_impact.y_m.value};
   const double centres = std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
@@ -474,7 +509,7 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     impact.restitution = estimate(q[2], sigma[2]);
   } else {
     impact.restitution = estimate(kNaN, std::nullopt);
-    rec.warnings.push_back(
+    rec->warnings.push_back(
         "the vehicles were not closing along the line of centres: restitution is undefined");
   }
   {
@@ -483,21 +518,16 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     // pair's motion in the post-impact window, not the rebound: a restitution
     // near 0 or below, while they stay within contact distance.
     const double from = t_impact + options.exclude_s;
-    const double to = std::min(t_impact + options.post_window_s, t_hi);
-    int rows = 0, together = 0;
-    for (const auto& p : a.points) {
-      if (p.t_s < from || p.t_s > to) continue;
-      const auto other = Interpolate(b, p.t_s);
-      ++rows;
-      if (std::hypot(other[0] - p.x_m, other[1] - p.y_m) <= contact_m) ++together;
-    }
-    impact.restitution_of_window = rows > 0 && together == rows && impact.restitution.value < 0.1;
+    const double to = std::min(t_impact + options.post_window_s, contact.t_hi);
+    impact.restitution_of_window =
+        StayTogether(tracks.vehicles[0], tracks.vehicles[1], from, to, contact.distance_m) &&
+        impact.restitution.value < 0.1;
     if (impact.restitution_of_window) {
-      rec.warnings.push_back(Format(
+      rec->warnings.push_back(Format(
           "restitution %.3f: the vehicles do not move apart in the post-impact window (%.3f to "
           "%.3f s; centres within the contact distance %.3f m throughout), so it is the "
           "window's, not the rebound's; --simulation-fit --fit-restitution models the rebound",
-          impact.restitution.value, from, to, contact_m));
+          impact.restitution.value, from, to, contact.distance_m));
     }
   }
   impact.energy_lost_j = estimate(q[3], sigma[3]);
@@ -508,8 +538,37 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   impact.momentum_residual_relative = impact.momentum_residual_ns / std::max(q[4], 1e-300);
   impact.pdof_rad = {WrapPi(std::atan2(-jay, -jax) - ra.heading_at_impact_rad),
                      WrapPi(std::atan2(-jby, -jbx) - rb.heading_at_impact_rad)};
-  rec.warnings.push_back(
+  rec->warnings.push_back(
       "energy_lost_J is translational only: rotation is not fitted from positions");
+}
+
+}  // namespace
+
+Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
+                           const std::string& vehicles_source, const ReconstructionOptions& options,
+                           const core::Scenario* world) {
+  options.Check();
+  const std::vector<const core::VehicleSpec*> spec =
+      MatchVehicles(tracks, vehicles, vehicles_source, options);
+  // 1. The first possible contact, 2. the impact near it.
+  const Contact contact =
+      FirstPossibleContact(tracks.vehicles[0], tracks.vehicles[1], spec, tracks.source);
+  const ImpactTime found = FindImpact(tracks, spec, contact.t_s, options);
+  Reconstruction rec;
+  ImpactEstimate& impact = rec.impact;
+  impact.t_s = found.t_s;
+  impact.detection = Format(
+      "largest momentum change between straight-line fits %.3f s either side: at t = %.4f s "
+      "(searched %.3f..%.3f s around the first possible contact at %.3f s",
+      options.detect_window_s, found.t_s, found.from_s, found.to_s, contact.t_s);
+  impact.detection +=
+      Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact.distance_m, found.score);
+  // 3. Fits before and after, and the initial state; 4. the impact quantities.
+  for (std::size_t i = 0; i < 2; ++i) {
+    rec.vehicles.push_back(FitVehicle(tracks.vehicles[i], *spec[i], found.t_s, options, world,
+                                      tracks.source, &rec.warnings));
+  }
+  EstimateImpact(tracks, contact, options, &rec);
   return rec;
 }
 
