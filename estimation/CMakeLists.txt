@@ -1,10 +1,20 @@
 # Estimation: momentum problems, motion-model fits, impact analysis. Ceres stays
 # in the .cc files (no Ceres type in a public header).
 add_library(crashlab_estimation
+  ceres_setup.cc
+  check.cc
   momentum.cc
+  momentum_json.cc
+  momentum_model.cc
+  momentum_problem.cc
   motion_fit.cc
   reconstruction.cc
   sim_fit.cc
+  sim_fit_json.cc
+  sim_fit_layout.cc
+  sim_fit_residual.cc
+  sim_fit_solve.cc
+  sim_fit_uncertainty.cc
 )
 add_library(crashlab::estimation ALIAS crashlab_estimation)
 target_compile_features(crashlab_estimation PUBLIC cxx_std_20)
