@@ -6,6 +6,7 @@ add_library(crashlab_core
   output_dir.cc
   random.cc
   scenario.cc
+  tracks.cc
   trajectory.cc
   yaml_reader.cc
 )

@@ -3,11 +3,12 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/units.h"
+
 namespace crashlab::core {
 namespace {
 
 using Json = nlohmann::ordered_json;
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Rounds to a fixed number of decimals so the file reads well and is stable.
 double R(double v, int decimals = 6) {
@@ -19,7 +20,7 @@ double R(double v, int decimals = 6) {
 Json Velocity(const PlanarVelocity& v) {
   return Json{{"vx_mps", R(v.vx_mps)},
               {"vy_mps", R(v.vy_mps)},
-              {"omega_dps", R(v.omega_radps * kRadToDeg, 4)}};
+              {"omega_dps", R(v.omega_radps * kDegPerRad, 4)}};
 }
 
 Json EventToJson(const std::vector<std::string>& names, const ContactEvent& e) {
@@ -37,7 +38,7 @@ Json EventToJson(const std::vector<std::string>& names, const ContactEvent& e) {
     before[n] = Velocity(e.before[i]);
     after[n] = Velocity(e.after[i]);
     dv[n] = R(e.delta_v_mps[i]);
-    pdof[n] = R(e.pdof_rad[i] * kRadToDeg, 3);
+    pdof[n] = R(e.pdof_rad[i] * kDegPerRad, 3);
   }
   j["before"] = before;
   j["after"] = after;

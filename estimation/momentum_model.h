@@ -13,12 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "core/units.h"
 #include "estimation/momentum.h"
 
 namespace crashlab::estimation::internal {
 
 inline constexpr double kPi = std::numbers::pi;
-inline constexpr double kDegPerRad = 180.0 / kPi;
+using core::kDegPerRad;  // core/units.h
 
 // An angle in (-pi, pi].
 inline double WrapAngle(double a) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "core/tracks.h"
 #include "estimation/estimate.h"
 
 namespace crashlab::estimation {
@@ -30,14 +31,8 @@ namespace internal {
 class RobotDynamics;
 }
 
-// One observed position.
-struct TrackPoint {
-  double t_s = 0.0;
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double sigma_m = 0.0;  // 1-sigma per axis [m]; 0: not given (see MotionFitOptions)
-  int line = 0;          // line in the source file, for error messages (0: none)
-};
+// One observed position (core/tracks.h).
+using core::TrackPoint;
 
 enum class MotionModel { kConstantVelocity, kConstantAcceleration, kBraitenberg };
 
@@ -58,8 +53,8 @@ struct BraitenbergRobot {
 // sigma far below that whitens the residuals past the solvers' arithmetic
 // (1e-200 m overflows to NaN); a sigma above a metre is no measurement of a
 // small robot on a floor.
-inline constexpr double kMinPositionSigmaM = 1e-7;
-inline constexpr double kMaxPositionSigmaM = 1.0;
+using core::kMaxPositionSigmaM;
+using core::kMinPositionSigmaM;
 
 struct MotionFitOptions {
   // Position noise for points without their own sigma_m [m], in

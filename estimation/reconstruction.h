@@ -16,31 +16,15 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "core/tracks.h"
 #include "estimation/motion_fit.h"
 
 namespace crashlab::estimation {
 
-struct VehicleTrack {
-  std::string name;
-  std::vector<TrackPoint> points;   // strictly increasing t_s
-  std::vector<double> heading_rad;  // parallel to points; NaN where the file has none
-};
-
-struct TracksFile {
-  std::string source;
-  std::vector<VehicleTrack> vehicles;  // in order of first appearance
-  int skipped_rows = 0;                // rows without a position (vehicle not found)
-};
-
-// Reads a tracks CSV. Required columns: t_s, vehicle, x_m, y_m; optional:
-// heading_deg, sigma_m, quality; any others are ignored. Rows with empty x_m
-// or y_m, and rows whose quality is "merged" (a tracker's split of touching
-// blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError
-// naming the file, line and column for a missing column, a field that is not a number (NaN and inf
-// included), a sigma_m neither 0 (not given) nor in [kMinPositionSigmaM, kMaxPositionSigmaM], a
-// wrong number of fields, or time not increasing for a vehicle.
-TracksFile ParseTracksCsv(const std::string& text, const std::string& source);
-TracksFile LoadTracksCsv(const std::string& path);
+// The tracks (core/tracks.h), by the names the estimators use.
+using core::TrackPoint;
+using core::TracksFile;
+using core::VehicleTrack;
 
 struct ReconstructionOptions {
   MotionFitOptions fit;           // for every window's fit

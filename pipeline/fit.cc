@@ -10,11 +10,22 @@ namespace {
 
 constexpr const char* kSimulationFitFile = "simulation_fit.json";
 
-estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
+// The options of simulation in the loop that the flags set (the start speed
+// model is the scenario's, below).
+estimation::SimFitOptions SimFitOptionsOf(const SimulationFitOptions& args) {
+  estimation::SimFitOptions options;
+  options.fit_restitution = args.fit_restitution;
+  options.fit_floor_friction = args.fit_friction;
+  options.exposure_s = args.exposure_s;
+  options.starts = args.starts;
+  return options;
+}
+
+estimation::SimFitResult RunSimulationFit(const core::TracksFile& tracks,
                                           const core::Scenario& scenario,
                                           const SimulationFitOptions& args,
                                           const Progress& progress) {
-  estimation::SimFitOptions options;
+  estimation::SimFitOptions options = SimFitOptionsOf(args);
   if (args.start_speed == "auto") {
     const bool all_cruising =
         std::all_of(scenario.vehicles.begin(), scenario.vehicles.end(),
@@ -25,10 +36,6 @@ estimation::SimFitResult RunSimulationFit(const estimation::TracksFile& tracks,
     options.start_speed = args.start_speed == "cruising" ? estimation::StartSpeedModel::kCruising
                                                          : estimation::StartSpeedModel::kFree;
   }
-  options.fit_restitution = args.fit_restitution;
-  options.fit_floor_friction = args.fit_friction;
-  options.exposure_s = args.exposure_s;
-  options.starts = args.starts;
   if (progress) {
     options.progress = [&progress](int done, int total) {
       progress("simulation fit", done, total);
@@ -51,10 +58,9 @@ void SimulationFitOptions::Check() const {
 }
 
 void FitOptions::Check() const {
-  if (const std::string e = kinematic.Check(); !e.empty()) {
-    throw core::InputError("", 0, "fit options", e);
-  }
+  kinematic.Check();
   simulation.Check();
+  if (simulation.enabled) SimFitOptionsOf(simulation).Check();
 }
 
 const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles) {
@@ -67,7 +73,7 @@ const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicle
   return *vehicles.scenario;
 }
 
-FitOutput FitTracks(const estimation::TracksFile& tracks, const core::VehiclesFile& vehicles,
+FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
                     const FitOptions& options, core::OutputDir& out, const Progress& progress) {
   options.Check();
   if (options.simulation.enabled) ScenarioForSimulationFit(vehicles);
@@ -89,7 +95,7 @@ FitOutput FitTracks(const estimation::TracksFile& tracks, const core::VehiclesFi
 FitOutput Fit(const std::string& tracks_path, const std::string& vehicles_path,
               const FitOptions& options, const std::string& out_path, const Progress& progress) {
   options.Check();
-  const estimation::TracksFile tracks = estimation::LoadTracksCsv(tracks_path);
+  const core::TracksFile tracks = core::LoadTracksCsv(tracks_path);
   const core::VehiclesFile vehicles = core::LoadVehiclesFile(vehicles_path);
   core::OutputDir out(out_path);
   FitOutput output = FitTracks(tracks, vehicles, options, out, progress);

@@ -47,7 +47,7 @@ struct FitOutput {
 // computes everything, then stages reconstruction.json (and
 // simulation_fit.json) in `out`. Throws core::InputError for bad input, a
 // vehicles-only file for simulation in the loop included.
-FitOutput FitTracks(const estimation::TracksFile& tracks, const core::VehiclesFile& vehicles,
+FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
                     const FitOptions& options, core::OutputDir& out, const Progress& progress);
 
 // Reads the tracks file and the vehicles file, FitTracks into `out_path`,

@@ -177,7 +177,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
   // The fit reads exactly the numbers the file holds.
-  output.tracks = estimation::ParseTracksCsv(csv, (out.out() / "tracks.csv").string());
+  output.tracks = core::ParseTracksCsv(csv, (out.out() / "tracks.csv").string());
   return output;
 }
 

@@ -32,7 +32,7 @@ struct TrackOutput {
   video::TrackResult result;       // pixels and floor positions
   // The tracks as `crashlab fit` reads them back from tracks.csv (the same
   // numbers, to the file's decimals), so a fit of the file and of these agree.
-  estimation::TracksFile tracks;
+  core::TracksFile tracks;
   std::vector<std::string> notes;  // what was adjusted on the way (a resized clip)
 };
 

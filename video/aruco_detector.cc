@@ -43,7 +43,7 @@ class ArucoDetector::Impl {
   // the vehicle, so no gate applies.
   void Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
               const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
-              int frame_index, std::vector<TrackPoint>& rows) {
+              int frame_index, std::vector<Detection>& rows) {
     const std::size_t n = vehicles.size();
     const cv::Rect all(cv::Point(0, 0), bgr.size());
     std::vector<bool> found(n, false);
@@ -192,7 +192,7 @@ class ArucoDetector::Impl {
     return out;
   }
 
-  static void Store(const Tag& tag, cv::Size size, TrackPoint& r) {
+  static void Store(const Tag& tag, cv::Size size, Detection& r) {
     const cv::Point2d c = DiagonalsCross(tag.corners);
     r.u_px = c.x;
     r.v_px = c.y;
@@ -227,7 +227,7 @@ ArucoDetector::~ArucoDetector() = default;
 
 void ArucoDetector::Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                            const TrackerOptions& options, const std::vector<Predictor>& predictors,
-                           double t, int frame_index, std::vector<TrackPoint>& rows) {
+                           double t, int frame_index, std::vector<Detection>& rows) {
   impl_->Detect(bgr, vehicles, options, predictors, t, frame_index, rows);
 }
 

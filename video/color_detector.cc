@@ -326,7 +326,7 @@ FloorLook LookAtFloor(const cv::Mat& bgr) {
 
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
-                 int frame_index, const FloorLook& floor, std::vector<TrackPoint>& rows,
+                 int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
                  TrackSummary& summary) {
   const std::size_t n = vehicles.size();
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
@@ -350,7 +350,7 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
       if (found.whole) break;
     }
     if (!any) continue;
-    TrackPoint& r = rows[k];
+    Detection& r = rows[k];
     r.u_px = found.centre_px.x;
     r.v_px = found.centre_px.y;
     r.area_px2 = found.area_px2;

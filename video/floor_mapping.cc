@@ -15,15 +15,15 @@ namespace crashlab::video {
 namespace {
 
 void Headings(double min_speed, TrackResult& result) {
-  std::map<int, std::vector<TrackPoint*>> by_vehicle;
-  for (TrackPoint& p : result.points) {
+  std::map<int, std::vector<Detection*>> by_vehicle;
+  for (Detection& p : result.points) {
     if (p.found() && p.floor_m) by_vehicle[p.vehicle].push_back(&p);
   }
   for (auto& [v, pts] : by_vehicle) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (pts[i]->heading_rad) continue;  // a tag's own axis
-      const TrackPoint* a = pts[i];
-      const TrackPoint* b = pts[i];
+      const Detection* a = pts[i];
+      const Detection* b = pts[i];
       if (i > 0 && pts[i]->frame - pts[i - 1]->frame <= 2) a = pts[i - 1];
       if (i + 1 < pts.size() && pts[i + 1]->frame - pts[i]->frame <= 2) b = pts[i + 1];
       const double dt = b->t_s - a->t_s;
@@ -41,9 +41,9 @@ void Headings(double min_speed, TrackResult& result) {
 // the mapped diagonals is the tag's centre exactly; the axis points from the
 // rear edge's midpoint to the front edge's).
 void MapPoints(
-    const std::function<std::optional<Point2>(const TrackPoint&, Point2)>& plane_from_image,
+    const std::function<std::optional<Point2>(const Detection&, Point2)>& plane_from_image,
     double min_speed, TrackResult& result) {
-  for (TrackPoint& p : result.points) {
+  for (Detection& p : result.points) {
     p.floor_m.reset();
     p.heading_rad.reset();
     if (!p.found()) continue;
@@ -71,13 +71,13 @@ void MapPoints(
 
 void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result,
                       const std::vector<double>& plane_heights_m) {
-  for (const TrackPoint& p : result.points) {
+  for (const Detection& p : result.points) {
     CRASHLAB_CHECK(plane_heights_m.empty() ||
                        (p.vehicle >= 0 && p.vehicle < static_cast<int>(plane_heights_m.size())),
                    "one plane height per vehicle");
   }
   MapPoints(
-      [&](const TrackPoint& p, Point2 px) {
+      [&](const Detection& p, Point2 px) {
         const double z = plane_heights_m.empty() ? 0.0 : plane_heights_m[p.vehicle];
         return PlaneFromImage(camera, px, z);
       },
@@ -88,7 +88,7 @@ void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mp
                       TrackResult& result) {
   const Point2 scale = project.ScaleToVideo(result.summary.width_px, result.summary.height_px);
   MapPoints(
-      [&](const TrackPoint& p, Point2 px) -> std::optional<Point2> {
+      [&](const Detection& p, Point2 px) -> std::optional<Point2> {
         return project.FloorFromImage(p.frame, {(px.x + kTrackerPixelOffsetPx) / scale.x,
                                                 (px.y + kTrackerPixelOffsetPx) / scale.y});
       },

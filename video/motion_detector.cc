@@ -235,7 +235,7 @@ std::vector<int> AssignByPrediction(const std::vector<Blob>& blobs, const cv::Ma
 // blob chosen by several, their shares of its pixels (k-means from `seeds`).
 void PositionsFromBlobs(const std::vector<Blob>& blobs, const cv::Mat& labels,
                         const std::vector<int>& chosen, const std::vector<cv::Point2d>& seeds,
-                        std::vector<TrackPoint>& rows, TrackSummary& summary) {
+                        std::vector<Detection>& rows, TrackSummary& summary) {
   std::map<int, std::vector<std::size_t>> by_blob;
   for (std::size_t k = 0; k < chosen.size(); ++k) {
     if (chosen[k] >= 0) by_blob[chosen[k]].push_back(k);
@@ -243,7 +243,7 @@ void PositionsFromBlobs(const std::vector<Blob>& blobs, const cv::Mat& labels,
   for (const auto& [b, members] : by_blob) {
     const Blob& blob = blobs[b];
     if (members.size() == 1) {
-      TrackPoint& r = rows[members[0]];
+      Detection& r = rows[members[0]];
       r.u_px = blob.centroid.x;
       r.v_px = blob.centroid.y;
       r.area_px2 = blob.area;
@@ -254,7 +254,7 @@ void PositionsFromBlobs(const std::vector<Blob>& blobs, const cv::Mat& labels,
     for (std::size_t k : members) member_seeds.push_back(seeds[k]);
     const auto parts = SplitBlob(labels, blob, member_seeds);
     for (std::size_t j = 0; j < members.size(); ++j) {
-      TrackPoint& r = rows[members[j]];
+      Detection& r = rows[members[j]];
       if (parts[j].second <= 0) continue;  // stays a gap
       r.u_px = parts[j].first.x;
       r.v_px = parts[j].first.y;
@@ -299,7 +299,7 @@ cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_con
 
 void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOptions& options,
                   const std::vector<Predictor>& predictors, double t, int frame_index,
-                  std::vector<TrackPoint>& rows, TrackSummary& summary) {
+                  std::vector<Detection>& rows, TrackSummary& summary) {
   const std::size_t n = rows.size();
   const cv::Mat fg = Foreground(bgr, background, options.foreground_threshold);
   cv::Mat labels;

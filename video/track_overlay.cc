@@ -54,10 +54,10 @@ void Overlay::Commit() {
   tmp_.clear();
 }
 
-void DrawTracks(cv::Mat& frame, const std::vector<TrackPoint>& rows,
+void DrawTracks(cv::Mat& frame, const std::vector<Detection>& rows,
                 const std::vector<VehicleToTrack>& vehicles,
                 const std::vector<Predictor>& predictors, double t_s, int frame_index) {
-  for (const TrackPoint& p : rows) {
+  for (const Detection& p : rows) {
     const cv::Scalar col = kPalette[p.vehicle % 6];
     const std::string& name = vehicles[p.vehicle].name;
     if (p.found()) {

@@ -93,9 +93,9 @@ class FrameTracker {
   // it was not found), with the predictions and gaps brought up to date.
   // False, with summary.truncation saying why, when the frame cannot be
   // tracked (then nothing changes).
-  bool Track(const cv::Mat& bgr, double t, int frame_index, std::vector<TrackPoint>& rows) {
+  bool Track(const cv::Mat& bgr, double t, int frame_index, std::vector<Detection>& rows) {
     const std::size_t n = vehicles_.size();
-    rows.assign(n, TrackPoint{});
+    rows.assign(n, Detection{});
     for (std::size_t k = 0; k < n; ++k) {
       rows[k].t_s = t;
       rows[k].frame = frame_index;
@@ -131,9 +131,9 @@ class FrameTracker {
  private:
   // A found vehicle's prediction and running area are updated and its gap
   // closed; a missing one's row loses its position and opens or extends a gap.
-  void Account(std::vector<TrackPoint>& rows, double t, int frame_index) {
+  void Account(std::vector<Detection>& rows, double t, int frame_index) {
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      TrackPoint& r = rows[k];
+      Detection& r = rows[k];
       if (r.found()) {
         predictors_[k].Update({r.u_px, r.v_px}, t, frame_index);
         if (r.quality != TrackQuality::kMerged) {
@@ -187,7 +187,7 @@ void MarkTruncation(int frames, double last_t, std::size_t n, TrackResult& resul
                 summary.truncation.c_str());
   summary.truncation = buf;
   for (std::size_t k = 0; k < n; ++k) {
-    TrackPoint r;
+    Detection r;
     r.t_s = kNaN;
     r.frame = frames;
     r.vehicle = static_cast<int>(k);
@@ -302,7 +302,7 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
       break;
     }
     last_t = *t;
-    std::vector<TrackPoint> rows;
+    std::vector<Detection> rows;
     if (!tracker.Track(bgr, *t, frame_index, rows)) break;
     if (overlay && overlay->enabled()) {
       cv::Mat drawn = bgr.clone();

@@ -156,7 +156,10 @@ enum class TrackQuality { kOk, kBorder, kMerged, kGap, kTruncated };
 // "gap", "truncated".
 const char* TrackQualityName(TrackQuality quality);
 
-struct TrackPoint {
+// One vehicle in one frame: where the tracker found it in the image and, once
+// mapped (MapTracksToFloor), on the floor. tracks.csv holds these; the
+// estimators read them back as core::TrackPoint (core/tracks.h).
+struct Detection {
   double t_s = 0.0;  // container timestamp [s]
   int frame = 0;     // 0-based decoded frame index
   int vehicle = 0;   // index into the vehicles
@@ -199,7 +202,7 @@ struct TrackSummary {
 };
 
 struct TrackResult {
-  std::vector<TrackPoint> points;  // frame-major, then by vehicle; one row per (frame, vehicle)
+  std::vector<Detection> points;  // frame-major, then by vehicle; one row per (frame, vehicle)
   TrackSummary summary;
 };
 

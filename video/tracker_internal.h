@@ -176,7 +176,7 @@ FloorLook LookAtFloor(const cv::Mat& bgr);
 // summary.merged_frames).
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
-                 int frame_index, const FloorLook& floor, std::vector<TrackPoint>& rows,
+                 int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
                  TrackSummary& summary);
 
 // ---------------------------------------------------------------- ArUco mode (aruco_detector.cc)
@@ -202,7 +202,7 @@ class ArucoDetector {
   // corners. The tag's id names the vehicle, so no gate applies.
   void Detect(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
               const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
-              int frame_index, std::vector<TrackPoint>& rows);
+              int frame_index, std::vector<Detection>& rows);
 
  private:
   class Impl;
@@ -222,7 +222,7 @@ cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_con
 // ("merged", counted in summary.merged_frames).
 void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOptions& options,
                   const std::vector<Predictor>& predictors, double t, int frame_index,
-                  std::vector<TrackPoint>& rows, TrackSummary& summary);
+                  std::vector<Detection>& rows, TrackSummary& summary);
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)
 
@@ -251,7 +251,7 @@ class Overlay {
 
 // One frame's rows drawn on `frame`: a found vehicle's region (or tag) and
 // name, a missing one's prediction marked "(gap)", the frame's index and time.
-void DrawTracks(cv::Mat& frame, const std::vector<TrackPoint>& rows,
+void DrawTracks(cv::Mat& frame, const std::vector<Detection>& rows,
                 const std::vector<VehicleToTrack>& vehicles,
                 const std::vector<Predictor>& predictors, double t_s, int frame_index);
 

@@ -28,7 +28,7 @@ const char* TrackQualityName(TrackQuality quality) {
 std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result) {
   std::string out = "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality\n";
   char buf[256];
-  for (const TrackPoint& p : result.points) {
+  for (const Detection& p : result.points) {
     CRASHLAB_CHECK(p.vehicle >= 0 && p.vehicle < static_cast<int>(vehicle_names.size()),
                    "vehicle index");
     std::string t =

@@ -65,7 +65,7 @@ TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
     ASSERT_NE(marks, nullptr) << names[v];
     std::vector<estimation::TrackPoint> tracked, marked;
     double sum = 0.0, sum2 = 0.0;
-    for (const video::TrackPoint& p : result.points) {
+    for (const video::Detection& p : result.points) {
       if (p.vehicle != v || !p.floor_m) continue;
       tracked.push_back({p.t_s, p.floor_m->x, p.floor_m->y});
       for (const video::TrkPoint& m : marks->points) {
@@ -136,7 +136,7 @@ TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
   unscaled.width_px = unscaled.height_px = 0.0;  // "no size recorded"
   video::MapTracksToFloor(unscaled, options.min_speed_for_heading_mps, result);
   std::vector<estimation::TrackPoint> raw;
-  for (const video::TrackPoint& p : result.points) {
+  for (const video::Detection& p : result.points) {
     if (p.vehicle == 1 && p.floor_m) raw.push_back({p.t_s, p.floor_m->x, p.floor_m->y});
   }
   const double cv_raw = Speed(estimation::FitMotion(raw, "unscaled").constant_velocity);

@@ -104,8 +104,8 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   video::MapTracksToFloor(camera, options.min_speed_for_heading_mps, tracked, heights);
   std::vector<std::string> names;
   for (const auto& v : sc.vehicles) names.push_back(v.name);
-  const estimation::TracksFile tracks =
-      estimation::ParseTracksCsv(video::TracksCsv(names, tracked), name + "/tracks.csv");
+  const core::TracksFile tracks =
+      core::ParseTracksCsv(video::TracksCsv(names, tracked), name + "/tracks.csv");
 
   // Kinematic reconstruction.
   const estimation::Reconstruction rec =

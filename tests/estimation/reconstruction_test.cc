@@ -85,7 +85,7 @@ TEST(Reconstruction, BadOptionsNameTheirField) {
 }
 
 TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
-  const TracksFile tracks = ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
+  const TracksFile tracks = core::ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
   const Reconstruction r =
       Reconstruct(tracks, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
   const ImpactEstimate& im = r.impact;
@@ -130,13 +130,13 @@ TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
         "\"restitution\"", "\"energy_lost_J\"", "\"momentum_residual\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
-  EXPECT_EQ(json, ReconstructionJson(Reconstruct(ParseTracksCsv(SyntheticCsv(42), "synthetic.csv"),
-                                                 {Vehicle("red", 0.6), Vehicle("blue", 0.9)},
-                                                 "vehicles.yaml")));
+  EXPECT_EQ(json, ReconstructionJson(
+                      Reconstruct(core::ParseTracksCsv(SyntheticCsv(42), "synthetic.csv"),
+                                  {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml")));
 }
 
 TEST(Reconstruction, CsvColumnsAreReadByName) {
-  const TracksFile f = ParseTracksCsv(
+  const TracksFile f = core::ParseTracksCsv(
       "vehicle,y_m,x_m,t_s,sigma_m\nred,2.0,1.0,0.0,0.01\nred,,,0.1,\nred,2.5,1.5,0.2,\n", "t.csv");
   ASSERT_EQ(f.vehicles.size(), 1u);
   ASSERT_EQ(f.vehicles[0].points.size(), 2u);
@@ -151,7 +151,7 @@ TEST(Reconstruction, CsvColumnsAreReadByName) {
 void ExpectCsvError(const std::string& csv, int line, const std::string& field,
                     const std::string& part) {
   try {
-    const TracksFile f = ParseTracksCsv(csv, "tracks.csv");
+    const TracksFile f = core::ParseTracksCsv(csv, "tracks.csv");
     Reconstruct(f, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
     ADD_FAILURE() << "no InputError: " << part;
   } catch (const core::InputError& e) {
@@ -196,8 +196,8 @@ TEST(Reconstruction, VehiclesThatNeverMeetAreAnError) {
     csv << 0.02 * k << ",red," << 0.01 * k << ",0\n" << 0.02 * k << ",blue," << 0.01 * k << ",1\n";
   }
   try {
-    Reconstruct(ParseTracksCsv(csv.str(), "apart.csv"), {Vehicle("red", 0.6), Vehicle("blue", 0.9)},
-                "vehicles.yaml");
+    Reconstruct(core::ParseTracksCsv(csv.str(), "apart.csv"),
+                {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
     ADD_FAILURE() << "no InputError";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("never come within contact distance"), std::string::npos)

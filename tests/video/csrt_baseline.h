@@ -31,11 +31,11 @@ inline CsrtRun RunCsrt(const std::string& video_path, const TrackResult& ours, i
   for (int f = 0; cap.read(frame); ++f) {
     const auto s0 = std::chrono::steady_clock::now();
     for (int v = 0; v < vehicles; ++v) {
-      TrackPoint p;
+      Detection p;
       p.frame = f;
       p.vehicle = v;
       if (f == 0) {
-        const TrackPoint& first = ours.points[static_cast<std::size_t>(v)];
+        const Detection& first = ours.points[static_cast<std::size_t>(v)];
         const double half = std::sqrt(first.area_px2 / M_PI);
         const cv::Rect box(cvRound(first.u_px - half), cvRound(first.v_px - half),
                            cvRound(2 * half), cvRound(2 * half));

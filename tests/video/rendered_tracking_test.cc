@@ -79,7 +79,7 @@ Accuracy Compare(const TrackResult& r, const std::vector<TruthSample>& truth, in
   a.worst_mm.assign(n, 0.0);
   a.first_mm.assign(n, -1.0);
   std::vector<double> se(n, 0.0), se_px(n, 0.0), se_h(n, 0.0);
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     if (p.quality == TrackQuality::kTruncated) continue;
     const TruthSample& own = truth.at(static_cast<std::size_t>(p.frame * n + p.vehicle));
     const bool near_impact = impact_t_s && std::fabs(own.t_s - *impact_t_s) <= 0.2;

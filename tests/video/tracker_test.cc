@@ -144,7 +144,7 @@ Errors Compare(const TrackResult& r, const std::vector<std::array<cv::Point2d, 2
   Errors e;
   int n[2] = {0, 0};
   double se[2] = {0, 0};
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     if (p.frame >= static_cast<int>(truth.size())) continue;
     if (!p.found()) {
       ++e.missing;
@@ -182,7 +182,7 @@ TEST(TrackerSyntheticTest, ColorModeKeepsIdentitiesThroughContact) {
   EXPECT_LT(e.rmse_px[0], 0.5);
   EXPECT_LT(e.rmse_px[1], 0.5);
   // Container time: MJPG at 25 fps has exact timestamps 0.04 s apart.
-  for (const TrackPoint& p : r.points) EXPECT_NEAR(p.t_s, 0.04 * p.frame, 1e-9);
+  for (const Detection& p : r.points) EXPECT_NEAR(p.t_s, 0.04 * p.frame, 1e-9);
   std::filesystem::remove_all(dir);
 }
 
@@ -288,7 +288,7 @@ TEST(TrackerSyntheticTest, DeterministicCsv) {
   // moves left and up the image: 180 - atan(0.1/4) = 178.6 deg.
   TrackResult r = TrackVideo(clip.path.string(), Pucks(), TrackerOptions{});
   MapTracksToFloor(cam, 0.02, r);
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     ASSERT_TRUE(p.heading_rad.has_value()) << p.frame;
     const double deg = *p.heading_rad * 180.0 / M_PI;
     if (p.vehicle == 0) {
@@ -317,7 +317,7 @@ TEST(TrackerSyntheticTest, VariableFrameRateUsesContainerTime) {
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "ffmpeg cannot encode H.264 here: " << cmd;
   const TrackResult r = TrackVideo(vfr.string(), Pucks(), TrackerOptions{});
   ASSERT_EQ(r.summary.frames_read, 20);
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     const double expected = p.frame * 0.04 + (p.frame >= 10 ? 0.52 : 0.0);
     EXPECT_NEAR(p.t_s, expected, 1e-3) << "frame " << p.frame;
   }
@@ -416,7 +416,7 @@ struct MarkErrors {
 MarkErrors CompareToMarks(const TrackResult& r, const HandMarks& h) {
   MarkErrors e;
   double se[2] = {0, 0};
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     const auto it = h.marks.find(p.frame);
     if (it == h.marks.end()) continue;
     EXPECT_TRUE(p.found()) << "vehicle " << p.vehicle << " missing at marked frame " << p.frame;
@@ -474,13 +474,13 @@ TEST(TrackerRealTest, TimestampsAndHonestGaps) {
   const TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
   ASSERT_EQ(r.summary.frames_read, 33);
   double previous = -1;
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     // 29.97 fps: Tracker's delta_t is the same frame interval.
     EXPECT_NEAR(p.t_s, p.frame * h.project.delta_t_s, 1e-4) << p.frame;
     EXPECT_GE(p.t_s, previous);
     previous = p.t_s;
   }
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     if (p.frame == 32) {
       EXPECT_EQ(p.quality, TrackQuality::kGap);
     }
@@ -498,7 +498,7 @@ TEST(TrackerRealTest, CentreOfMassMovesUniformlyOnTheFloor) {
   TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
   MapTracksToFloor(h.project, 0.02, r);
   std::map<int, std::array<std::optional<Point2>, 2>> by_frame;
-  for (const TrackPoint& p : r.points) {
+  for (const Detection& p : r.points) {
     if (p.quality == TrackQuality::kOk) by_frame[p.frame][p.vehicle] = p.floor_m;
   }
   std::vector<double> t, x, y;
@@ -557,7 +557,7 @@ TEST(TrackerRealTest, CsrtSideBySide) {
   {
     ::testing::ScopedTrace trace(__FILE__, __LINE__, "CSRT");
     double se[2] = {0, 0};
-    for (const TrackPoint& p : theirs.points) {
+    for (const Detection& p : theirs.points) {
       const auto it = h.marks.find(p.frame);
       if (it == h.marks.end() || !p.found()) continue;
       const cv::Point2d d = cv::Point2d(p.u_px, p.v_px) - it->second[p.vehicle];

@@ -1,0 +1,53 @@
+// Tracks: where each vehicle was seen on the floor, and when. What a tracker
+// writes (tracks.csv), what the simulator writes (trajectory.csv reads as
+// tracks too) and what every estimator reads; the one type of an observed
+// position in crashlab. (video/ has, per frame, the pixel detections these
+// come from.)
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace crashlab::core {
+
+// One observed position.
+struct TrackPoint {
+  double t_s = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double sigma_m = 0.0;  // 1-sigma per axis [m]; 0: not given
+  int line = 0;          // line in the source file, for error messages (0: none)
+};
+
+// A position's 1-sigma, where one is given: within these [m].
+inline constexpr double kMinPositionSigmaM = 1e-7;
+inline constexpr double kMaxPositionSigmaM = 1.0;
+// Times [s] and positions [m] of a tracks file are at most this in magnitude.
+inline constexpr double kMaxTrackValue = 1e6;
+
+struct VehicleTrack {
+  std::string name;
+  std::vector<TrackPoint> points;   // strictly increasing t_s
+  std::vector<double> heading_rad;  // parallel to points; NaN where the file has none
+};
+
+struct TracksFile {
+  std::string source;
+  std::vector<VehicleTrack> vehicles;  // in order of first appearance
+  int skipped_rows = 0;                // rows without a position (vehicle not found)
+};
+
+// Reads a tracks CSV (docs/tracking.md: tracks.csv; the simulator's
+// trajectory.csv reads too). Required columns: t_s, vehicle, x_m, y_m; optional:
+// heading_deg, sigma_m, quality; any others are ignored. Rows with empty x_m
+// or y_m, and rows whose quality is "merged" (a tracker's split of touching
+// blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError
+// naming the file, line and column for a missing column, a field that is not a number (NaN and inf
+// included), a sigma_m neither 0 (not given) nor in [kMinPositionSigmaM, kMaxPositionSigmaM], a
+// wrong number of fields, a time or position of magnitude over kMaxTrackValue, or time not
+// increasing for a vehicle.
+TracksFile ParseTracksCsv(const std::string& text, const std::string& source);
+// The file at `path`, read through ReadInputFile (size-capped, BOM stripped).
+TracksFile LoadTracksCsv(const std::string& path);
+
+}  // namespace crashlab::core
