@@ -202,9 +202,6 @@ double MapReader::Number(const std::string& key, std::optional<double> fallback,
     Fail(key,
          "expected a number, got '" + (child.IsScalar() ? child.Scalar() : "a list or map") + "'");
   if (!std::isfinite(value)) Fail(key, "expected a finite number");
-  if (std::abs(value) > kMaxNumberMagnitude) {
-    Fail(key, "expected a number of magnitude at most 1e6, got " + child.Scalar());
-  }
   if (check) {
     const std::string expected = check(value);
     if (!expected.empty()) {
@@ -212,6 +209,11 @@ double MapReader::Number(const std::string& key, std::optional<double> fallback,
       text << "expected " << expected << ", got " << child.Scalar();
       Fail(key, text.str());
     }
+  }
+  // The field's own range first (its message says more), then the bound of
+  // every number.
+  if (std::abs(value) > kMaxNumberMagnitude) {
+    Fail(key, "expected a number of magnitude at most 1e6, got " + child.Scalar());
   }
   return value;
 }

@@ -122,7 +122,7 @@ TEST(FitCli, ValuesThatCrashedAreBadInput) {
   const RunResult exposure =
       RunCrashlab("fit " + trajectory + " --simulation-fit --exposure-ms nan" + rest);
   EXPECT_EQ(exposure.exit_code, 2) << exposure.output;
-  EXPECT_NE(exposure.output.find("exposure_s: expected an exposure from 0 to 1 s, got nan"),
+  EXPECT_NE(exposure.output.find("--exposure-ms: expected a finite number in [0, 1000], got nan"),
             std::string::npos)
       << exposure.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "reconstruction.json"));
