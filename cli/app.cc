@@ -14,42 +14,42 @@ const CommandInfo kCommands[] = {
     {"simulate",
      "Simulate a scenario with Bullet; write trajectory.csv, events.json and "
      "scenario.resolved.yaml",
-     false},
+     "crashlab"},
     {"render",
      "Simulate a scenario and render it to realistic footage: footage.mp4 (H.264), camera.yaml "
      "(OpenCV FileStorage) and truth.csv, plus the simulation's trajectory.csv and events.json",
-     true},
+     "crashlab-video"},
     {"calibrate",
      "Write camera.yaml: intrinsics from a checkerboard, the pose above the floor from floor "
      "points (u_px,v_px,x_m,y_m) or ArUco floor tags (id,x_m,y_m,side_m[,heading_deg]), or a "
      "Tracker project's calibration",
-     true},
+     "crashlab-video"},
     {"markers",
      "Printable sheets (SVG, true size): the vehicles' ArUco tags, floor tags at known "
      "positions, a ChArUco calibration board",
-     true},
+     "crashlab-video"},
     {"track",
      "Track the vehicles in footage; write tracks.csv (floor metres) and, with --overlay, "
      "overlay.mp4",
-     true},
+     "crashlab-video"},
     {"momentum",
      "Solve a 2D momentum-conservation problem (textbook or homework); print JSON with every "
      "body's speed and heading before and after, energy lost and residuals",
-     false},
+     "crashlab-fit"},
     {"fit",
      "Reconstruct a two-vehicle collision from tracks (trajectory.csv or tracks.csv): impact "
      "time, speeds and headings before and after, delta-v, restitution; write "
      "reconstruction.json",
-     false},
+     "crashlab-fit"},
     {"reconstruct",
      "Track the vehicles in footage (every option of 'track'), then reconstruct the collision "
      "(every option of 'fit'); write tracks.csv and reconstruction.json (and "
      "simulation_fit.json with --simulation-fit)",
-     true},
+     "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
      "the recovered initial speeds, headings and impact beside the truth",
-     true},
+     "crashlab-video"},
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

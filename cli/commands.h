@@ -2,9 +2,10 @@
 // and the callback that runs it; a callback fills the pipeline stage's
 // options, calls it once and prints its result (cli/print.h).
 //
-// Two executables share them: `crashlab` holds the commands that need no
-// video (it starts without loading OpenCV) and hands every other command to
-// `crashlab-video` beside it, which holds them all.
+// Three executables share them, each loading only the libraries its commands
+// need: `crashlab` runs `simulate` and hands every other command to the
+// executable beside it that holds it (CommandInfo::executable), so a command
+// starts as fast as its libraries allow.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -15,7 +16,10 @@ namespace crashlab::cli {
 struct CommandInfo {
   const char* name;
   const char* description;
-  bool video;  // needs the video stack: run by crashlab-video
+  // The executable that runs it: "crashlab" (core and sim only: starts in a
+  // few milliseconds), "crashlab-fit" (also estimation, Ceres) or
+  // "crashlab-video" (every command: OpenCV, FFmpeg).
+  const char* executable;
 };
 
 // Every command, in the order --help lists them.

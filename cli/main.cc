@@ -1,8 +1,9 @@
 // crashlab: forensic analysis of robot car crashes. See README.md.
 //
-// This executable holds the commands that need no video, so that they start
-// in milliseconds; the others run in crashlab-video beside it (the video
-// stack loads hundreds of shared libraries).
+// This executable runs `simulate` (core and sim: it starts in milliseconds)
+// and hands every other command to the executable beside it that holds it:
+// crashlab-fit (Ceres) or crashlab-video (OpenCV and FFmpeg, hundreds of
+// shared libraries).
 #include <unistd.h>
 
 #include <cerrno>
@@ -18,8 +19,9 @@
 
 namespace {
 
-// Replaces this process by crashlab-video with the same arguments.
-int RunInVideoExecutable(char** argv) {
+// Replaces this process by `executable` (beside this one) with the same
+// arguments.
+int RunInExecutable(const char* executable, char** argv) {
   std::string self(4096, '\0');
   const ssize_t n = ::readlink("/proc/self/exe", self.data(), self.size() - 1);
   if (n <= 0) {
@@ -28,9 +30,9 @@ int RunInVideoExecutable(char** argv) {
     return crashlab::core::kExitInternalError;
   }
   self.resize(static_cast<std::size_t>(n));
-  const std::string video = self.substr(0, self.rfind('/') + 1) + "crashlab-video";
-  ::execv(video.c_str(), argv);
-  std::fprintf(stderr, "crashlab: internal error: cannot run %s: %s\n", video.c_str(),
+  const std::string path = self.substr(0, self.rfind('/') + 1) + executable;
+  ::execv(path.c_str(), argv);
+  std::fprintf(stderr, "crashlab: internal error: cannot run %s: %s\n", path.c_str(),
                std::strerror(errno));
   return crashlab::core::kExitInternalError;
 }
@@ -41,7 +43,9 @@ int main(int argc, char** argv) {
   using namespace crashlab::cli;
   if (argc > 1) {
     const CommandInfo* command = FindCommand(argv[1]);
-    if (command && command->video) return RunInVideoExecutable(argv);
+    if (command && std::string(command->executable) != "crashlab") {
+      return RunInExecutable(command->executable, argv);
+    }
   }
   crashlab::core::InstallInterruptCleanup();
   // A file-size limit (ulimit -f) makes writes fail (EFBIG), like a full
@@ -50,16 +54,9 @@ int main(int argc, char** argv) {
   CLI::App app;
   DescribeApp(app);
   for (int i = 0; i < kCommandCount; ++i) {
-    const CommandInfo& c = kCommands[i];
-    if (c.video) {
-      AddSubcommand(app, c.name);  // listed by --help; run by crashlab-video
-    } else if (std::string(c.name) == "simulate") {
-      AddSimulateCommand(app);
-    } else if (std::string(c.name) == "momentum") {
-      AddMomentumCommand(app);
-    } else if (std::string(c.name) == "fit") {
-      AddFitCommand(app);
-    }
+    // Listed by --help; run by their own executables.
+    if (std::string(kCommands[i].name) != "simulate") AddSubcommand(app, kCommands[i].name);
   }
+  AddSimulateCommand(app);
   return RunApp(app, argc, argv);
 }

@@ -8,25 +8,6 @@
 
 namespace crashlab::cli {
 
-void PrintSimulation(const pipeline::SimulateOutput& output) {
-  const std::vector<std::string>& names = output.names;
-  const sim::SimResult& result = output.result;
-  std::printf("%s: %s\n", output.scenario.name.c_str(), result.summary.BriefReport().c_str());
-  for (const auto& e : result.collisions) {
-    const auto& a = names[e.vehicles[0]];
-    const auto& b = names[e.vehicles[1]];
-    std::printf(
-        "  collision %s-%s at t=%.3f s: impulse %.4f N s, restitution %.3f, energy lost %.4f J, "
-        "dv %s %.3f m/s, %s %.3f m/s\n",
-        a.c_str(), b.c_str(), e.t_s, e.impulse_ns, e.restitution, e.energy_lost_j, a.c_str(),
-        e.delta_v_mps[0], b.c_str(), e.delta_v_mps[1]);
-  }
-  for (const auto& e : result.wall_contacts) {
-    std::printf("  wall contact %s-wall[%d] at t=%.3f s: impulse %.4f N s, restitution %.3f\n",
-                names[e.vehicles[0]].c_str(), e.wall, e.t_s, e.impulse_ns, e.restitution);
-  }
-}
-
 void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
   for (const std::string& s : output.removed_stale) {
     std::printf("removed %s: a previous run's simulation fit, not of these tracks\n",

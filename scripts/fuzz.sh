@@ -17,12 +17,14 @@ all=(scenario_fuzzer vehicles_fuzzer momentum_fuzzer tracks_fuzzer camera_fuzzer
 harnesses=("${@:-${all[@]}}")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=("${all[@]}")
 
+if [ -z "${FUZZ_NO_BUILD:-}" ]; then  # FUZZ_NO_BUILD=1: run what is built
 CXX=clang++ CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCRASHLAB_FUZZ=ON \
   -DCRASHLAB_BUILD_TESTS=OFF -DCRASHLAB_BUILD_BENCH=OFF >/dev/null || exit 2
 cmake --build build-fuzz -j"$(nproc)" --target "${harnesses[@]}" >build-fuzz/build.log 2>&1 || {
   tail -n 30 build-fuzz/build.log
   exit 2
 }
+fi
 
 # The seed corpus of each harness: the bundled files of its kind.
 seeds() {

@@ -28,11 +28,23 @@ std::string Shell(const std::string& command) {
   return out;
 }
 
-TEST(Startup, CrashlabLoadsNoVideoLibrary) {
-  const std::string libs = Shell(std::string("ldd ") + std::getenv("CRASHLAB_BIN"));
+TEST(Startup, CrashlabLoadsNeitherCeresNorVideo) {
+  const std::string bin = std::getenv("CRASHLAB_BIN");
+  const std::string libs = Shell("ldd " + bin);
   ASSERT_NE(libs.find("libc.so"), std::string::npos) << libs;
+  // Debian links Ceres statically; its solvers' libraries show it.
+  EXPECT_EQ(libs.find("libcholmod"), std::string::npos) << libs;
   EXPECT_EQ(libs.find("opencv"), std::string::npos) << libs;
   EXPECT_EQ(libs.find("libavcodec"), std::string::npos) << libs;
+  const std::string fit = Shell("ldd " + bin + "-fit");
+  ASSERT_NE(fit.find("libcholmod"), std::string::npos) << fit;
+  EXPECT_EQ(fit.find("opencv"), std::string::npos) << fit;
+}
+
+TEST(Startup, FitAndMomentumRunInTheFitExecutable) {
+  const RunResult help = RunCrashlab("fit --help");
+  EXPECT_EQ(help.exit_code, 0) << help.output;
+  EXPECT_NE(help.output.find("Usage: crashlab fit"), std::string::npos) << help.output;
 }
 
 TEST(Startup, VideoCommandsRunInTheVideoExecutable) {
