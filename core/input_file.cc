@@ -17,6 +17,47 @@ std::string_view WithoutByteOrderMark(std::string_view text) {
   return text;
 }
 
+int FirstLineNotText(std::string_view text) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) return line;
+      ++i;
+      continue;
+    }
+    // A multi-byte sequence: its length from the lead byte, then continuation
+    // bytes; overlong forms, surrogates and values past U+10FFFF refused.
+    int n = 0;
+    unsigned int cp = 0;
+    if (c >= 0xc2 && c <= 0xdf) {
+      n = 1;
+      cp = c & 0x1f;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      n = 2;
+      cp = c & 0x0f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      n = 3;
+      cp = c & 0x07;
+    } else {
+      return line;
+    }
+    for (int k = 1; k <= n; ++k) {
+      if (i + static_cast<std::size_t>(k) >= text.size()) return line;
+      const auto d = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
+      if ((d & 0xc0) != 0x80) return line;
+      cp = (cp << 6) | (d & 0x3f);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) ||
+        (cp >= 0xd800 && cp <= 0xdfff)) {
+      return line;
+    }
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return 0;
+}
+
 std::string ReadInputFile(const std::string& path, const std::string& what, std::size_t max_bytes) {
   if (path.empty()) throw InputError(path, 0, "", "no " + what + " given (empty path)");
   std::error_code ec;

@@ -21,6 +21,11 @@ inline constexpr std::size_t kMaxInputFileBytes = 64u << 20;
 std::string ReadInputFile(const std::string& path, const std::string& what,
                           std::size_t max_bytes = kMaxInputFileBytes);
 
+// The 1-based line of the first byte of `text` that is not valid UTF-8, or of
+// a control character other than tab, line feed and carriage return (YAML
+// and CSV text hold none); 0 when there is none.
+int FirstLineNotText(std::string_view text);
+
 // `text` without a leading UTF-8 byte-order mark.
 std::string_view WithoutByteOrderMark(std::string_view text);
 

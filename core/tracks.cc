@@ -59,6 +59,11 @@ double ParseNumber(const std::string& text, const std::string& source, int line,
 }  // namespace
 
 TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
+  // Vehicle names go into JSON, which must be UTF-8.
+  if (const int bad = FirstLineNotText(text); bad > 0) {
+    throw InputError(source, bad, "",
+                     "not CSV text: a control character or a byte that is not UTF-8");
+  }
   TracksFile file;
   file.source = source;
   std::istringstream in(text);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace crashlab::core {
 
@@ -52,6 +53,12 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int 
 // marker. Quoted scalars, comments and flow collections are followed so that
 // a ',' inside them is left alone.
 void RejectParserHangs(const std::string& text, const std::string& source) {
+  // yaml-cpp also hangs on control characters ("\0,"); YAML text holds none,
+  // and names go into JSON, which must be UTF-8.
+  if (const int bad = FirstLineNotText(text); bad > 0) {
+    throw InputError(source, bad, "",
+                     "not YAML text: a control character or a byte that is not UTF-8");
+  }
   int line = 1;
   int flow_depth = 0;
   char quote = 0;

@@ -226,6 +226,11 @@ Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& s
   auto matrix = [&](const char* key, int rows, int cols) {
     const cv::FileNode n = fs[key];
     if (n.empty()) Bad(source_name, key, "missing");
+    // The declared size first: OpenCV allocates what a file declares.
+    if (!n.isMap() || static_cast<int>(n["rows"]) < 0 || static_cast<int>(n["rows"]) > 16 ||
+        static_cast<int>(n["cols"]) < 0 || static_cast<int>(n["cols"]) > 16) {
+      Bad(source_name, key, "expected an opencv-matrix of at most 16x16");
+    }
     cv::Mat m;
     try {
       n >> m;

@@ -151,6 +151,24 @@ TEST(Yaml, RejectsDuplicateKeysSecondDocumentsAndAliasBombs) {
   EXPECT_NO_THROW(ParseYaml("a: 1\nb: [1, 2]\n", "f.yaml"));
 }
 
+TEST(InputFile, TextIsUtf8WithoutControlCharacters) {
+  EXPECT_EQ(FirstLineNotText("a: 1\nb: \xC3\xA9t\xC3\xA9\n\tc\r\n"), 0);
+  EXPECT_EQ(FirstLineNotText("a\nb\n\x01"), 3);
+  EXPECT_EQ(FirstLineNotText(std::string("a\0,", 3)), 1);
+  EXPECT_EQ(FirstLineNotText("\xCD\x62"), 1);      // a lead byte without its continuation
+  EXPECT_EQ(FirstLineNotText("\xC0\xAF"), 1);      // overlong
+  EXPECT_EQ(FirstLineNotText("\xED\xA0\x80"), 1);  // a surrogate
+  EXPECT_EQ(FirstLineNotText("\xF0\x9F\x9A\x97 car"), 0);
+}
+
+TEST(Yaml, RefusesWhatHangsTheParser) {
+  // yaml-cpp 0.7 never returns on these (found by fuzz/scenario_fuzzer).
+  for (const std::string text : {std::string(" ,"), std::string("[a] ,"), std::string("\"a\"\n,"),
+                                 std::string("\0,", 2), std::string("a: 1\n...\n,")}) {
+    EXPECT_THROW(ParseYaml(text, "f.yaml"), InputError) << text;
+  }
+}
+
 TEST(Check, AFailedInvariantThrowsAnInternalErrorNotAnAbort) {
   EXPECT_THROW(CRASHLAB_CHECK(1 + 1 == 3, "arithmetic"), InternalError);
 }
