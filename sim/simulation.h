@@ -36,8 +36,9 @@ struct SimOptions {
   // simulation benchmark does to compare like with like.
   bool record_floor_forces = false;
 
-  // Empty if the options are valid, else what is wrong.
-  std::string Check() const { return {}; }
+  // Throws core::InputError naming the field for an invalid value (two flags:
+  // every value is valid).
+  void Check() const {}
 };
 
 struct SimSummary {
