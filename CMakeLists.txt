@@ -24,6 +24,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco video objdetect tracking)
 find_package(yaml-cpp REQUIRED)
+# libyaml (the reference C parser) vets YAML text before yaml-cpp reads it (core/yaml_reader.cc).
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 # pugixml reads Tracker (.trk) projects (video/trk.cc).

@@ -1,5 +1,7 @@
 #include "core/yaml_reader.h"
 
+#include <yaml.h>
+
 #include <cctype>
 #include <cmath>
 #include <set>
@@ -123,10 +125,44 @@ void RejectParserHangs(const std::string& text, const std::string& source) {
   }
 }
 
+// libyaml, the reference C parser (fuzzed for years), reads the text first,
+// to its end: only text it accepts reaches yaml-cpp, which hangs on malformed
+// input of many shapes that libyaml refuses at once. Its events are counted,
+// so a file of millions of tiny nodes is refused too.
+void RequireWellFormedYaml(const std::string& text, const std::string& source) {
+  constexpr long kMaxEvents = 4000000;
+  yaml_parser_t parser;
+  if (!yaml_parser_initialize(&parser)) throw InternalError("libyaml: out of memory");
+  yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
+                               text.size());
+  long events = 0;
+  std::string problem;
+  int line = 0;
+  for (;;) {
+    yaml_event_t event;
+    if (!yaml_parser_parse(&parser, &event)) {
+      problem = parser.problem ? parser.problem : "malformed";
+      if (parser.context) problem = std::string(parser.context) + ": " + problem;
+      line = static_cast<int>(parser.problem_mark.line) + 1;
+      break;
+    }
+    const bool end = event.type == YAML_STREAM_END_EVENT;
+    yaml_event_delete(&event);
+    if (end) break;
+    if (++events > kMaxEvents) {
+      problem = "more than four million values";
+      break;
+    }
+  }
+  yaml_parser_delete(&parser);
+  if (!problem.empty()) throw InputError(source, line, "", "not valid YAML: " + problem);
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   RejectParserHangs(text, source);
+  RequireWellFormedYaml(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

@@ -1,7 +1,9 @@
 // libFuzzer: command-line flag sets. The input is split into arguments at
-// NUL bytes and parsed by every crashlab command (all flags, validators and
-// option checks), with the commands' work replaced by nothing: parsing may
-// reject its input only with CLI11's ParseError or core::InputError.
+// NUL bytes and parsed by every crashlab command (all flags and validators);
+// the commands never run (the app's parse-complete callback, which CLI11 calls
+// after every option is processed and before any command's callback, stops
+// there). Parsing may reject its input only with CLI11's ParseError or
+// core::InputError.
 #include <vector>
 
 #include "cli/commands.h"
@@ -31,11 +33,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cli::AddFitCommand(app);
   cli::AddReconstructCommand(app);
   cli::AddDemoCommand(app);
-  for (CLI::App* sub : app.get_subcommands({})) sub->callback([] {});
+  struct Parsed {};
+  app.parse_complete_callback([] { throw Parsed{}; });
   std::vector<const char*> argv;
   for (const std::string& a : args) argv.push_back(a.c_str());
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const Parsed&) {
   } catch (const CLI::ParseError&) {
   } catch (const core::InputError&) {
   }

@@ -11,7 +11,7 @@ packages=(
   libceres-dev libeigen3-dev
   libopencv-dev libopencv-contrib-dev ffmpeg
   libavformat-dev libavcodec-dev libavutil-dev   # video/: the container's frame timestamps
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libyaml-cpp-dev libyaml-dev nlohmann-json3-dev libcli11-dev
   libpugixml-dev   # video/: Tracker (.trk) projects
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -231,20 +231,25 @@ Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& s
         static_cast<int>(n["cols"]) < 0 || static_cast<int>(n["cols"]) > 16) {
       Bad(source_name, key, "expected an opencv-matrix of at most 16x16");
     }
-    cv::Mat m;
-    try {
-      n >> m;
-    } catch (const cv::Exception&) {
-      Bad(source_name, key, "expected an opencv-matrix");
+    // Read element by element: OpenCV's own matrix reader aborts the process
+    // on some malformed matrices (found by fuzz/camera_fuzzer).
+    const int file_rows = static_cast<int>(n["rows"]), file_cols = static_cast<int>(n["cols"]);
+    const cv::FileNode data = n["data"];
+    if (!data.isSeq() || static_cast<int>(data.size()) != file_rows * file_cols) {
+      Bad(source_name, key, "expected an opencv-matrix whose data holds rows x cols numbers");
     }
-    if (m.empty() && rows * cols != 0) Bad(source_name, key, "expected an opencv-matrix");
-    if (rows >= 0 && (m.rows != rows || m.cols != cols)) {
+    if (rows >= 0 && (file_rows != rows || file_cols != cols)) {
       Bad(source_name, key,
           "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " +
-              std::to_string(m.rows) + "x" + std::to_string(m.cols));
+              std::to_string(file_rows) + "x" + std::to_string(file_cols));
     }
-    cv::Mat d;
-    if (!m.empty()) m.convertTo(d, CV_64F);
+    cv::Mat d(file_rows, file_cols, CV_64F);
+    int k = 0;
+    for (const cv::FileNode& e : data) {
+      if (!e.isReal() && !e.isInt()) Bad(source_name, key, "expected numbers in data");
+      d.at<double>(k / file_cols, k % file_cols) = static_cast<double>(e);
+      ++k;
+    }
     return d;
   };
   auto integer = [&](const char* key) {
