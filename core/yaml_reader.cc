@@ -160,9 +160,13 @@ void RequireWellFormedYaml(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+void CheckYamlText(const std::string& text, const std::string& source) {
   RejectParserHangs(text, source);
   RequireWellFormedYaml(text, source);
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
+  CheckYamlText(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

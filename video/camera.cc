@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
+#include "core/yaml_reader.h"
 #include "video/trk.h"
 
 namespace crashlab::video {
@@ -293,8 +294,13 @@ Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& s
 }  // namespace
 
 Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
-  // OpenCV's FileStorage throws from any read of a malformed file, not only
-  // from open().
+  // OpenCV's FileStorage aborts the process on some malformed text (found by
+  // fuzz/camera_fuzzer): the text is vetted as YAML first, its OpenCV
+  // version line ("%YAML:1.0", which no other parser reads) as a comment.
+  std::string vetted = yaml_text;
+  if (vetted.rfind("%YAML:", 0) == 0) vetted[0] = '#';
+  core::CheckYamlText(vetted, source_name);
+  // FileStorage throws from any read of a malformed file, not only from open().
   try {
     return ParseCameraFileStorage(yaml_text, source_name);
   } catch (const cv::Exception& e) {
