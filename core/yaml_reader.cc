@@ -136,6 +136,7 @@ void RequireWellFormedYaml(const std::string& text, const std::string& source) {
   yaml_parser_set_input_string(&parser, reinterpret_cast<const unsigned char*>(text.data()),
                                text.size());
   long events = 0;
+  int documents = 0;
   std::string problem;
   int line = 0;
   for (;;) {
@@ -147,14 +148,21 @@ void RequireWellFormedYaml(const std::string& text, const std::string& source) {
       break;
     }
     const bool end = event.type == YAML_STREAM_END_EVENT;
+    const bool second = event.type == YAML_DOCUMENT_START_EVENT && ++documents > 1;
+    line = static_cast<int>(event.start_mark.line) + 1;
     yaml_event_delete(&event);
     if (end) break;
+    if (second) {
+      problem = "two or more YAML documents; expected one (no second '---')";
+      break;
+    }
     if (++events > kMaxEvents) {
       problem = "more than four million values";
       break;
     }
   }
   yaml_parser_delete(&parser);
+  if (problem.empty()) line = 0;
   if (!problem.empty()) throw InputError(source, line, "", "not valid YAML: " + problem);
 }
 
