@@ -123,7 +123,12 @@ interrupt() {
   shift
   (cd "$D" && exec "$BIN" "$@" >"$D/.stdout" 2>"$D/.stderr" </dev/null) &
   local pid=$!
-  sleep 1.5
+  # Signal once the command is staging its output (it has started for sure).
+  for _ in $(seq 200); do
+    compgen -G "$D/.out.staging.*" >/dev/null && break
+    sleep 0.1
+  done
+  sleep 0.3
   kill -s "$sig" "$pid" 2>/dev/null
   local rc=0
   wait "$pid" || rc=$?

@@ -85,7 +85,18 @@ TEST(Interrupts, SigintDuringARenderLeavesNothingBehind) {
             (dir / "out").c_str(), nullptr);
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Signal once the render is staging its files (crashlab has started, and
+  // handed the command to crashlab-video, which has started too).
+  auto staging = [&] {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().filename().string().rfind(".out.staging.", 0) == 0) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i < 600 && !staging(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);
