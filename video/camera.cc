@@ -305,6 +305,12 @@ Camera ParseCamera(const std::string& yaml_text, const std::string& source_name)
     return ParseCameraFileStorage(yaml_text, source_name);
   } catch (const cv::Exception& e) {
     Bad(source_name, "", "not an OpenCV FileStorage YAML camera (" + e.msg + ")");
+  } catch (const core::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // FileStorage's parser also fails with standard exceptions on malformed
+    // numbers (std::length_error; found by fuzz/camera_fuzzer).
+    Bad(source_name, "", std::string("not an OpenCV FileStorage YAML camera (") + e.what() + ")");
   }
 }
 
