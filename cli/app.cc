@@ -1,5 +1,6 @@
 // What both executables share: the command table and the error handling.
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -7,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace crashlab::cli {
 
@@ -78,6 +80,11 @@ CLI::Validator FiniteRange(double lo, double hi) {
         return std::string();
       },
       "NUMBER in " + range);
+}
+
+void PrepareProcess() {
+  core::InstallInterruptCleanup();
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 void DescribeApp(CLI::App& app) {

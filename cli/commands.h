@@ -35,8 +35,13 @@ CLI::App* AddSubcommand(CLI::App& app, std::string_view name);
 // with the command being run; never an abort.
 int RunApp(CLI::App& app, int argc, char** argv);
 
-// The app's name and description, the same in both executables.
+// The app's name and description, the same in every executable.
 void DescribeApp(CLI::App& app);
+
+// What each executable does first, before any thread starts: interrupts clean
+// up staged outputs (core/interrupt.h), and a file-size limit (ulimit -f)
+// makes writes fail (EFBIG), like a full disk, instead of killing the process.
+void PrepareProcess();
 
 void AddSimulateCommand(CLI::App& app);
 void AddMomentumCommand(CLI::App& app);

@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -15,7 +14,6 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
-#include "core/interrupt.h"
 
 namespace {
 
@@ -47,10 +45,7 @@ int main(int argc, char** argv) {
       return RunInExecutable(command->executable, argv);
     }
   }
-  crashlab::core::InstallInterruptCleanup();
-  // A file-size limit (ulimit -f) makes writes fail (EFBIG), like a full
-  // disk, instead of killing the process.
-  std::signal(SIGXFSZ, SIG_IGN);
+  PrepareProcess();
   CLI::App app;
   DescribeApp(app);
   for (int i = 0; i < kCommandCount; ++i) {

@@ -4,7 +4,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace crashlab;
-  fuzz::ExpectOnlyInputErrors(
-      [&] { core::ParseTracksCsv(fuzz::Text(data, size), "fuzz.csv"); });
+  fuzz::ExpectOnlyInputErrors([&] { core::ParseTracksCsv(fuzz::Text(data, size), "fuzz.csv"); });
   return 0;
 }
