@@ -200,13 +200,7 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
 }
 
 void WriteOutputFile(const fs::path& path, std::string_view contents, const std::string& flag) {
-  if (path.empty()) throw InputError("", 0, flag, "empty; expected an output file");
-  const std::string what = NotAPlainFile(path);
-  if (!what.empty()) {
-    throw InputError(
-        "", 0, flag,
-        "'" + path.string() + "' is " + what + "; expected a regular file (it is never replaced)");
-  }
+  CheckOutputFile(path, flag);
   const fs::path staging = MakeStagingFolder(path, "partial");
   const fs::path tmp = staging / path.filename();
   std::error_code ec;
