@@ -68,12 +68,12 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
                 r ? PlusMinus(r->initial.heading_rad, core::kDegPerRad, 3).c_str() : "-",
                 f ? PlusMinus(f->heading_rad, core::kDegPerRad, 3).c_str() : "-");
   }
-  if (!output.scene.result.collisions.empty()) {
+  if (!output.scene.result.collisions.empty() && rec.impact) {
     const core::ContactEvent& e = output.scene.result.collisions.front();
-    std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact.t_s, "-");
-    const std::string window = rec.impact.restitution_of_window ? " *" : "";
+    std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact->t_s, "-");
+    const std::string window = rec.impact->restitution_of_window ? " *" : "";
     std::printf("%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
-                (PlusMinus(rec.impact.restitution, 1.0, 3) + window).c_str(),
+                (PlusMinus(rec.impact->restitution, 1.0, 3) + window).c_str(),
                 sim_fit && sim_fit->impact_restitution
                     ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3).c_str()
                     : "-");

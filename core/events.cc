@@ -32,13 +32,16 @@ Json EventToJson(const std::vector<std::string>& names, const ContactEvent& e) {
   if (e.wall >= 0) j["wall"] = e.wall;
   j["impact_end_s"] = R(e.impact_end_s);
   j["contact_end_s"] = R(e.contact_end_s);
-  Json before = Json::object(), after = Json::object(), dv = Json::object(), pdof = Json::object();
+  Json before = Json::object(), after = Json::object(), dv = Json::object(), pdof = Json::object(),
+       other = Json::object(), episode_dv = Json::object();
   for (std::size_t i = 0; i < e.vehicles.size(); ++i) {
     const std::string& n = names.at(e.vehicles[i]);
     before[n] = Velocity(e.before[i]);
     after[n] = Velocity(e.after[i]);
     dv[n] = R(e.delta_v_mps[i]);
     pdof[n] = R(e.pdof_rad[i] * kDegPerRad, 3);
+    other[n] = R(e.other_impulse_ns[i], 7);
+    episode_dv[n] = R(e.episode_delta_v_mps[i]);
   }
   j["before"] = before;
   j["after"] = after;
@@ -51,6 +54,10 @@ Json EventToJson(const std::vector<std::string>& names, const ContactEvent& e) {
   j["normal"] = {R(e.normal[0]), R(e.normal[1])};
   j["momentum_before_Ns"] = {R(e.momentum_before_ns[0], 7), R(e.momentum_before_ns[1], 7)};
   j["momentum_after_Ns"] = {R(e.momentum_after_ns[0], 7), R(e.momentum_after_ns[1], 7)};
+  j["other_impulse_Ns"] = other;
+  j["episode"] = Json{{"end_s", R(e.contact_end_s)},
+                      {"impulse_Ns", R(e.episode_impulse_ns, 7)},
+                      {"delta_v_mps", episode_dv}};
   return j;
 }
 

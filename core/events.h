@@ -14,31 +14,39 @@ struct PlanarVelocity {
   double omega_radps = 0.0;
 };
 
-// One contact episode between two vehicles, or between a vehicle and a wall.
+// One contact episode between two vehicles, or between a vehicle and a wall
+// (sim/contact_episodes.h has the rules, docs/formats.md the file).
 //
-// The episode runs from the first physics step with a contact impulse to the
-// last. Its impulsive phase (the impact proper) is the opening run of steps
-// whose contact force exceeds what floor traction alone could sustain; "before"
-// is the state just before the episode, "after" the state at the end of the
-// impulsive phase. Everything after that (vehicles pushing each other with their
-// motors) is contact, not impact.
+// The episode runs from the first physics step with a contact impulse until
+// the pair has been apart for 50 ms. Its collision pulse is the impact proper:
+// from first contact to the last step whose contact force exceeds what floor
+// traction and motors could push with, quiet gaps of up to 20 ms bridged (a
+// second strike of a body the first set rotating is the same collision).
+// "before" is the state just before contact; "after", Δv, PDOF, restitution
+// and energy are the collision's alone: the contact impulse over the pulse
+// added to "before", so the drive and floor forces during the pulse (their
+// impulse is other_impulse_ns) and the pushing afterwards (episode_*) are not
+// in them.
 struct ContactEvent {
-  std::vector<int> vehicles;           // one (wall contact) or two (a, b) vehicle indices
-  int wall = -1;                       // wall segment index for a wall contact, else -1
-  double t_s = 0.0;                    // start of contact
-  double impact_end_s = 0.0;           // end of the impulsive phase
-  double contact_end_s = 0.0;          // last step with contact
-  std::vector<PlanarVelocity> before;  // per entry of `vehicles`
-  std::vector<PlanarVelocity> after;
-  std::vector<double> delta_v_mps;  // |v_after - v_before| of the centre of mass
-  std::vector<double> pdof_rad;     // principal direction of force, vehicle frame:
-                                    // direction the force comes from, 0 = frontal,
-                                    // +90 deg = from the left, counter-clockwise
-  double restitution = 0.0;         // -(normal closing speed after)/(before) at the contact point
-  double impulse_ns = 0.0;          // |impulse| on the first vehicle over the impulsive phase
-  double energy_lost_j = 0.0;       // kinetic energy (translation + rotation) before - after
-  double point_m[2] = {0, 0};       // impulse-weighted contact point
-  double normal[2] = {0, 0};  // unit normal, from vehicles[0] toward vehicles[1] (or the wall)
+  std::vector<int> vehicles;                // one (wall contact) or two (a, b) vehicle indices
+  int wall = -1;                            // wall segment index for a wall contact, else -1
+  double t_s = 0.0;                         // start of contact
+  double impact_end_s = 0.0;                // end of the collision pulse
+  double contact_end_s = 0.0;               // last step with contact
+  std::vector<PlanarVelocity> before;       // per entry of `vehicles`
+  std::vector<PlanarVelocity> after;        // before + the collision pulse's change
+  std::vector<double> delta_v_mps;          // |pulse impulse| / mass
+  std::vector<double> other_impulse_ns;     // |floor + drive impulse| over the pulse
+  double episode_impulse_ns = 0.0;          // |contact impulse| over the whole episode
+  std::vector<double> episode_delta_v_mps;  // |v(contact end) - v(before)|, all forces
+  std::vector<double> pdof_rad;             // principal direction of force, vehicle frame:
+                                            // direction the force comes from, 0 = frontal,
+                                            // +90 deg = from the left, counter-clockwise
+  double restitution = 0.0;    // -(normal closing speed after)/(before) at the contact point
+  double impulse_ns = 0.0;     // |contact impulse| on the first vehicle over the pulse
+  double energy_lost_j = 0.0;  // kinetic energy (translation + rotation) before - after
+  double point_m[2] = {0, 0};  // impulse-weighted contact point
+  double normal[2] = {0, 0};   // unit normal, from vehicles[0] toward vehicles[1] (or the wall)
   double momentum_before_ns[2] = {0, 0};  // total linear momentum of the vehicles involved
   double momentum_after_ns[2] = {0, 0};
 };

@@ -140,17 +140,16 @@ std::vector<const core::VehicleSpec*> MatchVehicles(const TracksFile& tracks,
     }
     spec.push_back(&*it);
   }
-  if (tracks.vehicles.size() != 2) {
-    throw InputError(source, 0, "vehicle",
-                     "a reconstruction needs the tracks of exactly two vehicles, found " +
-                         std::to_string(tracks.vehicles.size()));
+  if (tracks.vehicles.empty()) {
+    throw InputError(source, 0, "vehicle", "no track points: the file has no data rows");
   }
+  const int needed = tracks.vehicles.size() == 2 ? 2 * options.min_points : options.min_points;
   for (const VehicleTrack& track : tracks.vehicles) {
-    if (static_cast<int>(track.points.size()) < 2 * options.min_points) {
+    if (static_cast<int>(track.points.size()) < needed) {
       throw InputError(source, track.points.empty() ? 0 : track.points.back().line, "vehicle",
                        "too few points for '" + track.name +
                            "': " + std::to_string(track.points.size()) + ", need at least " +
-                           std::to_string(2 * options.min_points));
+                           std::to_string(needed));
     }
   }
   return spec;
@@ -159,13 +158,13 @@ std::vector<const core::VehicleSpec*> MatchVehicles(const TracksFile& tracks,
 // The first possible contact: centres closer than the sum of half-diagonals.
 struct Contact {
   double distance_m = 0.0;  // the sum of the half-diagonals
-  double t_s = 0.0;         // the first tracked time within it
+  double t_s = kNaN;        // the first tracked time within it; NaN: never
   double t_hi = 0.0;        // the end of the span that both vehicles are tracked
+  std::string never;        // when they never come within it: the closest approach
 };
 
 Contact FirstPossibleContact(const VehicleTrack& a, const VehicleTrack& b,
-                             const std::vector<const core::VehicleSpec*>& spec,
-                             const std::string& source) {
+                             const std::vector<const core::VehicleSpec*>& spec) {
   Contact contact;
   contact.distance_m = 0.5 * (std::hypot(spec[0]->length_m, spec[0]->width_m) +
                               std::hypot(spec[1]->length_m, spec[1]->width_m));
@@ -183,10 +182,12 @@ Contact FirstPossibleContact(const VehicleTrack& a, const VehicleTrack& b,
     if (d <= contact.distance_m && std::isnan(t_contact)) t_contact = p.t_s;
   }
   if (std::isnan(t_contact)) {
-    throw InputError(source, 0, "",
-                     Format("the vehicles never come within contact distance: closest %.3f m at "
-                            "t = %.3f s, contact needs <= %.3f m (sum of half-diagonals)",
-                            closest, t_closest, contact.distance_m));
+    contact.never = std::isfinite(closest)
+                        ? Format(
+                              "the vehicles never come within contact distance: closest %.3f m "
+                              "at t = %.3f s, contact needs <= %.3f m (sum of half-diagonals)",
+                              closest, t_closest, contact.distance_m)
+                        : "the two vehicles are never tracked at the same time";
   }
   contact.t_s = t_contact;
   return contact;
@@ -316,6 +317,29 @@ VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleS
   return v;
 }
 
+// Without an impact: one motion fit over the vehicle's whole track, and its
+// states at the first and last observation.
+VehicleReconstruction FitWholeTrack(const VehicleTrack& track, const core::VehicleSpec& spec,
+                                    const ReconstructionOptions& options,
+                                    const core::Scenario* world, const std::string& source,
+                                    std::vector<std::string>* warnings) {
+  VehicleReconstruction v;
+  v.name = track.name;
+  v.mass_kg = spec.mass_kg;
+  std::optional<BraitenbergRobot> robot;
+  if (world != nullptr) robot = BraitenbergRobot{spec, world->lights, world->floor_friction};
+  v.initial_fit = FitMotion(track.points, source, options.fit, robot ? &*robot : nullptr,
+                            "the vehicles file is not a whole scenario, so the robot's lights "
+                            "and floor are unknown");
+  v.initial = StateAt(v.initial_fit.Selected(), track.points.front().t_s, options.fit);
+  v.final = StateAt(v.initial_fit.Selected(), track.points.back().t_s, options.fit);
+  v.heading_at_impact_rad = kNaN;
+  AddWarnings(*warnings, v.name + " fit: ", v.initial_fit.warnings);
+  AddWarnings(*warnings, v.name + " start: ", v.initial.warnings);
+  AddWarnings(*warnings, v.name + " end: ", v.final.warnings);
+  return v;
+}
+
 // Whether the vehicles stay within contact distance of each other at every
 // row of `a` from `from_s` to `to_s` (and there is one).
 bool StayTogether(const VehicleTrack& a, const VehicleTrack& b, double from_s, double to_s,
@@ -332,9 +356,58 @@ bool StayTogether(const VehicleTrack& a, const VehicleTrack& b, double from_s, d
 
 // The impact quantities from the four velocities at the impact time (the
 // fits of rec->vehicles), with their sigmas; the warnings go to rec.
+// `value` (a fraction) as a percentage with as many decimals as its sigma
+// supports (two significant digits of sigma), at least none.
+std::string Percent(const Estimate& e) {
+  const double sigma = e.sigma.value_or(0.0) * 100.0;
+  const int decimals =
+      sigma > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 3) : 1;
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f %%", decimals, 100.0 * e.value);
+  return text;
+}
+
+std::string Rounded(const Estimate& e) {
+  const double sigma = e.sigma.value_or(0.0);
+  const int decimals =
+      sigma > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 4) : 3;
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", decimals, e.value);
+  return text;
+}
+
+// The sentence a student reads first. Momentum is "conserved" when its
+// change is within twice its sigma (or 2 %); otherwise something else pushed.
+std::string Verdict(const ImpactEstimate& im) {
+  std::string s;
+  const Estimate& dp = im.momentum_change_relative;
+  const double dp_sigma = dp.sigma.value_or(0.0);
+  if (dp.value <= std::max(2.0 * dp_sigma, 0.02)) {
+    Estimate bound = dp;
+    bound.value = std::max(dp.value + 2.0 * dp_sigma, 0.001);
+    s = "momentum conserved within " + Percent(bound);
+  } else {
+    s = "momentum changed by " + Percent(dp) +
+        ", more than the tracks' noise explains: a force other than the collision (motors, "
+        "floor, a wall) acted across the fit windows";
+  }
+  if (im.restitution_of_window) {
+    return s +
+           "; the vehicles kept together after contact (pushing or sliding along each "
+           "other): the after-speeds are the pair's, not the rebound";
+  }
+  if (!std::isfinite(im.restitution.value)) return s + "; restitution undefined";
+  const double e = im.restitution.value;
+  const char* kind = e > 0.9   ? "nearly elastic"
+                     : e < 0.1 ? "nearly perfectly inelastic"
+                               : "inelastic";
+  return s + "; " + kind + ", e = " + Rounded(im.restitution) + ", " +
+         Percent(im.energy_lost_relative) + " of the kinetic energy lost";
+}
+
 void EstimateImpact(const TracksFile& tracks, const Contact& contact,
                     const ReconstructionOptions& options, Reconstruction* rec) {
-  ImpactEstimate& impact = rec->impact;
+  ImpactEstimate& impact = *rec->impact;
   const double t_impact = impact.t_s;
   const VehicleReconstruction& ra = rec->vehicles[0];
   const VehicleReconstruction& rb = rec->vehicles[1];
@@ -345,7 +418,8 @@ void EstimateImpact(const TracksFile& tracks, const Contact& contact,
   impact.normal = {(pb[0] - pa[0]) / centres, (pb[1] - pa[1]) / centres};
   const double ma = ra.mass_kg, mb = rb.mass_kg;
   const auto n = impact.normal;
-  // v = [va, vb, va', vb'] -> [dv_a, dv_b, restitution, energy lost, impulse].
+  // v = [va, vb, va', vb'] -> [dv_a, dv_b, restitution, energy lost, impulse,
+  // relative momentum change, relative energy lost].
   auto quantities = [&](const std::array<double, 8>& v) {
     const double dax = v[4] - v[0], day = v[5] - v[1], dbx = v[6] - v[2], dby = v[7] - v[3];
     const double closing_before = (v[0] - v[2]) * n[0] + (v[1] - v[3]) * n[1];
@@ -354,9 +428,15 @@ void EstimateImpact(const TracksFile& tracks, const Contact& contact,
         0.5 * ma * (v[0] * v[0] + v[1] * v[1]) + 0.5 * mb * (v[2] * v[2] + v[3] * v[3]);
     const double ke_after =
         0.5 * ma * (v[4] * v[4] + v[5] * v[5]) + 0.5 * mb * (v[6] * v[6] + v[7] * v[7]);
-    return std::array<double, 5>{std::hypot(dax, day), std::hypot(dbx, dby),
-                                 -closing_after / closing_before, ke_before - ke_after,
-                                 0.5 * std::hypot(ma * dax - mb * dbx, ma * day - mb * dby)};
+    const double p_before = std::hypot(ma * v[0] + mb * v[2], ma * v[1] + mb * v[3]);
+    const double dp = std::hypot(ma * dax + mb * dbx, ma * day + mb * dby);
+    return std::array<double, 7>{std::hypot(dax, day),
+                                 std::hypot(dbx, dby),
+                                 -closing_after / closing_before,
+                                 ke_before - ke_after,
+                                 0.5 * std::hypot(ma * dax - mb * dbx, ma * day - mb * dby),
+                                 dp / std::max(p_before, 1e-300),
+                                 (ke_before - ke_after) / std::max(ke_before, 1e-300)};
   };
   const std::array<const MotionState*, 4> states = {&ra.pre_impact, &rb.pre_impact, &ra.post_impact,
                                                     &rb.post_impact};
@@ -371,21 +451,22 @@ void EstimateImpact(const TracksFile& tracks, const Contact& contact,
     cov.block<2, 2>(static_cast<int>(2 * k), static_cast<int>(2 * k)) << c[0], c[1], c[2], c[3];
   }
   const auto q = quantities(v);
-  std::array<std::optional<double>, 5> sigma;
+  constexpr int kQ = 7;
+  std::array<std::optional<double>, kQ> sigma;
   if (have_cov) {
     // The four fits use disjoint points: their velocities are independent.
-    Eigen::Matrix<double, 5, 8> j;
+    Eigen::Matrix<double, kQ, 8> j;
     for (int k = 0; k < 8; ++k) {
       auto vp = v, vm = v;
       const double h = 1e-7;
       vp[static_cast<std::size_t>(k)] += h;
       vm[static_cast<std::size_t>(k)] -= h;
       const auto qp = quantities(vp), qm = quantities(vm);
-      for (int r = 0; r < 5; ++r)
+      for (int r = 0; r < kQ; ++r)
         j(r, k) = (qp[static_cast<std::size_t>(r)] - qm[static_cast<std::size_t>(r)]) / (2.0 * h);
     }
-    const Eigen::Matrix<double, 5, 5> cq = j * cov * j.transpose();
-    for (int r = 0; r < 5; ++r)
+    const Eigen::Matrix<double, kQ, kQ> cq = j * cov * j.transpose();
+    for (int r = 0; r < kQ; ++r)
       sigma[static_cast<std::size_t>(r)] = std::sqrt(std::max(0.0, cq(r, r)));
   }
   const double z = TwoSidedZ(options.fit.confidence);
@@ -425,6 +506,14 @@ void EstimateImpact(const TracksFile& tracks, const Contact& contact,
   impact.momentum_residual_relative = impact.momentum_residual_ns / std::max(q[4], 1e-300);
   impact.pdof_rad = {WrapPi(std::atan2(-jay, -jax) - ra.heading_at_impact_rad),
                      WrapPi(std::atan2(-jby, -jbx) - rb.heading_at_impact_rad)};
+  impact.momentum_before_ns = {ma * v[0] + mb * v[2], ma * v[1] + mb * v[3]};
+  impact.momentum_after_ns = {ma * v[4] + mb * v[6], ma * v[5] + mb * v[7]};
+  impact.momentum_change_relative = estimate(q[5], sigma[5]);
+  impact.kinetic_before_j =
+      0.5 * ma * (v[0] * v[0] + v[1] * v[1]) + 0.5 * mb * (v[2] * v[2] + v[3] * v[3]);
+  impact.kinetic_after_j = impact.kinetic_before_j - q[3];
+  impact.energy_lost_relative = estimate(q[6], sigma[6]);
+  impact.verdict = Verdict(impact);
   rec->warnings.push_back(
       "energy_lost_J is translational only: rotation is not fitted from positions");
 }
@@ -437,12 +526,25 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   options.Check();
   const std::vector<const core::VehicleSpec*> spec =
       MatchVehicles(tracks, vehicles, vehicles_source, options);
-  // 1. The first possible contact, 2. the impact near it.
-  const Contact contact =
-      FirstPossibleContact(tracks.vehicles[0], tracks.vehicles[1], spec, tracks.source);
-  const ImpactTime found = FindImpact(tracks, spec, contact.t_s, options);
   Reconstruction rec;
-  ImpactEstimate& impact = rec.impact;
+  // 1. The first possible contact, 2. the impact near it.
+  Contact contact;
+  if (tracks.vehicles.size() == 2) {
+    contact = FirstPossibleContact(tracks.vehicles[0], tracks.vehicles[1], spec);
+  } else {
+    contact.never = "the tracks have " + std::to_string(tracks.vehicles.size()) +
+                    " vehicle(s); a collision is reconstructed between two";
+  }
+  if (std::isnan(contact.t_s)) {
+    rec.no_impact_reason = contact.never;
+    for (std::size_t i = 0; i < tracks.vehicles.size(); ++i) {
+      rec.vehicles.push_back(FitWholeTrack(tracks.vehicles[i], *spec[i], options, world,
+                                           tracks.source, &rec.warnings));
+    }
+    return rec;
+  }
+  const ImpactTime found = FindImpact(tracks, spec, contact.t_s, options);
+  ImpactEstimate& impact = rec.impact.emplace();
   impact.t_s = found.t_s;
   impact.detection = Format(
       "largest momentum change between straight-line fits %.3f s either side: at t = %.4f s "
@@ -501,6 +603,30 @@ Json StateJson(const MotionFit& fit, const MotionState& s) {
   return j;
 }
 
+// The constant-acceleration fit's acceleration: x, y and along the direction
+// of travel at the window's reference time, with 1 sigma.
+Json AccelerationJson(const MotionFit& fit) {
+  if (!fit.fitted) return Json(nullptr);
+  const auto& c = fit.covariance;
+  const double ax = fit.state[4], ay = fit.state[5];
+  const double vx = fit.state[2], vy = fit.state[3], speed = std::hypot(vx, vy);
+  Json j;
+  j["x_mps2"] = ax;
+  j["y_mps2"] = ay;
+  const double ux = speed > 0 ? vx / speed : 1.0, uy = speed > 0 ? vy / speed : 0.0;
+  j["along_track_mps2"] = ax * ux + ay * uy;
+  Json sigma = Json::object();
+  if (fit.covariance_ok) {
+    sigma["x_mps2"] = std::sqrt(std::max(0.0, c[4 * 6 + 4]));
+    sigma["y_mps2"] = std::sqrt(std::max(0.0, c[5 * 6 + 5]));
+    const double var = ux * ux * c[4 * 6 + 4] + 2 * ux * uy * c[4 * 6 + 5] + uy * uy * c[5 * 6 + 5];
+    sigma["along_track_mps2"] = std::sqrt(std::max(0.0, var));
+  }
+  j["sigma"] = sigma;
+  j["t_s"] = fit.t_ref_s;
+  return j;
+}
+
 }  // namespace
 
 std::string ReconstructionJson(const Reconstruction& rec) {
@@ -508,6 +634,16 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   Json vehicles = Json::object();
   for (const auto& v : rec.vehicles) {
     Json jv;
+    if (!rec.impact) {
+      jv["model"] = MotionModelName(v.initial_fit.selected);
+      jv["mass_kg"] = v.mass_kg;
+      jv["start"] = StateJson(v.initial_fit.Selected(), v.initial);
+      jv["end"] = StateJson(v.initial_fit.Selected(), v.final);
+      jv["acceleration_mps2"] = AccelerationJson(v.initial_fit.constant_acceleration);
+      jv["model_selection"] = v.initial_fit.selection_reason;
+      vehicles[v.name] = jv;
+      continue;
+    }
     jv["model"] = MotionModelName(v.pre_fit.selected);
     jv["mass_kg"] = v.mass_kg;
     jv["initial"] = StateJson(v.initial_fit.Selected(), v.initial);
@@ -519,7 +655,13 @@ std::string ReconstructionJson(const Reconstruction& rec) {
     vehicles[v.name] = jv;
   }
   j["vehicles"] = vehicles;
-  const ImpactEstimate& im = rec.impact;
+  if (!rec.impact) {
+    j["impact"] = nullptr;
+    j["no_impact_reason"] = rec.no_impact_reason;
+    j["warnings"] = rec.warnings;
+    return j.dump(2) + "\n";
+  }
+  const ImpactEstimate& im = *rec.impact;
   Json ji;
   ji["t_s"] = im.t_s;
   ji["point_m"] = {im.point_m[0], im.point_m[1]};
@@ -538,10 +680,19 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   ji["impulse_Ns"] = im.impulse_ns.value;
   ji["momentum_residual"] = im.momentum_residual_ns;
   ji["momentum_residual_relative"] = im.momentum_residual_relative;
+  ji["momentum_before_Ns"] = {im.momentum_before_ns[0], im.momentum_before_ns[1]};
+  ji["momentum_after_Ns"] = {im.momentum_after_ns[0], im.momentum_after_ns[1]};
+  ji["momentum_change_relative"] = im.momentum_change_relative.value;
+  ji["kinetic_energy_before_J"] = im.kinetic_before_j;
+  ji["kinetic_energy_after_J"] = im.kinetic_after_j;
+  ji["energy_lost_relative"] = Number(im.energy_lost_relative.value);
+  ji["verdict"] = im.verdict;
   ji["sigma"] = {{"delta_v_mps", dv_sigma},
                  {"restitution", Value(im.restitution.sigma)},
                  {"energy_lost_J", Value(im.energy_lost_j.sigma)},
-                 {"impulse_Ns", Value(im.impulse_ns.sigma)}};
+                 {"impulse_Ns", Value(im.impulse_ns.sigma)},
+                 {"momentum_change_relative", Value(im.momentum_change_relative.sigma)},
+                 {"energy_lost_relative", Value(im.energy_lost_relative.sigma)}};
   ji["detection"] = im.detection;
   j["impact"] = ji;
   j["warnings"] = rec.warnings;

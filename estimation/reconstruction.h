@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,10 @@ struct ReconstructionOptions {
 struct VehicleReconstruction {
   std::string name;
   double mass_kg = 0.0;
+  // Without an impact only initial_fit is made, over the whole track, and
+  // `initial` and `final` are its states at the first and last observation.
   MotionFitResult initial_fit, pre_fit, post_fit;
+  MotionState final;                   // without an impact: at the last observation
   MotionState initial;                 // at the first observation
   MotionState pre_impact;              // at the impact time, from the fit before it
   MotionState post_impact;             // at the impact time, from the fit after it
@@ -69,12 +73,25 @@ struct ImpactEstimate {
   Estimate energy_lost_j;                   // translational kinetic energy before - after
   double momentum_residual_ns = 0.0;        // |m0 dv0 + m1 dv1|
   double momentum_residual_relative = 0.0;  // / impulse
-  std::string detection;                    // how the impact time was found
+  // Total linear momentum and translational kinetic energy of the pair just
+  // before and just after the impact (the pre- and post-impact fits).
+  std::array<double, 2> momentum_before_ns{}, momentum_after_ns{};
+  Estimate momentum_change_relative;  // |p_after - p_before| / |p_before|
+  double kinetic_before_j = 0.0, kinetic_after_j = 0.0;
+  Estimate energy_lost_relative;  // energy_lost_j / kinetic_before_j
+  // One plain sentence of what the numbers say (momentum conserved or not,
+  // elastic or not, or why the after-speeds are not a rebound), rounded to
+  // what the sigmas support.
+  std::string verdict;
+  std::string detection;  // how the impact time was found
 };
 
 struct Reconstruction {
-  std::vector<VehicleReconstruction> vehicles;  // two, in the tracks file's order
-  ImpactEstimate impact;
+  std::vector<VehicleReconstruction> vehicles;  // in the tracks file's order
+  // None when there is no collision to reconstruct: one vehicle, or tracks
+  // that never come within contact distance (no_impact_reason says which).
+  std::optional<ImpactEstimate> impact;
+  std::string no_impact_reason;
   std::vector<std::string> warnings;
 };
 
@@ -83,11 +100,13 @@ struct Reconstruction {
 // Braitenberg model (the robot driven by its own sensors and controller) a
 // candidate for the initial and pre-impact windows. (Not after the impact:
 // there the robots push and slide sideways, which the model's tyres do not.)
-// Throws core::InputError (naming the tracks file, and the line where there
-// is one) for a vehicle name the vehicles file does not define, a number of
-// vehicles other than two, vehicles that never come within contact distance,
-// or a fit window with fewer than min_points points, and (options.Check())
-// for invalid options.
+// One vehicle, more than two, or two that never come within contact distance
+// are not an error: each vehicle's whole track gets a motion fit (constant
+// velocity, constant acceleration, the robot itself with a whole scenario),
+// and there is no impact. Throws core::InputError (naming the tracks file,
+// and the line where there is one) for a vehicle name the vehicles file does
+// not define, or a fit window with fewer than min_points points, and
+// (options.Check()) for invalid options.
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
                            const std::string& vehicles_source,
                            const ReconstructionOptions& options = {},

@@ -1,4 +1,5 @@
 add_library(crashlab_sim
+  contact_episodes.cc
   controller.cc
   drivetrain.cc
   light_sensor.cc

@@ -8,11 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 
 #include "core/error.h"
 #include "core/random.h"
+#include "sim/contact_episodes.h"
 #include "sim/controller.h"
 #include "sim/drivetrain.h"
 #include "sim/light_sensor.h"
@@ -33,6 +33,9 @@ constexpr double kRestitutionThresholdMps = 1e-3;
 // Contacts separated by less than this belong to one episode: vehicles that
 // push each other chatter in and out of contact from step to step.
 constexpr double kEpisodeGapS = 0.05;
+// A collision pulse ends after this long without an impulsive contact force:
+// a body the first strike set rotating strikes again within a few ms.
+constexpr double kPulseGapS = 0.02;
 
 // User index of a collision object: a vehicle's index (>= 0) or -1 - wall index.
 int WallUserIndex(int wall) { return -1 - wall; }
@@ -112,33 +115,6 @@ double HeadingOf(const btRigidBody& body) {
   return std::atan2(basis[1][0], basis[0][0]);
 }
 
-double KineticEnergy(double mass, double inertia, const core::PlanarVelocity& v) {
-  return 0.5 * mass * (v.vx_mps * v.vx_mps + v.vy_mps * v.vy_mps) +
-         0.5 * inertia * v.omega_radps * v.omega_radps;
-}
-
-// One contact episode in progress between a pair (b < 0: wall -1-b).
-struct Episode {
-  bool impact_open = true;
-  core::ContactEvent event;
-  double impulse[2] = {0, 0};  // on vehicles[0], impulsive phase
-  double point_weighted[2] = {0, 0};
-  double normal_weighted[2] = {0, 0};
-  double weight = 0.0;
-  std::vector<double> heading_at_start;    // per vehicle of the event
-  std::vector<btVector3> centre_at_start;  // centre of mass when contact began
-  long last_step = 0;                      // last step with contact
-  long last_step_impact = 0;               // last step of the impulsive phase
-};
-
-// Contact impulses of one step for one pair, before deciding episodes.
-struct StepContact {
-  double impulse[2] = {0, 0};  // on the pair's first member
-  double point_weighted[2] = {0, 0};
-  double normal_weighted[2] = {0, 0};
-  double weight = 0.0;
-};
-
 class World {
  public:
   explicit World(const core::Scenario& sc);
@@ -154,7 +130,6 @@ class World {
   bool Shadowed(const Vehicle& self, const btVector3& p, const core::Light& light) const;
   std::array<double, 3> ApplyFloorForces(Vehicle& v);
   void ScanContacts(long step);
-  void CloseEpisode(Episode& ep);
   void Record(long step, std::vector<core::TrajectorySample>* out);
 
   const core::Scenario& sc_;
@@ -169,18 +144,14 @@ class World {
   std::vector<std::unique_ptr<btBoxShape>> wall_shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> walls_;
   std::vector<core::PlanarVelocity> velocity_before_step_;
-  std::map<std::pair<int, int>, Episode> episodes_;
-  std::vector<std::pair<std::pair<int, int>, StepContact>> this_step_;  // reused every step
-  double impact_force_threshold_n_ = 0.0;  // per pair, see ScanContacts
-  long episode_gap_steps_ = 0;
-  std::vector<core::ContactEvent> collisions_;
-  std::vector<core::ContactEvent> wall_contacts_;
+  std::vector<btVector3> centre_before_step_;
+  std::vector<std::array<double, 3>> floor_force_;  // this step's, per vehicle
+  std::vector<StepContact> this_step_;              // reused every step
+  std::vector<BodyState> body_states_;              // reused every step
+  std::unique_ptr<ContactEpisodes> episodes_;
 };
 
-World::World(const core::Scenario& sc)
-    : sc_(sc),
-      dt_(1.0 / sc.physics_rate_hz),
-      episode_gap_steps_(std::lround(kEpisodeGapS * sc.physics_rate_hz)) {
+World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) {
   materials_ = {sc.collision_restitution, sc.collision_friction, sc.wall_restitution,
                 sc.wall_friction};
   // Stateless functions of the objects' own data: safe with concurrent worlds.
@@ -277,12 +248,22 @@ World::World(const core::Scenario& sc)
     walls_.push_back(std::move(obj));
   }
 
-  // The impulsive phase of a contact ends when the contact force drops to what
-  // floor traction plus motors could push with: twice the vehicles' weight
-  // times the floor friction, a bound no motor-driven push exceeds.
+  // A contact force is impulsive above what floor traction plus motors could
+  // push with: twice the vehicles' weight times the floor friction, a bound no
+  // motor-driven push exceeds (docs/formats.md, events.json).
   double weight_sum = 0.0;
-  for (const auto& v : sc.vehicles) weight_sum += v.mass_kg * kGravityMps2;
-  impact_force_threshold_n_ = 2.0 * weight_sum * std::max(sc.floor_friction, 0.05);
+  std::vector<double> masses, inertias;
+  for (const Vehicle& v : vehicles_) {
+    weight_sum += v.spec->mass_kg * kGravityMps2;
+    masses.push_back(v.spec->mass_kg);
+    inertias.push_back(v.inertia_z);
+  }
+  ContactEpisodes::Rules rules;
+  rules.dt_s = dt_;
+  rules.pulse_force_n = 2.0 * weight_sum * std::max(sc.floor_friction, 0.05);
+  rules.pulse_gap_s = kPulseGapS;
+  rules.episode_gap_s = kEpisodeGapS;
+  episodes_ = std::make_unique<ContactEpisodes>(rules, std::move(masses), std::move(inertias));
 
   // The Arduino has run once before t = 0: the motors are already driven, and
   // the armature current is in steady state for the start speed. A cruising
@@ -456,7 +437,6 @@ std::array<double, 3> World::ApplyFloorForces(Vehicle& v) {
 }
 
 void World::ScanContacts(long step) {
-  const double t_s = step * dt_;
   const int n = dispatcher_->getNumManifolds();
   this_step_.clear();
   for (int m = 0; m < n; ++m) {
@@ -489,15 +469,25 @@ void World::ScanContacts(long step) {
         normal = -normal;
       }
       auto found = std::find_if(this_step_.begin(), this_step_.end(),
-                                [&](const auto& entry) { return entry.first == key; });
+                                [&](const StepContact& c) { return c.key == key; });
       if (found == this_step_.end()) {
-        this_step_.emplace_back(key, StepContact{});
+        this_step_.emplace_back();
         found = this_step_.end() - 1;
+        found->key = key;
       }
-      StepContact& sc = found->second;
+      StepContact& sc = *found;
       const btVector3 pos = 0.5 * (pt.getPositionWorldOnA() + pt.getPositionWorldOnB());
       sc.impulse[0] += j.x();
       sc.impulse[1] += j.y();
+      // Angular impulse about each member's centre: r × j (the second gets -j).
+      // Bullet's contact points and lever arms are from before the step's
+      // integration, so the centres are too.
+      const btVector3& ca = centre_before_step_[key.first];
+      sc.angular[0] += (pos.x() - ca.x()) * j.y() - (pos.y() - ca.y()) * j.x();
+      if (key.second >= 0) {
+        const btVector3& cb = centre_before_step_[key.second];
+        sc.angular[1] -= (pos.x() - cb.x()) * j.y() - (pos.y() - cb.y()) * j.x();
+      }
       sc.point_weighted[0] += pt.m_appliedImpulse * pos.x();
       sc.point_weighted[1] += pt.m_appliedImpulse * pos.y();
       sc.normal_weighted[0] += pt.m_appliedImpulse * normal.x();
@@ -505,107 +495,14 @@ void World::ScanContacts(long step) {
       sc.weight += pt.m_appliedImpulse;
     }
   }
-
-  for (auto& [key, contact] : this_step_) {
-    auto it = episodes_.find(key);
-    if (it == episodes_.end()) {
-      Episode ep;
-      ep.event.vehicles.push_back(key.first);
-      if (key.second >= 0) {
-        ep.event.vehicles.push_back(key.second);
-      } else {
-        ep.event.wall = -1 - key.second;
-      }
-      ep.event.t_s = t_s - dt_;  // contact began during this step
-      for (int v : ep.event.vehicles) {
-        ep.event.before.push_back(velocity_before_step_[v]);
-        ep.heading_at_start.push_back(HeadingOf(*vehicles_[v].body));
-        ep.centre_at_start.push_back(vehicles_[v].body->getCenterOfMassPosition());
-      }
-      it = episodes_.emplace(key, std::move(ep)).first;
-    }
-    Episode& ep = it->second;
-    if (ep.weight == 0.0) ep.last_step_impact = step - 1;
-    ep.last_step = step;
-    ep.event.contact_end_s = t_s;
-    const double impulse = std::hypot(contact.impulse[0], contact.impulse[1]);
-    const bool impulsive = impulse >= impact_force_threshold_n_ * dt_;
-    if (ep.impact_open && ep.last_step_impact + 1 >= step && (impulsive || ep.weight == 0.0)) {
-      ep.last_step_impact = step;
-      for (int c = 0; c < 2; ++c) {
-        ep.impulse[c] += contact.impulse[c];
-        ep.point_weighted[c] += contact.point_weighted[c];
-        ep.normal_weighted[c] += contact.normal_weighted[c];
-      }
-      ep.weight += contact.weight;
-      ep.event.after.clear();
-      for (int v : ep.event.vehicles) ep.event.after.push_back(VelocityOf(vehicles_[v]));
-      ep.event.impact_end_s = t_s;
-    } else {
-      ep.impact_open = false;
-    }
+  if (this_step_.empty() && !episodes_->Busy()) return;
+  body_states_.resize(vehicles_.size());
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    const btRigidBody& body = *vehicles_[i].body;
+    const btVector3& c = body.getCenterOfMassPosition();
+    body_states_[i] = {VelocityOf(vehicles_[i]), c.x(), c.y(), HeadingOf(body)};
   }
-  // Episodes without contact for longer than the gap have ended.
-  for (auto it = episodes_.begin(); it != episodes_.end();) {
-    if (step - it->second.last_step > episode_gap_steps_) {
-      CloseEpisode(it->second);
-      it = episodes_.erase(it);
-    } else {
-      ++it;
-    }
-  }
-}
-
-void World::CloseEpisode(Episode& ep) {
-  core::ContactEvent& e = ep.event;
-  const std::size_t n = e.vehicles.size();
-  e.point_m[0] = ep.point_weighted[0] / ep.weight;
-  e.point_m[1] = ep.point_weighted[1] / ep.weight;
-  const double nn = std::hypot(ep.normal_weighted[0], ep.normal_weighted[1]);
-  e.normal[0] = ep.normal_weighted[0] / nn;
-  e.normal[1] = ep.normal_weighted[1] / nn;
-  e.impulse_ns = std::hypot(ep.impulse[0], ep.impulse[1]);
-
-  // Normal velocity of the contact point on each body (the wall is at rest).
-  auto normal_speed = [&](const std::vector<core::PlanarVelocity>& vel, std::size_t k) {
-    const btVector3& c = ep.centre_at_start[k];
-    const double rx = e.point_m[0] - c.x(), ry = e.point_m[1] - c.y();
-    const double px = vel[k].vx_mps - vel[k].omega_radps * ry;
-    const double py = vel[k].vy_mps + vel[k].omega_radps * rx;
-    return px * e.normal[0] + py * e.normal[1];
-  };
-  // Closing speed: first member's point velocity toward the second, minus the
-  // second's (zero for a wall).
-  auto closing = [&](const std::vector<core::PlanarVelocity>& vel) {
-    double c = normal_speed(vel, 0);
-    if (n == 2) c -= normal_speed(vel, 1);
-    return c;
-  };
-  const double closing_before = closing(e.before);
-  const double closing_after = closing(e.after);
-  e.restitution = closing_before > 1e-9 ? std::max(0.0, -closing_after / closing_before) : 0.0;
-
-  double ke_before = 0.0, ke_after = 0.0;
-  for (int c = 0; c < 2; ++c) e.momentum_before_ns[c] = e.momentum_after_ns[c] = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const core::VehicleSpec& spec = sc_.vehicles[e.vehicles[k]];
-    const Vehicle& veh = vehicles_[e.vehicles[k]];
-    ke_before += KineticEnergy(spec.mass_kg, veh.inertia_z, e.before[k]);
-    ke_after += KineticEnergy(spec.mass_kg, veh.inertia_z, e.after[k]);
-    e.momentum_before_ns[0] += spec.mass_kg * e.before[k].vx_mps;
-    e.momentum_before_ns[1] += spec.mass_kg * e.before[k].vy_mps;
-    e.momentum_after_ns[0] += spec.mass_kg * e.after[k].vx_mps;
-    e.momentum_after_ns[1] += spec.mass_kg * e.after[k].vy_mps;
-    const double dvx = e.after[k].vx_mps - e.before[k].vx_mps;
-    const double dvy = e.after[k].vy_mps - e.before[k].vy_mps;
-    e.delta_v_mps.push_back(std::hypot(dvx, dvy));
-    // The force on vehicle k: +impulse on the first member, -impulse on the second.
-    const double sign = k == 0 ? 1.0 : -1.0;
-    const double jx = sign * ep.impulse[0], jy = sign * ep.impulse[1];
-    e.pdof_rad.push_back(WrapPi(std::atan2(-jy, -jx) - ep.heading_at_start[k]));
-  }
-  e.energy_lost_j = ke_before - ke_after;
-  (n == 2 ? collisions_ : wall_contacts_).push_back(e);
+  episodes_->AddStep(step, this_step_, velocity_before_step_, body_states_, floor_force_);
 }
 
 void World::Record(long step, std::vector<core::TrajectorySample>* out) {
@@ -647,6 +544,8 @@ SimResult World::Run(const SimOptions& options) {
     result.trajectory.reserve((total_steps / output_every + 2) * vehicles_.size());
   }
   velocity_before_step_.resize(vehicles_.size());
+  floor_force_.resize(vehicles_.size());
+  centre_before_step_.resize(vehicles_.size());
 
   for (long step = 0; step < total_steps; ++step) {
     if (options.record_trajectory && step % output_every == 0) Record(step, &result.trajectory);
@@ -655,8 +554,9 @@ SimResult World::Run(const SimOptions& options) {
       // step 0's controller pass ran in the constructor (before t = 0).
       if (step > 0 && step % control_every[i] == 0) ReadSensorsAndControl(v);
       velocity_before_step_[i] = VelocityOf(v);
-      const std::array<double, 3> f = ApplyFloorForces(v);
-      if (options.record_floor_forces) result.floor_forces.push_back(f);
+      centre_before_step_[i] = v.body->getCenterOfMassPosition();
+      floor_force_[i] = ApplyFloorForces(v);
+      if (options.record_floor_forces) result.floor_forces.push_back(floor_force_[i]);
     }
     world_->stepSimulation(dt_, 0, dt_);
     ScanContacts(step + 1);
@@ -664,15 +564,7 @@ SimResult World::Run(const SimOptions& options) {
   if (options.record_trajectory && total_steps % output_every == 0) {
     Record(total_steps, &result.trajectory);
   }
-  for (auto& [key, ep] : episodes_) CloseEpisode(ep);  // still in contact at the end
-  episodes_.clear();
-  auto by_time = [](const core::ContactEvent& a, const core::ContactEvent& b) {
-    return a.t_s < b.t_s;
-  };
-  std::stable_sort(collisions_.begin(), collisions_.end(), by_time);
-  std::stable_sort(wall_contacts_.begin(), wall_contacts_.end(), by_time);
-  result.collisions = std::move(collisions_);
-  result.wall_contacts = std::move(wall_contacts_);
+  episodes_->Finish(&result.collisions, &result.wall_contacts);
   result.summary.steps = total_steps;
   result.summary.simulated_s = total_steps * dt_;
   result.summary.collisions = static_cast<int>(result.collisions.size());

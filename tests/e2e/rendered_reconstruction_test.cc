@@ -112,8 +112,8 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       estimation::Reconstruct(tracks, sc.vehicles, name, {}, &sc);
   const double frame_s = 1.0 / render.fps;
   std::printf("%s: impact at %.4f s (true %.4f s, %.2f frames off)\n", label.c_str(),
-              rec.impact.t_s, impact.t_s, std::abs(rec.impact.t_s - impact.t_s) / frame_s);
-  EXPECT_LT(std::abs(rec.impact.t_s - impact.t_s), frame_s) << name;
+              rec.impact->t_s, impact.t_s, std::abs(rec.impact->t_s - impact.t_s) / frame_s);
+  EXPECT_LT(std::abs(rec.impact->t_s - impact.t_s), frame_s) << name;
   for (const auto& rv : rec.vehicles) {
     std::size_t v = 0;
     while (sc.vehicles[v].name != rv.name) ++v;
@@ -162,7 +162,7 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
       label.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
       weak ? " (weakly determined)" : "", impact.restitution, sf.restitution->value,
       sc.collision_restitution, 1e3 * sf.rms_residual_m, sf.observations,
-      1e3 * sf.rms_residual_whole_m, rec.impact.restitution.value);
+      1e3 * sf.rms_residual_whole_m, rec.impact->restitution.value);
   const double e_err = std::abs(e.value - impact.restitution);
   const bool covered = impact.restitution >= e.lower && impact.restitution <= e.upper;
   std::printf(

@@ -88,7 +88,8 @@ TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
   const TracksFile tracks = core::ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
   const Reconstruction r =
       Reconstruct(tracks, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
-  const ImpactEstimate& im = r.impact;
+  ASSERT_TRUE(r.impact);
+  const ImpactEstimate& im = *r.impact;
   std::printf(
       "synthetic impact: t %.4f s, dv red %.4f +- %.4f, blue %.4f +- %.4f m/s, "
       "restitution %.4f +- %.4f, energy lost %.5f +- %.5f J, impulse %.4f N s, momentum "
@@ -189,20 +190,48 @@ TEST(Reconstruction, BadInputNamesFileLineAndColumn) {
   ExpectCsvError(shortcsv, 6, "vehicle", "too few points");  // red's last row
 }
 
-TEST(Reconstruction, VehiclesThatNeverMeetAreAnError) {
+// Tracks that never meet (and a single vehicle) are homework, not an error:
+// motion fits only, no impact. A cart accelerating at 0.2 m/s^2 beside one at
+// constant speed: the acceleration and the speed come back within their
+// sigmas, and the JSON has no impact block.
+TEST(Reconstruction, VehiclesThatNeverMeetGetMotionFitsOnly) {
   std::ostringstream csv;
   csv << "t_s,vehicle,x_m,y_m\n";
+  core::Rng rng(7, core::RandomStream::kMonteCarlo, 1);
   for (int k = 0; k < 50; ++k) {
-    csv << 0.02 * k << ",red," << 0.01 * k << ",0\n" << 0.02 * k << ",blue," << 0.01 * k << ",1\n";
+    const double t = 0.04 * k;
+    csv << t << ",red," << 0.1 * t + 0.1 * t * t + 0.001 * rng.Normal() << ","
+        << 0.001 * rng.Normal() << "\n";
+    csv << t << ",blue," << 0.3 * t + 0.001 * rng.Normal() << "," << 1 + 0.001 * rng.Normal()
+        << "\n";
   }
-  try {
-    Reconstruct(core::ParseTracksCsv(csv.str(), "apart.csv"),
-                {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
-    ADD_FAILURE() << "no InputError";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("never come within contact distance"), std::string::npos)
-        << e.what();
-  }
+  const Reconstruction r =
+      Reconstruct(core::ParseTracksCsv(csv.str(), "apart.csv"),
+                  {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
+  ASSERT_FALSE(r.impact);
+  EXPECT_NE(r.no_impact_reason.find("never come within contact distance"), std::string::npos)
+      << r.no_impact_reason;
+  ASSERT_EQ(r.vehicles.size(), 2u);
+  const MotionFitResult& red = r.vehicles[0].initial_fit;
+  EXPECT_EQ(red.selected, MotionModel::kConstantAcceleration) << red.selection_reason;
+  const MotionFit& ca = red.constant_acceleration;
+  ASSERT_TRUE(ca.covariance_ok);
+  EXPECT_NEAR(ca.state[4], 0.2, 3 * std::sqrt(ca.covariance[28])) << "ax";
+  EXPECT_EQ(r.vehicles[1].initial_fit.selected, MotionModel::kConstantVelocity);
+  const MotionState& blue = r.vehicles[1].initial;
+  EXPECT_NEAR(blue.speed_mps.value, 0.3, 3 * *blue.speed_mps.sigma);
+  const std::string json = ReconstructionJson(r);
+  EXPECT_NE(json.find("\"impact\": null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"acceleration_mps2\""), std::string::npos);
+
+  // One vehicle alone: the same, with the reason.
+  std::ostringstream one;
+  one << "t_s,vehicle,x_m,y_m\n";
+  for (int k = 0; k < 20; ++k) one << 0.05 * k << ",red," << 0.02 * k << ",0\n";
+  const Reconstruction single = Reconstruct(core::ParseTracksCsv(one.str(), "one.csv"),
+                                            {Vehicle("red", 0.6)}, "vehicles.yaml");
+  EXPECT_FALSE(single.impact);
+  EXPECT_NE(single.no_impact_reason.find("1 vehicle"), std::string::npos);
 }
 
 }  // namespace

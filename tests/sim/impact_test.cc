@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/scenario.h"
 #include "sim/simulation.h"
 #include "sim_fixtures.h"
 
@@ -147,6 +148,71 @@ TEST(Impact, TBoneForceComesFromTheSide) {
   EXPECT_NEAR(c.pdof_rad[0], -M_PI / 2, 0.01);  // from the right side (south)
   EXPECT_NEAR(c.pdof_rad[1], 0.0, 0.01);        // frontal
   EXPECT_NEAR(c.normal[1], -1.0, 1e-6);         // from struck (north) toward striking
+}
+
+// The trajectory's velocity of `vehicle` at the first output sample at or
+// after t.
+core::PlanarVelocity TrajectoryVelocityAt(const core::Scenario& sc, const SimResult& r, int vehicle,
+                                          double t) {
+  for (const auto& s : r.trajectory) {
+    if (s.vehicle == vehicle && s.t_s >= t - 1e-12) return {s.vx_mps, s.vy_mps, s.omega_radps};
+  }
+  ADD_FAILURE() << "no sample after t = " << t << " in " << sc.name;
+  return {};
+}
+
+// On a frictionless floor nothing but the contact acts: the pulse's Δv (its
+// impulse over the mass) is the velocity change the trajectory shows across
+// the whole contact, within 1 %, strikes of a rotating body included. An
+// off-centre T-bone spins the struck body into a second strike.
+TEST(CollisionPulse, DeltaVIsTheTrajectoryVelocityChangeOnAFrictionlessFloor) {
+  for (double offset : {0.0, 0.03, 0.06}) {
+    for (double friction : {0.0, 0.4}) {
+      core::Scenario sc = Passive(0.5, friction);
+      sc.vehicles.push_back(Vehicle("struck", offset, 0, 0, 0.0));
+      sc.vehicles.push_back(Vehicle("striking", 0, -0.3, 90, 0.4));
+      const SimResult r = Simulate(sc);
+      ASSERT_GE(r.collisions.size(), 1u);
+      const auto& c = r.collisions[0];
+      // The spinning struck body may come round for a second collision
+      // (offset 6 cm: 0.3 s later); the first one's "after" comes before it.
+      if (r.collisions.size() > 1) ASSERT_GT(r.collisions[1].t_s, c.contact_end_s + 0.02);
+      EXPECT_NEAR(c.episode_impulse_ns, c.impulse_ns, 0.01 * c.impulse_ns)
+          << "the pulse is the whole contact here";
+      for (int k = 0; k < 2; ++k) {
+        const core::PlanarVelocity after = TrajectoryVelocityAt(sc, r, k, c.contact_end_s);
+        const double dvx = after.vx_mps - c.before[k].vx_mps;
+        const double dvy = after.vy_mps - c.before[k].vy_mps;
+        const double dv = std::hypot(dvx, dvy);
+        EXPECT_NEAR(c.delta_v_mps[k], dv, 0.01 * dv)
+            << "offset " << offset << " friction " << friction << " vehicle " << k;
+        EXPECT_NEAR(c.after[k].vx_mps, after.vx_mps, 0.01 * dv);
+        EXPECT_NEAR(c.after[k].vy_mps, after.vy_mps, 0.01 * dv);
+        EXPECT_NEAR(c.after[k].omega_radps, after.omega_radps,
+                    0.01 * std::max(1.0, std::abs(after.omega_radps)));
+        EXPECT_LT(c.other_impulse_ns[k], 1e-9) << "nothing else acts on a frictionless floor";
+      }
+    }
+  }
+}
+
+// A driven T-bone on a gripping floor: the motors keep pushing after the
+// collision, so the episode's impulse is larger than the pulse's, and the
+// drive and floor forces during the 7 ms pulse are small beside it (the
+// bundled one: 5 % for the striker, 12 % for the struck robot, whose tyres
+// resist being pushed sideways).
+TEST(CollisionPulse, DrivenCrashSeparatesThePulseFromThePushing) {
+  const core::Scenario sc = core::LoadScenario("datasets/scenarios/t-bone.yaml");
+  const SimResult r = Simulate(sc);
+  ASSERT_GE(r.collisions.size(), 1u);
+  const auto& c = r.collisions[0];
+  EXPECT_GT(c.impact_end_s, c.t_s);
+  EXPECT_LT(c.impact_end_s, c.t_s + 0.1) << "a pulse is milliseconds, not the push";
+  EXPECT_GE(c.episode_impulse_ns, c.impulse_ns);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(c.other_impulse_ns[k], 0.15 * c.impulse_ns) << "vehicle " << k;
+    EXPECT_NEAR(c.delta_v_mps[k], c.impulse_ns / sc.vehicles[c.vehicles[k]].mass_kg, 1e-9);
+  }
 }
 
 TEST(Impact, WallContactIsReported) {
