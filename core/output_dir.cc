@@ -33,7 +33,11 @@ std::string NotAPlainFile(const fs::path& path) {
   return "not a regular file";
 }
 
-// Writes `contents` to a new file at `path`, flushed to disk.
+// Writes `contents` to a new file at `path`. Not fsync'd: the outputs are
+// staged and renamed into place whole, which is what keeps an interrupted or
+// failed run from leaving half-written files; syncing each file for
+// durability against a power cut cost 4 ms of a 25 ms `simulate`, as much as
+// its physics.
 void WriteNewFile(const fs::path& path, std::string_view contents, const std::string& name) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError(name, 0, "", std::string("cannot write: ") + std::strerror(errno));
@@ -48,7 +52,6 @@ void WriteNewFile(const fs::path& path, std::string_view contents, const std::st
     }
     done += static_cast<std::size_t>(n);
   }
-  if (error == 0 && ::fsync(fd) != 0) error = errno;
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error != 0) {
     std::error_code ec;

@@ -29,7 +29,7 @@ class OutputDir {
   std::filesystem::path Path(const std::string& name) const;
   // The staging folder's subfolder `name`, made if missing.
   std::filesystem::path Folder(const std::string& name) const;
-  // Writes the output file `name` whole (flushed to disk). Throws InputError
+  // Writes the output file `name` whole (not fsync'd; see WriteNewFile). Throws InputError
   // naming it when it cannot be written (a full disk).
   void Write(const std::string& name, std::string_view contents);
   // Moves every staged file into out() (made if missing), each by an atomic

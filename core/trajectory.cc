@@ -1,6 +1,7 @@
 #include "core/trajectory.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -15,17 +16,38 @@ std::string TrajectoryCsv(const std::vector<std::string>& vehicle_names,
       "t_s,vehicle,x_m,y_m,heading_deg,vx_mps,vy_mps,omega_dps,pwm_left,pwm_right,sensor_left,"
       "sensor_right\n";
   out.reserve(out.size() + samples.size() * 110);
-  char line[512];
+  // std::to_chars: the same correctly rounded digits as printf's %.Nf, at a
+  // fraction of its cost (it was a third of `simulate`'s own time outside
+  // the physics).
+  char field[64];
+  auto fixed = [&](double v, int decimals) {
+    const auto r =
+        std::to_chars(field, field + sizeof(field), v, std::chars_format::fixed, decimals);
+    CRASHLAB_CHECK(r.ec == std::errc(), "CSV value too long");
+    out.append(field, r.ptr);
+    out.push_back(',');
+  };
+  auto integer = [&](int v, char end) {
+    const auto r = std::to_chars(field, field + sizeof(field), v);
+    out.append(field, r.ptr);
+    out.push_back(end);
+  };
   for (const auto& s : samples) {
     CRASHLAB_CHECK(s.vehicle >= 0 && s.vehicle < static_cast<int>(vehicle_names.size()),
                    "sample names an unknown vehicle");
-    const int n =
-        std::snprintf(line, sizeof(line), "%.6f,%s,%.7f,%.7f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d\n",
-                      s.t_s, vehicle_names[s.vehicle].c_str(), s.x_m, s.y_m,
-                      s.heading_rad * kDegPerRad, s.vx_mps, s.vy_mps, s.omega_radps * kDegPerRad,
-                      s.pwm_left, s.pwm_right, s.sensor_left, s.sensor_right);
-    CRASHLAB_CHECK(n > 0 && n < static_cast<int>(sizeof(line)), "CSV row too long");
-    out.append(line, n);
+    fixed(s.t_s, 6);
+    out.append(vehicle_names[s.vehicle]);
+    out.push_back(',');
+    fixed(s.x_m, 7);
+    fixed(s.y_m, 7);
+    fixed(s.heading_rad * kDegPerRad, 6);
+    fixed(s.vx_mps, 6);
+    fixed(s.vy_mps, 6);
+    fixed(s.omega_radps * kDegPerRad, 6);
+    integer(s.pwm_left, ',');
+    integer(s.pwm_right, ',');
+    integer(s.sensor_left, ',');
+    integer(s.sensor_right, '\n');
   }
   return out;
 }
