@@ -70,18 +70,44 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
   }
   if (!output.scene.result.collisions.empty() && rec.impact) {
     const core::ContactEvent& e = output.scene.result.collisions.front();
-    std::printf("%-26s %12.3f %22.3f %22s\n", "impact time [s]", e.t_s, rec.impact->t_s, "-");
-    const std::string window = rec.impact->restitution_of_window ? " *" : "";
-    std::printf("%-26s %12.3f %22s %22s\n", "restitution", e.restitution,
-                (PlusMinus(rec.impact->restitution, 1.0, 3) + window).c_str(),
-                sim_fit && sim_fit->impact_restitution
-                    ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3).c_str()
-                    : "-");
-    if (!window.empty()) {
+    const estimation::ImpactEstimate& im = *rec.impact;
+    const estimation::CollisionPulseEstimate* pulse = im.pulse ? &*im.pulse : nullptr;
+    auto row = [](const std::string& what, double truth, int decimals, const std::string& fit,
+                  const std::string& loop) {
+      std::printf("%-26s %12.*f %22s %22s\n", what.c_str(), decimals, truth, fit.c_str(),
+                  loop.c_str());
+    };
+    row("impact time [s]", e.t_s, 3, PlusMinus({im.t_s, {}, im.t_s, im.t_s}, 1.0, 3),
+        pulse ? PlusMinus({pulse->t_s, {}, 0, 0}, 1.0, 3) : "-");
+    for (int k = 0; k < 2; ++k) {
+      const std::string& name = output.scenario.vehicles[e.vehicles[k]].name;
+      int fit_k = -1, loop_k = -1;
+      for (int i = 0; i < 2; ++i) {
+        if (rec.vehicles[i].name == name) fit_k = i;
+        if (pulse && pulse->vehicles[i] == name) loop_k = i;
+      }
+      row(name + " delta-v [m/s]", e.delta_v_mps[k], 4,
+          fit_k >= 0 ? PlusMinus(im.delta_v_mps[fit_k], 1.0, 4) + " w" : "-",
+          loop_k >= 0 ? PlusMinus(pulse->delta_v_mps[loop_k], 1.0, 4) : "-");
+      row(name + " PDOF [deg]", e.pdof_rad[k] * core::kDegPerRad, 1,
+          fit_k >= 0 ? PlusMinus({im.pdof_rad[fit_k], {}, 0, 0}, core::kDegPerRad, 1) + " w" : "-",
+          loop_k >= 0 ? PlusMinus(pulse->pdof_rad[loop_k], core::kDegPerRad, 1) : "-");
+    }
+    row("impulse [N s]", e.impulse_ns, 4, PlusMinus(im.impulse_ns, 1.0, 4) + " w",
+        pulse ? PlusMinus(pulse->impulse_ns, 1.0, 4) : "-");
+    const std::string window = im.restitution_of_window ? " *" : " w";
+    row("restitution", e.restitution, 3, PlusMinus(im.restitution, 1.0, 3) + window,
+        sim_fit && sim_fit->impact_restitution ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3)
+                                               : "-");
+    std::printf(
+        "  true: the simulator's collision pulse (events.json); w: over the fit windows either "
+        "side, so the drive and floor forces in the post-impact window are in it\n");
+    if (im.restitution_of_window) {
       std::printf(
           "  * of the post-impact window, where the robots stay together: not the "
           "rebound's\n");
     }
+    std::printf("  verdict (fit of the tracks): %s\n", im.verdict.c_str());
   }
   for (const auto& w : rec.warnings) std::printf("warning (fit): %s\n", w.c_str());
   if (sim_fit) {

@@ -73,6 +73,21 @@ void PrintImpact(const estimation::Reconstruction& rec) {
               PlusMinus(im.restitution).c_str(),
               im.restitution_of_window ? " (of the post-impact window, not a rebound)" : "");
   std::printf("  verdict: %s\n", im.verdict.c_str());
+  if (!im.pulse) return;
+  const estimation::CollisionPulseEstimate& p = *im.pulse;
+  std::printf(
+      "impact as the fitted simulation has it (its collision pulse: the contact impulse alone, "
+      "at t=%.3f s):\n",
+      p.t_s);
+  for (int k = 0; k < 2; ++k) {
+    std::printf("  %s: delta-v %s m/s, PDOF %s deg (floor and drive during the pulse %.4f N s)\n",
+                p.vehicles[k].c_str(), PlusMinus(p.delta_v_mps[k]).c_str(),
+                PlusMinus(p.pdof_rad[k], core::kDegPerRad).c_str(), p.other_impulse_ns[k]);
+  }
+  std::printf("  impulse %s N s, restitution %s (%s), energy lost %s J\n",
+              PlusMinus(p.impulse_ns).c_str(), PlusMinus(p.restitution).c_str(),
+              p.restitution_fitted ? "fitted" : "the scenario's, assumed",
+              PlusMinus(p.energy_lost_j).c_str());
 }
 
 void PrintSimulationFit(const estimation::SimFitResult& sf, const std::string& out) {

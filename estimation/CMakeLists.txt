@@ -10,6 +10,7 @@ add_library(crashlab_estimation
   motion_fit.cc
   reconstruction.cc
   sim_fit.cc
+  sim_fit_impact.cc
   sim_fit_json.cc
   sim_fit_layout.cc
   sim_fit_residual.cc

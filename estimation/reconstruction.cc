@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "estimation/check.h"
+#include "estimation/impact_json.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -629,6 +630,45 @@ Json AccelerationJson(const MotionFit& fit) {
 
 }  // namespace
 
+Json CollisionPulseToJson(const CollisionPulseEstimate& p) {
+  Json j;
+  j["t_s"] = p.t_s;
+  j["method"] = "simulation in the loop";
+  j["includes"] =
+      "the collision pulse of the simulation fitted to the tracks: the contact impulse alone "
+      "(events.json's definition), not the drive and floor forces during it (other_impulse_Ns) "
+      "nor the pushing afterwards";
+  Json dv, pdof, other, sdv, spdof, idv, ipdof;
+  for (int k = 0; k < 2; ++k) {
+    const std::string& n = p.vehicles[k];
+    dv[n] = p.delta_v_mps[k].value;
+    pdof[n] = p.pdof_rad[k].value * kDegPerRad;
+    other[n] = p.other_impulse_ns[k];
+    sdv[n] = Value(p.delta_v_mps[k].sigma);
+    spdof[n] = Value(p.pdof_rad[k].sigma, kDegPerRad);
+    idv[n] = {p.delta_v_mps[k].lower, p.delta_v_mps[k].upper};
+    ipdof[n] = {p.pdof_rad[k].lower * kDegPerRad, p.pdof_rad[k].upper * kDegPerRad};
+  }
+  j["delta_v_mps"] = dv;
+  j["pdof_deg"] = pdof;
+  j["impulse_Ns"] = p.impulse_ns.value;
+  j["restitution"] = p.restitution.value;
+  j["restitution_fitted"] = p.restitution_fitted;
+  j["energy_lost_J"] = p.energy_lost_j.value;
+  j["other_impulse_Ns"] = other;
+  j["sigma"] = {{"delta_v_mps", sdv},
+                {"pdof_deg", spdof},
+                {"impulse_Ns", Value(p.impulse_ns.sigma)},
+                {"restitution", Value(p.restitution.sigma)},
+                {"energy_lost_J", Value(p.energy_lost_j.sigma)}};
+  j["interval_95"] = {{"delta_v_mps", idv},
+                      {"pdof_deg", ipdof},
+                      {"impulse_Ns", {p.impulse_ns.lower, p.impulse_ns.upper}},
+                      {"restitution", {p.restitution.lower, p.restitution.upper}},
+                      {"energy_lost_J", {p.energy_lost_j.lower, p.energy_lost_j.upper}}};
+  return j;
+}
+
 std::string ReconstructionJson(const Reconstruction& rec) {
   Json j;
   Json vehicles = Json::object();
@@ -664,6 +704,10 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   const ImpactEstimate& im = *rec.impact;
   Json ji;
   ji["t_s"] = im.t_s;
+  ji["method"] = "kinematic windows";
+  ji["includes"] =
+      "velocity changes between the fits before and after the impact: over the post-impact "
+      "window, so the drive and floor forces there are in them";
   ji["point_m"] = {im.point_m[0], im.point_m[1]};
   ji["normal"] = {im.normal[0], im.normal[1]};
   Json dv, pdof, dv_sigma;
@@ -694,7 +738,15 @@ std::string ReconstructionJson(const Reconstruction& rec) {
                  {"momentum_change_relative", Value(im.momentum_change_relative.sigma)},
                  {"energy_lost_relative", Value(im.energy_lost_relative.sigma)}};
   ji["detection"] = im.detection;
-  j["impact"] = ji;
+  if (im.pulse) {
+    // The simulation's pulse is the impact; the windows' numbers stay beside it.
+    Json pulse = CollisionPulseToJson(*im.pulse);
+    pulse["window_average"] = ji;
+    pulse["verdict"] = im.verdict;
+    j["impact"] = pulse;
+  } else {
+    j["impact"] = ji;
+  }
   j["warnings"] = rec.warnings;
   return j.dump(2) + "\n";
 }

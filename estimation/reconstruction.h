@@ -57,6 +57,25 @@ struct VehicleReconstruction {
   double heading_at_impact_rad = 0.0;  // from the heading column, else the direction of travel
 };
 
+// The impact as the simulation that explains the tracks has it (crashlab
+// fit --simulation-fit): the fitted simulation's first collision pulse, as
+// events.json defines it: the contact impulse alone, without the drive and
+// floor forces during it or the pushing afterwards. Sigmas are propagated
+// from the fitted starts' covariance through secant derivatives (a pair of
+// simulations per parameter), plus the restitution's own profile sigma when
+// it is fitted.
+struct CollisionPulseEstimate {
+  double t_s = 0.0;
+  std::array<std::string, 2> vehicles;  // names, in the order of the arrays below
+  std::array<Estimate, 2> delta_v_mps;  // |contact impulse| / mass
+  std::array<Estimate, 2> pdof_rad;     // vehicle frame, as events.json
+  Estimate impulse_ns;
+  Estimate restitution;                      // at the contact point, rotation included
+  Estimate energy_lost_j;                    // translation and rotation
+  std::array<double, 2> other_impulse_ns{};  // floor and drive over the pulse
+  bool restitution_fitted = false;           // false: the scenario's value, assumed
+};
+
 struct ImpactEstimate {
   double t_s = 0.0;
   std::array<double, 2> point_m{};      // midpoint of the two centres at the impact
@@ -84,6 +103,10 @@ struct ImpactEstimate {
   // what the sigmas support.
   std::string verdict;
   std::string detection;  // how the impact time was found
+  // With simulation in the loop: the collision pulse of the fitted
+  // simulation, which reconstruction.json then reports as the impact (the
+  // window quantities above stay beside it, as "window_average").
+  std::optional<CollisionPulseEstimate> pulse;
 };
 
 struct Reconstruction {

@@ -105,6 +105,9 @@ struct SimFitResult {
   // The restitution the fitted simulation's first collision shows at the
   // contact point (as events.json reports it), with the same interval.
   std::optional<Estimate> impact_restitution;
+  // The fitted simulation's first collision pulse, with sigmas (none when the
+  // fitted simulation has no collision).
+  std::optional<CollisionPulseEstimate> impact;
   // The Cramer-Rao bound on the 1-sigma of the restitution (and of the floor
   // friction): the least any unbiased estimate from these tracks could have,
   // at the fit's noise level, with every other fitted parameter unknown too

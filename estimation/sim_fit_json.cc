@@ -2,6 +2,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "estimation/impact_json.h"
 #include "estimation/sim_fit.h"
 
 namespace crashlab::estimation {
@@ -27,6 +28,7 @@ std::string SimFitJson(const SimFitResult& fit) {
   }
   if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
   if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);
+  if (fit.impact) j["impact"] = CollisionPulseToJson(*fit.impact);
   if (fit.restitution_sigma_bound) j["restitution_sigma_bound"] = *fit.restitution_sigma_bound;
   auto profile = [](const std::vector<std::pair<double, double>>& pts) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();

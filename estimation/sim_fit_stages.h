@@ -77,6 +77,10 @@ class SimulationFit {
   void WholeTrackResidual();
   // The covariance at the best solution, every estimate and the warnings.
   void AssembleResult();
+  // result_.impact, from the full covariance of the parameters (row-major,
+  // ParameterCount() square, in block order; null when not available) times
+  // scale^2.
+  void ImpactOfFit(const std::vector<double>* covariance, double scale);
   // A vehicle's estimates from its covariance block (nullptr: none).
   SimFitVehicle VehicleEstimate(std::size_t v, const double* cov, double scale);
   // A scalar's estimate and interval from its profile.

@@ -288,7 +288,9 @@ void SimulationFit::AssembleResult() {
   problem.AddResidualBlock(new MemoizedCostFunction(cost), nullptr, blocks);
   ceres::Covariance covariance(CovarianceOptions(/*pseudo_inverse=*/true));
   std::vector<std::pair<const double*, const double*>> pairs;
-  for (double* b : blocks) pairs.emplace_back(b, b);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i; j < blocks.size(); ++j) pairs.emplace_back(blocks[i], blocks[j]);
+  }
   const double reduced_chi2 = dof_ > 0 ? 2.0 * best_cost_ / dof_ : 1.0;
   const double scale = std::sqrt(ChiSquareScale());
   const CovarianceOutcome outcome = ComputeCovariance(pairs, &problem, &covariance);
@@ -324,6 +326,10 @@ void SimulationFit::AssembleResult() {
       result_.impact_restitution = e;
     }
   }
+  std::vector<double> full(layout_.ParameterCount() * layout_.ParameterCount());
+  const std::vector<const double*> const_blocks(blocks.begin(), blocks.end());
+  const bool have_full = have_cov && covariance.GetCovarianceMatrix(const_blocks, full.data());
+  ImpactOfFit(have_full ? &full : nullptr, scale);
   if (outcome == CovarianceOutcome::kNoFiniteJacobian) {
     result_.warnings.push_back(
         "covariance not available: the Jacobian at the solution is not finite (or a "

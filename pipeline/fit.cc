@@ -86,6 +86,10 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
       {}};
   if (options.simulation.enabled) {
     output.simulation = RunSimulationFit(tracks, *world, options.simulation, progress);
+    // The fitted simulation's collision pulse is the impact of a driven crash.
+    if (output.reconstruction.impact && output.simulation->impact) {
+      output.reconstruction.impact->pulse = output.simulation->impact;
+    }
   }
   out.Write("reconstruction.json", estimation::ReconstructionJson(output.reconstruction));
   if (output.simulation) out.Write(kSimulationFitFile, estimation::SimFitJson(*output.simulation));

@@ -1,0 +1,136 @@
+// The impact as the fitted simulation has it: its first collision pulse, and
+// sigmas propagated from the fitted parameters.
+#include <Eigen/Dense>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "estimation/sim_fit_stages.h"
+#include "sim/simulation.h"
+
+namespace crashlab::estimation::internal {
+namespace {
+
+// The pulse's quantities: dv a, dv b, pdof a, pdof b, impulse, restitution,
+// energy lost.
+constexpr int kQuantities = 7;
+using Quantities = Eigen::Matrix<double, kQuantities, 1>;
+
+std::optional<Quantities> PulseOf(const sim::SimResult& r, const core::ContactEvent& reference) {
+  if (r.collisions.empty()) return std::nullopt;
+  const core::ContactEvent& c = r.collisions.front();
+  if (c.vehicles != reference.vehicles) return std::nullopt;
+  Quantities q;
+  q << c.delta_v_mps[0], c.delta_v_mps[1], c.pdof_rad[0], c.pdof_rad[1], c.impulse_ns,
+      c.restitution, c.energy_lost_j;
+  return q;
+}
+
+// A difference of two pulses, the angles wrapped.
+Quantities Difference(const Quantities& a, const Quantities& b) {
+  Quantities d = a - b;
+  for (int i : {2, 3}) d[i] = std::remainder(d[i], 2.0 * M_PI);
+  return d;
+}
+
+}  // namespace
+
+void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double scale) {
+  core::Scenario probe = result_.fitted;
+  probe.duration_s = base_.duration_s;
+  const sim::SimResult best = sim::Simulate(probe);
+  ++result_.simulations;
+  if (best.collisions.empty()) {
+    result_.warnings.push_back(
+        "the fitted simulation has no collision in the fitted span: no impact from it");
+    return;
+  }
+  const core::ContactEvent& c = best.collisions.front();
+  const Quantities q0 = *PulseOf(best, c);
+
+  // d(pulse)/d(parameter) by secants, every parameter but a fitted
+  // restitution (its interval comes from its profile: the secant of a
+  // contact sees the roughness of whole physics steps).
+  const std::size_t n = layout_.ParameterCount();
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(kQuantities, static_cast<Eigen::Index>(n));
+  Quantities d_restitution = Quantities::Zero();
+  bool derivatives_ok = true;
+  const std::vector<ParameterLayout::Secant> secants = layout_.Secants(best_);
+  const std::size_t restitution_block =
+      layout_.Fits(SceneScalar::kRestitution) ? layout_.BlockOf(SceneScalar::kRestitution) : n + 1;
+  for (std::size_t k = 0; k < secants.size(); ++k) {
+    const ParameterLayout::Secant& s = secants[k];
+    const double value = best_[s.block][s.index];
+    const double hi = std::min(value + s.step, s.upper), lo = std::max(value - s.step, s.lower);
+    if (!(hi > lo)) continue;
+    std::optional<Quantities> side[2];
+    for (int sign = 0; sign < 2; ++sign) {
+      ParameterBlocks p = best_;
+      p[s.block][s.index] = sign == 0 ? hi : lo;
+      std::vector<const double*> ptrs;
+      for (const auto& b : p) ptrs.push_back(b.data());
+      core::Scenario sc = layout_.Apply(base_, ptrs.data());
+      sc.duration_s = base_.duration_s;
+      side[sign] = PulseOf(sim::Simulate(sc), c);
+      ++result_.simulations;
+    }
+    if (!side[0] || !side[1]) {
+      derivatives_ok = false;
+      continue;
+    }
+    const Quantities slope = Difference(*side[0], *side[1]) / (hi - lo);
+    if (s.block == restitution_block) {
+      d_restitution = slope;
+    } else {
+      jacobian.col(static_cast<Eigen::Index>(k)) = slope;
+    }
+  }
+
+  Eigen::Matrix<double, kQuantities, kQuantities> cov_q =
+      Eigen::Matrix<double, kQuantities, kQuantities>::Zero();
+  const bool have_sigma = covariance != nullptr && derivatives_ok;
+  if (have_sigma) {
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+        cov(covariance->data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    cov_q = scale * scale * jacobian * cov * jacobian.transpose();
+    if (result_.restitution && result_.restitution->sigma) {
+      const double se = *result_.restitution->sigma;
+      cov_q += d_restitution * d_restitution.transpose() * se * se;
+    }
+  } else {
+    result_.warnings.push_back(
+        "the impact of the fitted simulation has no sigmas: " +
+        std::string(covariance == nullptr ? "the parameters' covariance is not available"
+                                          : "a perturbed start changed which vehicles collide"));
+  }
+  auto estimate = [&](int i) {
+    return MakeEstimate(
+        q0[i],
+        have_sigma ? std::optional<double>(std::sqrt(std::max(0.0, cov_q(i, i)))) : std::nullopt,
+        z_);
+  };
+
+  CollisionPulseEstimate pulse;
+  pulse.t_s = c.t_s + t0_;
+  for (int k = 0; k < 2; ++k) {
+    pulse.vehicles[k] = scenario_.vehicles[c.vehicles[k]].name;
+    pulse.delta_v_mps[k] = estimate(k);
+    pulse.pdof_rad[k] = estimate(2 + k);
+    pulse.other_impulse_ns[k] = c.other_impulse_ns[k];
+  }
+  pulse.impulse_ns = estimate(4);
+  pulse.restitution = estimate(5);
+  pulse.energy_lost_j = estimate(6);
+  pulse.restitution_fitted = layout_.Fits(SceneScalar::kRestitution);
+  if (pulse.restitution_fitted && result_.impact_restitution) {
+    pulse.restitution = *result_.impact_restitution;  // the profile's interval
+  }
+  if (!pulse.restitution_fitted) {
+    result_.warnings.push_back(
+        "the impact's restitution is the scenario's collision_restitution, assumed, not "
+        "measured (--fit-restitution fits it)");
+  }
+  result_.impact = pulse;
+}
+
+}  // namespace crashlab::estimation::internal
