@@ -20,7 +20,7 @@ struct PlanarVelocity {
 // The episode runs from the first physics step with a contact impulse until
 // the pair has been apart for 50 ms. Its collision pulse is the impact proper:
 // from first contact to the last step whose contact force exceeds what floor
-// traction and motors could push with, quiet gaps of up to 20 ms bridged (a
+// traction and motors could push with, quiet gaps of up to 10 ms bridged (a
 // second strike of a body the first set rotating is the same collision).
 // "before" is the state just before contact; "after", Δv, PDOF, restitution
 // and energy are the collision's alone: the contact impulse over the pulse

@@ -1,6 +1,7 @@
 // The impact as the fitted simulation has it: its first collision pulse, and
 // sigmas propagated from the fitted parameters.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -36,10 +37,23 @@ Quantities Difference(const Quantities& a, const Quantities& b) {
 }  // namespace
 
 void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double scale) {
-  core::Scenario probe = result_.fitted;
-  probe.duration_s = base_.duration_s;
-  const sim::SimResult best = sim::Simulate(probe);
-  ++result_.simulations;
+  // The pulse at the reported values: the fitted starts, and the reported
+  // restitution (a weakly determined one is its profile's middle, not the
+  // best fit's).
+  const bool restitution_fitted = layout_.Fits(SceneScalar::kRestitution);
+  ParameterBlocks at = best_;
+  if (restitution_fitted && result_.restitution) {
+    layout_.SetScalar(&at, SceneScalar::kRestitution, result_.restitution->value);
+  }
+  auto simulate = [&](const ParameterBlocks& p) {
+    std::vector<const double*> ptrs;
+    for (const auto& b : p) ptrs.push_back(b.data());
+    core::Scenario sc = layout_.Apply(base_, ptrs.data());
+    sc.duration_s = base_.duration_s;
+    ++result_.simulations;
+    return sim::Simulate(sc);
+  };
+  const sim::SimResult best = simulate(at);
   if (best.collisions.empty()) {
     result_.warnings.push_back(
         "the fitted simulation has no collision in the fitted span: no impact from it");
@@ -48,42 +62,31 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
   const core::ContactEvent& c = best.collisions.front();
   const Quantities q0 = *PulseOf(best, c);
 
-  // d(pulse)/d(parameter) by secants, every parameter but a fitted
-  // restitution (its interval comes from its profile: the secant of a
-  // contact sees the roughness of whole physics steps).
+  // d(pulse)/d(parameter) by secants, for every parameter but a fitted
+  // restitution.
   const std::size_t n = layout_.ParameterCount();
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(kQuantities, static_cast<Eigen::Index>(n));
-  Quantities d_restitution = Quantities::Zero();
   bool derivatives_ok = true;
-  const std::vector<ParameterLayout::Secant> secants = layout_.Secants(best_);
+  const std::vector<ParameterLayout::Secant> secants = layout_.Secants(at);
   const std::size_t restitution_block =
-      layout_.Fits(SceneScalar::kRestitution) ? layout_.BlockOf(SceneScalar::kRestitution) : n + 1;
+      restitution_fitted ? layout_.BlockOf(SceneScalar::kRestitution) : n + 1;
   for (std::size_t k = 0; k < secants.size(); ++k) {
     const ParameterLayout::Secant& s = secants[k];
-    const double value = best_[s.block][s.index];
+    if (s.block == restitution_block) continue;
+    const double value = at[s.block][s.index];
     const double hi = std::min(value + s.step, s.upper), lo = std::max(value - s.step, s.lower);
     if (!(hi > lo)) continue;
     std::optional<Quantities> side[2];
     for (int sign = 0; sign < 2; ++sign) {
-      ParameterBlocks p = best_;
+      ParameterBlocks p = at;
       p[s.block][s.index] = sign == 0 ? hi : lo;
-      std::vector<const double*> ptrs;
-      for (const auto& b : p) ptrs.push_back(b.data());
-      core::Scenario sc = layout_.Apply(base_, ptrs.data());
-      sc.duration_s = base_.duration_s;
-      side[sign] = PulseOf(sim::Simulate(sc), c);
-      ++result_.simulations;
+      side[sign] = PulseOf(simulate(p), c);
     }
     if (!side[0] || !side[1]) {
       derivatives_ok = false;
       continue;
     }
-    const Quantities slope = Difference(*side[0], *side[1]) / (hi - lo);
-    if (s.block == restitution_block) {
-      d_restitution = slope;
-    } else {
-      jacobian.col(static_cast<Eigen::Index>(k)) = slope;
-    }
+    jacobian.col(static_cast<Eigen::Index>(k)) = Difference(*side[0], *side[1]) / (hi - lo);
   }
 
   Eigen::Matrix<double, kQuantities, kQuantities> cov_q =
@@ -93,21 +96,31 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
         cov(covariance->data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     cov_q = scale * scale * jacobian * cov * jacobian.transpose();
-    if (result_.restitution && result_.restitution->sigma) {
-      const double se = *result_.restitution->sigma;
-      cov_q += d_restitution * d_restitution.transpose() * se * se;
-    }
   } else {
     result_.warnings.push_back(
         "the impact of the fitted simulation has no sigmas: " +
         std::string(covariance == nullptr ? "the parameters' covariance is not available"
                                           : "a perturbed start changed which vehicles collide"));
   }
+  // A fitted restitution's share, not linearised (the energy lost goes as
+  // 1 - e^2): the pulse simulated at the restitution one sigma either side,
+  // the larger change taken.
+  Quantities restitution_share = Quantities::Zero();
+  if (restitution_fitted && result_.restitution && result_.restitution->sigma) {
+    const double e = result_.restitution->value, se = *result_.restitution->sigma;
+    for (double side : {-1.0, 1.0}) {
+      ParameterBlocks p = at;
+      layout_.SetScalar(&p, SceneScalar::kRestitution,
+                        std::clamp(e + side * se, ParameterLayout::Lower(SceneScalar::kRestitution),
+                                   ParameterLayout::Upper(SceneScalar::kRestitution)));
+      const std::optional<Quantities> q = PulseOf(simulate(p), c);
+      if (q) restitution_share = restitution_share.cwiseMax(Difference(*q, q0).cwiseAbs());
+    }
+  }
   auto estimate = [&](int i) {
-    return MakeEstimate(
-        q0[i],
-        have_sigma ? std::optional<double>(std::sqrt(std::max(0.0, cov_q(i, i)))) : std::nullopt,
-        z_);
+    const double var = std::max(0.0, cov_q(i, i)) + restitution_share[i] * restitution_share[i];
+    return MakeEstimate(q0[i], have_sigma ? std::optional<double>(std::sqrt(var)) : std::nullopt,
+                        z_);
   };
 
   CollisionPulseEstimate pulse;
@@ -121,11 +134,11 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
   pulse.impulse_ns = estimate(4);
   pulse.restitution = estimate(5);
   pulse.energy_lost_j = estimate(6);
-  pulse.restitution_fitted = layout_.Fits(SceneScalar::kRestitution);
-  if (pulse.restitution_fitted && result_.impact_restitution) {
+  pulse.restitution_fitted = restitution_fitted;
+  if (restitution_fitted && result_.impact_restitution) {
     pulse.restitution = *result_.impact_restitution;  // the profile's interval
   }
-  if (!pulse.restitution_fitted) {
+  if (!restitution_fitted) {
     result_.warnings.push_back(
         "the impact's restitution is the scenario's collision_restitution, assumed, not "
         "measured (--fit-restitution fits it)");

@@ -34,6 +34,10 @@ const char* ParameterLayout::ShortName(SceneScalar s) {
 
 double ParameterLayout::Lower(SceneScalar) { return 0.0; }
 
+double ParameterLayout::Tolerance(SceneScalar s) {
+  return s == SceneScalar::kRestitution ? 0.05 : 0.1;
+}
+
 double ParameterLayout::Upper(SceneScalar s) {
   return s == SceneScalar::kFloorFriction ? 2.0 : 1.0;
 }

@@ -58,6 +58,10 @@ class ParameterLayout {
   // restitution.
   static double Lower(SceneScalar s);
   static double Upper(SceneScalar s);
+  // The accuracy a user grades a scalar against (95 %): 0.05 for the
+  // restitution, 0.1 for the floor friction. A Cramer-Rao bound over half
+  // of it makes the scalar weakly determined.
+  static double Tolerance(SceneScalar s);
 
   // The blocks with the given starts and the scenario's own values of the
   // fitted scalars.

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -252,19 +253,38 @@ Estimate SimulationFit::ScalarEstimate(const Profile& profile, std::optional<dou
     e.sigma = std::max(*e.sigma, *sigma_bound);
     e.lower = std::min(e.lower, std::max(0.0, best_value - z_ * *sigma_bound));
     e.upper = std::max(e.upper, std::min(upper, best_value + z_ * *sigma_bound));
-    little_information = z_ * *sigma_bound >= 0.5 * upper;
+    // Weakly determined when no method could reach the accuracy a user
+    // grades against (2 sigma within the tolerance).
+    little_information = 2.0 * *sigma_bound > ParameterLayout::Tolerance(profile.scalar);
   }
   if (open || little_information) {
+    // The tracks fit about as well across [lo1, hi1]: its best point is
+    // the cost's roughness, not information, and the middle of that range
+    // is the value least far from any of it.
+    e.value = std::clamp(0.5 * (lo1 + hi1), e.lower, e.upper);
+    char range[160];
+    std::snprintf(range, sizeof range,
+                  "; the value given, %.3f, is the middle of the range the tracks fit within one "
+                  "sigma (%.3f to %.3f), not the best fit (%.3f), which a flat profile does not "
+                  "single out; 95 %% interval %.3f to %.3f",
+                  e.value, lo1, hi1, best_value, e.lower, e.upper);
+    char bound_text[64] = "";
+    if (sigma_bound && std::isfinite(*sigma_bound)) {
+      std::snprintf(bound_text, sizeof bound_text, "%.3f", *sigma_bound);
+    }
     result_.warnings.push_back(
         std::string(ParameterLayout::Name(profile.scalar)) +
         " is weakly determined by the tracks: " +
         (open ? "the fit is about as good to the end of the scanned range"
          : std::isinf(*sigma_bound)
              ? std::string("they do not tell it apart from the other parameters")
-             : "they hold too little information on it (Cramer-Rao bound on its "
-               "sigma " +
-                   std::to_string(*sigma_bound) + ")") +
-        "; 95 % interval " + std::to_string(e.lower) + " to " + std::to_string(e.upper));
+             : "they hold too little information on it (Cramer-Rao bound on its sigma " +
+                   std::string(bound_text) + ", where " +
+                   std::to_string(ParameterLayout::Tolerance(profile.scalar) / 2).substr(0, 5) +
+                   " would be needed to be within " +
+                   std::to_string(ParameterLayout::Tolerance(profile.scalar)).substr(0, 4) +
+                   " at 95 %)") +
+        range);
   }
   return e;
 }
@@ -318,7 +338,10 @@ void SimulationFit::AssembleResult() {
     probe.duration_s = base_.duration_s;
     const sim::SimResult r = sim::Simulate(probe);
     if (!r.collisions.empty()) {
-      const double shift = r.collisions.front().restitution - result_.restitution->value;
+      // The contact point's restitution of the fitted simulation, moved with
+      // the parameter's estimate (its value may be the profile's middle).
+      const double shift =
+          r.collisions.front().restitution - layout_.Scalar(best_, SceneScalar::kRestitution);
       Estimate e = *result_.restitution;
       e.value += shift;
       e.lower += shift;

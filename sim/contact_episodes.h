@@ -49,7 +49,7 @@ class ContactEpisodes {
     double dt_s = 1e-3;
     // A step's contact is impulsive when its force exceeds this [N].
     double pulse_force_n = 1.0;
-    double pulse_gap_s = 0.02;    // quiet time that ends a pulse
+    double pulse_gap_s = 0.01;    // quiet time that ends a pulse
     double episode_gap_s = 0.05;  // time apart that ends an episode
   };
   ContactEpisodes(const Rules& rules, std::vector<double> masses_kg,

@@ -33,9 +33,13 @@ constexpr double kRestitutionThresholdMps = 1e-3;
 // Contacts separated by less than this belong to one episode: vehicles that
 // push each other chatter in and out of contact from step to step.
 constexpr double kEpisodeGapS = 0.05;
-// A collision pulse ends after this long without an impulsive contact force:
-// a body the first strike set rotating strikes again within a few ms.
-constexpr double kPulseGapS = 0.02;
+// A collision pulse ends after this long without an impulsive contact force.
+// A body the first strike set rotating strikes again within a few ms (the
+// bundled T-bone: 0.080 N s, then 0.062 N s 6 ms later, the struck robot's
+// rear swinging into the striker); robots whose motors drive them back into
+// contact take longer (dark-crossing: 0.154 N s, apart for 18 ms, then a
+// push), and that is pushing, not the collision.
+constexpr double kPulseGapS = 0.010;
 
 // User index of a collision object: a vehicle's index (>= 0) or -1 - wall index.
 int WallUserIndex(int wall) { return -1 - wall; }

@@ -121,6 +121,14 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
     const auto& s0 = truth.trajectory[v];
     const double speed = std::hypot(s0.vx_mps, s0.vy_mps);
     const double heading = std::atan2(s0.vy_mps, s0.vx_mps);
+    if (speed < 1e-3) {
+      // Parked: at rest to within a millimetre per second, the heading
+      // undefined or uncertain, not invented.
+      std::printf("%s %s: parked, fitted speed %.5f +- %.5f m/s\n", label.c_str(), rv.name.c_str(),
+                  rv.initial.speed_mps.value, rv.initial.speed_mps.sigma.value_or(-1));
+      EXPECT_LT(rv.initial.speed_mps.value, 1e-3) << name << " " << rv.name;
+      continue;
+    }
     const double speed_err = std::abs(rv.initial.speed_mps.value - speed) / speed;
     const double heading_err =
         std::abs(std::remainder(rv.initial.heading_rad.value - heading, 2 * M_PI)) * 180 / M_PI;
@@ -187,27 +195,74 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
               label.c_str(), profile.c_str(), below_one_lo, below_one_hi);
   ASSERT_GE(sf.restitution_profile.size(), 3u);
   EXPECT_TRUE(std::is_sorted(sf.restitution_profile.begin(), sf.restitution_profile.end()));
-  EXPECT_TRUE(std::any_of(
-      sf.restitution_profile.begin(), sf.restitution_profile.end(),
-      [&](const auto& p) { return p.first == sf.restitution->value && p.second == 0.0; }));
+  // The best fit is on the profile (a weakly determined value is the middle
+  // of the profile's flat range instead, and says so).
+  EXPECT_TRUE(std::any_of(sf.restitution_profile.begin(), sf.restitution_profile.end(),
+                          [&](const auto& p) { return p.second == 0.0; }));
   ASSERT_TRUE(sf.restitution_sigma_bound.has_value());
   EXPECT_GE(sf.restitution->value, 0.0);
   EXPECT_LE(sf.restitution->value, 1.0);
   EXPECT_LE(e.lower, e.value);
   EXPECT_GE(e.upper, e.value);
-  // The error bar is honest: the truth lies within the 95 % interval. A
-  // value the fit calls determined is also near it.
+  // The error bar is honest: the truth lies within the 95 % interval, and
+  // the value within max(0.05, 2 x its Cramer-Rao bound) of it, whether the
+  // fit calls it weakly determined or not. A bound over 0.025 (the 0.05 a
+  // teacher grades against out of any method's reach) must be flagged.
+  const double bound = *sf.restitution_sigma_bound;
+  const double width_sigma = 0.5 * (e.upper - e.lower) / 1.959964;
+  std::printf("%s: restitution interval's sigma %.3f = %.2f x the Cramer-Rao bound %.3f\n",
+              label.c_str(), width_sigma, width_sigma / bound, bound);
   EXPECT_TRUE(covered) << name;
-  if (!weak) {
-    EXPECT_LT(e_err, 0.1) << name;
+  EXPECT_LT(e_err, std::max(0.05, 2.0 * bound)) << name;
+  EXPECT_EQ(weak, bound > 0.025) << name << ": flagged weakly determined exactly when it is";
+  // A profile over a rough, non-quadratic cost is wider than the local
+  // bound (measured 1.0-2.4 x), but not without limit.
+  EXPECT_LE(width_sigma, 3.0 * bound) << name << ": an interval wider than the information allows";
+
+  // The impact as the fitted simulation has it, against the simulator's
+  // collision pulse: delta-v within max(3 %, 2 sigma), PDOF within max(3 deg,
+  // 2 sigma), impulse within max(3 %, 2 sigma), energy lost within max(3 %,
+  // 2 sigma) or 1 mJ.
+  ASSERT_TRUE(sf.impact.has_value()) << name;
+  const estimation::CollisionPulseEstimate& pulse = *sf.impact;
+  int failures = 0;
+  auto row = [&](const std::string& what, double truth_value, const estimation::Estimate& est,
+                 double limit, double scale, const char* unit) {
+    const double err = std::abs(est.value - truth_value);
+    const bool ok = err <= limit;
+    failures += ok ? 0 : 1;
+    std::printf(
+        "[ impact table ] %-14s %-22s true %9.4f  fit %9.4f +- %-8.4f  error %8.4f  limit %8.4f %s "
+        " %s\n",
+        label.c_str(), what.c_str(), truth_value * scale, est.value * scale,
+        est.sigma.value_or(NAN) * scale, err * scale, limit * scale, unit, ok ? "ok" : "MISSES");
+  };
+  auto sigma = [](const estimation::Estimate& e) { return e.sigma.value_or(0.0); };
+  for (int k = 0; k < 2; ++k) {
+    const std::string& vehicle = sc.vehicles[impact.vehicles[k]].name;
+    int j = pulse.vehicles[0] == vehicle ? 0 : 1;
+    ASSERT_EQ(pulse.vehicles[j], vehicle);
+    row(vehicle + " delta-v", impact.delta_v_mps[k], pulse.delta_v_mps[j],
+        std::max(0.03 * impact.delta_v_mps[k], 2.0 * sigma(pulse.delta_v_mps[j])), 1.0, "m/s");
+    estimation::Estimate pdof = pulse.pdof_rad[j];
+    pdof.value = impact.pdof_rad[k] + std::remainder(pdof.value - impact.pdof_rad[k], 2 * M_PI);
+    row(vehicle + " PDOF", impact.pdof_rad[k], pdof, std::max(3.0 * M_PI / 180, 2.0 * sigma(pdof)),
+        180 / M_PI, "deg");
   }
+  row("impulse", impact.impulse_ns, pulse.impulse_ns,
+      std::max(0.03 * impact.impulse_ns, 2.0 * sigma(pulse.impulse_ns)), 1.0, "N s");
+  row("energy lost", impact.energy_lost_j, pulse.energy_lost_j,
+      std::max({0.03 * impact.energy_lost_j, 2.0 * sigma(pulse.energy_lost_j), 1e-3}), 1.0, "J");
+  EXPECT_EQ(failures, 0) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,
                          ::testing::Values(Footage{"head-on", 30}, Footage{"t-bone", 30},
                                            Footage{"rear-end", 30}, Footage{"glancing", 30},
                                            Footage{"love-lamp", 30}, Footage{"dark-crossing", 30},
-                                           Footage{"rear-end", 120}),
+                                           Footage{"rear-end", 120}, Footage{"off-centre", 30},
+                                           Footage{"rear-end-at-speed", 30},
+                                           Footage{"parked-target", 30}),
                          [](const auto& param_info) {
                            std::string n = param_info.param.scenario;
                            for (char& c : n) c = c == '-' ? '_' : c;
