@@ -8,3 +8,6 @@ add_executable(startup_bench startup_bench.cc)
 target_link_libraries(startup_bench PRIVATE benchmark::benchmark crashlab_build_flags)
 target_include_directories(startup_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(startup_bench crashlab crashlab-video)
+# Monte Carlo of the impact's error bars (coverage of the 95 % intervals).
+add_executable(impact_coverage impact_coverage.cc)
+target_link_libraries(impact_coverage PRIVATE crashlab::estimation crashlab::sim Threads::Threads crashlab_build_flags)

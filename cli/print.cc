@@ -72,6 +72,13 @@ void PrintImpact(const estimation::Reconstruction& rec) {
   std::printf("  impulse %s N s, restitution %s%s\n", PlusMinus(im.impulse_ns).c_str(),
               PlusMinus(im.restitution).c_str(),
               im.restitution_of_window ? " (of the post-impact window, not a rebound)" : "");
+  if (im.contact_point) {
+    const estimation::ContactPointImpact& cp = *im.contact_point;
+    std::printf(
+        "  at the contact point (rotation from the headings; normal along the impulse): "
+        "restitution %s, energy lost %s J\n",
+        PlusMinus(cp.restitution).c_str(), PlusMinus(cp.energy_lost_j).c_str());
+  }
   std::printf("  verdict: %s\n", im.verdict.c_str());
   if (!im.pulse) return;
   const estimation::CollisionPulseEstimate& p = *im.pulse;

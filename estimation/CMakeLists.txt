@@ -3,6 +3,7 @@
 add_library(crashlab_estimation
   ceres_setup.cc
   check.cc
+  contact_point.cc
   momentum.cc
   momentum_json.cc
   momentum_model.cc

@@ -406,8 +406,9 @@ std::string Verdict(const ImpactEstimate& im) {
          Percent(im.energy_lost_relative) + " of the kinetic energy lost";
 }
 
-void EstimateImpact(const TracksFile& tracks, const Contact& contact,
-                    const ReconstructionOptions& options, Reconstruction* rec) {
+void EstimateImpact(const TracksFile& tracks, const std::vector<const core::VehicleSpec*>& spec,
+                    const Contact& contact, const ReconstructionOptions& options,
+                    Reconstruction* rec) {
   ImpactEstimate& impact = *rec->impact;
   const double t_impact = impact.t_s;
   const VehicleReconstruction& ra = rec->vehicles[0];
@@ -515,6 +516,34 @@ void EstimateImpact(const TracksFile& tracks, const Contact& contact,
   impact.kinetic_after_j = impact.kinetic_before_j - q[3];
   impact.energy_lost_relative = estimate(q[6], sigma[6]);
   impact.verdict = Verdict(impact);
+  // The contact point's restitution, where both vehicles' headings give
+  // their angular velocities either side.
+  {
+    const double pre_from = t_impact - options.pre_window_s, pre_to = t_impact - options.exclude_s;
+    const double post_from = t_impact + options.exclude_s,
+                 post_to = t_impact + options.post_window_s;
+    std::array<Estimate, 2> before, after;
+    bool have = true;
+    for (int k = 0; k < 2; ++k) {
+      const auto b = FitAngularRate(tracks.vehicles[k], pre_from, pre_to - 1e-9, z);
+      const auto a = FitAngularRate(tracks.vehicles[k], post_from + 1e-9, post_to, z);
+      have = have && b && a;
+      if (b) before[k] = *b;
+      if (a) after[k] = *a;
+    }
+    if (have) {
+      std::array<double, 64> c{};
+      for (int r = 0; r < 8; ++r) {
+        for (int col = 0; col < 8; ++col) c[r * 8 + col] = cov(r, col);
+      }
+      std::array<double, 2> inertia;
+      for (int k = 0; k < 2; ++k) {
+        const core::VehicleSpec& s = *spec[k];
+        inertia[k] = s.mass_kg * (s.length_m * s.length_m + s.width_m * s.width_m) / 12.0;
+      }
+      impact.contact_point = ContactPointImpactOf(v, c, {ma, mb}, inertia, before, after, z);
+    }
+  }
   rec->warnings.push_back(
       "energy_lost_J is translational only: rotation is not fitted from positions");
 }
@@ -558,7 +587,7 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     rec.vehicles.push_back(FitVehicle(tracks.vehicles[i], *spec[i], found.t_s, options, world,
                                       tracks.source, &rec.warnings));
   }
-  EstimateImpact(tracks, contact, options, &rec);
+  EstimateImpact(tracks, spec, contact, options, &rec);
   return rec;
 }
 
@@ -738,6 +767,25 @@ std::string ReconstructionJson(const Reconstruction& rec) {
                  {"momentum_change_relative", Value(im.momentum_change_relative.sigma)},
                  {"energy_lost_relative", Value(im.energy_lost_relative.sigma)}};
   ji["detection"] = im.detection;
+  if (im.contact_point) {
+    const ContactPointImpact& cp = *im.contact_point;
+    Json omega;
+    for (std::size_t i = 0; i < rec.vehicles.size(); ++i) {
+      omega[rec.vehicles[i].name] = {{"before", cp.omega_before[i].value * kDegPerRad},
+                                     {"after", cp.omega_after[i].value * kDegPerRad}};
+    }
+    ji["contact_point"] = {
+        {"model",
+         "frictionless contact: the normal along the impulse, the lever arms from the "
+         "angular impulse (headings)"},
+        {"normal", {cp.normal[0], cp.normal[1]}},
+        {"restitution", Number(cp.restitution.value)},
+        {"energy_lost_J", Number(cp.energy_lost_j.value)},
+        {"omega_dps", omega},
+        {"sigma",
+         {{"restitution", Value(cp.restitution.sigma)},
+          {"energy_lost_J", Value(cp.energy_lost_j.sigma)}}}};
+  }
   if (im.pulse) {
     // The simulation's pulse is the impact; the windows' numbers stay beside it.
     Json pulse = CollisionPulseToJson(*im.pulse);

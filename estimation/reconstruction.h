@@ -18,6 +18,7 @@
 
 #include "core/scenario.h"
 #include "core/tracks.h"
+#include "estimation/contact_point.h"
 #include "estimation/motion_fit.h"
 
 namespace crashlab::estimation {
@@ -103,6 +104,9 @@ struct ImpactEstimate {
   // what the sigmas support.
   std::string verdict;
   std::string detection;  // how the impact time was found
+  // At the contact point, rotation included, where the tracks have headings
+  // (a frictionless contact: the normal along the impulse; contact_point.h).
+  std::optional<ContactPointImpact> contact_point;
   // With simulation in the loop: the collision pulse of the fitted
   // simulation, which reconstruction.json then reports as the impact (the
   // window quantities above stay beside it, as "window_average").

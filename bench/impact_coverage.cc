@@ -1,0 +1,279 @@
+// Are the impact answer's error bars honest? A Monte Carlo of random crashes,
+// half passive (motors off, a frictionless floor: free bodies) and half
+// driven (robots at a random PWM on a gripping floor): random speeds,
+// approach angles, offsets, masses and restitutions. Each is simulated, its
+// tracks sampled at 30 fps with 2 mm of Gaussian noise, and fitted by
+// simulation in the loop (restitution free, starts guessed from the tracks,
+// a restitution guess of 0.5); then, per quantity, the fraction of 95 %
+// intervals that cover the simulator's truth: Δv and PDOF per vehicle
+// against the collision pulse of events.json, the restitution, and the
+// start speeds. Honest intervals cover 95 % of the time.
+//
+// Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]
+//                        [--min-coverage F]
+// Deterministic for the same arguments (each crash has its own random
+// stream). --min-coverage: exit 1 when the pooled coverage is below F (the
+// small version in ctest).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/random.h"
+#include "core/scenario.h"
+#include "estimation/sim_fit.h"
+#include "sim/simulation.h"
+
+namespace {
+
+using crashlab::core::RandomStream;
+using crashlab::core::Rng;
+using crashlab::core::Scenario;
+using crashlab::core::VehicleSpec;
+using crashlab::estimation::Estimate;
+
+constexpr double kCollisionAtS = 1.0;  // both would reach the meeting point then
+constexpr double kNoiseM = 0.002;
+constexpr double kFps = 30.0;
+
+struct Crash {
+  bool driven = false;
+  Scenario scenario;
+  std::string description;
+};
+
+double Uniform(Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.Uniform(); }
+
+// The speed a robot cruises at under its program (a short simulation of it
+// alone).
+double CruiseSpeed(const Scenario& base, const VehicleSpec& v) {
+  Scenario alone = base;
+  alone.vehicles = {v};
+  alone.duration_s = 0.01;
+  const auto r = crashlab::sim::Simulate(alone);
+  return std::hypot(r.trajectory[0].vx_mps, r.trajectory[0].vy_mps);
+}
+
+Crash MakeCrash(std::uint64_t seed, int index) {
+  Rng rng(seed, RandomStream::kMonteCarlo, 1000 + static_cast<std::uint64_t>(index));
+  Crash c;
+  c.driven = index % 2 == 1;
+  Scenario& sc = c.scenario;
+  sc.name = "crash-" + std::to_string(index);
+  sc.seed = seed + static_cast<std::uint64_t>(index);
+  sc.output_rate_hz = kFps;
+  sc.duration_s = kCollisionAtS + 0.7;
+  sc.collision_restitution = Uniform(rng, 0.1, 0.8);
+  sc.collision_friction = 0.3;
+  sc.floor_friction = c.driven ? 0.8 : 0.0;
+  const double heading_b = Uniform(rng, -M_PI, M_PI);
+  const double approach = Uniform(rng, 30.0, 180.0) * M_PI / 180 * (rng.Uniform() < 0.5 ? -1 : 1);
+  const double offset = Uniform(rng, -0.05, 0.05);
+  const double headings[2] = {heading_b + approach, heading_b};
+  char text[256];
+  std::snprintf(text, sizeof text, "%s, approach %.0f deg, offset %.3f m, e %.2f",
+                c.driven ? "driven" : "passive", approach * 180 / M_PI, offset,
+                sc.collision_restitution);
+  c.description = text;
+  for (int k = 0; k < 2; ++k) {
+    VehicleSpec v;
+    v.name = k == 0 ? "a" : "b";
+    v.mass_kg = Uniform(rng, 0.3, 0.9);
+    v.controller.kind = crashlab::core::ControllerKind::kNone;
+    double speed = 0.0;
+    if (c.driven) {
+      v.controller.pwm = static_cast<int>(Uniform(rng, 120, 255));
+      v.start.cruising = true;
+      speed = CruiseSpeed(sc, v);
+    } else {
+      v.controller.pwm = 0;
+      speed = Uniform(rng, 0.1, 0.45);
+      v.start.speed_mps = speed;
+    }
+    // b is struck (it may be slow); a strikes, its line offset sideways.
+    if (k == 1) speed *= 0.6;
+    if (k == 1 && !c.driven) v.start.speed_mps = speed;
+    const double ux = std::cos(headings[k]), uy = std::sin(headings[k]);
+    const double side = k == 0 ? offset : 0.0;
+    v.start.heading_rad = headings[k];
+    v.start.x_m = -ux * speed * kCollisionAtS - uy * side;
+    v.start.y_m = -uy * speed * kCollisionAtS + ux * side;
+    sc.vehicles.push_back(v);
+  }
+  return c;
+}
+
+struct Outcome {
+  bool driven = false;
+  bool fitted = false;
+  // covered / tried per quantity: dv (2), pdof (2), restitution, start speed (2)
+  int covered[4] = {0, 0, 0, 0};
+  int tried[4] = {0, 0, 0, 0};
+  double seconds = 0.0;
+  std::string line;
+};
+
+const char* kQuantity[4] = {"delta-v", "PDOF", "restitution", "start speed"};
+
+bool Covers(const Estimate& e, double truth) { return truth >= e.lower && truth <= e.upper; }
+
+std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
+  Crash crash = MakeCrash(seed, index);
+  const crashlab::sim::SimResult truth = crashlab::sim::Simulate(crash.scenario);
+  if (truth.collisions.empty()) return std::nullopt;  // a miss: not a crash to test
+  const auto& event = truth.collisions.front();
+  if (event.t_s > crash.scenario.duration_s - 0.4) return std::nullopt;  // too late to fit
+
+  Rng noise(seed, RandomStream::kMonteCarlo, 5000 + static_cast<std::uint64_t>(index));
+  std::vector<crashlab::core::VehicleTrack> tracks(2);
+  for (int k = 0; k < 2; ++k) tracks[k].name = crash.scenario.vehicles[k].name;
+  for (const auto& s : truth.trajectory) {
+    crashlab::core::TrackPoint p;
+    p.t_s = s.t_s;
+    p.x_m = s.x_m + kNoiseM * noise.Normal();
+    p.y_m = s.y_m + kNoiseM * noise.Normal();
+    p.sigma_m = kNoiseM;
+    tracks[s.vehicle].points.push_back(p);
+    tracks[s.vehicle].heading_rad.push_back(NAN);
+  }
+
+  crashlab::estimation::SimFitOptions options;
+  options.start_speed = crash.driven ? crashlab::estimation::StartSpeedModel::kCruising
+                                     : crashlab::estimation::StartSpeedModel::kFree;
+  options.fit_restitution = true;
+  Scenario blind = crash.scenario;
+  blind.collision_restitution = 0.5;
+  const auto start = std::chrono::steady_clock::now();
+  Outcome out;
+  out.driven = crash.driven;
+  const crashlab::estimation::SimFitResult fit =
+      crashlab::estimation::FitBySimulation(blind, tracks, crash.scenario.name, options);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char text[512];
+  if (!fit.impact) {
+    std::snprintf(text, sizeof text, "%3d %-55s no impact in the fitted simulation", index,
+                  crash.description.c_str());
+    out.line = text;
+    for (int q = 0; q < 4; ++q) out.tried[q] += q == 2 ? 1 : 2;
+    return out;
+  }
+  out.fitted = true;
+  const auto& p = *fit.impact;
+  for (int k = 0; k < 2; ++k) {
+    const int j = p.vehicles[0] == crash.scenario.vehicles[event.vehicles[k]].name ? 0 : 1;
+    out.tried[0]++;
+    out.covered[0] += Covers(p.delta_v_mps[j], event.delta_v_mps[k]);
+    Estimate pdof = p.pdof_rad[j];
+    const double shift =
+        std::remainder(event.pdof_rad[k] - pdof.value, 2 * M_PI) - (event.pdof_rad[k] - pdof.value);
+    out.tried[1]++;
+    out.covered[1] += Covers(pdof, event.pdof_rad[k] - shift);
+  }
+  out.tried[2]++;
+  out.covered[2] += Covers(p.restitution, event.restitution);
+  for (int k = 0; k < 2; ++k) {
+    const auto& s0 = truth.trajectory[static_cast<std::size_t>(k)];
+    out.tried[3]++;
+    out.covered[3] += Covers(fit.vehicles[static_cast<std::size_t>(k)].speed_mps,
+                             std::hypot(s0.vx_mps, s0.vy_mps));
+  }
+  std::snprintf(
+      text, sizeof text,
+      "%3d %-55s dv %.3f [%.3f, %.3f] (true %.3f), e %.2f [%.2f, %.2f] (true %.2f), "
+      "covered %d/2 %d/2 %d/1 %d/2, %.1f s",
+      index, crash.description.c_str(), p.delta_v_mps[0].value, p.delta_v_mps[0].lower,
+      p.delta_v_mps[0].upper,
+      event.delta_v_mps[p.vehicles[0] == crash.scenario.vehicles[event.vehicles[0]].name ? 0 : 1],
+      p.restitution.value, p.restitution.lower, p.restitution.upper, event.restitution,
+      out.covered[0], out.covered[1], out.covered[2], out.covered[3], out.seconds);
+  out.line = text;
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int crashes = 200, first = 0, jobs = 2;
+  std::uint64_t seed = 1;
+  double min_coverage = -1.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--crashes")
+      crashes = std::atoi(argv[i + 1]);
+    else if (flag == "--first")
+      first = std::atoi(argv[i + 1]);
+    else if (flag == "--seed")
+      seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (flag == "--jobs")
+      jobs = std::max(1, std::atoi(argv[i + 1]));
+    else if (flag == "--min-coverage")
+      min_coverage = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "impact_coverage: unknown flag %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  std::vector<std::optional<Outcome>> outcomes(static_cast<std::size_t>(crashes));
+  std::atomic<int> next{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (int i; (i = next++) < crashes;) {
+      outcomes[static_cast<std::size_t>(i)] = RunCrash(seed, first + i);
+      std::lock_guard<std::mutex> lock(print);
+      if (outcomes[static_cast<std::size_t>(i)]) {
+        std::fprintf(stderr, "%s\n", outcomes[static_cast<std::size_t>(i)]->line.c_str());
+      } else {
+        std::fprintf(stderr, "%3d no collision within the clip: skipped\n", first + i);
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+
+  int covered[2][4] = {}, tried[2][4] = {}, runs[2] = {}, no_impact[2] = {};
+  double seconds[2] = {};
+  for (const auto& o : outcomes) {
+    if (!o) continue;
+    const int kind = o->driven ? 1 : 0;
+    ++runs[kind];
+    no_impact[kind] += o->fitted ? 0 : 1;
+    seconds[kind] += o->seconds;
+    for (int q = 0; q < 4; ++q) {
+      covered[kind][q] += o->covered[q];
+      tried[kind][q] += o->tried[q];
+    }
+  }
+  std::printf("\nCoverage of the 95 %% intervals (target 0.92-0.97), seed %llu, crashes %d-%d:\n",
+              static_cast<unsigned long long>(seed), first, first + crashes - 1);
+  std::printf("| quantity | passive | driven |\n|---|---|---|\n");
+  int pooled_covered = 0, pooled_tried = 0;
+  for (int q = 0; q < 4; ++q) {
+    std::printf("| %s | %.3f (%d/%d) | %.3f (%d/%d) |\n", kQuantity[q],
+                tried[0][q] ? double(covered[0][q]) / tried[0][q] : NAN, covered[0][q], tried[0][q],
+                tried[1][q] ? double(covered[1][q]) / tried[1][q] : NAN, covered[1][q],
+                tried[1][q]);
+    pooled_covered += covered[0][q] + covered[1][q];
+    pooled_tried += tried[0][q] + tried[1][q];
+  }
+  for (int kind = 0; kind < 2; ++kind) {
+    std::printf("%s: %d crashes fitted (%d without an impact in the fit), %.1f s per fit\n",
+                kind ? "driven" : "passive", runs[kind], no_impact[kind],
+                runs[kind] ? seconds[kind] / runs[kind] : 0.0);
+  }
+  const double pooled = pooled_tried ? double(pooled_covered) / pooled_tried : 0.0;
+  std::printf("pooled coverage %.3f (%d/%d)\n", pooled, pooled_covered, pooled_tried);
+  if (min_coverage >= 0.0 && !(pooled >= min_coverage)) {
+    std::printf("FAIL: pooled coverage %.3f below %.3f\n", pooled, min_coverage);
+    return 1;
+  }
+  return 0;
+}
