@@ -62,8 +62,11 @@ double CruiseSpeed(const Scenario& base, const VehicleSpec& v) {
   return std::hypot(r.trajectory[0].vx_mps, r.trajectory[0].vy_mps);
 }
 
-Crash MakeCrash(std::uint64_t seed, int index) {
-  Rng rng(seed, RandomStream::kMonteCarlo, 1000 + static_cast<std::uint64_t>(index));
+// One random crash; `attempt` draws another where the first would start the
+// vehicles touching (small approach angles put both near the meeting point).
+Crash MakeCrash(std::uint64_t seed, int index, int attempt) {
+  Rng rng(seed, RandomStream::kMonteCarlo,
+          1000 + static_cast<std::uint64_t>(index) + 100000 * static_cast<std::uint64_t>(attempt));
   Crash c;
   c.driven = index % 2 == 1;
   Scenario& sc = c.scenario;
@@ -111,6 +114,18 @@ Crash MakeCrash(std::uint64_t seed, int index) {
   return c;
 }
 
+// A crash whose vehicles start clear of each other (centres farther apart
+// than their half-diagonals and 5 cm).
+Crash MakeCrash(std::uint64_t seed, int index) {
+  for (int attempt = 0;; ++attempt) {
+    Crash c = MakeCrash(seed, index, attempt);
+    const auto& a = c.scenario.vehicles[0];
+    const auto& b = c.scenario.vehicles[1];
+    const double clear = 0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m));
+    if (std::hypot(a.start.x_m - b.start.x_m, a.start.y_m - b.start.y_m) > clear + 0.05) return c;
+  }
+}
+
 struct Outcome {
   bool driven = false;
   bool fitted = false;
@@ -130,7 +145,8 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
   const crashlab::sim::SimResult truth = crashlab::sim::Simulate(crash.scenario);
   if (truth.collisions.empty()) return std::nullopt;  // a miss: not a crash to test
   const auto& event = truth.collisions.front();
-  if (event.t_s > crash.scenario.duration_s - 0.4) return std::nullopt;  // too late to fit
+  // Too early or too late to fit either side.
+  if (event.t_s < 0.3 || event.t_s > crash.scenario.duration_s - 0.4) return std::nullopt;
 
   Rng noise(seed, RandomStream::kMonteCarlo, 5000 + static_cast<std::uint64_t>(index));
   std::vector<crashlab::core::VehicleTrack> tracks(2);
@@ -159,9 +175,10 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char text[512];
   if (!fit.impact) {
-    std::snprintf(text, sizeof text, "%3d %-55s no impact in the fitted simulation", index,
-                  crash.description.c_str());
+    std::snprintf(text, sizeof text, "%3d %-55s no impact in the fitted simulation (true at %.3f s)",
+                  index, crash.description.c_str(), event.t_s);
     out.line = text;
+    for (const auto& w : fit.warnings) out.line += "\n      warning: " + w;
     for (int q = 0; q < 4; ++q) out.tried[q] += q == 2 ? 1 : 2;
     return out;
   }

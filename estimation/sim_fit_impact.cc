@@ -103,18 +103,18 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
                                           : "a perturbed start changed which vehicles collide"));
   }
   // A fitted restitution's share, not linearised (the energy lost goes as
-  // 1 - e^2): the pulse simulated at the restitution one sigma either side,
-  // the larger change taken.
+  // 1 - e^2, and a weakly determined restitution's interval is lopsided): the
+  // pulse simulated at the ends of the restitution's 95 % interval, the
+  // larger change taken as z sigmas.
   Quantities restitution_share = Quantities::Zero();
-  if (restitution_fitted && result_.restitution && result_.restitution->sigma) {
-    const double e = result_.restitution->value, se = *result_.restitution->sigma;
-    for (double side : {-1.0, 1.0}) {
+  if (restitution_fitted && result_.restitution) {
+    for (double end : {result_.restitution->lower, result_.restitution->upper}) {
       ParameterBlocks p = at;
       layout_.SetScalar(&p, SceneScalar::kRestitution,
-                        std::clamp(e + side * se, ParameterLayout::Lower(SceneScalar::kRestitution),
+                        std::clamp(end, ParameterLayout::Lower(SceneScalar::kRestitution),
                                    ParameterLayout::Upper(SceneScalar::kRestitution)));
       const std::optional<Quantities> q = PulseOf(simulate(p), c);
-      if (q) restitution_share = restitution_share.cwiseMax(Difference(*q, q0).cwiseAbs());
+      if (q) restitution_share = restitution_share.cwiseMax(Difference(*q, q0).cwiseAbs() / z_);
     }
   }
   auto estimate = [&](int i) {
