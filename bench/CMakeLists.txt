@@ -11,3 +11,11 @@ add_dependencies(startup_bench crashlab crashlab-video)
 # Monte Carlo of the impact's error bars (coverage of the 95 % intervals).
 add_executable(impact_coverage impact_coverage.cc)
 target_link_libraries(impact_coverage PRIVATE crashlab::estimation crashlab::sim Threads::Threads crashlab_build_flags)
+# Its small version in the suite: eight crashes (four passive, four driven),
+# the pooled coverage of their 56 intervals at least 0.7 (measured 0.82; the
+# intervals of one crash miss together, so eight crashes scatter widely). The
+# window averages it replaced covered 0.77 of Δv and 0.35 of restitutions.
+if(CRASHLAB_BUILD_TESTS)
+  add_test(NAME ImpactCoverageSmall COMMAND impact_coverage --crashes 8 --jobs 2 --min-coverage 0.7)
+  set_tests_properties(ImpactCoverageSmall PROPERTIES TIMEOUT 600)
+endif()

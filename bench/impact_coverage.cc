@@ -121,7 +121,8 @@ Crash MakeCrash(std::uint64_t seed, int index) {
     Crash c = MakeCrash(seed, index, attempt);
     const auto& a = c.scenario.vehicles[0];
     const auto& b = c.scenario.vehicles[1];
-    const double clear = 0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m));
+    const double clear =
+        0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m));
     if (std::hypot(a.start.x_m - b.start.x_m, a.start.y_m - b.start.y_m) > clear + 0.05) return c;
   }
 }
@@ -175,8 +176,9 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char text[512];
   if (!fit.impact) {
-    std::snprintf(text, sizeof text, "%3d %-55s no impact in the fitted simulation (true at %.3f s)",
-                  index, crash.description.c_str(), event.t_s);
+    std::snprintf(text, sizeof text,
+                  "%3d %-55s no impact in the fitted simulation (true at %.3f s)", index,
+                  crash.description.c_str(), event.t_s);
     out.line = text;
     for (const auto& w : fit.warnings) out.line += "\n      warning: " + w;
     for (int q = 0; q < 4; ++q) out.tried[q] += q == 2 ? 1 : 2;

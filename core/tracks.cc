@@ -125,8 +125,17 @@ TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
     if (column.count("heading_deg") && !field("heading_deg").empty()) {
       heading = ParseNumber(field("heading_deg"), source, line_no, "heading_deg") / kDegPerRad;
     }
+    bool axis = true;
+    if (column.count("heading_source") && !field("heading_source").empty()) {
+      const std::string& source_name = field("heading_source");
+      if (source_name != "axis" && source_name != "travel") {
+        throw InputError(source, line_no, "heading_source",
+                         "expected 'axis' or 'travel', got '" + source_name + "'");
+      }
+      axis = source_name == "axis";
+    }
     auto [it, inserted] = index_of_vehicle.emplace(name, file.vehicles.size());
-    if (inserted) file.vehicles.push_back(VehicleTrack{name, {}, {}});
+    if (inserted) file.vehicles.push_back(VehicleTrack{name, {}, {}, {}});
     VehicleTrack& track = file.vehicles[it->second];
     if (!track.points.empty() && !(p.t_s > track.points.back().t_s)) {
       throw InputError(source, line_no, "t_s",
@@ -136,6 +145,7 @@ TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
     }
     track.points.push_back(p);
     track.heading_rad.push_back(heading);
+    track.heading_is_axis.push_back(axis);
   }
   if (header.empty()) throw InputError(source, 0, "", "empty file: expected a CSV header");
   return file;

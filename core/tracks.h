@@ -29,6 +29,10 @@ struct VehicleTrack {
   std::string name;
   std::vector<TrackPoint> points;   // strictly increasing t_s
   std::vector<double> heading_rad;  // parallel to points; NaN where the file has none
+  // Parallel to points: the heading is the body's own axis (heading_source
+  // "axis", or no such column: the simulator's trajectory), not the
+  // direction of travel ("travel"), so its rate is the body's rotation.
+  std::vector<bool> heading_is_axis;
 };
 
 struct TracksFile {

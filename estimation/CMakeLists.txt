@@ -10,6 +10,7 @@ add_library(crashlab_estimation
   momentum_problem.cc
   motion_fit.cc
   reconstruction.cc
+  reconstruction_json.cc
   sim_fit.cc
   sim_fit_impact.cc
   sim_fit_json.cc

@@ -12,6 +12,7 @@ std::optional<Estimate> FitAngularRate(const core::VehicleTrack& track, double f
   for (std::size_t k = 0; k < track.points.size(); ++k) {
     const double tk = track.points[k].t_s;
     if (tk < from_s || tk > to_s || std::isnan(track.heading_rad[k])) continue;
+    if (k < track.heading_is_axis.size() && !track.heading_is_axis[k]) continue;
     double heading = track.heading_rad[k];
     if (!h.empty()) heading = h.back() + std::remainder(heading - h.back(), 2.0 * M_PI);
     t.push_back(tk);

@@ -18,8 +18,8 @@
 namespace crashlab::estimation {
 
 // dθ/dt from a least-squares line through the heading column's values in
-// [from_s, to_s] (unwrapped), with its 1-sigma from the scatter; none with
-// fewer than 3 headings.
+// [from_s, to_s] (unwrapped; a body axis only, not a direction of travel),
+// with its 1-sigma from the scatter; none with fewer than 3 headings.
 std::optional<Estimate> FitAngularRate(const core::VehicleTrack& track, double from_s, double to_s,
                                        double z);
 

@@ -50,6 +50,65 @@ void SetFitStatistics(double final_cost, const std::vector<double>& error,
     }
   }
   fit->rms_residual_m = std::sqrt(sum_sq / (2.0 * static_cast<double>(n)));
+  fit->residuals = error;
+}
+
+// The goodness of fit of one solved model (see MotionFitResult).
+struct FitTest {
+  double runs_z = 0.0;  // Wald-Wolfowitz, x and y pooled; < -3: residuals in runs
+  double chi2_z = 0.0;  // Wilson-Hilferty normal score of chi2 / dof; > 3.09: too large
+  bool chi2_tested = false;
+  double lag1 = 0.0;  // lag-one autocorrelation of the residuals
+  bool rejected = false;
+  std::string text;
+};
+
+FitTest TestFit(const MotionFit& f, bool chi2_meaningful) {
+  FitTest t;
+  const std::size_t n = f.residuals.size() / 2;
+  if (n < 6) {
+    t.text = "goodness of fit not tested (fewer than 6 points)";
+    return t;
+  }
+  double runs = 0, expected = 0, variance = 0, num = 0, den = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    int positive = 0, negative = 0, r = 0, last = 0;
+    double mean = 0;
+    for (std::size_t i = 0; i < n; ++i) mean += f.residuals[2 * i + axis] / n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = f.residuals[2 * i + axis];
+      const int sign = e > 0 ? 1 : e < 0 ? -1 : 0;
+      if (sign == 0) continue;
+      (sign > 0 ? positive : negative)++;
+      if (sign != last) ++r;
+      last = sign;
+      den += (e - mean) * (e - mean);
+      if (i > 0) num += (e - mean) * (f.residuals[2 * (i - 1) + axis] - mean);
+    }
+    const double np = positive, nm = negative, total = np + nm;
+    if (total < 2 || np == 0 || nm == 0) continue;
+    const double e_runs = 2 * np * nm / total + 1;
+    runs += r;
+    expected += e_runs;
+    variance += (e_runs - 1) * (e_runs - 2) / (total - 1);
+  }
+  t.runs_z = variance > 0 ? (runs - expected) / std::sqrt(variance) : 0.0;
+  t.lag1 = den > 0 ? num / den : 0.0;
+  const int dof = 2 * static_cast<int>(n) - f.parameters;
+  if (chi2_meaningful && dof > 0) {
+    const double k = dof, c = 2.0 / (9.0 * k);
+    t.chi2_z = (std::cbrt(f.chi2 / k) - (1 - c)) / std::sqrt(c);
+    t.chi2_tested = true;
+  }
+  t.rejected = t.runs_z < -3.0 || (t.chi2_tested && t.chi2_z > 3.09);
+  t.text =
+      Format("runs test z = %.2f (reject below -3), lag-one correlation %.2f", t.runs_z, t.lag1);
+  if (t.chi2_tested) {
+    t.text += Format(", chi2 %.1f on %.0f degrees of freedom (z = %.2f, reject above 3.09)", f.chi2,
+                     dof, t.chi2_z);
+  }
+  t.text += t.rejected ? ": rejected" : ": passes";
+  return t;
 }
 
 // Huber's loss folded into a whitened 2-vector residual e: scaled so that
@@ -269,6 +328,41 @@ void MotionFitOptions::Check() const {
                        extrapolation_warning_s, "a time >= 0 s");
 }
 
+// The selected model's goodness of fit (MotionFitResult::goodness_of_fit),
+// its covariance inflated when it fails. `estimate`: the noise sigma was
+// estimated (from the constant-acceleration fit).
+void CheckGoodnessOfFit(int n, bool estimate, MotionFitResult* out) {
+  MotionFitResult& result = *out;
+  // Goodness of fit: chi2 tells only where the noise is known or was
+  // estimated from a richer model than the one tested.
+  auto chi2_meaningful = [&](MotionModel m) {
+    return !estimate || m == MotionModel::kConstantVelocity || m == MotionModel::kBraitenberg;
+  };
+  FitTest test = TestFit(result.Selected(), chi2_meaningful(result.selected));
+  result.goodness_of_fit = test.text;
+  result.fit_rejected = test.rejected;
+  if (test.rejected) {
+    // No model here describes the window: its sigmas would claim too much.
+    // Inflate the covariance by the residuals' excess (chi2 / dof) and their
+    // correlation ((1 + rho) / (1 - rho)), and say so.
+    MotionFit& f = result.selected == MotionModel::kConstantVelocity ? result.constant_velocity
+                   : result.selected == MotionModel::kConstantAcceleration
+                       ? result.constant_acceleration
+                       : result.braitenberg;
+    const int dof = 2 * n - f.parameters;
+    const double excess = test.chi2_tested && dof > 0 ? std::max(1.0, f.chi2 / dof) : 1.0;
+    const double rho = std::clamp(test.lag1, 0.0, 0.9);
+    const double factor = excess * (1 + rho) / (1 - rho);
+    for (double& c : f.covariance) c *= factor;
+    result.sigma_inflation = std::sqrt(factor);
+    result.warnings.push_back(
+        std::string("the ") + MotionModelName(result.selected) +
+        " model does not describe this window (" + test.text +
+        Format("): its sigmas are inflated %.2f times", result.sigma_inflation));
+  }
+  result.selection_reason += "; goodness of fit: " + test.text;
+}
+
 MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
                           const MotionFitOptions& options, const BraitenbergRobot* robot,
                           const std::string& no_robot_reason) {
@@ -393,6 +487,7 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
       "data need it (AIC would pick a spurious acceleration on ~14% of constant-velocity "
       "tracks). " +
       numbers + Format(", penalty %.2f per parameter", std::log(2.0 * n)) + bics + absent;
+  CheckGoodnessOfFit(n, estimate, &result);
   const MotionFit& chosen = result.Selected();
   if (chosen.outliers > 0) {
     result.warnings.push_back(std::to_string(chosen.outliers) + " of " + std::to_string(n) +

@@ -101,6 +101,8 @@ struct MotionFit {
   double bic = 0.0;   // chi2 + parameters * ln(2 * points)
   double rms_residual_m = 0.0;
   int outliers = 0;  // points beyond the Huber scale
+  // Raw residuals (observed - fitted), x and y per point [m], in time order.
+  std::vector<double> residuals;
   // Braitenberg only: the robot's dynamics, for StateAt.
   std::shared_ptr<const internal::RobotDynamics> robot;
 };
@@ -122,6 +124,17 @@ struct MotionFitResult {
   MotionFit braitenberg;            // fitted = false without a robot, or with < 4 points
   MotionModel selected = MotionModel::kConstantVelocity;
   std::string selection_reason;  // which criterion and the numbers that decided
+  // The selected model's goodness of fit: a runs test of its residuals'
+  // signs (residuals in long runs: the model misses a trend) and, where the
+  // noise is known or was estimated from a richer model, chi-square against
+  // its degrees of freedom. BIC has already weighed the richer models; a
+  // selected model that fails (on real footage: tracking errors correlated
+  // from frame to frame) keeps its value, with its covariance inflated by
+  // the residuals' excess and correlation (sigma_inflation, 1 when it
+  // passes) and a warning.
+  std::string goodness_of_fit;
+  bool fit_rejected = false;
+  double sigma_inflation = 1.0;
   std::vector<std::string> warnings;
 
   const MotionFit& Selected() const { return Fit(selected); }

@@ -107,6 +107,7 @@ struct ImpactEstimate {
   // At the contact point, rotation included, where the tracks have headings
   // (a frictionless contact: the normal along the impulse; contact_point.h).
   std::optional<ContactPointImpact> contact_point;
+  std::string contact_point_note;  // why there is none
   // With simulation in the loop: the collision pulse of the fitted
   // simulation, which reconstruction.json then reports as the impact (the
   // window quantities above stay beside it, as "window_average").

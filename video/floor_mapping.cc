@@ -30,8 +30,10 @@ void Headings(double min_speed, TrackResult& result) {
       if (a == b || !(dt > 0)) continue;
       const double vx = (b->floor_m->x - a->floor_m->x) / dt;
       const double vy = (b->floor_m->y - a->floor_m->y) / dt;
-      if (std::hypot(vx, vy) >= min_speed && std::hypot(vx, vy) > 0)
+      if (std::hypot(vx, vy) >= min_speed && std::hypot(vx, vy) > 0) {
         pts[i]->heading_rad = std::atan2(vy, vx);
+        pts[i]->heading_from_travel = true;
+      }
     }
   }
 }
@@ -46,6 +48,7 @@ void MapPoints(
   for (Detection& p : result.points) {
     p.floor_m.reset();
     p.heading_rad.reset();
+    p.heading_from_travel = false;
     if (!p.found()) continue;
     if (!p.marker_corners_px) {
       p.floor_m = plane_from_image(p, {p.u_px, p.v_px});

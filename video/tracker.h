@@ -175,6 +175,9 @@ struct Detection {
   // From +x counter-clockwise: the tag's forward axis (ArUco mode), else the
   // direction of travel.
   std::optional<double> heading_rad;
+  // The heading is the direction of travel (from neighbouring positions), not
+  // the body's own axis (a tag's): no measure of the body's rotation.
+  bool heading_from_travel = false;
 
   bool found() const {
     return quality != TrackQuality::kGap && quality != TrackQuality::kTruncated;

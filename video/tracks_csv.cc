@@ -26,7 +26,7 @@ const char* TrackQualityName(TrackQuality quality) {
 }
 
 std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result) {
-  std::string out = "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality\n";
+  std::string out = "t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality\n";
   char buf[256];
   for (const Detection& p : result.points) {
     CRASHLAB_CHECK(p.vehicle >= 0 && p.vehicle < static_cast<int>(vehicle_names.size()),
@@ -44,10 +44,11 @@ std::string TracksCsv(const std::vector<std::string>& vehicle_names, const Track
       out += ",,";
     }
     if (p.heading_rad) {
-      std::snprintf(buf, sizeof buf, ",%.3f", *p.heading_rad * 180.0 / M_PI);
+      std::snprintf(buf, sizeof buf, ",%.3f,%s", *p.heading_rad * 180.0 / M_PI,
+                    p.heading_from_travel ? "travel" : "axis");
       out += buf;
     } else {
-      out += ",";
+      out += ",,";
     }
     if (p.found()) {
       std::snprintf(buf, sizeof buf, ",%.3f,%.3f", p.u_px, p.v_px);

@@ -61,6 +61,115 @@ struct Footage {
 
 void PrintTo(const Footage& f, std::ostream* os) { *os << f.scenario << " at " << f.fps << " fps"; }
 
+// The restitution by simulation in the loop against the simulator's, and
+// its profile and bounds (the assertions are described in the header).
+void CheckRestitution(const std::string& label, const std::string& name,
+                      const estimation::SimFitResult& sf, const core::ContactEvent& impact,
+                      const estimation::Reconstruction& rec, const core::Scenario& sc) {
+  ASSERT_TRUE(sf.restitution.has_value());
+  ASSERT_TRUE(sf.impact_restitution.has_value());
+  const estimation::Estimate& e = *sf.impact_restitution;
+  bool weak = false;
+  for (const auto& w : sf.warnings) weak = weak || w.find("weakly determined") != std::string::npos;
+  std::printf(
+      "%s: restitution at the impact %.3f +- %.3f, 95 %% [%.3f, %.3f]%s by simulation in the "
+      "loop (simulator's %.3f; parameter %.3f for the scenario's %.3f); rms residual %.3f mm "
+      "(%d observations; whole tracks %.3f mm); kinematic fit %.3f\n",
+      label.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
+      weak ? " (weakly determined)" : "", impact.restitution, sf.restitution->value,
+      sc.collision_restitution, 1e3 * sf.rms_residual_m, sf.observations,
+      1e3 * sf.rms_residual_whole_m, rec.impact->restitution.value);
+  const double e_err = std::abs(e.value - impact.restitution);
+  const bool covered = impact.restitution >= e.lower && impact.restitution <= e.upper;
+  std::printf(
+      "%s: restitution %s the 0.05 target (error %.3f); the 95 %% interval %s the truth; "
+      "Cramer-Rao bound on its sigma %.3f\n",
+      label.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err, covered ? "covers" : "MISSES",
+      sf.restitution_sigma_bound.value_or(-1));
+  // The profile behind the interval: where the tracks fit as well (a rise
+  // under 1) the footage cannot tell the restitution.
+  std::string profile;
+  double below_one_lo = 1.0, below_one_hi = 0.0;
+  for (const auto& [value, rise] : sf.restitution_profile) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " %.2f:%.2f", value, rise);
+    profile += buf;
+    if (rise < 1.0) {
+      below_one_lo = std::min(below_one_lo, value);
+      below_one_hi = std::max(below_one_hi, value);
+    }
+  }
+  std::printf("%s: restitution profile (parameter: chi-square rise)%s; under 1 from %.2f to %.2f\n",
+              label.c_str(), profile.c_str(), below_one_lo, below_one_hi);
+  ASSERT_GE(sf.restitution_profile.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(sf.restitution_profile.begin(), sf.restitution_profile.end()));
+  // The best fit is on the profile (a weakly determined value is the middle
+  // of the profile's flat range instead, and says so).
+  EXPECT_TRUE(std::any_of(sf.restitution_profile.begin(), sf.restitution_profile.end(),
+                          [&](const auto& p) { return p.second == 0.0; }));
+  ASSERT_TRUE(sf.restitution_sigma_bound.has_value());
+  EXPECT_GE(sf.restitution->value, 0.0);
+  EXPECT_LE(sf.restitution->value, 1.0);
+  EXPECT_LE(e.lower, e.value);
+  EXPECT_GE(e.upper, e.value);
+  // The error bar is honest: the truth lies within the 95 % interval, and
+  // the value within max(0.05, 2 x its Cramer-Rao bound) of it, whether the
+  // fit calls it weakly determined or not. A bound over 0.025 (the 0.05 a
+  // teacher grades against out of any method's reach) must be flagged.
+  const double bound = *sf.restitution_sigma_bound;
+  const double width_sigma = 0.5 * (e.upper - e.lower) / 1.959964;
+  std::printf("%s: restitution interval's sigma %.3f = %.2f x the Cramer-Rao bound %.3f\n",
+              label.c_str(), width_sigma, width_sigma / bound, bound);
+  EXPECT_TRUE(covered) << name;
+  EXPECT_LT(e_err, std::max(0.05, 2.0 * bound)) << name;
+  EXPECT_EQ(weak, bound > 0.025) << name << ": flagged weakly determined exactly when it is";
+  // A profile over a rough, non-quadratic cost is wider than the local
+  // bound (measured 1.0-2.4 x), but not without limit.
+  EXPECT_LE(width_sigma, 3.0 * bound) << name << ": an interval wider than the information allows";
+}
+
+// The impact as the fitted simulation has it against the simulator's pulse,
+// a table row per quantity.
+void CheckImpactTable(const std::string& label, const std::string& name,
+                      const estimation::SimFitResult& sf, const core::ContactEvent& impact,
+                      const core::Scenario& sc) {
+  // The impact as the fitted simulation has it, against the simulator's
+  // collision pulse: delta-v within max(3 %, 2 sigma), PDOF within max(3 deg,
+  // 2 sigma), impulse within max(3 %, 2 sigma), energy lost within max(3 %,
+  // 2 sigma) or 1 mJ.
+  ASSERT_TRUE(sf.impact.has_value()) << name;
+  const estimation::CollisionPulseEstimate& pulse = *sf.impact;
+  int failures = 0;
+  auto row = [&](const std::string& what, double truth_value, const estimation::Estimate& est,
+                 double limit, double scale, const char* unit) {
+    const double err = std::abs(est.value - truth_value);
+    const bool ok = err <= limit;
+    failures += ok ? 0 : 1;
+    std::printf(
+        "[ impact table ] %-14s %-22s true %9.4f  fit %9.4f +- %-8.4f  error %8.4f  limit %8.4f %s "
+        " %s\n",
+        label.c_str(), what.c_str(), truth_value * scale, est.value * scale,
+        est.sigma.value_or(NAN) * scale, err * scale, limit * scale, unit, ok ? "ok" : "MISSES");
+  };
+  auto sigma = [](const estimation::Estimate& e) { return e.sigma.value_or(0.0); };
+  for (int k = 0; k < 2; ++k) {
+    const std::string& vehicle = sc.vehicles[impact.vehicles[k]].name;
+    int j = pulse.vehicles[0] == vehicle ? 0 : 1;
+    ASSERT_EQ(pulse.vehicles[j], vehicle);
+    row(vehicle + " delta-v", impact.delta_v_mps[k], pulse.delta_v_mps[j],
+        std::max(0.03 * impact.delta_v_mps[k], 2.0 * sigma(pulse.delta_v_mps[j])), 1.0, "m/s");
+    estimation::Estimate pdof = pulse.pdof_rad[j];
+    pdof.value = impact.pdof_rad[k] + std::remainder(pdof.value - impact.pdof_rad[k], 2 * M_PI);
+    row(vehicle + " PDOF", impact.pdof_rad[k], pdof, std::max(3.0 * M_PI / 180, 2.0 * sigma(pdof)),
+        180 / M_PI, "deg");
+  }
+  row("impulse", impact.impulse_ns, pulse.impulse_ns,
+      std::max(0.03 * impact.impulse_ns, 2.0 * sigma(pulse.impulse_ns)), 1.0, "N s");
+  row("energy lost", impact.energy_lost_j, pulse.energy_lost_j,
+      std::max({0.03 * impact.energy_lost_j, 2.0 * sigma(pulse.energy_lost_j), 1e-3}), 1.0, "J");
+  EXPECT_EQ(failures, 0) << name;
+}
+
 class RenderedReconstruction : public ::testing::TestWithParam<Footage> {};
 
 TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
@@ -158,102 +267,8 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   blind.collision_restitution = 0.5;  // a guess, not the truth (0.3)
   const estimation::SimFitResult sf =
       estimation::FitBySimulation(blind, tracks.vehicles, name + "/tracks.csv", fit);
-  ASSERT_TRUE(sf.restitution.has_value());
-  ASSERT_TRUE(sf.impact_restitution.has_value());
-  const estimation::Estimate& e = *sf.impact_restitution;
-  bool weak = false;
-  for (const auto& w : sf.warnings) weak = weak || w.find("weakly determined") != std::string::npos;
-  std::printf(
-      "%s: restitution at the impact %.3f +- %.3f, 95 %% [%.3f, %.3f]%s by simulation in the "
-      "loop (simulator's %.3f; parameter %.3f for the scenario's %.3f); rms residual %.3f mm "
-      "(%d observations; whole tracks %.3f mm); kinematic fit %.3f\n",
-      label.c_str(), e.value, e.sigma.value_or(-1), e.lower, e.upper,
-      weak ? " (weakly determined)" : "", impact.restitution, sf.restitution->value,
-      sc.collision_restitution, 1e3 * sf.rms_residual_m, sf.observations,
-      1e3 * sf.rms_residual_whole_m, rec.impact->restitution.value);
-  const double e_err = std::abs(e.value - impact.restitution);
-  const bool covered = impact.restitution >= e.lower && impact.restitution <= e.upper;
-  std::printf(
-      "%s: restitution %s the 0.05 target (error %.3f); the 95 %% interval %s the truth; "
-      "Cramer-Rao bound on its sigma %.3f\n",
-      label.c_str(), e_err < 0.05 ? "meets" : "MISSES", e_err, covered ? "covers" : "MISSES",
-      sf.restitution_sigma_bound.value_or(-1));
-  // The profile behind the interval: where the tracks fit as well (a rise
-  // under 1) the footage cannot tell the restitution.
-  std::string profile;
-  double below_one_lo = 1.0, below_one_hi = 0.0;
-  for (const auto& [value, rise] : sf.restitution_profile) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, " %.2f:%.2f", value, rise);
-    profile += buf;
-    if (rise < 1.0) {
-      below_one_lo = std::min(below_one_lo, value);
-      below_one_hi = std::max(below_one_hi, value);
-    }
-  }
-  std::printf("%s: restitution profile (parameter: chi-square rise)%s; under 1 from %.2f to %.2f\n",
-              label.c_str(), profile.c_str(), below_one_lo, below_one_hi);
-  ASSERT_GE(sf.restitution_profile.size(), 3u);
-  EXPECT_TRUE(std::is_sorted(sf.restitution_profile.begin(), sf.restitution_profile.end()));
-  // The best fit is on the profile (a weakly determined value is the middle
-  // of the profile's flat range instead, and says so).
-  EXPECT_TRUE(std::any_of(sf.restitution_profile.begin(), sf.restitution_profile.end(),
-                          [&](const auto& p) { return p.second == 0.0; }));
-  ASSERT_TRUE(sf.restitution_sigma_bound.has_value());
-  EXPECT_GE(sf.restitution->value, 0.0);
-  EXPECT_LE(sf.restitution->value, 1.0);
-  EXPECT_LE(e.lower, e.value);
-  EXPECT_GE(e.upper, e.value);
-  // The error bar is honest: the truth lies within the 95 % interval, and
-  // the value within max(0.05, 2 x its Cramer-Rao bound) of it, whether the
-  // fit calls it weakly determined or not. A bound over 0.025 (the 0.05 a
-  // teacher grades against out of any method's reach) must be flagged.
-  const double bound = *sf.restitution_sigma_bound;
-  const double width_sigma = 0.5 * (e.upper - e.lower) / 1.959964;
-  std::printf("%s: restitution interval's sigma %.3f = %.2f x the Cramer-Rao bound %.3f\n",
-              label.c_str(), width_sigma, width_sigma / bound, bound);
-  EXPECT_TRUE(covered) << name;
-  EXPECT_LT(e_err, std::max(0.05, 2.0 * bound)) << name;
-  EXPECT_EQ(weak, bound > 0.025) << name << ": flagged weakly determined exactly when it is";
-  // A profile over a rough, non-quadratic cost is wider than the local
-  // bound (measured 1.0-2.4 x), but not without limit.
-  EXPECT_LE(width_sigma, 3.0 * bound) << name << ": an interval wider than the information allows";
-
-  // The impact as the fitted simulation has it, against the simulator's
-  // collision pulse: delta-v within max(3 %, 2 sigma), PDOF within max(3 deg,
-  // 2 sigma), impulse within max(3 %, 2 sigma), energy lost within max(3 %,
-  // 2 sigma) or 1 mJ.
-  ASSERT_TRUE(sf.impact.has_value()) << name;
-  const estimation::CollisionPulseEstimate& pulse = *sf.impact;
-  int failures = 0;
-  auto row = [&](const std::string& what, double truth_value, const estimation::Estimate& est,
-                 double limit, double scale, const char* unit) {
-    const double err = std::abs(est.value - truth_value);
-    const bool ok = err <= limit;
-    failures += ok ? 0 : 1;
-    std::printf(
-        "[ impact table ] %-14s %-22s true %9.4f  fit %9.4f +- %-8.4f  error %8.4f  limit %8.4f %s "
-        " %s\n",
-        label.c_str(), what.c_str(), truth_value * scale, est.value * scale,
-        est.sigma.value_or(NAN) * scale, err * scale, limit * scale, unit, ok ? "ok" : "MISSES");
-  };
-  auto sigma = [](const estimation::Estimate& e) { return e.sigma.value_or(0.0); };
-  for (int k = 0; k < 2; ++k) {
-    const std::string& vehicle = sc.vehicles[impact.vehicles[k]].name;
-    int j = pulse.vehicles[0] == vehicle ? 0 : 1;
-    ASSERT_EQ(pulse.vehicles[j], vehicle);
-    row(vehicle + " delta-v", impact.delta_v_mps[k], pulse.delta_v_mps[j],
-        std::max(0.03 * impact.delta_v_mps[k], 2.0 * sigma(pulse.delta_v_mps[j])), 1.0, "m/s");
-    estimation::Estimate pdof = pulse.pdof_rad[j];
-    pdof.value = impact.pdof_rad[k] + std::remainder(pdof.value - impact.pdof_rad[k], 2 * M_PI);
-    row(vehicle + " PDOF", impact.pdof_rad[k], pdof, std::max(3.0 * M_PI / 180, 2.0 * sigma(pdof)),
-        180 / M_PI, "deg");
-  }
-  row("impulse", impact.impulse_ns, pulse.impulse_ns,
-      std::max(0.03 * impact.impulse_ns, 2.0 * sigma(pulse.impulse_ns)), 1.0, "N s");
-  row("energy lost", impact.energy_lost_j, pulse.energy_lost_j,
-      std::max({0.03 * impact.energy_lost_j, 2.0 * sigma(pulse.energy_lost_j), 1e-3}), 1.0, "J");
-  EXPECT_EQ(failures, 0) << name;
+  CheckRestitution(label, name, sf, impact, rec, sc);
+  CheckImpactTable(label, name, sf, impact, sc);
 }
 
 INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,

@@ -46,12 +46,12 @@ TEST(TrackCliTest, PucksWithTrkCalibrationAndOverlay) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string csv = ReadFile(dir / "out" / "tracks.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality");
+            "t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality");
   EXPECT_EQ(CountLinesWith(csv, "\n"), 1 + 33 * 2);
   // The title card at the end: reported on stderr and in the file.
   EXPECT_NE(r.output.find("vehicle 'red' not found in frames 32-32"), std::string::npos)
       << r.output;
-  EXPECT_NE(csv.find("1.067734,32,red,,,,,,gap"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("1.067734,32,red,,,,,,,gap"), std::string::npos) << csv;
   EXPECT_GT(std::filesystem::file_size(dir / "out" / "overlay.mp4"), 1000u);
   // No temporary files left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir / "out")) {
