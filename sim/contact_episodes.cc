@@ -51,7 +51,10 @@ void ContactEpisodes::AddStep(long step, const std::vector<StepContact>& contact
     episodes_.emplace(c.key, std::move(ep));
   }
 
-  for (auto& [key, ep] : episodes_) {
+  for (auto& entry : episodes_) {
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const std::pair<int, int>& key = entry.first;
+    Episode& ep = entry.second;
     const std::vector<int>& members = ep.event.vehicles;
     Sums& run = ep.running;
     for (std::size_t k = 0; k < members.size(); ++k) {

@@ -211,6 +211,42 @@ Camera LoadCamera(const std::filesystem::path& path) {
 
 namespace {
 
+// The shape of an OpenCV camera file, as crashlab and OpenCV's calibration
+// samples write it: a map of plain scalars (unquoted: FileStorage's parser
+// loops forever on some quoted ones) and opencv-matrix maps (rows, cols, dt,
+// data: a sequence of plain scalars).
+void CheckCameraShape(const YAML::Node& root, const std::string& source_name) {
+  auto plain = [](const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; };
+  if (!root.IsMap()) Bad(source_name, "", "expected a map of camera fields");
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    if (!plain(entry.first)) Bad(source_name, "", "expected plain (unquoted) field names");
+    const YAML::Node& value = entry.second;
+    if (plain(value)) continue;
+    bool matrix = value.IsMap();
+    if (matrix) {
+      for (const auto& m : value) {
+        const YAML::Node& v = m.second;
+        const std::string name = m.first.IsScalar() ? m.first.Scalar() : std::string();
+        if (!plain(m.first))
+          matrix = false;
+        else if (name == "data") {
+          if (!v.IsSequence()) matrix = false;
+          for (const auto& e : v) matrix = matrix && plain(e);
+        } else if (name == "rows" || name == "cols" || name == "dt") {
+          matrix = matrix && plain(v);
+        } else {
+          matrix = false;
+        }
+      }
+    }
+    if (!matrix) {
+      Bad(source_name, key,
+          "expected a plain number or text, or an opencv-matrix (rows, cols, dt, data)");
+    }
+  }
+}
+
 Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& source_name) {
   cv::FileStorage fs;
   try {
@@ -294,12 +330,14 @@ Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& s
 }  // namespace
 
 Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
-  // OpenCV's FileStorage aborts the process on some malformed text (found by
-  // fuzz/camera_fuzzer): the text is vetted as YAML first, its OpenCV
-  // version line ("%YAML:1.0", which no other parser reads) as a comment.
+  // OpenCV's FileStorage aborts the process on some malformed text, and never
+  // returns on some other (both found by fuzz/camera_fuzzer): the text is
+  // parsed as YAML first, its OpenCV version line ("%YAML:1.0", which no
+  // other parser reads) as a comment, and must have the shape of a camera
+  // file before FileStorage reads it.
   std::string vetted = yaml_text;
   if (vetted.rfind("%YAML:", 0) == 0) vetted[0] = '#';
-  core::CheckYamlText(vetted, source_name);
+  CheckCameraShape(core::ParseYaml(vetted, source_name), source_name);
   // FileStorage throws from any read of a malformed file, not only from open().
   try {
     return ParseCameraFileStorage(yaml_text, source_name);

@@ -243,6 +243,13 @@ TEST(CameraTest, BadFilesAreInputErrors) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.field(), "camera_from_world_translation_m");
   }
+  // OpenCV's FileStorage never returns on some quoted scalars (found by
+  // fuzz/camera_fuzzer, in fuzz/corpus/camera): refused by shape first.
+  EXPECT_THROW(ParseCamera("%YAML:1.0\n---%Yn;      :0\n-'0\n-''''13630102, 0.,\n"
+                           " %     2.2\n# crashlab cam85 e3",
+                           "c.yaml"),
+               core::InputError);
+  EXPECT_THROW(ParseCamera("%YAML:1.0\n---\nimage_width: '640'\n", "c.yaml"), core::InputError);
 }
 
 // A Tracker calibration is a similarity: the camera built from it must map
