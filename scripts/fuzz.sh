@@ -2,7 +2,9 @@
 # Builds the libFuzzer harnesses (fuzz/, clang, ASan+UBSan) in build-fuzz and
 # runs each for SECONDS (default 60) on a corpus seeded from the bundled files,
 # then prints a table: harness, executions, crashes. Exits 1 if any harness
-# crashed (its crash-* input is left in build-fuzz/fuzz/findings/).
+# crashed (its crash-* or timeout-* input is left in
+# build-fuzz/fuzz/findings/RUN/, one folder per run: a later run never
+# deletes an earlier one's findings).
 #
 # Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]
 #   scripts/fuzz.sh 20          # CI's short run (.ci/run)
@@ -43,18 +45,18 @@ seeds() {
   esac
 }
 
-findings=build-fuzz/fuzz/findings
+run=$(date -u +%Y%m%dT%H%M%SZ)
+findings=build-fuzz/fuzz/findings/$run
 mkdir -p "$findings"
 status=0
 rows=()
 for h in "${harnesses[@]}"; do
   work=$(mktemp -d)
-  rm -f "$findings/$h-"*
   log=build-fuzz/fuzz/$h.log
   # A fresh corpus folder first (libFuzzer adds what it finds there), then
   # the seeds, read only. -close_fd_mask=3: the harnesses' own output is noise.
   (cd build-fuzz/fuzz && ./"$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=65536 -print_final_stats=1 -artifact_prefix="findings/$h-" -close_fd_mask=3 \
+    -max_len=65536 -print_final_stats=1 -artifact_prefix="findings/$run/$h-" -close_fd_mask=3 \
     "$work" $(for d in $(seeds "$h"); do echo "$ROOT/$d"; done)) >"$log" 2>&1
   rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -n 1 | awk '{print $2}')
