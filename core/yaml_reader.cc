@@ -61,6 +61,16 @@ void RejectParserHangs(const std::string& text, const std::string& source) {
     throw InputError(source, bad, "",
                      "not YAML text: a control character or a byte that is not UTF-8");
   }
+  // yaml-cpp never returns on some text with bare carriage returns (old Mac
+  // line ends; found by fuzz/camera_fuzzer): a '\r' must end a CRLF line.
+  for (std::size_t i = 0, line_no = 1; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line_no;
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) {
+      throw InputError(source, static_cast<int>(line_no), "",
+                       "a carriage return that does not end a line (old Mac line ends): save the "
+                       "file with LF or CRLF line ends");
+    }
+  }
   int line = 1;
   int flow_depth = 0;
   char quote = 0;

@@ -167,6 +167,9 @@ TEST(Yaml, RefusesWhatHangsTheParser) {
                                  std::string("\0,", 2), std::string("a: 1\n...\n,")}) {
     EXPECT_THROW(ParseYaml(text, "f.yaml"), InputError) << text;
   }
+  // Bare carriage returns (fuzz/camera_fuzzer) are refused; CRLF line ends are fine.
+  EXPECT_THROW(ParseYaml("a: 1\rb: 2\n", "f.yaml"), InputError);
+  EXPECT_EQ(ParseYaml("a: 1\r\nb: 2\r\n", "f.yaml")["b"].as<int>(), 2);
 }
 
 TEST(Check, AFailedInvariantThrowsAnInternalErrorNotAnAbort) {
