@@ -281,7 +281,8 @@ TEST(TrackerSyntheticTest, DeterministicCsv) {
   };
   const std::string a = run();
   EXPECT_EQ(a, run());
-  EXPECT_EQ(a.substr(0, a.find('\n')), "t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality");
+  EXPECT_EQ(a.substr(0, a.find('\n')),
+            "t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality");
   EXPECT_NE(a.find("\n0.040000,1,blue,"), std::string::npos) << a;
   // Headings from the direction of travel on the floor: blue moves right and
   // 0.2 px/frame down the image (= south), i.e. atan(-0.2/6) = -1.9 deg; red
