@@ -26,6 +26,19 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d a
 find_package(yaml-cpp REQUIRED)
 # libyaml (the reference C parser) vets YAML text before yaml-cpp reads it (core/yaml_reader.cc).
 pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
+# Both YAML libraries are linked statically where Debian ships the archives:
+# on this kind of machine each shared library costs about a millisecond of
+# start-up, a twentieth of a whole `crashlab simulate` (docs/layout.md, Start-up).
+add_library(crashlab_yaml INTERFACE)
+find_library(YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+find_library(LIBYAML_ARCHIVE NAMES libyaml.a)
+if(YAML_CPP_ARCHIVE AND LIBYAML_ARCHIVE)
+  target_include_directories(crashlab_yaml
+    INTERFACE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES> ${LIBYAML_INCLUDE_DIRS})
+  target_link_libraries(crashlab_yaml INTERFACE ${YAML_CPP_ARCHIVE} ${LIBYAML_ARCHIVE})
+else()
+  target_link_libraries(crashlab_yaml INTERFACE yaml-cpp PkgConfig::LIBYAML)
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 # pugixml reads Tracker (.trk) projects (video/trk.cc).
@@ -33,6 +46,8 @@ find_package(pugixml REQUIRED)
 # libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
 # presentation timestamps (video/container_time.h).
 pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+# libzip opens Tracker bundles (.trz, zip archives; video/zip_archive.cc).
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(Threads REQUIRED)
 if(CRASHLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -23,6 +23,8 @@ void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
                  g.last_frame, g.first_t_s, g.last_t_s);
   }
   if (quiet) return;
+  std::printf("mode: %s%s%s\n", output.mode.c_str(), output.mode_reason.empty() ? "" : " (",
+              output.mode_reason.empty() ? "" : (output.mode_reason + ")").c_str());
   std::printf("%s: %s\n", video.c_str(), output.result.summary.BriefReport().c_str());
   std::printf("wrote %s%s\n", (std::filesystem::path(out) / "tracks.csv").string().c_str(),
               overlay ? " and overlay.mp4" : "");

@@ -1,4 +1,4 @@
-// crashlab track VIDEO --camera|--trk ... --vehicles FILE --out DIR, and the
+// crashlab track CLIP --camera|--trk ... --vehicles FILE --out DIR, and the
 // track options that `reconstruct` shares.
 #include <memory>
 
@@ -11,7 +11,14 @@
 namespace crashlab::cli {
 
 void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
-  cmd->add_option("video", o.video, "Video file (time from its container timestamps)")->required();
+  cmd->add_option("video", o.video,
+                  "The footage: a video file (times from its container), an image sequence "
+                  "(img%03d.jpg, the first numbered image, or a folder of them) or a Tracker "
+                  "bundle (.trz, which brings its own --trk)")
+      ->required();
+  cmd->add_option("--fps", o.fps,
+                  "Image sequences: frames per second (default: the Tracker project's frame "
+                  "interval)");
   cmd->add_option("--camera", o.camera, "Camera model (OpenCV FileStorage YAML, camera.yaml)");
   cmd->add_option("--trk", o.trk,
                   "Tracker project (.trk) whose calibration maps pixels to the floor");
@@ -23,10 +30,18 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
                   "heights (the marker plane)")
       ->required();
   cmd->add_option("--mode", o.mode,
-                  "color: a marker colour per vehicle; aruco: an ArUco tag (DICT_4X4_50, "
-                  "marker.aruco_id) per vehicle, which also gives its heading; motion: unmarked "
-                  "moving objects")
-      ->check(CLI::IsMember({"color", "aruco", "motion"}));
+                  "auto (default): chosen from the vehicles file, said in the summary; color: a "
+                  "marker colour per vehicle; aruco: an ArUco tag (DICT_4X4_50, marker.aruco_id) "
+                  "per vehicle, which also gives its heading; appearance: look-alike objects (one "
+                  "colour, or none), each followed by its template; motion: unmarked moving "
+                  "silhouettes against the median background")
+      ->check(CLI::IsMember({"auto", "color", "aruco", "appearance", "motion"}));
+  cmd->add_option("--init", o.init,
+                  "Appearance mode: a vehicle's position in the first frame, NAME:u,v (pixels; "
+                  "repeat per vehicle); default: found by colour and size");
+  cmd->add_flag("--init-from-trk", o.init_from_trk,
+                "Appearance mode: start each vehicle at the first hand mark of the Tracker "
+                "project's track of its name (by default only tracks marked from frame 0)");
   cmd->add_option("--count", o.count,
                   "Motion mode: number of moving objects (default: the vehicles' count)")
       ->check(CLI::Range(1, 6));

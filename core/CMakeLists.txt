@@ -14,5 +14,5 @@ add_library(crashlab::core ALIAS crashlab_core)
 target_include_directories(crashlab_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(crashlab_core PUBLIC cxx_std_20)
 target_link_libraries(crashlab_core
-  PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads PkgConfig::LIBYAML crashlab_build_flags)
+  PUBLIC crashlab_yaml nlohmann_json::nlohmann_json
+  PRIVATE Threads::Threads crashlab_build_flags)

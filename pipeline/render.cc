@@ -78,9 +78,9 @@ RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOpt
                                           if (progress) progress("render", done, total);
                                         });
   // A full disk truncates the container silently: read it back.
-  video::VideoInfo written;
+  video::ClipInfo written;
   try {
-    written = video::ProbeVideo(footage.string());
+    written = video::ProbeClip(footage.string());
   } catch (const core::InputError& e) {
     throw core::InputError((out.out() / (prefix + "footage.mp4")).string(), 0, "",
                            "written incompletely (disk full?): " + e.message());

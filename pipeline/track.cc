@@ -1,12 +1,16 @@
 #include "pipeline/track.h"
 
+#include <cmath>
 #include <cstdio>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "video/camera.h"
 #include "video/trk.h"
+#include "video/trz.h"
 
 namespace crashlab::pipeline {
 namespace {
@@ -17,7 +21,118 @@ constexpr int kMaxArucoId = 49;
 video::TrackMode ParseMode(const std::string& mode) {
   if (mode == "motion") return video::TrackMode::kMotion;
   if (mode == "aruco") return video::TrackMode::kAruco;
+  if (mode == "appearance") return video::TrackMode::kAppearance;
   return video::TrackMode::kColor;
+}
+
+// --mode auto: ArUco when every vehicle has its own id, colour when every
+// vehicle has its own colour, else appearance (look-alikes). The mode's name
+// and why.
+std::pair<std::string, std::string> ChooseMode(const std::vector<core::VehicleSpec>& specs) {
+  bool ids = true, colours = true;
+  std::string shared;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    ids = ids && specs[i].marker.aruco_id >= 0 && specs[i].marker.aruco_id <= kMaxArucoId;
+    colours = colours && !specs[i].marker.color.empty();
+    for (std::size_t j = 0; j < i; ++j) {
+      ids = ids && specs[j].marker.aruco_id != specs[i].marker.aruco_id;
+      if (!specs[i].marker.color.empty() && specs[j].marker.color == specs[i].marker.color) {
+        colours = false;
+        shared = "'" + specs[j].name + "' and '" + specs[i].name + "' share the colour " +
+                 specs[i].marker.color;
+      }
+    }
+  }
+  if (ids) return {"aruco", "every vehicle has an ArUco id of its own"};
+  if (colours) return {"color", "every vehicle has a marker colour of its own"};
+  if (!shared.empty()) return {"appearance", shared + ": look-alikes, followed by their looks"};
+  return {"appearance",
+          "not every vehicle has a marker colour: look-alikes, followed by their "
+          "looks"};
+}
+
+// A vehicle's size in the image: its larger side through the calibration,
+// at the image's centre [px].
+double SizeInImage(const core::VehicleSpec& v, const std::optional<video::Camera>& camera,
+                   const std::optional<video::TrkProject>& trk, const video::ClipInfo& info) {
+  const double side = std::max(v.length_m, v.width_m);
+  const video::Point2 centre{0.5 * info.width_px, 0.5 * info.height_px};
+  if (camera) {
+    const std::optional<video::Point2> c = video::FloorFromImage(*camera, centre);
+    if (!c) return 0.0;
+    const video::Point2 e = video::ImageFromFloor(*camera, {c->x + side, c->y});
+    return std::hypot(e.x - centre.x, e.y - centre.y);
+  }
+  const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
+  const video::Point2 c = trk->FloorFromImage(0, centre);
+  const video::Point2 e = trk->ImageFromFloor(0, {c.x + side, c.y});
+  return std::hypot(scale.x * (e.x - centre.x), scale.y * (e.y - centre.y));
+}
+
+// Appearance mode's start pixels, in the vehicles' order: --init NAME:u,v,
+// then (with --init-from-trk, or by default when the project has tracks of
+// the vehicles' names) the first hand mark of the project's track of that
+// name. Throws core::InputError naming --init for a malformed entry, an
+// unknown name, or a pixel outside the frame.
+std::vector<std::optional<video::Point2>> StartPixels(const TrackOptions& options,
+                                                      const std::vector<core::VehicleSpec>& specs,
+                                                      const std::optional<video::TrkProject>& trk,
+                                                      const video::ClipInfo& info,
+                                                      std::vector<std::string>& notes) {
+  std::vector<std::optional<video::Point2>> start(specs.size());
+  const auto index_of = [&](const std::string& name) -> long {
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (specs[k].name == name) return static_cast<long>(k);
+    }
+    return -1;
+  };
+  for (const std::string& entry : options.init) {
+    const std::size_t colon = entry.rfind(':');
+    double u = 0, v = 0;
+    char extra = 0;
+    if (colon == std::string::npos ||
+        std::sscanf(entry.c_str() + colon + 1, "%lf,%lf%c", &u, &v, &extra) != 2) {
+      throw core::InputError("", 0, "--init", "expected NAME:u,v (pixels), got '" + entry + "'");
+    }
+    const long k = index_of(entry.substr(0, colon));
+    if (k < 0) {
+      throw core::InputError("", 0, "--init",
+                             "no vehicle named '" + entry.substr(0, colon) + "' in the file");
+    }
+    if (!(u >= 0 && v >= 0 && u <= info.width_px - 1 && v <= info.height_px - 1)) {
+      throw core::InputError("", 0, "--init",
+                             "'" + entry + "' lies outside the " + std::to_string(info.width_px) +
+                                 "x" + std::to_string(info.height_px) + " frame");
+    }
+    start[static_cast<std::size_t>(k)] = video::Point2{u, v};
+  }
+  if (!trk) {
+    if (options.init_from_trk) {
+      throw core::InputError("", 0, "--init-from-trk", "needs a Tracker project (--trk or .trz)");
+    }
+    return start;
+  }
+  const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
+  int taken = 0;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const video::TrkTrack* track = trk->FindTrack(specs[k].name);
+    if (start[k] || !track || track->points.empty()) continue;
+    const video::TrkPoint& p = track->points.front();
+    if (p.frame != 0 && !options.init_from_trk) continue;  // marked from frame 0 only by default
+    start[k] = video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
+                             scale.y * p.y_px - video::kTrackerPixelOffsetPx};
+    ++taken;
+  }
+  if (options.init_from_trk && taken == 0) {
+    throw core::InputError(trk->source, 0, "--init-from-trk",
+                           "the project has no marked track named like a vehicle");
+  }
+  if (taken > 0) {
+    notes.push_back("appearance mode: " + std::to_string(taken) +
+                    " vehicle(s) named by the first hand mark of the project's track of their "
+                    "name (only the name is taken; positions are tracked)");
+  }
+  return start;
 }
 
 struct LoadedVehicles {
@@ -49,7 +164,7 @@ LoadedVehicles VehiclesToTrack(const core::VehiclesFile& file, video::TrackMode 
       throw core::InputError(file.path, v.source_line, field,
                              "vehicle '" + v.name +
                                  "' has no marker colour; --mode color needs one per vehicle "
-                                 "(or use --mode motion)");
+                                 "(or use --mode appearance)");
     }
     if (mode == video::TrackMode::kColor) {
       for (std::size_t j = 0; j < i; ++j) {
@@ -58,7 +173,7 @@ LoadedVehicles VehiclesToTrack(const core::VehiclesFile& file, video::TrackMode 
                                  "vehicles '" + specs[j].name + "' and '" + v.name +
                                      "' share the colour '" + v.marker.color +
                                      "'; --mode color tells vehicles apart by colour (use "
-                                     "--mode motion for look-alike vehicles)");
+                                     "--mode appearance for look-alike vehicles)");
         }
       }
     }
@@ -90,7 +205,9 @@ LoadedVehicles VehiclesToTrack(const core::VehiclesFile& file, video::TrackMode 
 // centroid about halfway up.
 std::vector<double> MarkerPlanes(const LoadedVehicles& loaded, video::TrackMode mode) {
   std::vector<double> planes_m = loaded.heights_m;
-  if (mode == video::TrackMode::kMotion) {
+  const bool silhouettes = mode == video::TrackMode::kMotion ||
+                           (mode == video::TrackMode::kAppearance && !loaded.vehicles[0].color);
+  if (silhouettes) {
     for (double& z : planes_m) z *= 0.5;
   }
   return planes_m;
@@ -101,15 +218,25 @@ std::vector<double> MarkerPlanes(const LoadedVehicles& loaded, video::TrackMode 
 void TrackOptions::Check() const {
   if (video.empty()) throw core::InputError("", 0, "video", "give the footage");
   if (vehicles.empty()) throw core::InputError("", 0, "--vehicles", "give the vehicles file");
-  if (camera.empty() == trk.empty()) {
+  if (!camera.empty() && !trk.empty()) {
     throw core::InputError("", 0, "--camera/--trk",
-                           "give exactly one of --camera camera.yaml or --trk FILE.trk");
+                           "give one of --camera camera.yaml or --trk FILE.trk, not both");
+  }
+  if (camera.empty() && trk.empty() && !video::IsTrzPath(video)) {
+    throw core::InputError("", 0, "--camera/--trk",
+                           "give --camera camera.yaml or --trk FILE.trk (a .trz bundle brings "
+                           "its own project)");
+  }
+  if (!std::isfinite(fps) || fps < 0.0 || fps > 10000.0) {
+    throw core::InputError("", 0, "--fps", "expected frames per second in (0, 10000]");
   }
   if (!trk_unit.empty() && trk.empty()) {
     throw core::InputError("", 0, "--trk-unit", "applies only with --trk");
   }
-  if (mode != "color" && mode != "aruco" && mode != "motion") {
-    throw core::InputError("", 0, "--mode", "expected color, aruco or motion, got '" + mode + "'");
+  if (mode != "auto" && mode != "color" && mode != "aruco" && mode != "motion" &&
+      mode != "appearance") {
+    throw core::InputError("", 0, "--mode",
+                           "expected auto, color, aruco, motion or appearance, got '" + mode + "'");
   }
   if (count < 0 || count > 6) throw core::InputError("", 0, "--count", "expected 1-6");
   core::CheckOutputFolder(out);
@@ -120,8 +247,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   options.Check();
   // Everything is validated before the video is decoded.
   video::TrackerOptions tracker;
-  tracker.mode = ParseMode(options.mode);
-  const LoadedVehicles loaded = VehiclesToTrack(file, tracker.mode);
+  TrackOutput output;
+  output.mode = options.mode;
+  if (options.mode == "auto") std::tie(output.mode, output.mode_reason) = ChooseMode(file.vehicles);
+  tracker.mode = ParseMode(output.mode);
+  LoadedVehicles loaded = VehiclesToTrack(file, tracker.mode);
   tracker.count = options.count > 0 ? options.count : static_cast<int>(loaded.vehicles.size());
   if (tracker.mode == video::TrackMode::kMotion &&
       tracker.count != static_cast<int>(loaded.vehicles.size())) {
@@ -130,17 +260,37 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                                std::to_string(loaded.vehicles.size()) +
                                " vehicles; name one vehicle per object");
   }
-  TrackOutput output;
   std::optional<video::Camera> camera;
   std::optional<video::TrkProject> trk;
+  video::TrkOptions trk_options;
+  trk_options.length_unit = options.trk_unit;
+  std::optional<video::TrzBundle> bundle;
+  if (video::IsTrzPath(options.video)) {
+    bundle = video::OpenTrz(options.video, trk_options);
+    if (!bundle->note.empty()) output.notes.push_back(bundle->note);
+  }
+  video::ClipSource clip = bundle ? bundle->clip : video::ClipSource(options.video);
   if (!options.camera.empty()) {
     camera = video::LoadCamera(options.camera);
-  } else {
-    video::TrkOptions trk_options;
-    trk_options.length_unit = options.trk_unit;
+  } else if (!options.trk.empty()) {
     trk = video::LoadTrk(options.trk, trk_options);
+  } else {
+    trk = bundle->project;
   }
-  const video::VideoInfo info = video::ProbeVideo(options.video);
+  if (options.fps > 0.0) {
+    clip.frame_interval_s = 1.0 / options.fps;
+    clip.interval_from = "--fps";
+  } else if (clip.frame_interval_s <= 0.0 && trk && trk->delta_t_s > 0.0) {
+    clip.frame_interval_s = trk->delta_t_s;
+    clip.interval_from = "the .trk's frame interval";
+  }
+  const video::ClipInfo info = video::ProbeClip(clip);
+  if (options.fps > 0.0 && !info.image_sequence) {
+    throw core::InputError(clip.Name(), 0, "--fps",
+                           "applies to image sequences only: a video's frames carry their own "
+                           "times");
+  }
+  const std::string trk_name = !options.trk.empty() ? options.trk : options.video;
   if (trk) {
     const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
     if (scale.x != 1.0 || scale.y != 1.0) {
@@ -149,8 +299,8 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                     "%s was calibrated and marked on %.0fx%.0f frames, the video is %dx%d: its "
                     "coordinates are scaled to the video (x %.4f, y %.4f), as for a resized clip "
                     "(a cropped one needs a new calibration)",
-                    options.trk.c_str(), trk->width_px, trk->height_px, info.width_px,
-                    info.height_px, scale.x, scale.y);
+                    trk_name.c_str(), trk->width_px, trk->height_px, info.width_px, info.height_px,
+                    scale.x, scale.y);
       output.notes.push_back(note);
     }
   }
@@ -161,10 +311,19 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                                std::to_string(info.width_px) + "x" +
                                std::to_string(info.height_px));
   }
+  if (tracker.mode == video::TrackMode::kAppearance) {
+    tracker.start_px = StartPixels(options, file.vehicles, trk, info, output.notes);
+    for (std::size_t k = 0; k < loaded.vehicles.size(); ++k) {
+      loaded.vehicles[k].size_px = SizeInImage(file.vehicles[k], camera, trk, info);
+    }
+  } else if (!options.init.empty() || options.init_from_trk) {
+    throw core::InputError("", 0, options.init.empty() ? "--init-from-trk" : "--init",
+                           "start positions apply to appearance mode (look-alike vehicles)");
+  }
   if (options.overlay) tracker.overlay_path = out.Path("overlay.mp4").string();
   tracker.Check();
 
-  output.result = video::TrackVideo(options.video, loaded.vehicles, tracker, [&](int d, int t) {
+  output.result = video::TrackVideo(clip, loaded.vehicles, tracker, [&](int d, int t) {
     if (progress) progress("tracking", d, t);
   });
   if (camera) {

@@ -14,15 +14,23 @@
 namespace crashlab::pipeline {
 
 struct TrackOptions {
-  std::string video;           // footage (time from its container timestamps)
-  std::string camera;          // camera.yaml; or:
-  std::string trk;             // a Tracker project whose calibration maps pixels to the floor
-  std::string trk_unit;        // the .trk's length unit when it names none
-  std::string vehicles;        // scenario or vehicles-only file: names, markers, heights
-  std::string mode = "color";  // color, aruco or motion
-  int count = 0;               // motion mode: objects to follow; 0: as many as vehicles
-  std::string out;             // output folder
-  bool overlay = false;        // also write overlay.mp4
+  std::string video;     // footage: a video, an image sequence or a .trz (video/clip.h)
+  double fps = 0.0;      // image sequences: frames per second (0: the .trk's interval)
+  std::string camera;    // camera.yaml; or:
+  std::string trk;       // a Tracker project whose calibration maps pixels to the floor
+                         // (a .trz's own project when neither is given)
+  std::string trk_unit;  // the .trk's length unit when it names none
+  std::string vehicles;  // scenario or vehicles-only file: names, markers, heights
+  // auto (from the vehicles file: ArUco ids, distinct colours, else
+  // look-alikes), color, aruco, motion or appearance.
+  std::string mode = "auto";
+  // Appearance mode: start pixels "NAME:u,v" (OpenCV pixels of the first
+  // frame), and/or each vehicle's first hand mark in the Tracker project.
+  std::vector<std::string> init;
+  bool init_from_trk = false;
+  int count = 0;         // motion mode: objects to follow; 0: as many as vehicles
+  std::string out;       // output folder
+  bool overlay = false;  // also write overlay.mp4
   // Throws core::InputError naming the flag for a missing or contradictory value.
   void Check() const;
 };
@@ -33,6 +41,8 @@ struct TrackOutput {
   // The tracks as `crashlab fit` reads them back from tracks.csv (the same
   // numbers, to the file's decimals), so a fit of the file and of these agree.
   core::TracksFile tracks;
+  std::string mode;                // the mode used
+  std::string mode_reason;         // why (auto mode)
   std::vector<std::string> notes;  // what was adjusted on the way (a resized clip)
 };
 

@@ -287,7 +287,7 @@ begin "track: video is a directory"; mkdir -p "$D/v.mp4"; expect 2 "v.mp4" track
 begin "track: camera of another size"; expect 2 "image_width" track "$ROOT/../shared/datasets/real/pucks_collide/videos/PucksCollide.mp4" --camera "$CAM" --vehicles "$PUCKS" --out out
 begin "track: --out is a file"; echo keep >"$D/out"; expect 2 "--out" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --out out
 begin "track: --trk-unit without --trk"; expect 2 "--trk-unit" track x.mp4 --camera c.yaml --trk-unit cm --vehicles "$TBONE" --out out
-begin "track: two vehicles of one colour"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "s.yaml" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --out out
+begin "track: two vehicles of one colour"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "s.yaml" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --mode color --out out
 begin "track: aruco without ids"; expect 2 "aruco_id" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --mode aruco --out out
 begin "markers: charuco 99999x99999"; expect 2 "--charuco" markers --charuco 99999x99999:0.03:0.02 --out out
 begin "markers: nothing to print"; expect 2 "--vehicles" markers --out out

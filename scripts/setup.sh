@@ -12,7 +12,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev ffmpeg
   libavformat-dev libavcodec-dev libavutil-dev   # video/: the container's frame timestamps
   libyaml-cpp-dev libyaml-dev nlohmann-json3-dev libcli11-dev
-  libpugixml-dev   # video/: Tracker (.trk) projects
+  libpugixml-dev libzip-dev   # video/: Tracker projects (.trk) and bundles (.trz)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -93,7 +93,6 @@ double WrapPi(double a) {
 struct Vehicle {
   const core::VehicleSpec* spec = nullptr;
   std::unique_ptr<btBoxShape> shape;
-  std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
   double inertia_z = 0.0;
   double wheel_normal_n = 0.0;  // per wheel
@@ -155,12 +154,28 @@ class World {
   std::unique_ptr<ContactEpisodes> episodes_;
 };
 
+// Debian's Bullet is built with its profiler on: every stepSimulation opens
+// and closes a dozen named zones, each reading the clock. Nothing here reads
+// the profile, so the zones are made no-ops (once per process; the pointers
+// are Bullet's globals).
+void IgnoreProfileZone(const char*) {}
+void IgnoreProfileZoneEnd() {}
+void SilenceBulletProfiler() {
+  static const bool silenced = [] {
+    btSetCustomEnterProfileZoneFunc(&IgnoreProfileZone);
+    btSetCustomLeaveProfileZoneFunc(&IgnoreProfileZoneEnd);
+    return true;
+  }();
+  (void)silenced;
+}
+
 World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) {
   materials_ = {sc.collision_restitution, sc.collision_friction, sc.wall_restitution,
                 sc.wall_friction};
   // Stateless functions of the objects' own data: safe with concurrent worlds.
   gCalculateCombinedRestitutionCallback = &CombinedRestitution;
   gCalculateCombinedFrictionCallback = &CombinedFriction;
+  SilenceBulletProfiler();
 
   // Bullet's default pools (4096 manifolds and algorithms) are sized for
   // games; clearing them cost ~3 ms per simulation, as much as simulating a
@@ -202,9 +217,10 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
     start.setIdentity();
     start.setOrigin(btVector3(spec.start.x_m, spec.start.y_m, 0.5 * spec.height_m));
     start.setRotation(btQuaternion(btVector3(0, 0, 1), spec.start.heading_rad));
-    v.motion = std::make_unique<btDefaultMotionState>(start);
-    btRigidBody::btRigidBodyConstructionInfo ci(spec.mass_kg, v.motion.get(), v.shape.get(),
-                                                inertia);
+    // No motion state: nothing reads Bullet's interpolated transforms, and
+    // keeping one costs a third integration of every body every step.
+    btRigidBody::btRigidBodyConstructionInfo ci(spec.mass_kg, nullptr, v.shape.get(), inertia);
+    ci.m_startWorldTransform = start;
     ci.m_linearDamping = 0.0;
     ci.m_angularDamping = 0.0;
     v.body = std::make_unique<btRigidBody>(ci);

@@ -37,8 +37,9 @@ set_tests_properties(HostileInputs PROPERTIES TIMEOUT 900)
 crashlab_add_test(video_tests
   SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
           video/morphology_test.cc video/tag_alignment_test.cc
-          video/render_options_test.cc
-  LIBS crashlab::video opencv_core opencv_imgproc opencv_videoio opencv_tracking opencv_aruco)
+          video/render_options_test.cc video/clip_test.cc
+  LIBS crashlab::video crashlab::pipeline_video opencv_core opencv_imgproc opencv_imgcodecs
+       opencv_videoio opencv_tracking opencv_aruco PkgConfig::LIBZIP)
 add_dependencies(video_tests crashlab)
 
 # Rendered footage tracked end to end against ground truth (two renders per

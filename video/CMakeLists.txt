@@ -9,14 +9,18 @@ add_library(crashlab_video
   render.cc
   tag_alignment.cc
   trk.cc
+  trz.cc
   # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
   tracker.cc
+  clip.cc
+  zip_archive.cc
   frame_reader.cc
   search_windows.cc
   marker_color.cc
   color_detector.cc
   aruco_detector.cc
   motion_detector.cc
+  appearance_detector.cc
   track_overlay.cc
   floor_mapping.cc
   tracks_csv.cc
@@ -25,6 +29,6 @@ add_library(crashlab::video ALIAS crashlab_video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video
   PUBLIC crashlab::core
-  PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
+  PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT PkgConfig::LIBZIP opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
           pugixml::pugixml
           crashlab_build_flags)

@@ -1,5 +1,5 @@
-// Frames in: opening a video, decoding ahead on a thread of its own, each
-// frame's time from the container's timestamps, and ProbeVideo.
+// Frames in: decoding ahead on a thread of its own, and each video frame's
+// time from the container's timestamps.
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -11,39 +11,7 @@
 
 namespace crashlab::video {
 
-cv::VideoCapture OpenVideo(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw core::InputError(path, 0, "", "no such video file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw core::InputError(path, 0, "", "not a regular file");
-  cv::VideoCapture cap;
-  try {
-    cap.open(path, cv::CAP_FFMPEG);
-  } catch (const cv::Exception& e) {
-    throw core::InputError(path, 0, "", "cannot decode the video: " + e.msg);
-  }
-  if (!cap.isOpened()) {
-    throw core::InputError(path, 0, "",
-                           "cannot decode: not a video, or its header is damaged or missing (a "
-                           "truncated file whose index is at the end cannot be read at all)");
-  }
-  return cap;
-}
-
-bool ReadFrame(cv::VideoCapture& cap, Decoded& out) {
-  bool ok = false;
-  try {
-    ok = cap.read(out.bgr);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok || out.bgr.empty()) return false;
-  if (out.bgr.channels() == 1) cv::cvtColor(out.bgr, out.bgr, cv::COLOR_GRAY2BGR);
-  out.t_s = cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
-  return true;
-}
-
-FrameReader::FrameReader(cv::VideoCapture& cap) : cap_(cap), slots_(kSlots) {
+FrameReader::FrameReader(Clip& clip) : clip_(clip), slots_(kSlots) {
   for (int i = 0; i < kSlots; ++i) free_.push_back(i);
   thread_ = std::thread([this] { Run(); });
 }
@@ -83,7 +51,7 @@ void FrameReader::Run() {
         slot = free_.front();
         free_.pop_front();
       }
-      const bool ok = ReadFrame(cap_, slots_[static_cast<std::size_t>(slot)]);
+      const bool ok = clip_.Read(slots_[static_cast<std::size_t>(slot)]);
       std::lock_guard<std::mutex> lock(mutex_);
       if (!ok) break;
       ready_.push_back(slot);
@@ -111,19 +79,6 @@ std::optional<double> FrameTime(const std::vector<double>& container_times, int 
     return std::nullopt;
   }
   return t;
-}
-
-VideoInfo ProbeVideo(const std::string& video_path) {
-  cv::VideoCapture cap = OpenVideo(video_path);
-  VideoInfo info;
-  info.width_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
-  info.height_px = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
-  const double frames = cap.get(cv::CAP_PROP_FRAME_COUNT);
-  info.frames = frames > 0 ? static_cast<int>(std::lround(frames)) : -1;
-  if (info.width_px <= 0 || info.height_px <= 0) {
-    throw core::InputError(video_path, 0, "", "the video names no image size");
-  }
-  return info;
 }
 
 }  // namespace crashlab::video

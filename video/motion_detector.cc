@@ -267,13 +267,13 @@ void PositionsFromBlobs(const std::vector<Blob>& blobs, const cv::Mat& labels,
 
 }  // namespace
 
-cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_container) {
-  cv::VideoCapture cap = OpenVideo(path);
+cv::Mat MedianBackground(const ClipSource& source, int samples, int frames_in_container) {
+  std::unique_ptr<Clip> clip = OpenClip(source);
   int stride =
       frames_in_container > 0 ? std::max(1, (frames_in_container + samples - 1) / samples) : 1;
   std::vector<cv::Mat> kept;
   Decoded d;
-  for (int i = 0; ReadFrame(cap, d); ++i) {
+  for (int i = 0; clip->Read(d); ++i) {
     if (i % stride != 0) continue;
     kept.push_back(d.bgr.clone());
     if (static_cast<int>(kept.size()) > 2 * samples) {  // unknown length: thin out
@@ -283,7 +283,9 @@ cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_con
       stride *= 2;
     }
   }
-  if (kept.empty()) throw core::InputError(path, 0, "", "the video has no decodable frame");
+  if (kept.empty()) {
+    throw core::InputError(source.Name(), 0, "", "the video has no decodable frame");
+  }
   cv::Mat bg(kept[0].size(), CV_8UC3);
   std::vector<uchar> values(kept.size());
   const std::size_t mid = kept.size() / 2;

@@ -66,6 +66,14 @@ void CheckVehicles(const std::string& video_path, const std::vector<VehicleToTra
         }
       }
     }
+  } else if (options.mode == TrackMode::kAppearance) {
+    for (std::size_t i = 1; i < vehicles.size(); ++i) {
+      if (vehicles[i].color != vehicles[0].color) {
+        throw core::InputError("", 0, "vehicles[" + std::to_string(i) + "].marker.color",
+                               "appearance mode follows look-alike objects: give all vehicles "
+                               "the same colour, or none (distinct colours: colour mode)");
+      }
+    }
   } else if (static_cast<int>(vehicles.size()) != options.count) {
     throw core::InputError("", 0, "count",
                            "motion mode follows --count " + std::to_string(options.count) +
@@ -87,7 +95,8 @@ class FrameTracker {
         summary_(summary),
         background_(std::move(background)),
         predictors_(vehicles.size()),
-        open_gaps_(vehicles.size()) {}
+        open_gaps_(vehicles.size()),
+        appearance_(vehicles, options, background_) {}
 
   // Frame `frame_index` at time `t`: `rows`, one per vehicle (a gap row where
   // it was not found), with the predictions and gaps brought up to date.
@@ -107,6 +116,8 @@ class FrameTracker {
       DetectColor(bgr, vehicles_, options_, predictors_, t, frame_index, floor_, rows, summary_);
     } else if (options_.mode == TrackMode::kAruco) {
       aruco_.Detect(bgr, vehicles_, options_, predictors_, t, frame_index, rows);
+    } else if (options_.mode == TrackMode::kAppearance) {
+      appearance_.Detect(bgr, predictors_, t, frame_index, rows, summary_);
     } else {
       if (background_.size() != bgr.size()) {
         summary_.truncation =
@@ -165,6 +176,7 @@ class FrameTracker {
   std::vector<std::optional<TrackGap>> open_gaps_;
   ArucoDetector aruco_;  // ArUco mode
   FloorLook floor_;      // colour mode
+  AppearanceDetector appearance_;
 };
 
 // Decoding stopped before the container's announced end (or at a frame that
@@ -210,6 +222,11 @@ void CheckAllFound(const std::string& video_path, const std::vector<VehicleToTra
           : options.mode == TrackMode::kAruco
               ? "no ArUco tag (DICT_4X4_50) with id " + std::to_string(vehicles[k].aruco_id) +
                     " in any frame"
+          : options.mode == TrackMode::kAppearance
+              ? "fewer than " + std::to_string(n) + " look-alike objects" +
+                    (vehicles[0].color ? " of the colour " + ColorText(*vehicles[0].color) : "") +
+                    " and the vehicles' size in the first frame (give their start pixels with "
+                    "--init NAME:u,v)"
               : "fewer than " + std::to_string(n) + " moving objects in every frame";
       throw core::InputError(video_path, 0, "vehicles[" + std::to_string(k) + "]",
                              "vehicle '" + vehicles[k].name + "' was never found in " +
@@ -244,7 +261,9 @@ std::string TrackSummary::BriefReport() const {
   std::ostringstream s;
   s << frames_read << " frames";
   if (frames_in_container >= 0) s << " of " << frames_in_container;
-  s << " (" << width_px << "x" << height_px << ") in " << seconds << " s";
+  s << " (" << width_px << "x" << height_px;
+  if (image_sequence) s << ", images";
+  s << ") in " << seconds << " s";
   if (seconds > 0) s << " (" << static_cast<int>(frames_read / seconds) << " frames/s)";
   s << "; found per vehicle:";
   for (std::size_t i = 0; i < found_frames.size(); ++i) {
@@ -253,37 +272,38 @@ std::string TrackSummary::BriefReport() const {
       s << " (" << merged_frames[i] << " merged)";
   }
   s << "; " << gaps.size() << " gap(s)";
+  if (!time_source.empty()) s << "; times: " << time_source;
   if (truncated) s << "; TRUNCATED: " << truncation;
   return s.str();
 }
 
-TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
+TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrack>& vehicles,
                        const TrackerOptions& options,
                        const std::function<void(int, int)>& progress) {
   options.Check();
   const auto started = std::chrono::steady_clock::now();
+  const std::string video_path = source.Name();
   CheckVehicles(video_path, vehicles, options);
 
-  cv::VideoCapture cap = OpenVideo(video_path);
-  const double count_prop = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  std::unique_ptr<Clip> clip = OpenClip(source);
   TrackResult result;
   TrackSummary& summary = result.summary;
-  summary.frames_in_container = count_prop > 0 ? static_cast<int>(std::lround(count_prop)) : -1;
-  const double nominal_fps = cap.get(cv::CAP_PROP_FPS);  // playback rate of the overlay only
+  summary.frames_in_container = clip->info().frames;
+  summary.image_sequence = clip->info().image_sequence;
+  summary.time_source = clip->info().time_source;
+  const double nominal_fps = clip->info().nominal_fps;  // playback rate of the overlay only
   const std::size_t n = vehicles.size();
   summary.found_frames.assign(n, 0);
   summary.merged_frames.assign(n, 0);
 
   cv::Mat background;
-  if (options.mode == TrackMode::kMotion)
-    background =
-        MedianBackground(video_path, options.background_samples, summary.frames_in_container);
+  if (options.mode == TrackMode::kMotion ||
+      (options.mode == TrackMode::kAppearance && !vehicles[0].color)) {
+    background = MedianBackground(source, options.background_samples, summary.frames_in_container);
+  }
   FrameTracker tracker(vehicles, options, std::move(background), summary);
   std::unique_ptr<Overlay> overlay;
-  // Decoding starts now, while the container's timestamps are read (the
-  // capture is the reader's from here on).
-  FrameReader reader(cap);
-  const std::vector<double> container_times = ContainerFrameTimes(video_path);
+  FrameReader reader(*clip);
   int frame_index = 0;
   double last_t = 0.0;
   for (const Decoded* next; (next = reader.Next()) != nullptr; ++frame_index) {
@@ -296,7 +316,7 @@ TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleT
       summary.truncation = "frame " + std::to_string(frame_index) + " changes the image size";
       break;
     }
-    const std::optional<double> t = FrameTime(container_times, frame_index, next->t_s, last_t);
+    const std::optional<double> t = next->t_s;
     if (!t) {
       summary.truncation = "frame " + std::to_string(frame_index) + " has no timestamp";
       break;

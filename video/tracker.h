@@ -62,6 +62,7 @@
 #include <vector>
 
 #include "video/camera.h"
+#include "video/clip.h"
 #include "video/geometry.h"
 
 namespace crashlab::video {
@@ -99,9 +100,15 @@ struct VehicleToTrack {
   std::string name;
   std::optional<ColorRange> color;  // colour mode: required
   int aruco_id = -1;                // ArUco mode: required, 0-49 (DICT_4X4_50), unique
+  // Appearance mode: the vehicle's size in the image (its length through the
+  // calibration) [px]; 0: unknown (then taken from what is found).
+  double size_px = 0.0;
 };
 
-enum class TrackMode { kColor, kMotion, kAruco };
+// colour: a distinct marker colour per vehicle; ArUco: a tag per vehicle;
+// motion: moving silhouettes against the median background; appearance:
+// look-alike objects (one colour, or none) followed by their templates.
+enum class TrackMode { kColor, kMotion, kAruco, kAppearance };
 
 struct TrackerOptions {
   TrackMode mode = TrackMode::kColor;
@@ -142,6 +149,9 @@ struct TrackerOptions {
   // travel is undefined at rest (a tag's axis is not: ArUco rows always have
   // one) [m/s].
   double min_speed_for_heading_mps = 0.02;
+  // Appearance mode: where each vehicle is in the first frame (OpenCV
+  // pixels), in the vehicles' order; nullopt (or a short list): found.
+  std::vector<std::optional<Point2>> start_px;
   // Write the detections drawn on the footage here (empty: none).
   std::string overlay_path;
 
@@ -197,6 +207,8 @@ struct TrackSummary {
   bool truncated = false;        // decoding stopped before the container's end
   std::string truncation;        // what happened, when truncated
   int width_px = 0, height_px = 0;
+  bool image_sequence = false;
+  std::string time_source;         // how frame times are known (ClipInfo::time_source)
   std::vector<int> found_frames;   // per vehicle
   std::vector<int> merged_frames;  // per vehicle
   std::vector<TrackGap> gaps;
@@ -209,17 +221,8 @@ struct TrackResult {
   TrackSummary summary;
 };
 
-// What the container says about a video, without decoding it all.
-struct VideoInfo {
-  int width_px = 0;
-  int height_px = 0;
-  int frames = -1;  // as the container announces; -1 unknown
-};
-// Throws core::InputError like TrackVideo for a missing, unreadable or
-// undecodable file.
-VideoInfo ProbeVideo(const std::string& video_path);
-
-// Tracks `vehicles` through the video at `video_path`. `progress` (may be
+// Tracks `vehicles` through the clip (a video file or an image sequence,
+// video/clip.h). `progress` (may be
 // empty) is called after every frame with (frames done, frames expected or -1).
 // Throws core::InputError naming the video for a missing or unreadable file, a
 // file that is not a video, a video without a decodable frame, a colour-mode
@@ -228,7 +231,7 @@ VideoInfo ProbeVideo(const std::string& video_path);
 // (naming it). A video cut
 // short is not thrown: the frames up to the failure are tracked, a
 // "truncated" row per vehicle marks the failure, and summary.truncated is set.
-TrackResult TrackVideo(const std::string& video_path, const std::vector<VehicleToTrack>& vehicles,
+TrackResult TrackVideo(const ClipSource& clip, const std::vector<VehicleToTrack>& vehicles,
                        const TrackerOptions& options,
                        const std::function<void(int, int)>& progress = {});
 

@@ -1,8 +1,10 @@
 // The stages of TrackVideo (video/tracker.h), internal to video/: not part of
 // the public API, included by no file outside video/ (it carries OpenCV
 // types). One file per stage:
-//   frame_reader.cc     opening a video, decoding ahead on a thread, each
-//                       frame's container timestamp, ProbeVideo;
+//   clip.cc             opening a clip (video file, image sequence, images in
+//                       a zip), each frame with its time;
+//   frame_reader.cc     decoding ahead on a thread, each frame's container
+//                       timestamp;
 //   search_windows.cc   each vehicle's constant-velocity prediction and the
 //                       windows of the frame it is looked for in;
 //   marker_color.cc     named marker colours, ParseMarkerColor;
@@ -31,6 +33,7 @@
 #include <thread>
 #include <vector>
 
+#include "video/clip.h"
 #include "video/tracker.h"
 
 namespace crashlab::video {
@@ -38,26 +41,34 @@ namespace crashlab::video {
 // ---------------------------------------------------------------- frames (frame_reader.cc)
 
 struct Decoded {
-  cv::Mat bgr;       // always 3 channels
-  double t_s = 0.0;  // OpenCV's CAP_PROP_POS_MSEC, in seconds
+  cv::Mat bgr;                // always 3 channels
+  std::optional<double> t_s;  // the frame's time; nullopt when it has none
 };
 
-// Opens a video for decoding. Throws core::InputError naming the file when it
-// is missing, not a regular file, or cannot be decoded.
-cv::VideoCapture OpenVideo(const std::string& path);
+// A clip being read, frame by frame, in decoding order (clip.cc).
+class Clip {
+ public:
+  virtual ~Clip() = default;
+  const ClipInfo& info() const { return info_; }
+  // The next frame into `out`; false at the end or at the first frame that
+  // fails to decode.
+  virtual bool Read(Decoded& out) = 0;
 
-// The next frame into `out` (grey frames converted to BGR); false at the end
-// or at the first frame that fails to decode.
-bool ReadFrame(cv::VideoCapture& cap, Decoded& out);
+ protected:
+  ClipInfo info_;
+};
+
+// Opens `source` (see ClipSource), throwing like ProbeClip.
+std::unique_ptr<Clip> OpenClip(const ClipSource& source);
 
 // Decodes ahead on a thread of its own, so that decoding the next frames and
 // tracking this one overlap (on two cores, tracking then costs little more
 // than decoding). A few frame buffers circulate between the two threads,
-// reused, never copied. Reads from `cap`, which must outlive the reader and is
-// not to be used by anyone else while it lives.
+// reused, never copied. Reads from `clip`, which must outlive the reader and
+// is not to be used by anyone else while it lives.
 class FrameReader {
  public:
-  explicit FrameReader(cv::VideoCapture& cap);
+  explicit FrameReader(Clip& clip);
   ~FrameReader();
   FrameReader(const FrameReader&) = delete;
   FrameReader& operator=(const FrameReader&) = delete;
@@ -72,7 +83,7 @@ class FrameReader {
 
   void Run();
 
-  cv::VideoCapture& cap_;
+  Clip& clip_;
   std::vector<Decoded> slots_;
   std::deque<int> free_, ready_;  // slot indices
   int current_ = -1;              // held by the consumer
@@ -214,7 +225,7 @@ class ArucoDetector {
 // Median of at most about `samples` frames spread over the clip (read with a
 // capture of its own): the background that unmarked moving objects stand out
 // from. Throws core::InputError naming the video when no frame decodes.
-cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_container);
+cv::Mat MedianBackground(const ClipSource& source, int samples, int frames_in_container);
 
 // Motion mode, one frame (the same size as `background`): silhouettes
 // assigned to the vehicles (rows.size() of them; rows[k] a gap row on entry,
@@ -223,6 +234,44 @@ cv::Mat MedianBackground(const std::string& path, int samples, int frames_in_con
 void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOptions& options,
                   const std::vector<Predictor>& predictors, double t, int frame_index,
                   std::vector<Detection>& rows, TrackSummary& summary);
+
+// ---------------------------------------------------------------- appearance mode
+// (appearance_detector.cc)
+
+// Appearance mode: look-alike objects (one colour for all, or no marker). In
+// the first frame each is placed at its start pixel (TrackerOptions::start_px)
+// or found: a compact region of the vehicles' colour (without one: unlike the
+// median background) of the vehicles' size in the image (VehicleToTrack::
+// size_px), which an arm, a shadow or a strip of tape is not; the regions are
+// named left to right. From then on each object is its template (the first
+// view, slowly taking in new ones), matched in a window around its
+// prediction with a sub-pixel peak; the surest object is placed first and no
+// other may take its place, so look-alikes never swap; touching objects are
+// flagged "merged".
+class AppearanceDetector {
+ public:
+  AppearanceDetector(const std::vector<VehicleToTrack>& vehicles, const TrackerOptions& options,
+                     cv::Mat background);
+
+  // One frame: rows[k] (a gap row on entry) filled where vehicle k is found.
+  void Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors, double t,
+              int frame_index, std::vector<Detection>& rows, TrackSummary& summary);
+
+ private:
+  std::vector<std::optional<cv::Point2d>> FindObjects(const cv::Mat& bgr, double* diameter_px);
+  void Start(const cv::Mat& bgr, const cv::Mat& features);
+  void TakeTemplate(std::size_t k, const cv::Mat& features, cv::Point2d centre);
+
+  const std::vector<VehicleToTrack>& vehicles_;
+  const TrackerOptions& options_;
+  const cv::Mat background_;
+  bool started_ = false;
+  double diameter_px_ = 0.0;
+  int side_ = 0;  // template side [px], odd
+  std::vector<std::optional<cv::Point2d>> starts_;
+  std::vector<cv::Mat> templates_;  // of the features (gradient magnitude), CV_32F
+  std::vector<double> score_;       // this frame's match of each
+};
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)
 

@@ -1,8 +1,8 @@
-# The two carts of ../shared/datasets/real/two_carts, filmed side on: cart1
-# (with the fan) accelerates on the upper rail, cart2 rolls at constant speed
+# The two carts of ../shared/datasets/real/two_carts, filmed side on: cart 1
+# (with the fan) accelerates on the upper rail, cart 2 rolls at constant speed
 # on the lower one. Unmarked: track them with --mode motion. Tracker's
 # project gives each a placeholder mass of 1 kg; the sizes are read off the
 # footage (about 17 x 8 cm).
 vehicles:
-  - {name: cart1, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
-  - {name: cart2, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
+  - {name: cart 1, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
+  - {name: cart 2, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}

@@ -84,7 +84,7 @@ TEST(TrackCliTest, NeedsExactlyOneCalibration) {
   const auto r = RunCrashlab("track clip.mp4 --vehicles " + (dir / "pucks.yaml").string() +
                              " --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("exactly one of --camera"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("give --camera camera.yaml or --trk"), std::string::npos) << r.output;
 }
 
 TEST(TrackCliTest, UnknownColourNamesFileAndField) {

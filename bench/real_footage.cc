@@ -1,0 +1,281 @@
+// Tracking real footage against Tracker's hand marks (../shared/datasets/real):
+// each clip tracked with crashlab's defaults plus only its calibration (the
+// .trk, or the .trz's own), then per hand-marked track: RMSE to the marks,
+// the limit hypot(1.5 px, the marks' own scatter), identity swaps, and marked
+// frames not tracked (a "merged" row counts as tracked when within 3 px).
+//
+// The marks' scatter: each track's marks fitted per phase (before and after
+// the impact, the frame where the two tracks come closest) by a straight line
+// in (u, v) against the frame (a parabola for an accelerating track), the 2-D
+// RMS residual with the fit's degrees of freedom taken out. A track listed as
+// "swinging" (the tethered puck after the impact) contributes its phase
+// before the impact only.
+//
+// Usage: real_footage [--real DIR] [--min-clips N] [--verbose]
+//   exit 1 when a clip misses its limit, swaps, or loses a marked frame, or
+//   fewer than N clips were found (the suite runs it with N = 3 where ../shared
+//   exists).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "pipeline/track.h"
+#include "video/trk.h"
+#include "video/trz.h"
+
+namespace {
+namespace fs = std::filesystem;
+using crashlab::video::TrkProject;
+using crashlab::video::TrkTrack;
+
+bool g_verbose = false;
+
+struct Clip {
+  std::string name;
+  std::string video;                      // relative to the real-footage folder
+  std::string trk;                        // "" for a .trz
+  std::string trk_unit;                   // the project's length unit when it names none
+  std::string vehicles;                   // relative to the project root
+  std::vector<std::string> accelerating;  // tracks fitted by a parabola
+  std::vector<std::string> swinging;      // tracks whose after-impact phase is left out
+  bool has_impact = true;
+};
+
+const std::vector<Clip> kClips = {
+    {"pucks_collide",
+     "pucks_collide/videos/PucksCollide.mp4",
+     "pucks_collide/PucksCollide.trk",
+     "cm",
+     "datasets/vehicles/pucks.yaml",
+     {},
+     {},
+     true},
+    {"two_carts",
+     "two_carts/videos/two-carts_two-carts.mp4",
+     "two_carts/two-carts_two-carts.trk",
+     "",
+     "datasets/vehicles/carts.yaml",
+     {"cart 1"},
+     {},
+     false},
+    {"collision_tethered",
+     "collision_tethered/collision_tethered.trz",
+     "",
+     "",
+     "datasets/vehicles/tethered-pucks.yaml",
+     {},
+     {"mass B"},
+     true},
+};
+
+struct Mark {
+  int frame;
+  double u, v;  // OpenCV pixels of the tracked video
+};
+
+// RMS 2-D residual of a polynomial fit of degree `degree` in the frame.
+std::optional<double> FitScatter(const std::vector<Mark>& marks, int degree) {
+  const int n = static_cast<int>(marks.size()), p = degree + 1;
+  if (n <= p) return std::nullopt;
+  double ss = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    // Normal equations, small and well scaled (frames centred).
+    double mean_f = 0.0;
+    for (const Mark& m : marks) mean_f += m.frame;
+    mean_f /= n;
+    std::vector<double> a(p * p, 0.0), b(p, 0.0);
+    for (const Mark& m : marks) {
+      const double f = m.frame - mean_f, y = axis == 0 ? m.u : m.v;
+      std::vector<double> pw(p, 1.0);
+      for (int i = 1; i < p; ++i) pw[i] = pw[i - 1] * f;
+      for (int i = 0; i < p; ++i) {
+        b[i] += pw[i] * y;
+        for (int j = 0; j < p; ++j) a[i * p + j] += pw[i] * pw[j];
+      }
+    }
+    for (int c = 0; c < p; ++c) {  // Gaussian elimination
+      for (int r = c + 1; r < p; ++r) {
+        const double k = a[r * p + c] / a[c * p + c];
+        for (int j = c; j < p; ++j) a[r * p + j] -= k * a[c * p + j];
+        b[r] -= k * b[c];
+      }
+    }
+    std::vector<double> x(p);
+    for (int r = p - 1; r >= 0; --r) {
+      double s = b[r];
+      for (int j = r + 1; j < p; ++j) s -= a[r * p + j] * x[j];
+      x[r] = s / a[r * p + r];
+    }
+    for (const Mark& m : marks) {
+      const double f = m.frame - mean_f, y = axis == 0 ? m.u : m.v;
+      double fit = 0.0, pw = 1.0;
+      for (int i = 0; i < p; ++i, pw *= f) fit += x[i] * pw;
+      ss += (y - fit) * (y - fit);
+    }
+  }
+  // Per point, 2-D: both axes' residuals over the points' degrees of freedom.
+  return std::sqrt(ss / (n - p));
+}
+
+std::vector<Mark> MarksOf(const TrkTrack& track, const TrkProject& project, int w, int h) {
+  const crashlab::video::Point2 s = project.ScaleToVideo(w, h);
+  std::vector<Mark> marks;
+  for (const auto& p : track.points) {
+    marks.push_back({p.frame, s.x * p.x_px - crashlab::video::kTrackerPixelOffsetPx,
+                     s.y * p.y_px - crashlab::video::kTrackerPixelOffsetPx});
+  }
+  return marks;
+}
+
+bool Contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+bool RunClip(const Clip& clip, const fs::path& real, int* found) {
+  const fs::path video = real / clip.video;
+  if (!fs::exists(video)) {
+    std::printf("%-20s (not found: %s)\n", clip.name.c_str(), video.string().c_str());
+    return true;
+  }
+  ++*found;
+  crashlab::pipeline::TrackOptions o;
+  o.video = video.string();
+  if (!clip.trk.empty()) o.trk = (real / clip.trk).string();
+  o.trk_unit = clip.trk_unit;
+  o.vehicles = clip.vehicles;
+  o.out = (fs::temp_directory_path() / ("crashlab_real_footage_" + clip.name)).string();
+  const crashlab::pipeline::TrackOutput out = crashlab::pipeline::Track(o, {});
+  fs::remove_all(o.out);
+  crashlab::video::TrkOptions trk_options;
+  trk_options.length_unit = clip.trk_unit;
+  const TrkProject project = clip.trk.empty() ? crashlab::video::OpenTrz(o.video).project
+                                              : crashlab::video::LoadTrk(o.trk, trk_options);
+  const int w = out.result.summary.width_px, h = out.result.summary.height_px;
+  // The hand-marked point-mass tracks (two of them: the clip's objects).
+  std::vector<const TrkTrack*> tracks;
+  for (const TrkTrack& t : project.tracks) {
+    if (t.kind == "PointMass" && t.points.size() >= 3) tracks.push_back(&t);
+  }
+  // crashlab's rows by (vehicle, frame).
+  std::map<std::pair<int, int>, const crashlab::video::Detection*> rows;
+  for (const auto& d : out.result.points) rows[{d.vehicle, d.frame}] = &d;
+  // The impact frame: where the two tracks' marks come closest.
+  int impact = 1 << 30;
+  if (clip.has_impact && tracks.size() >= 2) {
+    double closest = 1e300;
+    for (const auto& a : MarksOf(*tracks[0], project, w, h)) {
+      for (const auto& b : MarksOf(*tracks[1], project, w, h)) {
+        const double d = std::hypot(a.u - b.u, a.v - b.v);
+        if (a.frame == b.frame && d < closest) {
+          closest = d;
+          impact = a.frame;
+        }
+      }
+    }
+  }
+  bool ok = true;
+  std::printf("%-20s mode %s (%s)\n", clip.name.c_str(), out.mode.c_str(), out.mode_reason.c_str());
+  for (const TrkTrack* t : tracks) {
+    const std::vector<Mark> marks = MarksOf(*t, project, w, h);
+    // The vehicle: the one nearest the first mark.
+    int vehicle = -1;
+    double nearest = 1e300;
+    for (std::size_t k = 0; k < out.names.size(); ++k) {
+      const auto it = rows.find({static_cast<int>(k), marks.front().frame});
+      if (it == rows.end() || !it->second->found()) continue;
+      const double d =
+          std::hypot(it->second->u_px - marks.front().u, it->second->v_px - marks.front().v);
+      if (d < nearest) nearest = d, vehicle = static_cast<int>(k);
+    }
+    double ss = 0.0;
+    int compared = 0, missing = 0, swaps = 0, merged = 0;
+    for (const Mark& m : marks) {
+      const auto it = rows.find({vehicle, m.frame});
+      if (vehicle < 0 || it == rows.end() || !it->second->found()) {
+        ++missing;
+        continue;
+      }
+      const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
+      if (g_verbose) {
+        std::printf("    frame %3d mark %7.2f %7.2f ours %7.2f %7.2f %s off %.2f px\n", m.frame,
+                    m.u, m.v, it->second->u_px, it->second->v_px,
+                    crashlab::video::TrackQualityName(it->second->quality), d);
+      }
+      for (std::size_t k = 0; k < out.names.size(); ++k) {
+        const auto other = rows.find({static_cast<int>(k), m.frame});
+        if (static_cast<int>(k) == vehicle || other == rows.end() || !other->second->found())
+          continue;
+        if (std::hypot(other->second->u_px - m.u, other->second->v_px - m.v) < d) ++swaps;
+      }
+      if (it->second->quality == crashlab::video::TrackQuality::kMerged) {
+        ++merged;
+        if (d > 3.0) ++missing;
+        continue;
+      }
+      ss += d * d;
+      ++compared;
+    }
+    const int degree = Contains(clip.accelerating, t->name) ? 2 : 1;
+    std::vector<Mark> before, after;
+    for (const Mark& m : marks) (m.frame <= impact ? before : after).push_back(m);
+    double scatter_ss = 0.0;
+    int phases = 0;
+    for (const auto* phase : {&before, &after}) {
+      if (phase == &after && Contains(clip.swinging, t->name)) continue;
+      if (const auto s = FitScatter(*phase, degree)) {
+        scatter_ss += *s * *s;
+        ++phases;
+      }
+    }
+    const double scatter = phases > 0 ? std::sqrt(scatter_ss / phases) : 0.0;
+    const double limit = std::hypot(1.5, scatter);
+    const double rmse = std::sqrt(ss / std::max(1, compared));
+    const bool pass = rmse <= limit && swaps == 0 && missing == 0 && vehicle >= 0;
+    ok = ok && pass;
+    std::printf(
+        "  %-14s -> %-8s RMSE %.2f px (limit %.2f = hypot(1.5, marks' scatter %.2f)), %d marks, "
+        "%d merged, %d swaps, %d not tracked  %s\n",
+        t->name.c_str(), vehicle >= 0 ? out.names[static_cast<std::size_t>(vehicle)].c_str() : "-",
+        rmse, limit, scatter, compared, merged, swaps, missing, pass ? "ok" : "FAIL");
+  }
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path real = "../shared/datasets/real";
+  int min_clips = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--verbose") {
+      g_verbose = true;
+      continue;
+    }
+    if (i + 1 >= argc) break;
+    ++i;
+    if (flag == "--real") real = argv[i];
+    if (flag == "--min-clips") min_clips = std::atoi(argv[i]);
+  }
+  int found = 0;
+  bool ok = true;
+  for (const Clip& clip : kClips) {
+    try {
+      ok = RunClip(clip, real, &found) && ok;
+    } catch (const std::exception& e) {
+      std::printf("%-20s ERROR %s\n", clip.name.c_str(), e.what());
+      ok = false;
+    }
+  }
+  if (found < min_clips) {
+    std::printf("only %d of the %d clips found in %s\n", found, min_clips, real.string().c_str());
+    return 1;
+  }
+  return ok ? 0 : 1;
+}
