@@ -241,6 +241,49 @@ ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::Ve
   return impact;
 }
 
+// The fit windows, widened where a short clip or a low frame rate leaves
+// fewer than min_points points in one (the puck clip has 3 frames in the
+// 0.15 s after its impact): each grows away from the impact until every
+// vehicle's holds min_points points, as far as the tracks go. Each widening
+// is said in `notes`.
+ReconstructionOptions AdaptWindows(const TracksFile& tracks, double t_impact,
+                                   const ReconstructionOptions& options,
+                                   std::vector<std::string>* notes) {
+  ReconstructionOptions adapted = options;
+  const std::size_t m = static_cast<std::size_t>(options.min_points);
+  const double eps = 1e-9;
+  for (const VehicleTrack& track : tracks.vehicles) {
+    std::vector<double> before, after;
+    for (const TrackPoint& p : track.points) {
+      if (p.t_s < t_impact - options.exclude_s) before.push_back(p.t_s);
+      if (p.t_s > t_impact + options.exclude_s) after.push_back(p.t_s);
+    }
+    if (before.size() >= m) {
+      adapted.pre_window_s =
+          std::max(adapted.pre_window_s, t_impact - before[before.size() - m] + eps);
+      adapted.initial_window_s =
+          std::max(adapted.initial_window_s, before[m - 1] - before.front() + eps);
+    }
+    if (after.size() >= m) {
+      adapted.post_window_s = std::max(adapted.post_window_s, after[m - 1] - t_impact + eps);
+    }
+  }
+  const auto say = [&](const char* what, double from, double to) {
+    if (to > from + 1e-6) {
+      char text[256];
+      std::snprintf(text, sizeof text,
+                    "the %s window is widened from %.4f s to %.4f s so that every vehicle's "
+                    "holds %d points (a short clip or a low frame rate)",
+                    what, from, to, options.min_points);
+      notes->push_back(text);
+    }
+  };
+  say("initial", options.initial_window_s, adapted.initial_window_s);
+  say("pre-impact", options.pre_window_s, adapted.pre_window_s);
+  say("post-impact", options.post_window_s, adapted.post_window_s);
+  return adapted;
+}
+
 // One vehicle's fits before and after the impact at `t_impact`, and its
 // initial state; their warnings go to `warnings`.
 VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleSpec& spec,
@@ -589,11 +632,12 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   impact.detection +=
       Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact.distance_m, found.score);
   // 3. Fits before and after, and the initial state; 4. the impact quantities.
+  const ReconstructionOptions windows = AdaptWindows(tracks, found.t_s, options, &rec.warnings);
   for (std::size_t i = 0; i < 2; ++i) {
-    rec.vehicles.push_back(FitVehicle(tracks.vehicles[i], *spec[i], found.t_s, options, world,
+    rec.vehicles.push_back(FitVehicle(tracks.vehicles[i], *spec[i], found.t_s, windows, world,
                                       tracks.source, &rec.warnings));
   }
-  EstimateImpact(tracks, spec, contact, options, &rec);
+  EstimateImpact(tracks, spec, contact, windows, &rec);
   return rec;
 }
 
