@@ -11,6 +11,10 @@
 // "swinging" (the tethered puck after the impact) contributes its phase
 // before the impact only.
 //
+// Then `crashlab reconstruct` with defaults on each clip with an impact: each
+// vehicle's speed before and after against straight-line fits to its hand
+// marks over the same phase, side by side.
+//
 // Usage: real_footage [--real DIR] [--min-clips N] [--verbose]
 //   exit 1 when a clip misses its limit, swaps, or loses a marked frame, or
 //   fewer than N clips were found (the suite runs it with N = 3 where ../shared
@@ -25,6 +29,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "pipeline/reconstruct.h"
 #include "pipeline/track.h"
 #include "video/trk.h"
 #include "video/trz.h"
@@ -137,6 +142,74 @@ bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+// Slope of a least-squares straight line through (t, x) [unit/s].
+double Slope(const std::vector<double>& t, const std::vector<double>& x) {
+  double mt = 0, mx = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) mt += t[i], mx += x[i];
+  mt /= t.size();
+  mx /= x.size();
+  double stx = 0, stt = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    stx += (t[i] - mt) * (x[i] - mx);
+    stt += (t[i] - mt) * (t[i] - mt);
+  }
+  return stx / stt;
+}
+
+// `crashlab reconstruct` with defaults against straight-line fits to the
+// hand marks: each vehicle's speed before and after the impact, the marks
+// of the same phase (before: all marks before the impact; after: those in
+// the post-impact window crashlab used, at least its first 4), side by side.
+void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& project) {
+  crashlab::pipeline::ReconstructOptions o;
+  o.track.video = (real / clip.video).string();
+  if (!clip.trk.empty()) o.track.trk = (real / clip.trk).string();
+  o.track.trk_unit = clip.trk_unit;
+  o.track.vehicles = clip.vehicles;
+  o.track.out = (fs::temp_directory_path() / ("crashlab_real_reconstruct_" + clip.name)).string();
+  const crashlab::pipeline::ReconstructOutput out = crashlab::pipeline::Reconstruct(o, {});
+  fs::remove_all(o.track.out);
+  const auto& rec = out.fitted.reconstruction;
+  if (!rec.impact) {
+    std::printf("  reconstruct: no impact (%s)\n", rec.no_impact_reason.c_str());
+    return;
+  }
+  const double t_imp = rec.impact->t_s;
+  for (const auto& v : rec.vehicles) {
+    const TrkTrack* track = nullptr;
+    for (const TrkTrack& t : project.tracks) {
+      if (t.name == v.name || t.name.rfind(v.name + " ", 0) == 0) track = &t;
+    }
+    if (track == nullptr) continue;
+    std::vector<double> tb, xb, yb, ta, xa, ya;
+    for (const auto& p : track->points) {
+      const double t = project.start_time_s + p.frame * project.delta_t_s;
+      const crashlab::video::Point2 f = project.FloorFromImage(p.frame, {p.x_px, p.y_px});
+      if (t < t_imp) {
+        tb.push_back(t), xb.push_back(f.x), yb.push_back(f.y);
+      } else {
+        ta.push_back(t), xa.push_back(f.x), ya.push_back(f.y);
+      }
+    }
+    while (ta.size() > 4 && ta.back() > v.post_fit.Selected().t_last_s + 1e-9) {
+      ta.pop_back(), xa.pop_back(), ya.pop_back();
+    }
+    const auto speed = [](const auto& t, const auto& x, const auto& y) {
+      return t.size() >= 2 ? std::hypot(Slope(t, x), Slope(t, y)) : NAN;
+    };
+    const double mb = speed(tb, xb, yb), ma = speed(ta, xa, ya);
+    const double cb = v.pre_impact.speed_mps.value, ca = v.post_impact.speed_mps.value;
+    const bool swings = Contains(clip.swinging, v.name);
+    std::printf(
+        "  %-10s before: crashlab %.4f +- %.4f m/s, marks %.4f (%+.1f %%); after: crashlab %.4f "
+        "+- %.4f, marks %.4f (%+.1f %%)%s\n",
+        v.name.c_str(), cb, v.pre_impact.speed_mps.sigma.value_or(NAN), mb, 100 * (cb / mb - 1), ca,
+        v.post_impact.speed_mps.sigma.value_or(NAN), ma, 100 * (ca / ma - 1),
+        swings ? " (swings on its tether after the impact: speed at the impact)" : "");
+  }
+  std::printf("  verdict: %s\n", rec.impact->verdict.c_str());
+}
+
 bool RunClip(const Clip& clip, const fs::path& real, int* found) {
   const fs::path video = real / clip.video;
   if (!fs::exists(video)) {
@@ -244,6 +317,7 @@ bool RunClip(const Clip& clip, const fs::path& real, int* found) {
         t->name.c_str(), vehicle >= 0 ? out.names[static_cast<std::size_t>(vehicle)].c_str() : "-",
         rmse, limit, scatter, compared, merged, swaps, missing, pass ? "ok" : "FAIL");
   }
+  if (clip.has_impact) CompareSpeeds(clip, real, project);
   return ok;
 }
 
