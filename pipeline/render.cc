@@ -57,7 +57,7 @@ RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOpt
                              "vehicles[" + std::to_string(i) + "].marker.color",
                              "unknown colour '" + v.marker.color +
                                  "'; expected red, orange, yellow, green, cyan, blue, purple, "
-                                 "magenta or hsv(H1-H2, S1-S2, V1-V2)");
+                                 "magenta, pink or hsv(H1-H2, S1-S2, V1-V2)");
     }
   }
   RenderedScene scene;

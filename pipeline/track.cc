@@ -157,7 +157,7 @@ LoadedVehicles VehiclesToTrack(const core::VehiclesFile& file, video::TrackMode 
         throw core::InputError(
             file.path, v.source_line, field,
             "unknown colour '" + v.marker.color +
-                "'; expected red, orange, yellow, green, cyan, blue, purple, magenta or "
+                "'; expected red, orange, yellow, green, cyan, blue, purple, magenta, pink or "
                 "hsv(H1-H2, S1-S2, V1-V2) (hue in degrees, saturation and value 0-1)");
       }
     } else if (mode == video::TrackMode::kColor) {

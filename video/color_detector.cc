@@ -42,8 +42,9 @@ double HueDistance(double a, double b) {
 // the vehicles (a coloured floor competes like one more and wins a tie).
 // An explicit hsv() range: band and core are the range.
 void MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles, std::size_t k,
-                 double max_hue_distance_deg, std::optional<double> floor_hue_deg, cv::Mat& band,
+                 double max_hue_distance_deg, const FloorLook& floor, cv::Mat& band,
                  cv::Mat& core) {
+  const std::optional<double> floor_hue_deg = floor.hue_deg;
   const ColorRange& c = *vehicles[k].color;
   if (!c.hue_center_deg) {
     band = ColorMask(hsv, c);
@@ -69,7 +70,14 @@ void MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles
       if (owner == k) ++lut[static_cast<std::size_t>(h)];
     }
   }
-  const int s0 = cv::saturate_cast<uchar>(c.saturation_min * 255.0);
+  int s0 = cv::saturate_cast<uchar>(c.saturation_min * 255.0);
+  // A coloured floor of a hue near the marker's (an orange cap on beige
+  // linoleum): the floor's own pixels are told apart by their saturation,
+  // the marker's must be clearly more saturated than nine in ten of the
+  // floor's.
+  if (floor_hue_deg && HueDistance(*c.hue_center_deg, *floor_hue_deg) < max_hue_distance_deg) {
+    s0 = std::max(s0, std::min(230, floor.saturation_p90 + kFloorSaturationMargin));
+  }
   const int s1 = cv::saturate_cast<uchar>(c.saturation_max * 255.0);
   const int v0 = cv::saturate_cast<uchar>(c.value_min * 255.0);
   const int v1 = cv::saturate_cast<uchar>(c.value_max * 255.0);
@@ -185,9 +193,9 @@ CoreClusters ClusterCore(const cv::Mat& core, int g) {
 }
 
 bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<VehicleToTrack>& vehicles,
-                      std::size_t k, const TrackerOptions& options,
-                      std::optional<double> floor_hue_deg, const DiscMorphology& disc, bool recent,
-                      cv::Point2d predicted, MarkerRegion& out) {
+                      std::size_t k, const TrackerOptions& options, const FloorLook& floor,
+                      const DiscMorphology& disc, bool recent, cv::Point2d predicted,
+                      MarkerRegion& out) {
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
   cv::Mat hsv, band_win, core_win;
   cv::cvtColor(bgr(win), hsv, cv::COLOR_BGR2HSV);
@@ -196,7 +204,7 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
   // scale bar beside a red marker, a beige floor) must not win on pixel
   // count. The region then takes in the whole band, but only near core
   // pixels, so a floor of a neighbouring hue never joins it.
-  MarkerMasks(hsv, vehicles, k, options.max_hue_distance_deg, floor_hue_deg, band_win, core_win);
+  MarkerMasks(hsv, vehicles, k, options.max_hue_distance_deg, floor, band_win, core_win);
   // The chosen region: most core pixels (at least min_marker_area_px2),
   // within the gate of a recent prediction.
   double best = options.min_marker_area_px2 - 0.5;
@@ -317,6 +325,13 @@ FloorLook LookAtFloor(const cv::Mat& bgr) {
   }
   FloorLook look;
   look.median_bgr = cv::Scalar(median[0], median[1], median[2]);
+  for (int v = 0, seen = 0; v < 256; ++v) {
+    seen += hist[3][v];
+    if (10 * seen >= 9 * samples) {
+      look.saturation_p90 = v;
+      break;
+    }
+  }
   if (median[3] >= kSatMin * 255 && median[4] >= kValMin * 255) {
     const auto mode = std::max_element(hue_hist.begin(), hue_hist.end()) - hue_hist.begin();
     look.hue_deg = 2.0 * static_cast<double>(mode);
@@ -341,8 +356,7 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
     for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
                                              options.search_radius_px, 3 * g, bgr.size())) {
       MarkerRegion m;
-      if (!FindMarkerRegion(bgr, win, vehicles, k, options, floor.hue_deg, disc, recent, predicted,
-                            m)) {
+      if (!FindMarkerRegion(bgr, win, vehicles, k, options, floor, disc, recent, predicted, m)) {
         continue;
       }
       found = std::move(m);

@@ -27,6 +27,7 @@ const NamedColor kNamedColors[] = {
     {"blue", {225.0, 165, 285, kSatMin, 1, kValMin, 1}},
     {"purple", {275.0, 215, 335, kSatMin, 1, kValMin, 1}},
     {"magenta", {310.0, 250, 10, kSatMin, 1, kValMin, 1}},
+    {"pink", {335.0, 275, 35, kSatMin, 1, kValMin, 1}},
 };
 
 bool ParseRange(const std::string& text, double lo_limit, double hi_limit, double& lo, double& hi) {

@@ -72,6 +72,7 @@ cv::Scalar MarkerColorBgr(const std::string& name) {
   if (name == "purple") return {170, 50, 130};
   if (name == "magenta") return {200, 40, 210};
   if (name == "cyan") return {210, 200, 40};
+  if (name == "pink") return {180, 105, 255};
   return {128, 128, 128};
 }
 

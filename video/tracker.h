@@ -90,7 +90,7 @@ struct ColorRange {
 };
 
 // A marker colour: a name ("red" 0, "orange" 30, "yellow" 60, "green" 120,
-// "cyan" 180, "blue" 225, "purple" 275, "magenta" 310 degrees) or an explicit
+// "cyan" 180, "blue" 225, "purple" 275, "magenta" 310, "pink" 335 degrees) or an explicit
 // range "hsv(200-250, 0.2-1, 0.15-1)" (hue degrees, saturation, value).
 // nullopt for anything else.
 std::optional<ColorRange> ParseMarkerColor(const std::string& text);

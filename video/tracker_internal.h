@@ -173,7 +173,12 @@ std::string ColorText(const ColorRange& r);
 struct FloorLook {
   cv::Scalar median_bgr;
   std::optional<double> hue_deg;
+  int saturation_p90 = 0;  // nine in ten of its pixels are less saturated [0-255]
 };
+
+// A marker of a hue near a coloured floor's is at least this much more
+// saturated than the floor's 90th percentile [0-255].
+inline constexpr int kFloorSaturationMargin = 40;
 
 // The floor changes slowly (lighting, a shadow): looked at again every
 // kFloorLookFrames frames.

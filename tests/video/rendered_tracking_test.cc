@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -306,6 +307,74 @@ TEST(RenderedCsrtTest, SideBySide) {
   }
   std::filesystem::remove_all(dir);
 }
+
+// Caps of the colours nearest the floor's (orange and yellow on the beige
+// linoleum), purple and pink, and two robots with caps of one colour (green:
+// appearance mode, --mode auto's choice): each scenario straight down, <= 2 mm
+// RMSE and no swap.
+class RenderedCapColoursTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RenderedCapColoursTest, EveryColourAndLookAlikes) {
+  const std::string stem = GetParam();
+  if (SubsetOnly() && stem != "t-bone") GTEST_SKIP() << "subset (sanitizers): t-bone only";
+  const core::Scenario base = core::LoadScenario("datasets/scenarios/" + stem + ".yaml");
+  ASSERT_EQ(base.vehicles.size(), 2u);
+  core::Scenario fine = base;
+  fine.output_rate_hz = fine.physics_rate_hz;
+  const sim::SimResult sim_result = sim::Simulate(fine);
+  core::CameraSpec spec;
+  const Camera camera = CameraForScene(spec, base.vehicles, sim_result.trajectory);
+  RenderOptions render;
+  render.fps = spec.fps;
+  render.seed = base.seed;
+  std::vector<double> heights_m;
+  for (const auto& v : base.vehicles) heights_m.push_back(v.height_m);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("crashlab_caps_" + stem + "_" +
+       std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::create_directories(dir);
+  const std::array<std::array<const char*, 2>, 3> pairs = {
+      {{"orange", "purple"}, {"yellow", "pink"}, {"green", "green"}}};
+  for (const auto& pair : pairs) {
+    core::Scenario sc = base;
+    sc.vehicles[0].marker.color = pair[0];
+    sc.vehicles[1].marker.color = pair[1];
+    const bool same = std::string(pair[0]) == pair[1];
+    const std::filesystem::path video = dir / (std::string(pair[0]) + "_" + pair[1] + ".mp4");
+    const RenderResult rendered = RenderFootage(sc, sim_result.trajectory, camera, render, video);
+    std::vector<VehicleToTrack> vehicles;
+    for (const auto& v : sc.vehicles)
+      vehicles.push_back({v.name, ParseMarkerColor(v.marker.color)});
+    TrackerOptions options;
+    options.mode = same ? TrackMode::kAppearance : TrackMode::kColor;
+    TrackResult r = TrackVideo(video.string(), vehicles, options);
+    MapTracksToFloor(camera, options.min_speed_for_heading_mps, r, heights_m);
+    const Accuracy a = Compare(r, rendered.truth, 2, std::nullopt);
+    for (int v = 0; v < 2; ++v) {
+      std::printf(
+          "[ caps ] %-13s %-6s/%-6s %-10s %-5s: RMSE %.2f mm, worst %.2f mm, tracked %d/%d, "
+          "swaps %d\n",
+          stem.c_str(), pair[0], pair[1], same ? "appearance" : "color", vehicles[v].name.c_str(),
+          a.rmse_mm[v], a.worst_mm[v], a.found[v], a.frames, a.swaps[v]);
+      EXPECT_EQ(a.swaps[v], 0) << pair[0] << "/" << pair[1];
+      EXPECT_GE(a.found[v], 0.99 * a.frames) << pair[0] << "/" << pair[1];
+      EXPECT_LE(a.rmse_mm[v], 2.0) << pair[0] << "/" << pair[1];
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedCapColoursTest,
+                         ::testing::Values("t-bone", "head-on", "rear-end", "glancing", "love-lamp",
+                                           "dark-crossing"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string name = param_info.param;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedTrackingTest,
                          ::testing::Combine(::testing::Values("t-bone", "head-on", "rear-end",
