@@ -22,4 +22,4 @@ endif()
 # Real footage against Tracker's hand marks (../shared/datasets/real): RMSE,
 # swaps and untracked marks per clip, printed; exit 1 past a limit.
 add_executable(real_footage real_footage.cc)
-target_link_libraries(real_footage PRIVATE crashlab::pipeline_video crashlab_build_flags)
+target_link_libraries(real_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_videoio opencv_tracking crashlab_build_flags)

@@ -20,10 +20,14 @@
 //   fewer than N clips were found (the suite runs it with N = 3 where ../shared
 //   exists).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/tracking.hpp>
+#include <opencv2/videoio.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +37,7 @@
 #include "pipeline/track.h"
 #include "video/trk.h"
 #include "video/trz.h"
+#include "video/zip_archive.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -142,6 +147,121 @@ bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+using Rows = std::map<std::pair<int, int>, const crashlab::video::Detection*>;
+
+struct Score {
+  int vehicle = -1;  // the vehicle nearest the track's first mark
+  double rmse_px = 0.0;
+  int compared = 0, merged = 0, swaps = 0, missing = 0;
+};
+
+// One hand-marked track against the rows of `vehicles` vehicles: RMSE over
+// the marked frames, swaps (another vehicle nearer the mark), marks not
+// tracked (a "merged" row farther than 3 px counts as not tracked).
+Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles) {
+  Score s;
+  double nearest = 1e300;
+  for (int k = 0; k < vehicles; ++k) {
+    const auto it = rows.find({k, marks.front().frame});
+    if (it == rows.end() || !it->second->found()) continue;
+    const double d =
+        std::hypot(it->second->u_px - marks.front().u, it->second->v_px - marks.front().v);
+    if (d < nearest) nearest = d, s.vehicle = k;
+  }
+  double ss = 0.0;
+  for (const Mark& m : marks) {
+    const auto it = rows.find({s.vehicle, m.frame});
+    if (s.vehicle < 0 || it == rows.end() || !it->second->found()) {
+      ++s.missing;
+      continue;
+    }
+    const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
+    if (g_verbose) {
+      std::printf("    frame %3d mark %7.2f %7.2f ours %7.2f %7.2f %s off %.2f px\n", m.frame, m.u,
+                  m.v, it->second->u_px, it->second->v_px,
+                  crashlab::video::TrackQualityName(it->second->quality), d);
+    }
+    for (int k = 0; k < vehicles; ++k) {
+      const auto other = rows.find({k, m.frame});
+      if (k == s.vehicle || other == rows.end() || !other->second->found()) continue;
+      if (std::hypot(other->second->u_px - m.u, other->second->v_px - m.v) < d) ++s.swaps;
+    }
+    if (it->second->quality == crashlab::video::TrackQuality::kMerged) {
+      ++s.merged;
+      if (d > 3.0) ++s.missing;
+      continue;
+    }
+    ss += d * d;
+    ++s.compared;
+  }
+  s.rmse_px = std::sqrt(ss / std::max(1, s.compared));
+  return s;
+}
+
+// The clip's frames, decoded: a video through FFmpeg, a bundle's images from
+// the archive.
+std::vector<cv::Mat> Frames(const std::string& path) {
+  std::vector<cv::Mat> frames;
+  if (crashlab::video::IsTrzPath(path)) {
+    const crashlab::video::TrzBundle b = crashlab::video::OpenTrz(path);
+    const crashlab::video::ZipArchive zip(path);
+    std::vector<std::string> names;
+    for (const std::string& n : zip.Names()) {
+      if (n.rfind(b.clip.path.substr(0, b.clip.path.size() - 6), 0) == 0) names.push_back(n);
+    }
+    std::sort(names.begin(), names.end());
+    for (const std::string& n : names) {
+      const std::string bytes = zip.Read(*zip.Find(n), 64u << 20);
+      frames.push_back(cv::imdecode(
+          cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+          cv::IMREAD_COLOR));
+    }
+    return frames;
+  }
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  for (cv::Mat f; cap.read(f);) frames.push_back(f.clone());
+  return frames;
+}
+
+// OpenCV's CSRT tracker (the closest stand-in for Tracker's autotracker),
+// one per hand-marked track, started on the track's first mark with a box
+// of the object's size in crashlab's tracks. Its rows, and its frames per
+// second (all trackers, decoding excluded).
+std::pair<std::vector<crashlab::video::Detection>, double> RunCsrt(
+    const std::vector<cv::Mat>& frames, const std::vector<std::vector<Mark>>& marks,
+    const std::vector<double>& side_px) {
+  std::vector<crashlab::video::Detection> out;
+  std::vector<cv::Ptr<cv::TrackerCSRT>> csrt(marks.size());
+  double seconds = 0.0;
+  for (int f = 0; f < static_cast<int>(frames.size()); ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < marks.size(); ++k) {
+      crashlab::video::Detection d;
+      d.frame = f;
+      d.vehicle = static_cast<int>(k);
+      d.quality = crashlab::video::TrackQuality::kGap;
+      const Mark& first = marks[k].front();
+      const int side = std::max(8, static_cast<int>(std::lround(side_px[k])));
+      if (f == first.frame) {
+        csrt[k] = cv::TrackerCSRT::create();
+        csrt[k]->init(frames[f], cv::Rect(cvRound(first.u - 0.5 * side),
+                                          cvRound(first.v - 0.5 * side), side, side));
+        d.u_px = first.u, d.v_px = first.v, d.quality = crashlab::video::TrackQuality::kOk;
+      } else if (csrt[k]) {
+        cv::Rect box;
+        if (csrt[k]->update(frames[f], box)) {
+          d.u_px = box.x + 0.5 * box.width;
+          d.v_px = box.y + 0.5 * box.height;
+          d.quality = crashlab::video::TrackQuality::kOk;
+        }
+      }
+      out.push_back(d);
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return {out, frames.size() / std::max(seconds, 1e-9)};
+}
+
 // Slope of a least-squares straight line through (t, x) [unit/s].
 double Slope(const std::vector<double>& t, const std::vector<double>& x) {
   double mt = 0, mx = 0;
@@ -236,7 +356,7 @@ bool RunClip(const Clip& clip, const fs::path& real, int* found) {
     if (t.kind == "PointMass" && t.points.size() >= 3) tracks.push_back(&t);
   }
   // crashlab's rows by (vehicle, frame).
-  std::map<std::pair<int, int>, const crashlab::video::Detection*> rows;
+  Rows rows;
   for (const auto& d : out.result.points) rows[{d.vehicle, d.frame}] = &d;
   // The impact frame: where the two tracks' marks come closest.
   int impact = 1 << 30;
@@ -256,44 +376,7 @@ bool RunClip(const Clip& clip, const fs::path& real, int* found) {
   std::printf("%-20s mode %s (%s)\n", clip.name.c_str(), out.mode.c_str(), out.mode_reason.c_str());
   for (const TrkTrack* t : tracks) {
     const std::vector<Mark> marks = MarksOf(*t, project, w, h);
-    // The vehicle: the one nearest the first mark.
-    int vehicle = -1;
-    double nearest = 1e300;
-    for (std::size_t k = 0; k < out.names.size(); ++k) {
-      const auto it = rows.find({static_cast<int>(k), marks.front().frame});
-      if (it == rows.end() || !it->second->found()) continue;
-      const double d =
-          std::hypot(it->second->u_px - marks.front().u, it->second->v_px - marks.front().v);
-      if (d < nearest) nearest = d, vehicle = static_cast<int>(k);
-    }
-    double ss = 0.0;
-    int compared = 0, missing = 0, swaps = 0, merged = 0;
-    for (const Mark& m : marks) {
-      const auto it = rows.find({vehicle, m.frame});
-      if (vehicle < 0 || it == rows.end() || !it->second->found()) {
-        ++missing;
-        continue;
-      }
-      const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
-      if (g_verbose) {
-        std::printf("    frame %3d mark %7.2f %7.2f ours %7.2f %7.2f %s off %.2f px\n", m.frame,
-                    m.u, m.v, it->second->u_px, it->second->v_px,
-                    crashlab::video::TrackQualityName(it->second->quality), d);
-      }
-      for (std::size_t k = 0; k < out.names.size(); ++k) {
-        const auto other = rows.find({static_cast<int>(k), m.frame});
-        if (static_cast<int>(k) == vehicle || other == rows.end() || !other->second->found())
-          continue;
-        if (std::hypot(other->second->u_px - m.u, other->second->v_px - m.v) < d) ++swaps;
-      }
-      if (it->second->quality == crashlab::video::TrackQuality::kMerged) {
-        ++merged;
-        if (d > 3.0) ++missing;
-        continue;
-      }
-      ss += d * d;
-      ++compared;
-    }
+    const Score sc = ScoreTrack(marks, rows, static_cast<int>(out.names.size()));
     const int degree = Contains(clip.accelerating, t->name) ? 2 : 1;
     std::vector<Mark> before, after;
     for (const Mark& m : marks) (m.frame <= impact ? before : after).push_back(m);
@@ -308,14 +391,46 @@ bool RunClip(const Clip& clip, const fs::path& real, int* found) {
     }
     const double scatter = phases > 0 ? std::sqrt(scatter_ss / phases) : 0.0;
     const double limit = std::hypot(1.5, scatter);
-    const double rmse = std::sqrt(ss / std::max(1, compared));
-    const bool pass = rmse <= limit && swaps == 0 && missing == 0 && vehicle >= 0;
+    const bool pass = sc.rmse_px <= limit && sc.swaps == 0 && sc.missing == 0 && sc.vehicle >= 0;
     ok = ok && pass;
     std::printf(
         "  %-14s -> %-8s RMSE %.2f px (limit %.2f = hypot(1.5, marks' scatter %.2f)), %d marks, "
         "%d merged, %d swaps, %d not tracked  %s\n",
-        t->name.c_str(), vehicle >= 0 ? out.names[static_cast<std::size_t>(vehicle)].c_str() : "-",
-        rmse, limit, scatter, compared, merged, swaps, missing, pass ? "ok" : "FAIL");
+        t->name.c_str(),
+        sc.vehicle >= 0 ? out.names[static_cast<std::size_t>(sc.vehicle)].c_str() : "-", sc.rmse_px,
+        limit, scatter, sc.compared, sc.merged, sc.swaps, sc.missing, pass ? "ok" : "FAIL");
+  }
+  // Side by side: CSRT from the first hand marks.
+  {
+    std::vector<std::vector<Mark>> all;
+    std::vector<double> sides;
+    for (const TrkTrack* t : tracks) all.push_back(MarksOf(*t, project, w, h));
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      // The object's size: crashlab's row area nearest the first mark.
+      double side = 20.0;
+      for (const auto& d : out.result.points) {
+        if (d.frame == all[k].front().frame && d.found() &&
+            std::hypot(d.u_px - all[k].front().u, d.v_px - all[k].front().v) < 15.0)
+          side = 2.0 * std::sqrt(d.area_px2 / M_PI);
+      }
+      sides.push_back(side);
+    }
+    const std::vector<cv::Mat> frames = Frames(video.string());
+    const auto [csrt_rows, csrt_fps] = RunCsrt(frames, all, sides);
+    Rows by;
+    for (const auto& d : csrt_rows) by[{d.vehicle, d.frame}] = &d;
+    const double crashlab_fps = out.result.summary.seconds > 0
+                                    ? out.result.summary.frames_read / out.result.summary.seconds
+                                    : 0.0;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const Score c = ScoreTrack(all[k], by, static_cast<int>(all.size()));
+      std::printf("  %-14s CSRT (from the first mark): RMSE %.2f px, %d swaps, %d not tracked\n",
+                  tracks[k]->name.c_str(), c.rmse_px, c.swaps, c.missing);
+    }
+    std::printf(
+        "  frames per second: crashlab %.0f (whole pipeline, decoding included), CSRT %.0f "
+        "(%zu trackers, decoding excluded)\n",
+        crashlab_fps, csrt_fps, all.size());
   }
   if (clip.has_impact) CompareSpeeds(clip, real, project);
   return ok;

@@ -397,9 +397,12 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
   if (estimate) {
     // RSS / dof of a plain least-squares fit of the richest model that leaves
     // residual degrees of freedom; unbiased whichever model is true, since CA
-    // contains CV.
+    // contains CV. CA needs 5 points for it: with 4 its residuals have 2
+    // degrees of freedom, and a noise estimated from 2 is below half the
+    // true one one time in four (chi2_2 < 0.58), which then makes any wobble
+    // a significant acceleration.
     const MotionModel richest =
-        n >= 4 ? MotionModel::kConstantAcceleration : MotionModel::kConstantVelocity;
+        n >= 5 ? MotionModel::kConstantAcceleration : MotionModel::kConstantVelocity;
     const int dof = 2 * n - ParameterCount(richest);
     if (dof > 0) {
       // Unit weights: chi2 is then the residual sum of squares [m^2].

@@ -203,23 +203,53 @@ struct ImpactTime {
   double t_s = kNaN;
   double score = -1.0;              // sum of m |dv| there [N s]
   double from_s = 0.0, to_s = 0.0;  // the span searched
+  double window_s = 0.0;            // the straight-line fits either side
 };
 
+// The distance between the two tracks' centres at `t`, each linearly
+// interpolated between its neighbouring points; NaN outside either track.
+double CentreDistanceAt(const VehicleTrack& a, const VehicleTrack& b, double t) {
+  const auto at = [t](const VehicleTrack& v) -> std::optional<std::array<double, 2>> {
+    for (std::size_t k = 0; k + 1 < v.points.size(); ++k) {
+      const TrackPoint &p = v.points[k], &q = v.points[k + 1];
+      if (p.t_s <= t && t <= q.t_s) {
+        const double f = q.t_s > p.t_s ? (t - p.t_s) / (q.t_s - p.t_s) : 0.0;
+        return std::array<double, 2>{p.x_m + f * (q.x_m - p.x_m), p.y_m + f * (q.y_m - p.y_m)};
+      }
+    }
+    return std::nullopt;
+  };
+  const auto pa = at(a), pb = at(b);
+  if (!pa || !pb) return kNaN;
+  return std::hypot((*pa)[0] - (*pb)[0], (*pa)[1] - (*pb)[1]);
+}
+
 ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::VehicleSpec*>& spec,
-                      double t_contact, const ReconstructionOptions& options) {
+                      const Contact& contact, const ReconstructionOptions& options) {
+  const double t_contact = contact.t_s;
   ImpactTime impact;
   impact.from_s = t_contact - options.search_before_s;
   impact.to_s = t_contact + options.search_after_s;
   const VehicleTrack& a = tracks.vehicles[0];
+  // At least three points a side, however low the frame rate.
+  const double spacing =
+      std::max(MedianSpacing(tracks.vehicles[0]), MedianSpacing(tracks.vehicles[1]));
+  impact.window_s = std::max(options.detect_window_s, 3.0 * spacing);
   for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
     const double s = 0.5 * (a.points[k].t_s + a.points[k + 1].t_s);
     if (s < impact.from_s || s > impact.to_s) continue;
+    // A collision happens where the vehicles can touch: centres within the
+    // contact distance (and a frame's travel for the timing).
+    const double gap = CentreDistanceAt(tracks.vehicles[0], tracks.vehicles[1], s);
+    const double slack =
+        std::hypot(a.points[k + 1].x_m - a.points[k].x_m, a.points[k + 1].y_m - a.points[k].y_m);
+    if (!(gap <= contact.distance_m + slack)) continue;
     double score = 0.0;
     bool feasible = true;
     for (std::size_t i = 0; i < 2 && feasible; ++i) {
       const VehicleTrack& track = tracks.vehicles[i];
-      const auto pre = Window(track, s - options.detect_window_s, s, true, false);
-      const auto post = Window(track, s, s + options.detect_window_s, false, true);
+      const auto pre = Window(track, s - impact.window_s, s, true, false);
+      const auto post = Window(track, s, s + impact.window_s, false, true);
       if (pre.size() < 2 || post.size() < 2) {
         feasible = false;
         break;
@@ -236,7 +266,7 @@ ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::Ve
     throw InputError(tracks.source, 0, "",
                      Format("too few points around the possible contact at t = %.3f s to find the "
                             "impact (need 2 within %.3f s on each side)",
-                            t_contact, options.detect_window_s));
+                            t_contact, impact.window_s));
   }
   return impact;
 }
@@ -622,13 +652,14 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
     }
     return rec;
   }
-  const ImpactTime found = FindImpact(tracks, spec, contact.t_s, options);
+  const ImpactTime found = FindImpact(tracks, spec, contact, options);
   ImpactEstimate& impact = rec.impact.emplace();
   impact.t_s = found.t_s;
   impact.detection = Format(
-      "largest momentum change between straight-line fits %.3f s either side: at t = %.4f s "
+      "largest momentum change between straight-line fits %.3f s either side, with the centres "
+      "within the contact distance: at t = %.4f s "
       "(searched %.3f..%.3f s around the first possible contact at %.3f s",
-      options.detect_window_s, found.t_s, found.from_s, found.to_s, contact.t_s);
+      found.window_s, found.t_s, found.from_s, found.to_s, contact.t_s);
   impact.detection +=
       Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact.distance_m, found.score);
   // 3. Fits before and after, and the initial state; 4. the impact quantities.

@@ -82,17 +82,16 @@ cv::Mat CandidateMask(const cv::Mat& bgr, const std::vector<VehicleToTrack>& veh
   return mask;
 }
 
-// What the templates are made of: the grey image's gradient magnitude,
-// smoothed. An object's outline survives what its colours do not (a puck
-// that turns from green to white in a bright patch of floor).
+// What the templates are made of: the grey image, smoothed a little (the
+// normalised correlation discounts a change of brightness and contrast: a
+// puck that turns from green to white in a bright patch of floor keeps its
+// pattern in grey, where a colour template loses it).
 cv::Mat Features(const cv::Mat& bgr) {
-  cv::Mat grey, gx, gy, magnitude;
+  cv::Mat grey, out;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  cv::Sobel(grey, gx, CV_32F, 1, 0, 3);
-  cv::Sobel(grey, gy, CV_32F, 0, 1, 3);
-  cv::magnitude(gx, gy, magnitude);
-  cv::GaussianBlur(magnitude, magnitude, {0, 0}, 1.0);
-  return magnitude;
+  grey.convertTo(out, CV_32F);
+  cv::GaussianBlur(out, out, {0, 0}, 1.0);
+  return out;
 }
 
 // The point within +-range px of `guess` about which the features within

@@ -274,7 +274,7 @@ class AppearanceDetector {
   double diameter_px_ = 0.0;
   int side_ = 0;  // template side [px], odd
   std::vector<std::optional<cv::Point2d>> starts_;
-  std::vector<cv::Mat> templates_;  // of the features (gradient magnitude), CV_32F
+  std::vector<cv::Mat> templates_;  // of the smoothed grey image, CV_32F
   std::vector<double> score_;       // this frame's match of each
 };
 
