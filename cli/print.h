@@ -22,6 +22,6 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out);
 // The tracking's summary; notes and gaps go to stderr (printed even when
 // quiet, as warnings).
 void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
-                const std::string& out, bool overlay, bool quiet);
+                const std::string& out, bool overlay, bool trk_out, bool quiet);
 
 }  // namespace crashlab::cli

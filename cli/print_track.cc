@@ -8,7 +8,7 @@
 namespace crashlab::cli {
 
 void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
-                const std::string& out, bool overlay, bool quiet) {
+                const std::string& out, bool overlay, bool trk_out, bool quiet) {
   if (!quiet) {
     for (const std::string& note : output.notes) {
       std::fprintf(stderr, "crashlab: note: %s\n", note.c_str());
@@ -26,8 +26,8 @@ void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
   std::printf("mode: %s%s%s\n", output.mode.c_str(), output.mode_reason.empty() ? "" : " (",
               output.mode_reason.empty() ? "" : (output.mode_reason + ")").c_str());
   std::printf("%s: %s\n", video.c_str(), output.result.summary.BriefReport().c_str());
-  std::printf("wrote %s%s\n", (std::filesystem::path(out) / "tracks.csv").string().c_str(),
-              overlay ? " and overlay.mp4" : "");
+  std::printf("wrote %s%s%s\n", (std::filesystem::path(out) / "tracks.csv").string().c_str(),
+              overlay ? ", overlay.mp4" : "", trk_out ? ", tracks.trk (open it in Tracker)" : "");
 }
 
 }  // namespace crashlab::cli

@@ -26,7 +26,7 @@ void AddReconstructCommand(CLI::App& app) {
       output = pipeline::Reconstruct(a->options, bars.Callback());
     }
     const pipeline::TrackOptions& t = a->options.track;
-    PrintTrack(output.tracked, t.video, t.out, t.overlay, a->quiet);
+    PrintTrack(output.tracked, t.video, t.out, t.overlay, t.trk_out, a->quiet);
     if (!a->quiet) PrintFit(output.fitted, t.out);
   });
 }

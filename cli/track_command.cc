@@ -47,6 +47,10 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
       ->check(CLI::Range(1, 6));
   cmd->add_option("--out", o.out, "Output directory (created if missing)")->required();
   cmd->add_flag("--overlay", o.overlay, "Also write overlay.mp4 with the detections drawn");
+  cmd->add_flag("--trk-out", o.trk_out,
+                "Also write tracks.trk: the Tracker project (--trk or the .trz's) with crashlab's "
+                "tracks added as point masses (\"crashlab NAME\"), to open in Tracker beside the "
+                "hand marks");
 }
 
 void AddTrackCommand(CLI::App& app) {
@@ -64,7 +68,8 @@ void AddTrackCommand(CLI::App& app) {
       ProgressBars bars(a->quiet);
       output = pipeline::Track(a->options, bars.Callback());
     }
-    PrintTrack(output, a->options.video, a->options.out, a->options.overlay, a->quiet);
+    PrintTrack(output, a->options.video, a->options.out, a->options.overlay, a->options.trk_out,
+               a->quiet);
   });
 }
 

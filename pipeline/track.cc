@@ -2,14 +2,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <tuple>
 #include <utility>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/output_dir.h"
 #include "video/camera.h"
 #include "video/trk.h"
+#include "video/trk_export.h"
 #include "video/trz.h"
 
 namespace crashlab::pipeline {
@@ -320,6 +323,10 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     throw core::InputError("", 0, options.init.empty() ? "--init-from-trk" : "--init",
                            "start positions apply to appearance mode (look-alike vehicles)");
   }
+  if (options.trk_out && !trk) {
+    throw core::InputError("", 0, "--trk-out",
+                           "writes the tracks into a Tracker project: give --trk or a .trz");
+  }
   if (options.overlay) tracker.overlay_path = out.Path("overlay.mp4").string();
   tracker.Check();
 
@@ -335,6 +342,19 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
+  if (options.trk_out) {
+    // The project as written, with the tracks added; a plain project's copy
+    // names the video by its absolute path (it is written elsewhere), a
+    // bundle's keeps its own (open it beside the bundle's unpacked files).
+    const std::string text =
+        !options.trk.empty()
+            ? core::ReadInputFile(options.trk, "Tracker project", video::kMaxTrkBytes)
+            : bundle->trk_text;
+    const std::string video_path =
+        bundle ? std::string() : std::filesystem::weakly_canonical(options.video).string();
+    out.Write("tracks.trk", video::TrkWithTracks(text, trk_name, *trk, output.names, output.result,
+                                                 info.width_px, info.height_px, video_path));
+  }
   // The fit reads exactly the numbers the file holds.
   output.tracks = core::ParseTracksCsv(csv, (out.out() / "tracks.csv").string());
   return output;

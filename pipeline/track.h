@@ -31,6 +31,7 @@ struct TrackOptions {
   int count = 0;         // motion mode: objects to follow; 0: as many as vehicles
   std::string out;       // output folder
   bool overlay = false;  // also write overlay.mp4
+  bool trk_out = false;  // also write tracks.trk: the Tracker project with the tracks added
   // Throws core::InputError naming the flag for a missing or contradictory value.
   void Check() const;
 };

@@ -10,6 +10,7 @@ add_library(crashlab_video
   tag_alignment.cc
   trk.cc
   trz.cc
+  trk_export.cc
   # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
   tracker.cc
   clip.cc

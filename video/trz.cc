@@ -80,6 +80,7 @@ TrzBundle OpenTrz(const std::string& path, const TrkOptions& options) {
   const std::string source = path + ":" + bundle.trk_entry;
   const std::string text = zip.Read(*zip.Find(bundle.trk_entry), kMaxTrkBytes);
   bundle.project = ParseTrk(text, source, options);
+  bundle.trk_text = text;
   const std::string& named = bundle.project.video_path;
   if (named.empty()) throw core::InputError(source, 0, "video", "the project names no clip");
   const fs::path entry =

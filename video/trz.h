@@ -14,6 +14,7 @@ namespace crashlab::video {
 struct TrzBundle {
   std::string trk_entry;  // the project's name in the archive
   TrkProject project;     // read from the archive; source "bundle.trz:name.trk"
+  std::string trk_text;   // the project as written
   // The clip the project names: images read from the archive as they are
   // needed (frame interval: the project's), or a video extracted to a
   // temporary file that lives as long as `extracted`.

@@ -290,3 +290,77 @@ TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
 
 }  // namespace
 }  // namespace crashlab::video
+
+namespace crashlab::video {
+namespace {
+
+// The names of an object's properties, in order.
+std::vector<std::string> PropertyNames(const std::string& xml, std::size_t object_at) {
+  std::vector<std::string> names;
+  const std::size_t end = xml.find("name=\"framedata\"", object_at);
+  for (std::size_t p = xml.find("<property name=\"", object_at); p < end;
+       p = xml.find("<property name=\"", p + 1)) {
+    const std::size_t q = xml.find('"', p + 16);
+    const std::string name = xml.substr(p + 16, q - p - 16);
+    if (name != "red" && name != "green" && name != "blue" && name != "alpha" && name != "mass")
+      names.push_back(name);
+  }
+  return names;
+}
+
+// track --trk-out: the project read back by crashlab's own reader holds the
+// tracks as they were tracked (to the file's 0.01 px), the hand marks as they
+// were, and the added tracks have the layout of the project's own.
+TEST(TrkOutTest, TracksReadBackBesideTheHandMarks) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const fs::path dir = TempDir("trk_out");
+  pipeline::TrackOptions o;
+  o.video = testing::kPucksVideo.string();
+  o.trk = testing::kPucksTrk.string();
+  o.trk_unit = "cm";
+  o.vehicles = "datasets/vehicles/pucks.yaml";
+  o.out = (dir / "out").string();
+  o.trk_out = true;
+  const pipeline::TrackOutput out = pipeline::Track(o, {});
+  const fs::path written = dir / "out" / "tracks.trk";
+  ASSERT_TRUE(fs::exists(written));
+  TrkOptions unit;
+  unit.length_unit = "cm";
+  const TrkProject original = LoadTrk(o.trk, unit);
+  const TrkProject back = LoadTrk(written.string(), unit);
+  EXPECT_EQ(back.video_path, fs::weakly_canonical(o.video).string());
+  for (const TrkTrack& t : original.tracks) {
+    const TrkTrack* same = back.FindTrack(t.name);
+    ASSERT_NE(same, nullptr) << t.name;
+    ASSERT_EQ(same->points.size(), t.points.size());
+    for (std::size_t i = 0; i < t.points.size(); ++i) {
+      EXPECT_EQ(same->points[i].frame, t.points[i].frame);
+      EXPECT_DOUBLE_EQ(same->points[i].x_px, t.points[i].x_px);
+    }
+  }
+  for (std::size_t k = 0; k < out.names.size(); ++k) {
+    const TrkTrack* mine = back.FindTrack("crashlab " + out.names[k]);
+    ASSERT_NE(mine, nullptr) << out.names[k];
+    std::size_t i = 0;
+    for (const Detection& d : out.result.points) {
+      if (d.vehicle != static_cast<int>(k) || !d.found()) continue;
+      ASSERT_LT(i, mine->points.size());
+      EXPECT_EQ(mine->points[i].frame, d.frame);
+      EXPECT_NEAR(mine->points[i].x_px - kTrackerPixelOffsetPx, d.u_px, 0.006);
+      EXPECT_NEAR(mine->points[i].y_px - kTrackerPixelOffsetPx, d.v_px, 0.006);
+      ++i;
+    }
+    EXPECT_EQ(i, mine->points.size());
+  }
+  // The layout: the added point mass has the properties of the project's
+  // own (the colour's parts and the mass aside), in the same order.
+  const std::string text = e2e::ReadFile(written);
+  const std::string kPointMass = "cabrillo.tracker.PointMass\">";
+  const std::size_t theirs = text.find(kPointMass);
+  const std::size_t ours = text.find(kPointMass, text.find("crashlab blue") - 200);
+  ASSERT_NE(theirs, std::string::npos);
+  EXPECT_EQ(PropertyNames(text, theirs), PropertyNames(text, ours));
+}
+
+}  // namespace
+}  // namespace crashlab::video
