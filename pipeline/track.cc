@@ -328,6 +328,30 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                            "writes the tracks into a Tracker project: give --trk or a .trz");
   }
   if (options.overlay) tracker.overlay_path = out.Path("overlay.mp4").string();
+  if (camera) {
+    const video::Camera c = *camera;
+    tracker.image_from_floor = [c](video::Point2 f) -> std::optional<video::Point2> {
+      return video::ImageFromFloor(c, f);
+    };
+  } else {
+    const video::TrkProject p = *trk;
+    const video::Point2 s = p.ScaleToVideo(info.width_px, info.height_px);
+    tracker.image_from_floor = [p, s](video::Point2 f) -> std::optional<video::Point2> {
+      const video::Point2 q = p.ImageFromFloor(0, f);
+      return video::Point2{s.x * q.x - video::kTrackerPixelOffsetPx,
+                           s.y * q.y - video::kTrackerPixelOffsetPx};
+    };
+    const double angle_deg = trk->CoordsAt(0).angle_rad * 180.0 / M_PI;
+    if (std::fabs(angle_deg) > 0.05) {
+      char note[300];
+      std::snprintf(note, sizeof note,
+                    "the floor frame is the Tracker project's, its x axis turned %.1f deg "
+                    "counter-clockwise from the image's: every position and heading is in that "
+                    "frame",
+                    angle_deg);
+      output.notes.push_back(note);
+    }
+  }
   tracker.Check();
 
   output.result = video::TrackVideo(clip, loaded.vehicles, tracker, [&](int d, int t) {

@@ -17,6 +17,52 @@ namespace {
 const cv::Scalar kPalette[] = {{255, 128, 0}, {0, 0, 255},   {0, 200, 0},
                                {0, 220, 255}, {255, 0, 255}, {255, 255, 0}};
 
+// A vehicle's drawing colour: its marker's hue at full saturation, else one
+// of the palette's.
+cv::Scalar DrawingColour(const VehicleToTrack& v, int index) {
+  if (!v.color) return kPalette[index % 6];
+  const double hue =
+      v.color->hue_center_deg
+          ? *v.color->hue_center_deg
+          : std::fmod(0.5 * (v.color->hue_min_deg + v.color->hue_max_deg +
+                             (v.color->hue_min_deg > v.color->hue_max_deg ? 360 : 0)),
+                      360.0);
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue / 2.0, 255, 255)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return cv::Scalar(c[0], c[1], c[2]);
+}
+
+// The floor frame's origin and axes, each a round length (1, 2 or 5 times a
+// power of ten metres) about a sixth of the frame wide, labelled with it.
+void DrawAxes(cv::Mat& frame, const std::function<std::optional<Point2>(Point2)>& to_image) {
+  if (!to_image) return;
+  const std::optional<Point2> o = to_image({0, 0});
+  const std::optional<Point2> unit = to_image({1, 0});
+  if (!o || !unit) return;
+  const double px_per_m = std::hypot(unit->x - o->x, unit->y - o->y);
+  if (!(px_per_m > 0)) return;
+  const double want = frame.cols / 6.0 / px_per_m;
+  const double base = std::pow(10.0, std::floor(std::log10(want)));
+  double length = base;
+  for (const double f : {2.0, 5.0}) {
+    if (base * f <= want) length = base * f;
+  }
+  const cv::Scalar white(255, 255, 255);
+  const cv::Point origin(cvRound(o->x), cvRound(o->y));
+  char label[64];
+  for (int axis = 0; axis < 2; ++axis) {
+    const std::optional<Point2> end = to_image(axis == 0 ? Point2{length, 0} : Point2{0, length});
+    if (!end) continue;
+    const cv::Point e(cvRound(end->x), cvRound(end->y));
+    cv::arrowedLine(frame, origin, e, white, 1, cv::LINE_AA, 0, 0.12);
+    std::snprintf(label, sizeof label, "%s %g m", axis == 0 ? "x" : "y", length);
+    cv::putText(frame, label, e + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.35, white, 1,
+                cv::LINE_AA);
+  }
+  cv::circle(frame, origin, 3, white, -1, cv::LINE_AA);
+}
+
 }  // namespace
 
 Overlay::Overlay(const std::string& path, double fps, cv::Size size) : path_(path) {
@@ -56,9 +102,11 @@ void Overlay::Commit() {
 
 void DrawTracks(cv::Mat& frame, const std::vector<Detection>& rows,
                 const std::vector<VehicleToTrack>& vehicles,
-                const std::vector<Predictor>& predictors, double t_s, int frame_index) {
+                const std::vector<Predictor>& predictors, double t_s, int frame_index,
+                const std::function<std::optional<Point2>(Point2)>& image_from_floor) {
+  DrawAxes(frame, image_from_floor);
   for (const Detection& p : rows) {
-    const cv::Scalar col = kPalette[p.vehicle % 6];
+    const cv::Scalar col = DrawingColour(vehicles[p.vehicle], p.vehicle);
     const std::string& name = vehicles[p.vehicle].name;
     if (p.found()) {
       const cv::Point c(cvRound(p.u_px), cvRound(p.v_px));

@@ -326,7 +326,8 @@ TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrac
     if (!tracker.Track(bgr, *t, frame_index, rows)) break;
     if (overlay && overlay->enabled()) {
       cv::Mat drawn = bgr.clone();
-      DrawTracks(drawn, rows, vehicles, tracker.predictors(), *t, frame_index);
+      DrawTracks(drawn, rows, vehicles, tracker.predictors(), *t, frame_index,
+                 options.image_from_floor);
       overlay->Write(drawn);
     }
     result.points.insert(result.points.end(), rows.begin(), rows.end());

@@ -154,6 +154,9 @@ struct TrackerOptions {
   std::vector<std::optional<Point2>> start_px;
   // Write the detections drawn on the footage here (empty: none).
   std::string overlay_path;
+  // The overlay's floor frame: a floor point [m] to its image pixel (OpenCV),
+  // nullopt where it does not show; empty: no axes drawn.
+  std::function<std::optional<Point2>(Point2)> image_from_floor;
 
   // Throws core::InputError (field named) for a value out of range.
   void Check() const;

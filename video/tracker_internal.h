@@ -24,6 +24,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
@@ -304,9 +305,12 @@ class Overlay {
 };
 
 // One frame's rows drawn on `frame`: a found vehicle's region (or tag) and
-// name, a missing one's prediction marked "(gap)", the frame's index and time.
+// name in its marker's colour, a missing one's prediction marked "(gap)",
+// the floor frame's origin and axes (a round length each, labelled: the
+// scale), the frame's index and time.
 void DrawTracks(cv::Mat& frame, const std::vector<Detection>& rows,
                 const std::vector<VehicleToTrack>& vehicles,
-                const std::vector<Predictor>& predictors, double t_s, int frame_index);
+                const std::vector<Predictor>& predictors, double t_s, int frame_index,
+                const std::function<std::optional<Point2>(Point2)>& image_from_floor);
 
 }  // namespace crashlab::video
