@@ -2,8 +2,8 @@
 // through the camera) against decoding alone (cv::VideoCapture reading every
 // frame of the same file, nothing else), on 1280x720 footage the benchmark
 // renders itself: the T-bone filmed straight down, once with colour caps and
-// once with ArUco tags. Prints frames per second of each and the ratios
-// tracking / decoding (target >= 0.8).
+// once with ArUco tags, once with two caps of one colour (appearance mode). Prints frames per
+// second of each and the ratios tracking / decoding (target >= 0.8).
 //
 //   build/bench/track_bench [SCENARIO]   (default datasets/scenarios/t-bone.yaml)
 //
@@ -39,7 +39,7 @@ struct Clip {
   std::vector<video::VehicleToTrack> vehicles;
   video::TrackMode mode;
 };
-std::map<std::string, Clip> g_clips;  // "color", "aruco"
+std::map<std::string, Clip> g_clips;  // "color", "aruco", "alike"
 video::Camera g_camera;
 std::vector<double> g_heights_m;
 
@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
   crashlab::core::Scenario tagged = colour;
   for (std::size_t i = 0; i < tagged.vehicles.size(); ++i)
     tagged.vehicles[i].marker = crashlab::core::MarkerSpec{static_cast<int>(i) + 1, ""};
+  crashlab::core::Scenario alike = colour;  // both caps of one colour: appearance mode
+  for (auto& v : alike.vehicles) v.marker.color = colour.vehicles[0].marker.color;
   crashlab::core::Scenario fine = colour;
   fine.output_rate_hz = fine.physics_rate_hz;
   const auto sim = crashlab::sim::Simulate(fine);
@@ -95,7 +97,9 @@ int main(int argc, char** argv) {
   for (const auto& [name, scenario, mode] :
        {std::tuple{"color", &colour, video::TrackMode::kColor},
         std::tuple{"aruco", static_cast<const crashlab::core::Scenario*>(&tagged),
-                   video::TrackMode::kAruco}}) {
+                   video::TrackMode::kAruco},
+        std::tuple{"alike", static_cast<const crashlab::core::Scenario*>(&alike),
+                   video::TrackMode::kAppearance}}) {
     Clip c;
     c.path = (dir / (std::string(name) + ".mp4")).string();
     c.mode = mode;
@@ -109,7 +113,7 @@ int main(int argc, char** argv) {
     }
     g_clips[name] = c;
   }
-  for (const std::string clip : {"color", "aruco"}) {
+  for (const std::string clip : {"color", "aruco", "alike"}) {
     for (auto* b :
          {benchmark::RegisterBenchmark(("BM_DecodeOnly/" + clip).c_str(), BM_DecodeOnly, clip),
           benchmark::RegisterBenchmark(("BM_Track/" + clip).c_str(), BM_Track, clip)}) {
@@ -126,7 +130,7 @@ int main(int argc, char** argv) {
               static_cast<std::size_t>(sim.trajectory.size() / colour.vehicles.size() /
                                        colour.physics_rate_hz * spec.fps) +
                   1);
-  for (const std::string clip : {"color", "aruco"}) {
+  for (const std::string clip : {"color", "aruco", "alike"}) {
     const double decode = reporter.Median("BM_DecodeOnly/" + clip);
     const double track = reporter.Median("BM_Track/" + clip);
     if (!(decode > 0.0 && track > 0.0)) continue;  // left out by --benchmark_filter

@@ -94,6 +94,16 @@ cv::Mat Features(const cv::Mat& bgr) {
   return out;
 }
 
+// The features of `rect` of the frame: computed over it and a margin (then
+// equal to the whole frame's there), since a window is all a frame needs.
+cv::Mat FeaturesOf(const cv::Mat& bgr, cv::Rect rect) {
+  constexpr int kMargin = 4;  // the smoothing's reach
+  const cv::Rect grown = cv::Rect(rect.x - kMargin, rect.y - kMargin, rect.width + 2 * kMargin,
+                                  rect.height + 2 * kMargin) &
+                         cv::Rect(0, 0, bgr.cols, bgr.rows);
+  return Features(bgr(grown))(rect - grown.tl());
+}
+
 // The point within +-range px of `guess` about which the features within
 // `radius` are most nearly point-symmetric (a disc, a box, a cap on a box):
 // the object's centre, which a colour region's centroid is not when light
@@ -256,9 +266,10 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
                                 double t, int frame_index, std::vector<Detection>& rows,
                                 TrackSummary& summary) {
   const std::size_t n = vehicles_.size();
-  const cv::Mat features = Features(bgr);
-  if (!started_) Start(bgr, features);
+  if (!started_) Start(bgr, Features(bgr));
   struct Match {
+    cv::Mat features;  // of the window
+    cv::Rect window;
     cv::Mat response;
     cv::Point origin;  // the response's (0, 0) as a template centre in the frame
     cv::Point2d predicted;
@@ -273,15 +284,21 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     m.predicted = p.seen ? p.At(t) : *starts_[k];
     const double since = p.seen ? std::max(1, frame_index - p.frame) : 1;
     const double moved = p.seen ? cv::norm(p.velocity_px_per_s) * (t - p.t_s) : 0.0;
-    m.reach = std::max(0.6 * diameter_px_, moved) + 0.4 * diameter_px_ * since;
+    // Where it may be: its travel since seen, and an error of 0.4 diameters a
+    // frame once its velocity is known (1.5 before: the second frame of a
+    // clip that starts with the objects moving).
+    const double error = p.updates == 0 ? 1.5 : 0.4;
+    m.reach = error * diameter_px_ * since + moved;
     const int half = side_ / 2;
     cv::Rect window(static_cast<int>(std::floor(m.predicted.x - m.reach)) - half,
                     static_cast<int>(std::floor(m.predicted.y - m.reach)) - half,
                     static_cast<int>(std::ceil(2 * m.reach)) + side_ + 1,
                     static_cast<int>(std::ceil(2 * m.reach)) + side_ + 1);
-    window &= cv::Rect(0, 0, features.cols, features.rows);
+    window &= cv::Rect(0, 0, bgr.cols, bgr.rows);
     if (window.width <= side_ || window.height <= side_) continue;
-    cv::matchTemplate(features(window), templates_[k], m.response, cv::TM_CCOEFF_NORMED);
+    m.window = window;
+    m.features = FeaturesOf(bgr, window);
+    cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
     m.origin = {window.x + half, window.y + half};
     // The prediction pulls: a look-alike farther off must match better.
     for (int y = 0; y < m.response.rows; ++y) {
@@ -332,7 +349,8 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     } else {
       if (score_[k] > kUpdateScore) {
         cv::Mat patch;
-        cv::getRectSubPix(features, {side_, side_}, cv::Point2f(*chosen[k]), patch, CV_32F);
+        const cv::Point2d at = *chosen[k] - cv::Point2d(matches[k].window.tl());
+        cv::getRectSubPix(matches[k].features, {side_, side_}, cv::Point2f(at), patch, CV_32F);
         templates_[k] = (1.0 - kTemplateRate) * templates_[k] + kTemplateRate * patch;
       }
     }
