@@ -1,8 +1,10 @@
 #include "pipeline/track.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <system_error>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -26,6 +28,34 @@ video::TrackMode ParseMode(const std::string& mode) {
   if (mode == "aruco") return video::TrackMode::kAruco;
   if (mode == "appearance") return video::TrackMode::kAppearance;
   return video::TrackMode::kColor;
+}
+
+bool IsTrkPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".trk";
+}
+
+// The clip a Tracker project names, relative to the project's folder.
+// Throws core::InputError naming the project when it names none, or one
+// that is not there.
+video::ClipSource ClipOfProject(const video::TrkProject& project, const std::string& trk_path) {
+  if (project.video_path.empty()) {
+    throw core::InputError(trk_path, 0, "videoclip.path", "the project names no clip");
+  }
+  const std::filesystem::path named(project.video_path);
+  const std::filesystem::path path =
+      named.is_absolute() ? named : std::filesystem::path(trk_path).parent_path() / named;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw core::InputError(trk_path, 0, "videoclip.path",
+                           "the project names the clip '" + project.video_path +
+                               "', which is not there (" + path.string() + ")");
+  }
+  video::ClipSource clip(path.string());
+  clip.frame_interval_s = project.delta_t_s;
+  clip.interval_from = "the .trk's frame interval";
+  return clip;
 }
 
 // --mode auto: ArUco when every vehicle has its own id, colour when every
@@ -225,7 +255,7 @@ void TrackOptions::Check() const {
     throw core::InputError("", 0, "--camera/--trk",
                            "give one of --camera camera.yaml or --trk FILE.trk, not both");
   }
-  if (camera.empty() && trk.empty() && !video::IsTrzPath(video)) {
+  if (camera.empty() && trk.empty() && !video::IsTrzPath(video) && !IsTrkPath(video)) {
     throw core::InputError("", 0, "--camera/--trk",
                            "give --camera camera.yaml or --trk FILE.trk (a .trz bundle brings "
                            "its own project)");
@@ -233,8 +263,8 @@ void TrackOptions::Check() const {
   if (!std::isfinite(fps) || fps < 0.0 || fps > 10000.0) {
     throw core::InputError("", 0, "--fps", "expected frames per second in (0, 10000]");
   }
-  if (!trk_unit.empty() && trk.empty()) {
-    throw core::InputError("", 0, "--trk-unit", "applies only with --trk");
+  if (!trk_unit.empty() && trk.empty() && !IsTrkPath(video) && !video::IsTrzPath(video)) {
+    throw core::InputError("", 0, "--trk-unit", "applies only with a Tracker project (--trk, or a .trk or .trz as the clip)");
   }
   if (mode != "auto" && mode != "color" && mode != "aruco" && mode != "motion" &&
       mode != "appearance") {
@@ -273,12 +303,18 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     if (!bundle->note.empty()) output.notes.push_back(bundle->note);
   }
   video::ClipSource clip = bundle ? bundle->clip : video::ClipSource(options.video);
+  // A Tracker project given as the clip: the video it names, beside it.
+  std::optional<video::TrkProject> own;
+  if (IsTrkPath(options.video)) {
+    own = video::LoadTrk(options.video, trk_options);
+    clip = ClipOfProject(*own, options.video);
+  }
   if (!options.camera.empty()) {
     camera = video::LoadCamera(options.camera);
   } else if (!options.trk.empty()) {
     trk = video::LoadTrk(options.trk, trk_options);
   } else {
-    trk = bundle->project;
+    trk = own ? *own : bundle->project;
   }
   if (options.fps > 0.0) {
     clip.frame_interval_s = 1.0 / options.fps;
@@ -371,11 +407,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     // names the video by its absolute path (it is written elsewhere), a
     // bundle's keeps its own (open it beside the bundle's unpacked files).
     const std::string text =
-        !options.trk.empty()
-            ? core::ReadInputFile(options.trk, "Tracker project", video::kMaxTrkBytes)
-            : bundle->trk_text;
+        bundle && options.trk.empty()
+            ? bundle->trk_text
+            : core::ReadInputFile(trk_name, "Tracker project", video::kMaxTrkBytes);
     const std::string video_path =
-        bundle ? std::string() : std::filesystem::weakly_canonical(options.video).string();
+        bundle ? std::string() : std::filesystem::weakly_canonical(clip.path).string();
     out.Write("tracks.trk", video::TrkWithTracks(text, trk_name, *trk, output.names, output.result,
                                                  info.width_px, info.height_px, video_path));
   }

@@ -289,6 +289,21 @@ begin "track: --out is a file"; echo keep >"$D/out"; expect 2 "--out" track "$FO
 begin "track: --trk-unit without --trk"; expect 2 "--trk-unit" track x.mp4 --camera c.yaml --trk-unit cm --vehicles "$TBONE" --out out
 begin "track: two vehicles of one colour"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "s.yaml" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --mode color --out out
 begin "track: aruco without ids"; expect 2 "aruco_id" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --mode aruco --out out
+# Clips as teachers bring them (video/clip.h, video/trz.h).
+begin "track: image pattern matching nothing"; expect 2 "img%03d.png" track "img%03d.png" --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: image pattern with %s"; expect 2 "not an image pattern" track "img%s.png" --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: image sequence without --fps"; mkdir -p "$D/seq"; ffmpeg -loglevel error -y -i "$FOOTAGE" -frames:v 3 "$D/seq/f%03d.png"; expect 2 "--fps" track "seq/f%03d.png" --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: .trz that is not a zip"; cp "$TBONE" "$D/b.trz"; expect 2 "b.trz" track b.trz --vehicles "$TBONE" --out out
+begin "track: .trz without a .trk"; python3 -c "import zipfile; zipfile.ZipFile('$D/b.trz','w').writestr('readme.txt','hi')"; expect 2 "no Tracker project" track b.trz --vehicles "$TBONE" --out out
+begin "track: .trz naming a missing clip"; python3 -c "
+import zipfile
+t=open('$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk').read() if __import__('os').path.exists('$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk') else ''
+zipfile.ZipFile('$D/b.trz','w').writestr('p.trk', t)"; expect 2 "b.trz" track b.trz --trk-unit cm --vehicles "$TBONE" --out out
+begin "track: .trk naming a missing clip"; cp "$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk" "$D/p.trk" 2>/dev/null || echo "<x/>" >"$D/p.trk"; expect 2 "p.trk" track p.trk --trk-unit cm --vehicles "$TBONE" --out out
+begin "track: --init outside the frame"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "--init" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --init red:99999,5 --out out
+begin "track: --init of an unknown vehicle"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "--init" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --init nobody:5,5 --out out
+begin "track: --fps nan"; expect 2 "--fps" track x.mp4 --fps nan --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: --trk-out without a project"; expect 2 "--trk-out" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --trk-out --out out
 begin "markers: charuco 99999x99999"; expect 2 "--charuco" markers --charuco 99999x99999:0.03:0.02 --out out
 begin "markers: nothing to print"; expect 2 "--vehicles" markers --out out
 begin "markers: tag side nan"; expect 2 "--tag-side-m" markers --vehicles "$TBONE" --tag-side-m nan --out out
