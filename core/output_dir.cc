@@ -14,6 +14,21 @@ namespace crashlab::core {
 namespace fs = std::filesystem;
 namespace {
 
+// Moves `from` to `to`, atomically: where `to` is a file already, the two
+// are exchanged (the previous file is left at `from`, removed with the
+// staging folder). A rename over an existing file would make ext4 write the
+// new file's data out at once (its protection against a crash between the
+// two, a millisecond a file); an exchange replaces it as atomically without
+// that. Falls back to a plain rename where the file system cannot exchange.
+void MoveIntoPlace(const fs::path& from, const fs::path& to, std::error_code& ec) {
+  ec.clear();
+  if (fs::is_regular_file(to, ec) && fs::is_regular_file(from, ec) &&
+      ::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_EXCHANGE) == 0) {
+    return;
+  }
+  fs::rename(from, to, ec);
+}
+
 // `path` exists and is not a regular file or a directory, or is a directory
 // where a file was meant: what it is, else empty.
 std::string NotAPlainFile(const fs::path& path) {
@@ -186,7 +201,7 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
       } else if (fs::is_directory(staging_ / f, ec) && fs::exists(out_ / f, ec)) {
         fs::remove(out_ / f, ec);
       }
-      fs::rename(staging_ / f, out_ / f, ec);
+      MoveIntoPlace(staging_ / f, out_ / f, ec);
       if (ec) {
         throw InputError((out_ / f).string(), 0, "", "cannot move into place: " + ec.message());
       }
@@ -195,7 +210,7 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
       if (std::find(files.begin(), files.end(), fs::path(s)) != files.end()) continue;
       if (fs::is_regular_file(out_ / s, ec) && fs::remove(out_ / s, ec)) removed.push_back(s);
     }
-    fs::remove(staging_, ec);
+    fs::remove_all(staging_, ec);  // with the previous run's files, swapped out
     committed_ = true;
     ReleaseTemporaryPath(staging_.string());
   });
