@@ -262,8 +262,9 @@ std::pair<std::vector<crashlab::video::Detection>, double> RunCsrt(
   return {out, frames.size() / std::max(seconds, 1e-9)};
 }
 
-// Slope of a least-squares straight line through (t, x) [unit/s].
-double Slope(const std::vector<double>& t, const std::vector<double>& x) {
+// Slope of a least-squares straight line through (t, x) [unit/s], and its
+// 1-sigma from the residuals (0 with 2 points).
+std::pair<double, double> Slope(const std::vector<double>& t, const std::vector<double>& x) {
   double mt = 0, mx = 0;
   for (std::size_t i = 0; i < t.size(); ++i) mt += t[i], mx += x[i];
   mt /= t.size();
@@ -273,7 +274,14 @@ double Slope(const std::vector<double>& t, const std::vector<double>& x) {
     stx += (t[i] - mt) * (x[i] - mx);
     stt += (t[i] - mt) * (t[i] - mt);
   }
-  return stx / stt;
+  const double slope = stx / stt;
+  double rss = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double r = x[i] - (mx + slope * (t[i] - mt));
+    rss += r * r;
+  }
+  const double sigma = t.size() > 2 ? std::sqrt(rss / (t.size() - 2) / stt) : 0.0;
+  return {slope, sigma};
 }
 
 // `crashlab reconstruct` with defaults against straight-line fits to the
@@ -314,17 +322,24 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
     while (ta.size() > 4 && ta.back() > v.post_fit.Selected().t_last_s + 1e-9) {
       ta.pop_back(), xa.pop_back(), ya.pop_back();
     }
+    // The marks' speed and its sigma (propagated from both slopes').
     const auto speed = [](const auto& t, const auto& x, const auto& y) {
-      return t.size() >= 2 ? std::hypot(Slope(t, x), Slope(t, y)) : NAN;
+      if (t.size() < 2) return std::pair<double, double>{NAN, NAN};
+      const auto [sx, ex] = Slope(t, x);
+      const auto [sy, ey] = Slope(t, y);
+      const double s = std::hypot(sx, sy);
+      return std::pair<double, double>{s, std::hypot(sx * ex, sy * ey) / std::max(s, 1e-12)};
     };
-    const double mb = speed(tb, xb, yb), ma = speed(ta, xa, ya);
+    const auto [mb, mb_sigma] = speed(tb, xb, yb);
+    const auto [ma, ma_sigma] = speed(ta, xa, ya);
     const double cb = v.pre_impact.speed_mps.value, ca = v.post_impact.speed_mps.value;
     const bool swings = Contains(clip.swinging, v.name);
     std::printf(
-        "  %-10s before: crashlab %.4f +- %.4f m/s, marks %.4f (%+.1f %%); after: crashlab %.4f "
-        "+- %.4f, marks %.4f (%+.1f %%)%s\n",
-        v.name.c_str(), cb, v.pre_impact.speed_mps.sigma.value_or(NAN), mb, 100 * (cb / mb - 1), ca,
-        v.post_impact.speed_mps.sigma.value_or(NAN), ma, 100 * (ca / ma - 1),
+        "  %-10s before: crashlab %.4f +- %.4f m/s, marks %.4f +- %.4f (%+.1f %%); after: crashlab "
+        "%.4f +- %.4f, marks %.4f +- %.4f (%+.1f %%)%s\n",
+        v.name.c_str(), cb, v.pre_impact.speed_mps.sigma.value_or(NAN), mb, mb_sigma,
+        100 * (cb / mb - 1), ca, v.post_impact.speed_mps.sigma.value_or(NAN), ma, ma_sigma,
+        100 * (ca / ma - 1),
         swings ? " (swings on its tether after the impact: speed at the impact)" : "");
   }
   std::printf("  verdict: %s\n", rec.impact->verdict.c_str());

@@ -301,11 +301,13 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
     m.origin = {window.x + half, window.y + half};
     // The prediction pulls: a look-alike farther off must match better.
+    const double pull = kPriorWeight / (m.reach * m.reach);
     for (int y = 0; y < m.response.rows; ++y) {
       float* row = m.response.ptr<float>(y);
+      const double dy = m.origin.y + y - m.predicted.y;
       for (int x = 0; x < m.response.cols; ++x) {
-        const double d = cv::norm(cv::Point2d(m.origin.x + x, m.origin.y + y) - m.predicted);
-        row[x] -= static_cast<float>(kPriorWeight * (d / m.reach) * (d / m.reach));
+        const double dx = m.origin.x + x - m.predicted.x;
+        row[x] -= static_cast<float>(pull * (dx * dx + dy * dy));
       }
     }
     order.push_back(k);
