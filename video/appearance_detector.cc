@@ -217,7 +217,7 @@ void AppearanceDetector::TakeTemplate(std::size_t k, const cv::Mat& features, cv
   templates_[k] = patch;
 }
 
-void AppearanceDetector::Start(const cv::Mat& bgr, const cv::Mat& features) {
+void AppearanceDetector::Start(const cv::Mat& bgr) {
   const std::size_t n = vehicles_.size();
   templates_.assign(n, cv::Mat());
   score_.assign(n, 0.0);
@@ -251,13 +251,20 @@ void AppearanceDetector::Start(const cv::Mat& bgr, const cv::Mat& features) {
   }
   if (diameter_px_ <= 0.0) diameter_px_ = 20.0;
   side_ = std::max(7, static_cast<int>(std::lround(kTemplateDiameters * diameter_px_)) | 1);
+  const int range = std::max(2, static_cast<int>(std::lround(0.3 * diameter_px_)));
+  const int reach = range + std::max(static_cast<int>(0.6 * diameter_px_) + 1, side_ / 2) + 2;
   for (std::size_t k = 0; k < n; ++k) {
     if (!starts_[k]) continue;
+    // The features around the object only (the whole frame's there).
+    const cv::Rect around = cv::Rect(cvRound(starts_[k]->x) - reach, cvRound(starts_[k]->y) - reach,
+                                     2 * reach + 1, 2 * reach + 1) &
+                            cv::Rect(0, 0, bgr.cols, bgr.rows);
+    const cv::Mat features = FeaturesOf(bgr, around);
+    const cv::Point2d tl(around.tl());
     const cv::Point2d centre =
-        SymmetricCentre(features, *starts_[k], 0.6 * diameter_px_,
-                        std::max(2, static_cast<int>(std::lround(0.3 * diameter_px_))));
+        SymmetricCentre(features, *starts_[k] - tl, 0.6 * diameter_px_, range) + tl;
     if (!given[k]) starts_[k] = centre;
-    TakeTemplate(k, features, *starts_[k]);
+    TakeTemplate(k, features, *starts_[k] - tl);
   }
   started_ = true;
 }
@@ -266,7 +273,7 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
                                 double t, int frame_index, std::vector<Detection>& rows,
                                 TrackSummary& summary) {
   const std::size_t n = vehicles_.size();
-  if (!started_) Start(bgr, Features(bgr));
+  if (!started_) Start(bgr);
   struct Match {
     cv::Mat features;  // of the window
     cv::Rect window;

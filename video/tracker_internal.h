@@ -265,7 +265,7 @@ class AppearanceDetector {
 
  private:
   std::vector<std::optional<cv::Point2d>> FindObjects(const cv::Mat& bgr, double* diameter_px);
-  void Start(const cv::Mat& bgr, const cv::Mat& features);
+  void Start(const cv::Mat& bgr);
   void TakeTemplate(std::size_t k, const cv::Mat& features, cv::Point2d centre);
 
   const std::vector<VehicleToTrack>& vehicles_;
