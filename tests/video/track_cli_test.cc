@@ -146,12 +146,25 @@ TEST(TrackCliTest, NotAVideo) {
   CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
-  const auto r = RunCrashlab("track " + Abs(kPucksTrk) + " --trk " + Abs(kPucksTrk) +
+  WriteFile(dir / "clip.mp4", kPucksVehicles);  // text, named like a video
+  const auto r = RunCrashlab("track " + (dir / "clip.mp4").string() + " --trk " + Abs(kPucksTrk) +
                              " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
                              " --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("cannot decode"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+}
+
+// A Tracker project given as the clip: the video it names, beside it, and
+// its calibration.
+TEST(TrackCliTest, ProjectAsTheClip) {
+  CRASHLAB_REQUIRE_REAL_FOOTAGE();
+  const auto dir = TempDir("track");
+  WriteFile(dir / "pucks.yaml", kPucksVehicles);
+  const auto r = RunCrashlab("track " + Abs(kPucksTrk) + " --trk-unit cm --vehicles " +
+                             (dir / "pucks.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "tracks.csv"));
 }
 
 // A copy of the clip cut to 25 kB of its 38.8 kB (the index is at the front,
