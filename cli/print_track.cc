@@ -26,7 +26,8 @@ void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
   std::printf("mode: %s%s%s\n", output.mode.c_str(), output.mode_reason.empty() ? "" : " (",
               output.mode_reason.empty() ? "" : (output.mode_reason + ")").c_str());
   std::printf("%s: %s\n", video.c_str(), output.result.summary.BriefReport().c_str());
-  std::printf("wrote %s%s%s\n", (std::filesystem::path(out) / "tracks.csv").string().c_str(),
+  std::printf("wrote %s (and tracks.json)%s%s\n",
+              (std::filesystem::path(out) / "tracks.csv").string().c_str(),
               overlay ? ", overlay.mp4" : "", trk_out ? ", tracks.trk (open it in Tracker)" : "");
 }
 

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <system_error>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <system_error>
 #include <tuple>
 #include <utility>
 
@@ -246,6 +247,36 @@ std::vector<double> MarkerPlanes(const LoadedVehicles& loaded, video::TrackMode 
   return planes_m;
 }
 
+// tracks.json: where the tracks come from (docs/tracking.md): the clip and
+// how its frames are timed, the mode and why, the calibration and its axes,
+// and what was adjusted on the way.
+std::string Provenance(const TrackOptions& options, const video::ClipSource& clip,
+                       const video::ClipInfo& info, const TrackOutput& output,
+                       double axes_angle_rad, const core::OutputDir& out) {
+  // A path in the staging folder (the demo's own footage) as it will be
+  // once committed: the bytes do not depend on the run's process id.
+  const std::string staging = out.Path("").string();
+  const auto shown = [&](const std::string& path) {
+    return path.rfind(staging, 0) == 0 ? (out.out() / path.substr(staging.size())).string() : path;
+  };
+  nlohmann::json j;
+  j["clip"] = shown(clip.Name());
+  j["image_sequence"] = info.image_sequence;
+  j["frames"] = output.result.summary.frames_read;
+  j["width_px"] = info.width_px;
+  j["height_px"] = info.height_px;
+  j["time_source"] = info.time_source;
+  j["mode"] = output.mode;
+  j["mode_reason"] = output.mode_reason;
+  j["calibration"] = shown(!options.camera.empty() ? options.camera
+                           : !options.trk.empty()  ? options.trk
+                                                   : options.video);
+  j["floor_axes_angle_deg"] = axes_angle_rad * 180.0 / M_PI;
+  j["vehicles"] = output.names;
+  j["notes"] = output.notes;
+  return j.dump(2) + "\n";
+}
+
 }  // namespace
 
 void TrackOptions::Check() const {
@@ -264,7 +295,9 @@ void TrackOptions::Check() const {
     throw core::InputError("", 0, "--fps", "expected frames per second in (0, 10000]");
   }
   if (!trk_unit.empty() && trk.empty() && !IsTrkPath(video) && !video::IsTrzPath(video)) {
-    throw core::InputError("", 0, "--trk-unit", "applies only with a Tracker project (--trk, or a .trk or .trz as the clip)");
+    throw core::InputError(
+        "", 0, "--trk-unit",
+        "applies only with a Tracker project (--trk, or a .trk or .trz as the clip)");
   }
   if (mode != "auto" && mode != "color" && mode != "aruco" && mode != "motion" &&
       mode != "appearance") {
@@ -402,6 +435,8 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
+  out.Write("tracks.json", Provenance(options, clip, info, output,
+                                      camera ? 0.0 : trk->CoordsAt(0).angle_rad, out));
   if (options.trk_out) {
     // The project as written, with the tracks added; a plain project's copy
     // names the video by its absolute path (it is written elsewhere), a

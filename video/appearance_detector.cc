@@ -135,7 +135,9 @@ cv::Point2d SymmetricCentre(const cv::Mat& features, cv::Point2d guess, double r
     }
   }
   cv::Point best;
-  cv::minMaxLoc(cost, nullptr, nullptr, &best, nullptr);
+  double least = 0.0;
+  cv::minMaxLoc(cost, &least, nullptr, &best, nullptr);
+  if (least >= 1e9) return guess;  // too near the frame's edge to tell
   cv::Point2d out(g.x + best.x - range, g.y + best.y - range);
   const auto offset = [](double a, double b, double c) {
     const double d = a - 2.0 * b + c;

@@ -261,6 +261,11 @@ TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
   o.out = (dir / "out").string();
   const pipeline::TrackOutput out = pipeline::Track(o, {});
   EXPECT_EQ(out.mode, "appearance");
+  // The provenance beside the tracks says how the frames were timed.
+  const std::string provenance = e2e::ReadFile(dir / "out" / "tracks.json");
+  EXPECT_NE(provenance.find("\"time_source\": \"frame index x 66.000 ms"), std::string::npos)
+      << provenance;
+  EXPECT_NE(provenance.find("\"mode\": \"appearance\""), std::string::npos) << provenance;
   const TrzBundle b = OpenTrz(trz.string());
   for (std::size_t k = 0; k < out.names.size(); ++k) {
     const TrkTrack* track = b.project.FindTrack(out.names[k]);

@@ -55,7 +55,8 @@ TEST(TrackCliTest, PucksWithTrkCalibrationAndOverlay) {
   EXPECT_GT(std::filesystem::file_size(dir / "out" / "overlay.mp4"), 1000u);
   // No temporary files left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir / "out")) {
-    EXPECT_TRUE(e.path().filename() == "tracks.csv" || e.path().filename() == "overlay.mp4")
+    EXPECT_TRUE(e.path().filename() == "tracks.csv" || e.path().filename() == "tracks.json" ||
+                e.path().filename() == "overlay.mp4")
         << e.path();
   }
   // Rerun: byte-identical tracks.
