@@ -335,7 +335,7 @@ if [ "$QUICK" -eq 0 ]; then
   begin "render: SIGTERM"; interrupt TERM render "$TBONE" --out out
   begin "track --overlay: SIGINT"; interrupt INT track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --overlay --out out
   begin "reconstruct: failing fit writes no tracks"; mkdir -p "$D/out"; echo '{"previous": true}' >"$D/out/reconstruction.json"
-  expect 2 "" reconstruct "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --pre-window-s 0.01 --out out
+  expect 2 "" reconstruct "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --exclude-s 3 --out out
   begin "demo: run from another folder"; expect 0 "" demo --skip-simulation-fit --out out
 fi
 
