@@ -163,8 +163,9 @@ std::vector<std::optional<video::Point2>> StartPixels(const TrackOptions& option
   }
   if (taken > 0) {
     notes.push_back("appearance mode: " + std::to_string(taken) +
-                    " vehicle(s) named by the first hand mark of the project's track of their "
-                    "name (only the name is taken; positions are tracked)");
+                    " vehicle(s) started at the first hand mark of the project's track of their "
+                    "name, as a click in Tracker starts its autotracker (that point is followed; "
+                    "every later position is tracked)");
   }
   return start;
 }
