@@ -25,6 +25,14 @@ std::string ClipSource::Name() const { return archive.empty() ? path : archive +
 
 namespace {
 
+bool IsImageName(const std::string& name);
+
+// The error for a clip path that names nothing.
+core::InputError NoSuchFile(const std::string& path) {
+  return core::InputError(path, 0, "",
+                          IsImageName(path) ? "no such image file" : "no such video file");
+}
+
 bool IsImageName(const std::string& name) {
   std::string ext = fs::path(name).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -172,7 +180,7 @@ std::vector<std::string> SequenceFiles(const std::string& path) {
     }
     throw core::InputError(path, 0, "", "no image matches the pattern (numbers 0-9 tried first)");
   }
-  if (!fs::exists(path, ec)) throw core::InputError(path, 0, "", IsImageName(path) ? "no such image file" : "no such video file");
+  if (!fs::exists(path, ec)) throw NoSuchFile(path);
   if (!FileExists(path)) throw core::InputError(path, 0, "", "not a regular file");
   const std::optional<Numbered> n = SplitNumber(path);
   if (!n) return {path};
@@ -188,7 +196,7 @@ bool IsImageSequence(const ClipSource& source) {
 
 cv::VideoCapture OpenVideo(const std::string& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw core::InputError(path, 0, "", IsImageName(path) ? "no such image file" : "no such video file");
+  if (!fs::exists(path, ec)) throw NoSuchFile(path);
   if (!fs::is_regular_file(path, ec)) throw core::InputError(path, 0, "", "not a regular file");
   cv::VideoCapture cap;
   try {
