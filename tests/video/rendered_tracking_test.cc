@@ -118,6 +118,30 @@ Accuracy Compare(const TrackResult& r, const std::vector<TruthSample>& truth, in
   return a;
 }
 
+// A scenario ready to render: simulated at every physics step (markers do
+// not change the physics), a camera framing it (1280x720, 30 fps, 70 deg,
+// tilted by `tilt_deg`), the default render options, the marker planes.
+struct Scene {
+  sim::SimResult sim;
+  Camera camera;
+  RenderOptions render;  // default blur, noise, vignetting
+  std::vector<double> heights_m;
+};
+
+Scene SceneOf(const core::Scenario& scenario, double tilt_deg) {
+  Scene scene;
+  core::Scenario fine = scenario;
+  fine.output_rate_hz = fine.physics_rate_hz;
+  scene.sim = sim::Simulate(fine);
+  core::CameraSpec spec;
+  spec.tilt_deg = tilt_deg;
+  scene.camera = CameraForScene(spec, scenario.vehicles, scene.sim.trajectory);
+  scene.render.fps = spec.fps;
+  scene.render.seed = scenario.seed;
+  for (const auto& v : scenario.vehicles) scene.heights_m.push_back(v.height_m);
+  return scene;
+}
+
 using Case = std::tuple<std::string, double>;  // scenario stem, tilt [deg]
 
 class RenderedTrackingTest : public ::testing::TestWithParam<Case> {};
@@ -133,21 +157,14 @@ TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
   const int n = static_cast<int>(colour.vehicles.size());
   ASSERT_EQ(n, 2);
 
-  // One simulation (markers do not change the physics), every physics step.
-  core::Scenario fine = colour;
-  fine.output_rate_hz = fine.physics_rate_hz;
-  const sim::SimResult sim_result = sim::Simulate(fine);
+  const Scene scene = SceneOf(colour, tilt_deg);
+  const sim::SimResult& sim_result = scene.sim;
+  const Camera& camera = scene.camera;
+  const RenderOptions& render = scene.render;
+  const std::vector<double>& heights_m = scene.heights_m;
   const std::optional<double> impact_t_s =
       sim_result.collisions.empty() ? std::nullopt
                                     : std::optional<double>(sim_result.collisions[0].t_s);
-  core::CameraSpec spec;  // 1280x720, 30 fps, 70 deg
-  spec.tilt_deg = tilt_deg;
-  const Camera camera = CameraForScene(spec, colour.vehicles, sim_result.trajectory);
-  RenderOptions render;  // default blur, noise, vignetting
-  render.fps = spec.fps;
-  render.seed = colour.seed;
-  std::vector<double> heights_m;
-  for (const auto& v : colour.vehicles) heights_m.push_back(v.height_m);
 
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() /
@@ -319,16 +336,10 @@ TEST_P(RenderedCapColoursTest, EveryColourAndLookAlikes) {
   if (SubsetOnly() && stem != "t-bone") GTEST_SKIP() << "subset (sanitizers): t-bone only";
   const core::Scenario base = core::LoadScenario("datasets/scenarios/" + stem + ".yaml");
   ASSERT_EQ(base.vehicles.size(), 2u);
-  core::Scenario fine = base;
-  fine.output_rate_hz = fine.physics_rate_hz;
-  const sim::SimResult sim_result = sim::Simulate(fine);
-  core::CameraSpec spec;
-  const Camera camera = CameraForScene(spec, base.vehicles, sim_result.trajectory);
-  RenderOptions render;
-  render.fps = spec.fps;
-  render.seed = base.seed;
-  std::vector<double> heights_m;
-  for (const auto& v : base.vehicles) heights_m.push_back(v.height_m);
+  const Scene scene = SceneOf(base, 0.0);
+  const sim::SimResult& sim_result = scene.sim;
+  const Camera& camera = scene.camera;
+  const std::vector<double>& heights_m = scene.heights_m;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() /
       ("crashlab_caps_" + stem + "_" +
@@ -342,7 +353,8 @@ TEST_P(RenderedCapColoursTest, EveryColourAndLookAlikes) {
     sc.vehicles[1].marker.color = pair[1];
     const bool same = std::string(pair[0]) == pair[1];
     const std::filesystem::path video = dir / (std::string(pair[0]) + "_" + pair[1] + ".mp4");
-    const RenderResult rendered = RenderFootage(sc, sim_result.trajectory, camera, render, video);
+    const RenderResult rendered =
+        RenderFootage(sc, sim_result.trajectory, camera, scene.render, video);
     std::vector<VehicleToTrack> vehicles;
     for (const auto& v : sc.vehicles)
       vehicles.push_back({v.name, ParseMarkerColor(v.marker.color)});
