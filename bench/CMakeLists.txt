@@ -23,3 +23,18 @@ endif()
 # swaps and untracked marks per clip, printed; exit 1 past a limit.
 add_executable(real_footage real_footage.cc)
 target_link_libraries(real_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_videoio opencv_tracking crashlab_build_flags)
+# Simulation in the loop on the demo clip: as it was, serial, and the default.
+add_executable(sim_fit_bench sim_fit_bench.cc)
+target_link_libraries(sim_fit_bench PRIVATE crashlab::pipeline_video crashlab_build_flags)
+# Identifying the robot's program on rendered footage (confusion matrix,
+# custom gains) and the designed experiment against random lamps.
+add_executable(identify_bench identify_bench.cc)
+target_link_libraries(identify_bench PRIVATE crashlab::pipeline_video crashlab::sim crashlab_build_flags)
+if(CRASHLAB_BUILD_TESTS)
+  # Its small version in the suite: each named controller once (6 s clips),
+  # all ranked right; four design trials, the designed lamp no slower.
+  add_test(NAME IdentifyRenderedSmall
+           COMMAND identify_bench --seeds 1 --lamps 1 --duration 6 --custom 0 --trials 4 --min-correct 1
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(IdentifyRenderedSmall PROPERTIES TIMEOUT 900)
+endif()

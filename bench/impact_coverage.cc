@@ -166,6 +166,7 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
   options.start_speed = crash.driven ? crashlab::estimation::StartSpeedModel::kCruising
                                      : crashlab::estimation::StartSpeedModel::kFree;
   options.fit_restitution = true;
+  options.jobs = 1;  // the crashes run side by side (--jobs), each fit on one thread
   Scenario blind = crash.scenario;
   blind.collision_restitution = 0.5;
   const auto start = std::chrono::steady_clock::now();

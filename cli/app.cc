@@ -45,8 +45,17 @@ const CommandInfo kCommands[] = {
      "crashlab-fit"},
     {"reconstruct",
      "Track the vehicles in footage (every option of 'track'), then reconstruct the collision "
-     "(every option of 'fit'); write tracks.csv and reconstruction.json (and "
-     "simulation_fit.json with --simulation-fit)",
+     "(every option of 'fit'; with a whole scenario, simulation in the loop too); write "
+     "tracks.csv, reconstruction.json and simulation_fit.json",
+     "crashlab-video"},
+    {"identify",
+     "Which program is the robot running? Fit every controller hypothesis (love, fear, "
+     "aggression, explorer, none, custom, and a student's) to its track under the scenario's "
+     "lamps and rank them; write identify.json",
+     "crashlab-video"},
+    {"experiment",
+     "Design the next experiment: the lamp position whose footage best tells the given "
+     "controller hypotheses apart; write scenario.yaml, experiment.json and experiment.svg",
      "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "

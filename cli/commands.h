@@ -52,5 +52,7 @@ void AddMarkersCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddReconstructCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddIdentifyCommand(CLI::App& app);
+void AddExperimentCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

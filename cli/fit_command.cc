@@ -28,35 +28,51 @@ void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options) {
       ->capture_default_str()
       ->check(FiniteRange(0.0, 1.0));
   pipeline::SimulationFitOptions& s = options.simulation;
-  CLI::Option* sim = cmd->add_flag(
-      "--simulation-fit", s.enabled,
-      "Also fit by simulation in the loop: refine each robot's start pose and speed so that the "
-      "Bullet simulation of the --vehicles scenario reproduces the tracks; writes "
-      "simulation_fit.json (thousands of simulations: 10-60 s)");
-  cmd->add_flag("--fit-restitution", s.fit_restitution,
-                "Simulation fit: also fit the restitution between the vehicles")
-      ->needs(sim);
-  cmd->add_flag("--fit-friction", s.fit_friction, "Simulation fit: also fit the floor friction")
-      ->needs(sim);
-  cmd->add_option("--start-speed", s.start_speed,
-                  "Simulation fit: 'cruising' (filmed already running: fit each motor's supply "
-                  "voltage), 'free' (fit the start speed), or 'auto' (cruising if the scenario "
-                  "starts every robot at `speed_mps: cruise`)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "cruising", "free"}))
-      ->needs(sim);
-  cmd->add_option_function<double>(
-         "--exposure-ms", [&s](double ms) { s.exposure_s = 1e-3 * ms; },
-         "Simulation fit: the camera's exposure time, modelled as motion blur (crashlab "
-         "render's default is 8.333) [ms]; 0: instants")
-      ->default_str("0")
-      ->check(FiniteRange(0.0, 1000.0))
-      ->needs(sim);
-  cmd->add_option("--starts", s.starts,
-                  "Simulation fit: Levenberg-Marquardt starts against local minima")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 20))
-      ->needs(sim);
+  // `reconstruct` runs simulation in the loop by default (where it can);
+  // `fit` when asked.
+  const bool by_default = s.enabled;
+  CLI::Option* sim = nullptr;
+  if (by_default) {
+    cmd->add_flag_callback(
+        "--no-simulation-fit", [&s] { s.enabled = false; },
+        "Skip simulation in the loop (run by default when --vehicles is a whole scenario and the "
+        "tracks collide: a few seconds; it writes simulation_fit.json)");
+    cmd->add_flag_callback(
+        "--simulation-fit", [&s] { s.when_possible = false; },
+        "Require simulation in the loop: fail (exit 2) where it cannot run instead of skipping "
+        "it");
+    cmd->add_flag_callback(
+        "--no-fit-restitution", [&s] { s.fit_restitution = false; },
+        "Simulation fit: hold the restitution at the scenario's instead of fitting it");
+  } else {
+    sim = cmd->add_flag(
+        "--simulation-fit", s.enabled,
+        "Also fit by simulation in the loop: refine each robot's start pose and speed so that "
+        "the Bullet simulation of the --vehicles scenario reproduces the tracks; writes "
+        "simulation_fit.json (a few seconds on two cores)");
+    cmd->add_flag("--fit-restitution", s.fit_restitution,
+                  "Simulation fit: also fit the restitution between the vehicles")
+        ->needs(sim);
+  }
+  auto needs_sim = [sim](CLI::Option* flag) { return sim ? flag->needs(sim) : flag; };
+  needs_sim(cmd->add_flag("--fit-friction", s.fit_friction,
+                          "Simulation fit: also fit the floor friction"));
+  needs_sim(cmd->add_option("--start-speed", s.start_speed,
+                            "Simulation fit: 'cruising' (filmed already running: fit each motor's "
+                            "supply voltage), 'free' (fit the start speed), or 'auto' (cruising if "
+                            "the scenario starts every robot at `speed_mps: cruise`)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"auto", "cruising", "free"})));
+  needs_sim(cmd->add_option_function<double>(
+                   "--exposure-ms", [&s](double ms) { s.exposure_s = 1e-3 * ms; },
+                   "Simulation fit: the camera's exposure time, modelled as motion blur (crashlab "
+                   "render's default is 8.333) [ms]; 0: instants")
+                ->default_str("0")
+                ->check(FiniteRange(0.0, 1000.0)));
+  needs_sim(cmd->add_option("--starts", s.starts,
+                            "Simulation fit: Levenberg-Marquardt starts against local minima")
+                ->capture_default_str()
+                ->check(CLI::Range(1, 20)));
 }
 
 void AddFitCommand(CLI::App& app) {

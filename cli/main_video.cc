@@ -16,5 +16,7 @@ int main(int argc, char** argv) {
   AddFitCommand(app);
   AddReconstructCommand(app);
   AddDemoCommand(app);
+  AddIdentifyCommand(app);
+  AddExperimentCommand(app);
   return RunApp(app, argc, argv);
 }

@@ -18,7 +18,8 @@ CLI::Validator FiniteRange(double lo, double hi);
 void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options);
 
 // The options of `crashlab track` (video, --camera/--trk, --vehicles, --mode,
-// --count, --out, --overlay).
-void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& options);
+// --count, --out, --overlay); without `with_io`, all but the video, the
+// vehicles file and the output folder (a command that names those itself).
+void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& options, bool with_io = true);
 
 }  // namespace crashlab::cli

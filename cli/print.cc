@@ -137,6 +137,9 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
   if (rec.impact) PrintImpact(rec);
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("wrote %s\n", (std::filesystem::path(out) / "reconstruction.json").string().c_str());
+  if (!output.simulation_skipped.empty()) {
+    std::printf("simulation in the loop skipped: %s\n", output.simulation_skipped.c_str());
+  }
   if (!output.simulation) return;
   PrintSimulationFit(*output.simulation, out);
 }

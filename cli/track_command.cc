@@ -10,12 +10,14 @@
 
 namespace crashlab::cli {
 
-void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
-  cmd->add_option("video", o.video,
-                  "The footage: a video file (times from its container), an image sequence "
-                  "(img%03d.jpg, the first numbered image, or a folder of them) or a Tracker "
-                  "bundle (.trz, which brings its own --trk)")
-      ->required();
+void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o, bool with_io) {
+  if (with_io) {
+    cmd->add_option("video", o.video,
+                    "The footage: a video file (times from its container), an image sequence "
+                    "(img%03d.jpg, the first numbered image, or a folder of them) or a Tracker "
+                    "bundle (.trz, which brings its own --trk)")
+        ->required();
+  }
   cmd->add_option("--fps", o.fps,
                   "Image sequences: frames per second (default: the Tracker project's frame "
                   "interval)");
@@ -25,10 +27,12 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
   cmd->add_option(
       "--trk-unit", o.trk_unit,
       "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
-  cmd->add_option("--vehicles", o.vehicles,
-                  "Scenario or vehicles-only YAML: names, markers (colour or ArUco id) and "
-                  "heights (the marker plane)")
-      ->required();
+  if (with_io) {
+    cmd->add_option("--vehicles", o.vehicles,
+                    "Scenario or vehicles-only YAML: names, markers (colour or ArUco id) and "
+                    "heights (the marker plane)")
+        ->required();
+  }
   cmd->add_option("--mode", o.mode,
                   "auto (default): chosen from the vehicles file, said in the summary; color: a "
                   "marker colour per vehicle; aruco: an ArUco tag (DICT_4X4_50, marker.aruco_id) "
@@ -45,7 +49,9 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o) {
   cmd->add_option("--count", o.count,
                   "Motion mode: number of moving objects (default: the vehicles' count)")
       ->check(CLI::Range(1, 6));
-  cmd->add_option("--out", o.out, "Output directory (created if missing)")->required();
+  if (with_io) {
+    cmd->add_option("--out", o.out, "Output directory (created if missing)")->required();
+  }
   cmd->add_flag("--overlay", o.overlay, "Also write overlay.mp4 with the detections drawn");
   cmd->add_flag("--trk-out", o.trk_out,
                 "Also write tracks.trk: the Tracker project (--trk or the .trz's) with crashlab's "

@@ -466,6 +466,23 @@ Scenario LoadScenario(const std::string& path) {
   return ParseScenario(ReadText(path, "scenario file"), path);
 }
 
+ControllerHypothesisFile ParseControllerHypothesis(const std::string& text,
+                                                   const std::string& source) {
+  const YAML::Node root = ParseYaml(text, source);
+  MapReader r(root, source, "");
+  if (!r.Has("controller")) r.Fail("controller", "required: the hypothesised controller");
+  ControllerHypothesisFile h;
+  h.controller = ParseController(r);
+  h.name = r.String("name", std::string(ControllerName(h.controller.kind)));
+  if (h.name.empty() || h.name.size() > 64) r.Fail("name", "expected 1-64 characters");
+  r.Finish();
+  return h;
+}
+
+ControllerHypothesisFile LoadControllerHypothesis(const std::string& path) {
+  return ParseControllerHypothesis(ReadText(path, "hypothesis file"), path);
+}
+
 namespace {
 
 // A vehicles file's text and YAML, and whether it is a whole scenario.

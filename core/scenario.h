@@ -204,6 +204,19 @@ VehiclesFile LoadVehiclesFile(const std::string& path);
 // The same from the file's text; `source` names it in messages.
 VehiclesFile ParseVehiclesFile(const std::string& text, const std::string& source);
 
+// A controller hypothesis (crashlab identify --hypothesis): a map with an
+// optional `name` (default: the controller's) and a vehicle's controller
+// fields in the scenario's syntax (`controller`, and `pwm` or `gains` and
+// `bias` where the controller takes them). Throws InputError like
+// LoadScenario (an unknown controller name, a missing or stray field).
+struct ControllerHypothesisFile {
+  std::string name;
+  ControllerSpec controller;
+};
+ControllerHypothesisFile LoadControllerHypothesis(const std::string& path);
+ControllerHypothesisFile ParseControllerHypothesis(const std::string& text,
+                                                   const std::string& source);
+
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
 // equal Scenario.
 std::string ScenarioToYaml(const Scenario& scenario);

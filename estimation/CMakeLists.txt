@@ -4,6 +4,8 @@ add_library(crashlab_estimation
   ceres_setup.cc
   check.cc
   contact_point.cc
+  experiment.cc
+  identify.cc
   momentum.cc
   momentum_json.cc
   momentum_model.cc

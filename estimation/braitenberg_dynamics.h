@@ -75,9 +75,11 @@ class RobotDynamics {
 
   const core::VehicleSpec& vehicle() const { return v_; }
 
-  // The controller's mean PWM {left, right} at a pose (x, y, theta).
+  // The controller's mean PWM {left, right} at a pose (x, y, theta). With a
+  // `program` its parameters are those instead of the vehicle's own (a fit
+  // that frees them): kNone {pwm}, kCustom {g00, g01, g10, g11, b0, b1}.
   template <typename T>
-  std::array<T, 2> Pwm(const T* pose) const {
+  std::array<T, 2> Pwm(const T* pose, const T* program = nullptr) const {
     using std::cos;
     using std::sin;
     const T c = cos(pose[2]), s = sin(pose[2]);
@@ -94,6 +96,13 @@ class RobotDynamics {
         reading[side] += sim::LightContribution(ss, p, axis, light);
       }
     }
+    if (program != nullptr && v_.controller.kind == core::ControllerKind::kNone) {
+      const T pwm = sim::ClampMeanPwm(program[0], 255.0);
+      return {pwm, pwm};
+    }
+    if (program != nullptr && v_.controller.kind == core::ControllerKind::kCustom) {
+      return sim::MeanCustomPwm(program, reading[0], reading[1]);
+    }
     return sim::MeanPwm(v_.controller, reading[0], reading[1]);
   }
 
@@ -102,8 +111,9 @@ class RobotDynamics {
   // sim::CruisingSlip, as the simulator starts a robot at `speed_mps:
   // cruise`. The motors' supply voltage is scaled by `supply_scale`.
   template <typename T>
-  std::array<T, 2> Cruising(const T* pose, const T& supply_scale) const {
-    const std::array<T, 2> pwm = Pwm(pose);
+  std::array<T, 2> Cruising(const T* pose, const T& supply_scale,
+                            const T* program = nullptr) const {
+    const std::array<T, 2> pwm = Pwm(pose, program);
     T ground[2];
     for (int side = 0; side < 2; ++side) {
       const T w = pwm[side] > 0.0 ? sim::SteadyWheelSpeed(v_, Voltage(pwm[side], supply_scale), mu_)
@@ -115,12 +125,12 @@ class RobotDynamics {
 
   // d state / dt.
   template <typename T>
-  void Derivative(const T* s, const T& supply_scale, T* ds) const {
+  void Derivative(const T* s, const T& supply_scale, T* ds, const T* program = nullptr) const {
     using std::cos;
     using std::sin;
     const double r = v_.wheels.radius_m;
     const core::MotorSpec& m = v_.motor;
-    const std::array<T, 2> pwm = Pwm(s);
+    const std::array<T, 2> pwm = Pwm(s, program);
     const T v = s[3], w = s[4];
     T q_v(0.0), q_w(0.0);
     double share[2];
@@ -165,20 +175,20 @@ class RobotDynamics {
 
   // Advances `s` by dt (either sign) in equal RK4 steps of at most kMaxStepS.
   template <typename T>
-  void Advance(T* s, const T& supply_scale, double dt) const {
+  void Advance(T* s, const T& supply_scale, double dt, const T* program = nullptr) const {
     if (dt == 0.0) return;
     const int n = static_cast<int>(std::ceil(std::abs(dt) / kMaxStepS - 1e-9));
     const double h = dt / n;
     T k1[kRobotStateSize], k2[kRobotStateSize], k3[kRobotStateSize], k4[kRobotStateSize],
         tmp[kRobotStateSize];
     for (int step = 0; step < n; ++step) {
-      Derivative(s, supply_scale, k1);
+      Derivative(s, supply_scale, k1, program);
       for (int i = 0; i < kRobotStateSize; ++i) tmp[i] = s[i] + (0.5 * h) * k1[i];
-      Derivative(tmp, supply_scale, k2);
+      Derivative(tmp, supply_scale, k2, program);
       for (int i = 0; i < kRobotStateSize; ++i) tmp[i] = s[i] + (0.5 * h) * k2[i];
-      Derivative(tmp, supply_scale, k3);
+      Derivative(tmp, supply_scale, k3, program);
       for (int i = 0; i < kRobotStateSize; ++i) tmp[i] = s[i] + h * k3[i];
-      Derivative(tmp, supply_scale, k4);
+      Derivative(tmp, supply_scale, k4, program);
       for (int i = 0; i < kRobotStateSize; ++i) {
         s[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,7 @@ void SimFitOptions::Check() const {
   internal::CheckField(exposure_s >= 0.0 && exposure_s <= 1.0, "exposure_s", exposure_s,
                        "an exposure from 0 to 1 s");
   internal::CheckField(max_iterations >= 1, "max_iterations", max_iterations, "at least 1");
+  internal::CheckField(jobs >= 0 && jobs <= 256, "jobs", jobs, "0 (one per core) to 256");
   internal::CheckField(relative_step > 0.0 && relative_step < 0.1, "relative_step", relative_step,
                        "a relative step in (0, 0.1)");
 }
@@ -81,6 +83,7 @@ SimFitResult SimulationFit::Run() {
   if (!layout_.scalars().empty()) CramerRaoBounds();
   WholeTrackResidual();
   AssembleResult();
+  result_.simulations = simulations_;
   return std::move(result_);
 }
 
@@ -175,11 +178,12 @@ void SimulationFit::GuessSupplies(std::vector<VehicleStart>* starts) const {
 std::vector<double> SimulationFit::ResidualsAt(const core::Scenario& settings,
                                                const std::vector<Observation>& observations,
                                                const ParameterBlocks& params) {
-  return internal::ResidualsAt(settings, observations, layout_, params, &result_.simulations,
+  return internal::ResidualsAt(settings, observations, layout_, params, &simulations_,
                                options_.exposure_s);
 }
 
 void SimulationFit::Step(int count) {
+  const std::lock_guard<std::mutex> lock(progress_mutex_);
   steps_done_ = std::min(total_steps_, steps_done_ + count);
   if (options_.progress) options_.progress(steps_done_, total_steps_);
 }

@@ -75,6 +75,14 @@ struct SimFitOptions {
   // contacts that begin on whole physics steps.
   double relative_step = 1e-3;
   unsigned long long seed = 1;  // perturbations of the starts
+  // Ceres' projected line search after a rejected step of this bounded
+  // problem (Ceres' default). Each of its gradients is a whole Jacobian of
+  // simulations: on the demo it took 4 of every 5 simulations and found the
+  // same minima. Off; on only as bench/sim_fit_bench's baseline.
+  bool line_search = false;
+  // Threads for the simulations (those of one Jacobian, or the profiles'
+  // solves); 0: one per core. The result is the same for any number.
+  int jobs = 0;
   // Start from the scenario's own start states instead of guessing them from
   // the tracks (for a user who knows roughly how the crash was staged).
   bool guess_from_scenario = false;

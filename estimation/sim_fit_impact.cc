@@ -50,7 +50,7 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
     for (const auto& b : p) ptrs.push_back(b.data());
     core::Scenario sc = layout_.Apply(base_, ptrs.data());
     sc.duration_s = base_.duration_s;
-    ++result_.simulations;
+    ++simulations_;
     return sim::Simulate(sc);
   };
   const sim::SimResult best = simulate(at);
@@ -95,7 +95,19 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
   if (have_sigma) {
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
         cov(covariance->data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    cov_q = scale * scale * jacobian * cov * jacobian.transpose();
+    // With a fitted restitution, the starts' covariance given it (its
+    // share is added below, from its profile): the marginal one already
+    // holds the restitution's uncertainty through their correlation, and
+    // adding the share to it counted that twice (the 95 % intervals of the
+    // passive crashes' delta-v covered the truth in 200 of 200 crashes).
+    Eigen::MatrixXd given = cov;
+    if (restitution_fitted) {
+      const Eigen::Index r = static_cast<Eigen::Index>(
+          ParameterLayout::kVehicleBlockSize * layout_.vehicles() + restitution_block -
+          layout_.vehicles());  // the flat index of its one value
+      if (given(r, r) > 0.0) given -= given.col(r) * given.row(r) / given(r, r);
+    }
+    cov_q = scale * scale * jacobian * given * jacobian.transpose();
   } else {
     result_.warnings.push_back(
         "the impact of the fitted simulation has no sigmas: " +
@@ -103,17 +115,39 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
                                           : "a perturbed start changed which vehicles collide"));
   }
   // A fitted restitution's share, not linearised (the energy lost goes as
-  // 1 - e^2, and a weakly determined restitution's interval is lopsided): the
-  // pulse simulated at the ends of the restitution's 95 % interval, the
-  // larger change taken as z sigmas.
+  // 1 - e^2, and a weakly determined restitution's interval is lopsided),
+  // along its profile: the pulse of the refitted simulation at each profile
+  // point, interpolated at the ends of the restitution's 95 % interval, the
+  // larger change taken as z sigmas. Along the profile the starts move with
+  // the restitution to keep the tracks fitted, so the pulse changes less
+  // than with the starts held (which made the passive crashes' delta-v
+  // intervals half again too wide).
   Quantities restitution_share = Quantities::Zero();
-  if (restitution_fitted && result_.restitution) {
+  const Profile* profile = nullptr;
+  for (const Profile& p : profiles_) {
+    if (p.scalar == SceneScalar::kRestitution) profile = &p;
+  }
+  if (restitution_fitted && result_.restitution && profile != nullptr) {
+    std::vector<std::pair<double, Quantities>> along;  // {restitution, pulse}, by restitution
+    for (std::size_t i = 0; i < profile->points.size(); ++i) {
+      const std::optional<Quantities> q = PulseOf(simulate(profile->solutions[i]), c);
+      if (q) along.emplace_back(profile->points[i].first, *q);
+    }
+    std::sort(along.begin(), along.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    auto at_value = [&](double e) -> std::optional<Quantities> {
+      if (along.size() < 2) return std::nullopt;
+      std::size_t hi = 1;
+      while (hi + 1 < along.size() && along[hi].first < e) ++hi;
+      const auto& a = along[hi - 1];
+      const auto& b = along[hi];
+      // Beyond the profile's ends (it spans +-0.3; a weakly determined
+      // restitution's interval can reach 0 and 1), its last trend continued.
+      const double t = (e - a.first) / std::max(b.first - a.first, 1e-12);
+      return Quantities(a.second + t * Difference(b.second, a.second));
+    };
     for (double end : {result_.restitution->lower, result_.restitution->upper}) {
-      ParameterBlocks p = at;
-      layout_.SetScalar(&p, SceneScalar::kRestitution,
-                        std::clamp(end, ParameterLayout::Lower(SceneScalar::kRestitution),
-                                   ParameterLayout::Upper(SceneScalar::kRestitution)));
-      const std::optional<Quantities> q = PulseOf(simulate(p), c);
+      const std::optional<Quantities> q = at_value(end);
       if (q) restitution_share = restitution_share.cwiseMax(Difference(*q, q0).cwiseAbs() / z_);
     }
   }

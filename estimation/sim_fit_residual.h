@@ -2,6 +2,9 @@
 // loop, one simulation of the scenario per evaluation.
 #pragma once
 
+#include <ceres/ceres.h>
+
+#include <atomic>
 #include <vector>
 
 #include "core/scenario.h"
@@ -17,16 +20,15 @@ struct Observation {
 };
 
 // The simulated trajectory at the observations, as whitened residuals (x
-// and y of each observation, simulated minus observed over its sigma): a
-// functor for ceres::DynamicNumericDiffCostFunction over the blocks of
-// `layout`.
+// and y of each observation, simulated minus observed over its sigma), over
+// the blocks of `layout`. Safe to call from several threads at once.
 class SimResidual {
  public:
   // Simulates `base` (at every physics step, for interpolation) with the
   // parameters in place; counts each simulation run in *counter. With an
   // `exposure_s` > 0 a frame shows the position averaged over its exposure.
   SimResidual(const core::Scenario& base, std::vector<Observation> obs,
-              const ParameterLayout& layout, int* counter, double exposure_s);
+              const ParameterLayout& layout, std::atomic<int>* counter, double exposure_s);
 
   int NumResiduals() const { return 2 * static_cast<int>(obs_.size()); }
 
@@ -40,8 +42,25 @@ class SimResidual {
   core::Scenario base_;
   std::vector<Observation> obs_;
   ParameterLayout layout_;
-  int* counter_;
+  std::atomic<int>* counter_;
   double exposure_s_;
+};
+
+// SimResidual as a Ceres cost function with central-difference derivatives:
+// for parameter x the step is relative_step * max(|x|, 1) (so a heading of 0
+// or a restitution of 0 is stepped as if it were 1), the simulations of one
+// Jacobian (two per parameter, and the point itself) run on `jobs` threads
+// (core::ThreadsFor). The same numbers for any number of threads.
+class SimCost final : public ceres::CostFunction {
+ public:
+  SimCost(SimResidual residual, const ParameterLayout& layout, double relative_step, int jobs);
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override;
+  const SimResidual& residual() const { return residual_; }
+
+ private:
+  SimResidual residual_;
+  double relative_step_;
+  int jobs_;
 };
 
 // One simulation of `params` against `observations`, with `settings`'
@@ -49,6 +68,6 @@ class SimResidual {
 std::vector<double> ResidualsAt(const core::Scenario& settings,
                                 const std::vector<Observation>& observations,
                                 const ParameterLayout& layout, const ParameterBlocks& params,
-                                int* counter, double exposure_s);
+                                std::atomic<int>* counter, double exposure_s);
 
 }  // namespace crashlab::estimation::internal

@@ -18,17 +18,13 @@ namespace crashlab::estimation::internal {
 
 SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& observations,
                                            ParameterBlocks* params, double duration_s,
-                                           std::optional<SceneScalar> held) {
+                                           std::optional<SceneScalar> held,
+                                           std::optional<int> jobs) {
   core::Scenario sc = base_;
   sc.duration_s = duration_s;
-  auto* functor =
-      new SimResidual(sc, observations, layout_, &result_.simulations, options_.exposure_s);
-  ceres::NumericDiffOptions nd;
-  nd.relative_step_size = options_.relative_step;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
-      functor, ceres::TAKE_OWNERSHIP, nd);
-  for (auto& p : *params) cost->AddParameterBlock(static_cast<int>(p.size()));
-  cost->SetNumResiduals(functor->NumResiduals());
+  auto* cost =
+      new SimCost(SimResidual(sc, observations, layout_, &simulations_, options_.exposure_s),
+                  layout_, options_.relative_step, jobs.value_or(options_.jobs));
   std::vector<double*> blocks;
   for (auto& p : *params) blocks.push_back(p.data());
   ceres::Problem problem;
@@ -38,8 +34,10 @@ SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& obser
     problem.SetParameterLowerBound(blocks[layout_.BlockOf(s)], 0, ParameterLayout::Lower(s));
     problem.SetParameterUpperBound(blocks[layout_.BlockOf(s)], 0, ParameterLayout::Upper(s));
   }
+  ceres::Solver::Options solver = SolverOptions(options_.max_iterations);
+  if (!options_.line_search) solver.max_num_line_search_step_size_iterations = 0;
   ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(options_.max_iterations), &problem, &summary);
+  ceres::Solve(solver, &problem, &summary);
   return {summary.final_cost, summary.BriefReport()};
 }
 
@@ -113,7 +111,7 @@ void SimulationFit::KeepPostContactWindow() {
     // half-diagonals well before a nose meets a side).
     double t_impact = t_contact_;
     {
-      SimResidual probe(base_, {}, layout_, &result_.simulations, options_.exposure_s);
+      SimResidual probe(base_, {}, layout_, &simulations_, options_.exposure_s);
       std::vector<const double*> ptrs;
       for (const auto& b : stage1_) ptrs.push_back(b.data());
       try {

@@ -3,6 +3,8 @@
 // uncertainties and the result in sim_fit_uncertainty.cc.
 #pragma once
 
+#include <atomic>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -32,6 +34,7 @@ class SimulationFit {
   struct Profile {
     SceneScalar scalar;
     std::vector<std::pair<double, double>> points;
+    std::vector<ParameterBlocks> solutions;  // parallel to points: everything refitted there
   };
 
   // --- set-up (sim_fit.cc)
@@ -49,8 +52,10 @@ class SimulationFit {
     double final_cost;
     std::string brief_report;
   };
+  // Its simulations on `jobs` threads (options_.jobs unless given).
   Solved Solve(const std::vector<Observation>& observations, ParameterBlocks* params,
-               double duration_s, std::optional<SceneScalar> held = std::nullopt);
+               double duration_s, std::optional<SceneScalar> held = std::nullopt,
+               std::optional<int> jobs = std::nullopt);
   // The first time the tracks' centres come within the vehicles' reach.
   double FirstPossibleContact() const;
   // Stage 1: the starts from the observations before any possible contact.
@@ -90,7 +95,7 @@ class SimulationFit {
   std::vector<double> ResidualsAt(const core::Scenario& settings,
                                   const std::vector<Observation>& observations,
                                   const ParameterBlocks& params);
-  // Progress: `count` more steps done.
+  // Progress: `count` more steps done (from any thread).
   void Step(int count = 1);
 
   const core::Scenario& scenario_;
@@ -101,6 +106,8 @@ class SimulationFit {
   const double z_;  // of the 95 % intervals
   core::Rng rng_;   // the perturbed starts
   int total_steps_ = 0, steps_done_ = 0;
+  std::mutex progress_mutex_;
+  std::atomic<int> simulations_{0};  // result_.simulations, counted from every thread
 
   std::vector<const VehicleTrack*> track_of_;  // per vehicle
   double t0_ = 0.0, t1_ = 0.0;                 // first and last observation [s]

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/parallel.h"
 #include "estimation/ceres_setup.h"
 #include "estimation/sim_fit_stages.h"
 #include "sim/simulation.h"
@@ -53,41 +54,47 @@ void SimulationFit::ProfileScalars() {
   // starts, which move the first contact by a physics step), so each point
   // is refitted from two seeds (the best solution, and the starts fitted
   // before any contact) and the lower cost kept. The curvature at the best
-  // value alone (the Jacobian's view) would be far too optimistic.
+  // value alone (the Jacobian's view) would be far too optimistic. The
+  // solves are independent: they run side by side, one thread each.
   for (SceneScalar scalar : layout_.scalars()) {
     const double upper = ParameterLayout::Upper(scalar);
-    Profile profile{scalar, {}};
     const double centre = layout_.Scalar(best_, scalar);
-    profile.points.emplace_back(centre, best_cost_);
+    std::vector<double> values;
     for (double offset : {-0.3, -0.2, -0.1, -0.05, 0.05, 0.1, 0.2, 0.3}) {
       const double value = std::clamp(centre + offset, 0.0, upper);
-      if (std::any_of(profile.points.begin(), profile.points.end(),
-                      [&](const auto& q) { return std::abs(q.first - value) < 1e-9; })) {
+      // The centre, or an offset clamped to the same end of the range.
+      const bool repeated = std::abs(value - centre) < 1e-9 ||
+                            std::any_of(values.begin(), values.end(),
+                                        [&](double v) { return std::abs(v - value) < 1e-9; });
+      if (repeated) {
         Step(2);
-        continue;  // the centre, or an offset clamped to the same end of the range
+      } else {
+        values.push_back(value);
       }
-      double lowest = 1e300;
-      ParameterBlocks lowest_params;
-      for (const ParameterBlocks* seed : {&std::as_const(best_), &std::as_const(stage1_)}) {
-        ParameterBlocks params = *seed;
-        for (SceneScalar s : layout_.scalars()) {
-          layout_.SetScalar(&params, s, layout_.Scalar(best_, s));
-        }
-        layout_.SetScalar(&params, scalar, value);
-        const double c = Solve(obs_, &params, base_.duration_s, scalar).final_cost;
-        Step();
-        if (c < lowest) {
-          lowest = c;
-          lowest_params = params;
-        }
-      }
-      profile.points.emplace_back(value, lowest);
-      if (lowest < best_cost_) {  // a deeper valley: the best solution moves there
-        best_cost_ = lowest;
-        best_ = lowest_params;
+    }
+    const ParameterBlocks* seeds[] = {&best_, &stage1_};
+    std::vector<ParameterBlocks> solved(2 * values.size());
+    std::vector<double> costs(solved.size());
+    core::ParallelFor(solved.size(), options_.jobs, [&](std::size_t k) {
+      ParameterBlocks params = *seeds[k % 2];
+      for (SceneScalar s : layout_.scalars())
+        layout_.SetScalar(&params, s, layout_.Scalar(best_, s));
+      layout_.SetScalar(&params, scalar, values[k / 2]);
+      costs[k] = Solve(obs_, &params, base_.duration_s, scalar, /*jobs=*/1).final_cost;
+      solved[k] = std::move(params);
+      Step();
+    });
+    Profile profile{scalar, {{centre, best_cost_}}, {best_}};
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::size_t k = costs[2 * i + 1] < costs[2 * i] ? 2 * i + 1 : 2 * i;
+      profile.points.emplace_back(values[i], costs[k]);
+      profile.solutions.push_back(solved[k]);
+      if (costs[k] < best_cost_) {  // a deeper valley: the best solution moves there
+        best_cost_ = costs[k];
+        best_ = solved[k];
         result_.warnings.push_back("the profile found a better solution than the fit (" +
                                    std::string(ParameterLayout::ShortName(scalar)) + " " +
-                                   std::to_string(value) + ")");
+                                   std::to_string(values[i]) + ")");
       }
     }
     profiles_.push_back(profile);
@@ -101,8 +108,8 @@ void SimulationFit::CramerRaoBounds() {
   const std::vector<ParameterLayout::Secant> columns = layout_.Secants(best_);
   Eigen::MatrixXd jacobian(2 * static_cast<Eigen::Index>(obs_.size()),
                            static_cast<Eigen::Index>(columns.size()));
-  bool ok = true;
-  for (std::size_t c = 0; c < columns.size() && ok; ++c) {
+  std::vector<char> column_ok(columns.size(), 0);
+  core::ParallelFor(columns.size(), options_.jobs, [&](std::size_t c) {
     const ParameterLayout::Secant& col = columns[c];
     const double x = best_[col.block][col.index];
     const double lo = std::max(col.lower, x - col.step), hi = std::min(col.upper, x + col.step);
@@ -110,12 +117,14 @@ void SimulationFit::CramerRaoBounds() {
     a[col.block][col.index] = lo;
     b[col.block][col.index] = hi;
     const std::vector<double> ra = ResidualsAt(base_, obs_, a), rb = ResidualsAt(base_, obs_, b);
-    ok = !ra.empty() && !rb.empty() && hi > lo;
-    for (std::size_t i = 0; ok && i < ra.size(); ++i) {
+    if (ra.empty() || rb.empty() || hi <= lo) return;
+    for (std::size_t i = 0; i < ra.size(); ++i) {
       jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
           (rb[i] - ra[i]) / (hi - lo);
     }
-  }
+    column_ok[c] = 1;
+  });
+  bool ok = std::find(column_ok.begin(), column_ok.end(), 0) == column_ok.end();
   // Residuals are in units of position_sigma_m: the noise's variance in
   // those units is ChiSquareScale().
   const Eigen::MatrixXd fisher =
@@ -262,7 +271,7 @@ Estimate SimulationFit::ScalarEstimate(const Profile& profile, std::optional<dou
     // the cost's roughness, not information, and the middle of that range
     // is the value least far from any of it.
     e.value = std::clamp(0.5 * (lo1 + hi1), e.lower, e.upper);
-    char range[160];
+    char range[320];
     std::snprintf(range, sizeof range,
                   "; the value given, %.3f, is the middle of the range the tracks fit within one "
                   "sigma (%.3f to %.3f), not the best fit (%.3f), which a flat profile does not "
@@ -295,13 +304,8 @@ void SimulationFit::AssembleResult() {
   // valley, not of its step-to-step roughness.
   std::vector<double*> blocks;
   for (auto& p : best_) blocks.push_back(p.data());
-  auto* functor = new SimResidual(base_, obs_, layout_, &result_.simulations, options_.exposure_s);
-  ceres::NumericDiffOptions nd;
-  nd.relative_step_size = 10.0 * options_.relative_step;
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<SimResidual, ceres::CENTRAL>(
-      functor, ceres::TAKE_OWNERSHIP, nd);
-  for (auto& p : best_) cost->AddParameterBlock(static_cast<int>(p.size()));
-  cost->SetNumResiduals(functor->NumResiduals());
+  auto* cost = new SimCost(SimResidual(base_, obs_, layout_, &simulations_, options_.exposure_s),
+                           layout_, 10.0 * options_.relative_step, options_.jobs);
   ceres::Problem problem;
   // Memoized: ComputeCovariance's check of the Jacobian and Ceres' own
   // evaluation share one set of simulations.
@@ -316,7 +320,7 @@ void SimulationFit::AssembleResult() {
   const CovarianceOutcome outcome = ComputeCovariance(pairs, &problem, &covariance);
   const bool have_cov = outcome == CovarianceOutcome::kComputed;
 
-  result_.fitted = functor->ScenarioFor(blocks.data());
+  result_.fitted = cost->residual().ScenarioFor(blocks.data());
   result_.fitted.duration_s = scenario_.duration_s;
   result_.vehicles.clear();
   for (std::size_t v = 0; v < layout_.vehicles(); ++v) {

@@ -23,6 +23,7 @@ target_link_libraries(crashlab_pipeline
 add_library(crashlab_pipeline_video
   calibrate.cc
   demo.cc
+  identify.cc
   markers.cc
   reconstruct.cc
   render.cc

@@ -44,6 +44,28 @@ estimation::SimFitResult RunSimulationFit(const core::TracksFile& tracks,
   return estimation::FitBySimulation(scenario, tracks.vehicles, tracks.source, options);
 }
 
+// Why simulation in the loop cannot run on these tracks (empty: it can).
+std::string SimulationFitObstacle(const core::TracksFile& tracks,
+                                  const core::VehiclesFile& vehicles,
+                                  const estimation::Reconstruction& reconstruction) {
+  if (!vehicles.scenario) {
+    return "a vehicles-only file (it needs a whole scenario: the motors, lights and floor)";
+  }
+  if (!reconstruction.impact) return "no collision in the tracks";
+  const std::vector<core::VehicleSpec>& simulated = vehicles.scenario->vehicles;
+  if (tracks.vehicles.size() != simulated.size()) {
+    return "the scenario has " + std::to_string(simulated.size()) + " vehicles, the tracks " +
+           std::to_string(tracks.vehicles.size());
+  }
+  for (const estimation::VehicleTrack& t : tracks.vehicles) {
+    if (std::none_of(simulated.begin(), simulated.end(),
+                     [&](const core::VehicleSpec& v) { return v.name == t.name; })) {
+      return "the scenario has no vehicle named '" + t.name + "'";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 void SimulationFitOptions::Check() const {
@@ -76,16 +98,19 @@ const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicle
 FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
                     const FitOptions& options, core::OutputDir& out, const Progress& progress) {
   options.Check();
-  if (options.simulation.enabled) ScenarioForSimulationFit(vehicles);
+  const SimulationFitOptions& sim = options.simulation;
+  if (sim.enabled && !sim.when_possible) ScenarioForSimulationFit(vehicles);
   // Everything is read and computed before anything is written. A whole
   // scenario also gives the Braitenberg model its lights and floor.
   const core::Scenario* world = vehicles.scenario ? &*vehicles.scenario : nullptr;
-  FitOutput output{
-      estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, options.kinematic, world),
-      std::nullopt,
-      {}};
-  if (options.simulation.enabled) {
-    output.simulation = RunSimulationFit(tracks, *world, options.simulation, progress);
+  FitOutput output;
+  output.reconstruction =
+      estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, options.kinematic, world);
+  if (sim.enabled && sim.when_possible) {
+    output.simulation_skipped = SimulationFitObstacle(tracks, vehicles, output.reconstruction);
+  }
+  if (sim.enabled && output.simulation_skipped.empty()) {
+    output.simulation = RunSimulationFit(tracks, *world, sim, progress);
     // The fitted simulation's collision pulse is the impact of a driven crash.
     if (output.reconstruction.impact && output.simulation->impact) {
       output.reconstruction.impact->pulse = output.simulation->impact;

@@ -17,6 +17,11 @@ namespace crashlab::pipeline {
 // Simulation in the loop (estimation/sim_fit.h), off unless asked for.
 struct SimulationFitOptions {
   bool enabled = false;
+  // With `enabled`: run it only where it can (a whole scenario naming every
+  // tracked vehicle, and an impact in the tracks), else skip it and say why
+  // (FitOutput::simulation_skipped) instead of failing. `reconstruct`'s
+  // default.
+  bool when_possible = false;
   bool fit_restitution = false;
   bool fit_friction = false;
   // "auto": cruising when every vehicle of the scenario starts cruising
@@ -38,6 +43,9 @@ struct FitOptions {
 struct FitOutput {
   estimation::Reconstruction reconstruction;
   std::optional<estimation::SimFitResult> simulation;
+  // Why simulation in the loop was not run although asked for where
+  // possible (SimulationFitOptions::when_possible); empty otherwise.
+  std::string simulation_skipped;
   // A previous run's simulation_fit.json removed (not of these tracks).
   std::vector<std::string> removed_stale;
 };

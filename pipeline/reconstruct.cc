@@ -13,7 +13,8 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
   options.Check();
   const core::VehiclesFile vehicles = core::LoadVehiclesFile(options.track.vehicles);
   // A vehicles-only file fails simulation in the loop: say so before tracking.
-  if (options.fit.simulation.enabled) ScenarioForSimulationFit(vehicles);
+  const SimulationFitOptions& sim = options.fit.simulation;
+  if (sim.enabled && !sim.when_possible) ScenarioForSimulationFit(vehicles);
   core::OutputDir out(options.track.out);
   ReconstructOutput output;
   output.tracked = TrackClip(options.track, vehicles, out, progress);

@@ -12,7 +12,13 @@ namespace crashlab::pipeline {
 
 struct ReconstructOptions {
   TrackOptions track;  // track.out is the output folder
-  FitOptions fit;
+  // Simulation in the loop by default, the restitution fitted, wherever it
+  // can run (SimulationFitOptions::when_possible).
+  FitOptions fit = [] {
+    FitOptions f;
+    f.simulation.enabled = f.simulation.when_possible = f.simulation.fit_restitution = true;
+    return f;
+  }();
   void Check() const;
 };
 

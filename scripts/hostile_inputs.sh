@@ -325,6 +325,25 @@ begin "demo: --out is a file"; echo keep >"$D/out"; expect 2 "--out" demo --out 
 begin "demo: --tilt-deg nan"; expect 2 "--tilt-deg" demo --tilt-deg nan --out out
 begin "reconstruct: vehicles-only file for simulation fit"; expect 2 "pucks.yaml" reconstruct x.mp4 --camera c.yaml --vehicles "$PUCKS" --simulation-fit --out out
 
+# Identifying the robot's program, and designing the experiment.
+LAMP=$ROOT/datasets/scenarios/lamp-robot.yaml
+lamp_tracks() {  # $1: the vehicle's name; 12 rows of a robot moving along x
+  echo "t_s,vehicle,x_m,y_m" >"$D/t.csv"
+  for i in $(seq 0 11); do echo "$i,$1,0.0$i,0" >>"$D/t.csv"; done
+}
+begin "identify: a scenario without lamps"; grep -v '^lights:' "$LAMP" >"$D/s.yaml"; lamp_tracks robot; expect 2 "s.yaml" identify t.csv --scenario s.yaml --out out
+begin "identify: unknown controller in a hypothesis"; lamp_tracks robot; echo "controller: curiosity" >"$D/h.yaml"; expect 2 "h.yaml" identify t.csv --scenario "$LAMP" --hypothesis h.yaml --out out
+begin "identify: a hypothesis with a stray field"; lamp_tracks robot; printf 'controller: love\npwm: 3\n' >"$D/h.yaml"; expect 2 "h.yaml" identify t.csv --scenario "$LAMP" --hypothesis h.yaml --out out
+begin "identify: a hypothesis that is not a map"; lamp_tracks robot; echo "- love" >"$D/h.yaml"; expect 2 "h.yaml" identify t.csv --scenario "$LAMP" --hypothesis h.yaml --out out
+begin "identify: tracks of a vehicle the scenario lacks"; lamp_tracks green; expect 2 "t.csv" identify t.csv --scenario "$LAMP" --out out
+begin "identify: a vehicles-only file"; lamp_tracks robot; expect 2 "pucks.yaml" identify t.csv --scenario "$PUCKS" --out out
+begin "identify: --noise-sigma-m nan"; lamp_tracks robot; expect 2 "--noise-sigma-m" identify t.csv --scenario "$LAMP" --noise-sigma-m nan --out out
+begin "identify: keeps the last good output"; mkdir -p "$D/out"; echo previous >"$D/out/identify.json"; lamp_tracks green; expect 2 "t.csv" identify t.csv --scenario "$LAMP" --out out
+begin "experiment: one hypothesis"; expect 2 "--hypotheses" experiment --scenario "$LAMP" --hypotheses love --out out
+begin "experiment: none:300"; expect 2 "--hypotheses" experiment --scenario "$LAMP" --hypotheses love,none:300 --out out
+begin "experiment: --grid-m 0"; expect 2 "--grid-m" experiment --scenario "$LAMP" --grid-m 0 --out out
+begin "experiment: a scenario without lamps"; grep -v '^lights:' "$LAMP" >"$D/s.yaml"; expect 2 "s.yaml" experiment --scenario s.yaml --out out
+
 if [ "$QUICK" -eq 0 ]; then
   # A file-size limit stands in for a full disk: the footage cannot be written whole.
   begin "render: disk full (ulimit -f)"

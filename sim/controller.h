@@ -32,6 +32,22 @@ struct MotorCommand {
 // Every result is clamped to 0..255.
 MotorCommand ControllerStep(const core::ControllerSpec& spec, int sensor_left, int sensor_right);
 
+// v clamped to [0, hi], as the board clamps readings and commands.
+template <typename T>
+T ClampMeanPwm(const T& v, double hi) {
+  return v < 0.0 ? T(0.0) : (v > hi ? T(hi) : v);
+}
+
+// MeanPwm of the `custom` sketch with its gains and bias as T, for a fit that
+// frees them: program = {g00, g01, g10, g11, b0, b1}.
+template <typename T, typename P>
+std::array<T, 2> MeanCustomPwm(const P* program, const T& sensor_left, const T& sensor_right) {
+  const T sl = ClampMeanPwm(sensor_left, 1023.0), sr = ClampMeanPwm(sensor_right, 1023.0);
+  const T l = program[0] * sl + program[1] * sr + program[4] - 0.5;
+  const T r = program[2] * sl + program[3] * sr + program[5] - 0.5;
+  return {ClampMeanPwm(l, 255.0), ClampMeanPwm(r, 255.0)};
+}
+
 // The same program on real-valued readings, as the mean of what the board
 // computes: the ADC's rounding is unbiased, map()'s and the custom sketch's
 // truncation of a positive value toward zero take 0.5 off on average (love and
@@ -43,10 +59,9 @@ template <typename T>
 std::array<T, 2> MeanPwm(const core::ControllerSpec& spec, const T& sensor_left,
                          const T& sensor_right) {
   using core::ControllerKind;
-  auto clamp = [](const T& v, double hi) { return v < 0.0 ? T(0.0) : (v > hi ? T(hi) : v); };
-  const T sl = clamp(sensor_left, 1023.0), sr = clamp(sensor_right, 1023.0);
-  auto inhibit = [&](const T& s) { return clamp(255.5 - s * (255.0 / 1023.0), 255.0); };
-  auto excite = [&](const T& s) { return clamp(s * (255.0 / 1023.0) - 0.5, 255.0); };
+  const T sl = ClampMeanPwm(sensor_left, 1023.0), sr = ClampMeanPwm(sensor_right, 1023.0);
+  auto inhibit = [](const T& s) { return ClampMeanPwm(T(255.5 - s * (255.0 / 1023.0)), 255.0); };
+  auto excite = [](const T& s) { return ClampMeanPwm(T(s * (255.0 / 1023.0) - 0.5), 255.0); };
   switch (spec.kind) {
     case ControllerKind::kLove:
       return {inhibit(sl), inhibit(sr)};
@@ -62,9 +77,8 @@ std::array<T, 2> MeanPwm(const core::ControllerSpec& spec, const T& sensor_left,
     }
     case ControllerKind::kCustom: {
       const auto& g = spec.gains;
-      const T l = g[0][0] * sl + g[0][1] * sr + spec.bias[0] - 0.5;
-      const T r = g[1][0] * sl + g[1][1] * sr + spec.bias[1] - 0.5;
-      return {clamp(l, 255.0), clamp(r, 255.0)};
+      const double program[6] = {g[0][0], g[0][1], g[1][0], g[1][1], spec.bias[0], spec.bias[1]};
+      return MeanCustomPwm(program, sensor_left, sensor_right);
     }
   }
   CRASHLAB_CHECK(false, "unknown controller kind");

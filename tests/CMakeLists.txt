@@ -24,6 +24,7 @@ crashlab_add_test(sim_tests
 
 crashlab_add_test(e2e_tests
   SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc e2e/robustness_cli_test.cc
+          e2e/identify_cli_test.cc
   LIBS crashlab::core)
 add_dependencies(e2e_tests crashlab)
 
@@ -60,7 +61,7 @@ add_dependencies(estimation_tests crashlab)
 crashlab_add_test(estimation_sim_tests
   SOURCES estimation/sim_fit_test.cc estimation/sim_fit_layout_test.cc
           estimation/impact_speed_test.cc estimation/braitenberg_model_test.cc
-          estimation/contact_point_test.cc
+          estimation/contact_point_test.cc estimation/identify_test.cc
   LIBS crashlab::estimation crashlab::sim)
 
 # Camera calibration on synthetic views of known cameras; printable marker sheets.

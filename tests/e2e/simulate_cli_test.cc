@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/scenario.h"
 #include "e2e_util.h"
 
 namespace crashlab::e2e {
@@ -59,11 +60,15 @@ TEST(SimulateCli, ResolvedScenarioReproducesTheRun) {
 TEST(SimulateCli, EveryBundledScenarioRunsAndCrashes) {
   for (const auto& entry : fs::directory_iterator("datasets/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
+    // lamp-robot has one robot: it runs, but has nothing to crash into.
+    const bool crash = core::LoadScenario(entry.path().string()).vehicles.size() >= 2;
     const fs::path out = TempDir("sim_bundled");
     const RunResult r = RunCrashlab("simulate " + entry.path().string() + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.output;
     const std::string events = ReadFile(out / "events.json");
-    EXPECT_NE(events.find("\"t_s\""), std::string::npos) << entry.path() << ": no collision";
+    if (crash) {
+      EXPECT_NE(events.find("\"t_s\""), std::string::npos) << entry.path() << ": no collision";
+    }
   }
 }
 

@@ -105,6 +105,24 @@ TEST(SimFit, FreeStartSpeedIsWeaklyDetermined) {
   ExpectRecovers("datasets/scenarios/t-bone.yaml", StartSpeedModel::kFree);
 }
 
+// The simulations of a Jacobian and the profile's solves run side by side:
+// the same answer, to the byte, on one thread or two.
+TEST(SimFit, OneThreadOrTwoGiveTheSameBytes) {
+  core::Scenario sc = core::LoadScenario("datasets/scenarios/t-bone.yaml");
+  for (auto& v : sc.vehicles) v.start.cruising = true;
+  const auto tracks = SyntheticTracks(sc, 30.0, 0.002);
+  SimFitOptions options;
+  options.start_speed = StartSpeedModel::kCruising;
+  options.fit_restitution = true;
+  options.starts = 1;
+  options.max_iterations = 5;
+  options.jobs = 1;
+  const std::string one = SimFitJson(FitBySimulation(sc, tracks, "t-bone", options));
+  options.jobs = 2;
+  const std::string two = SimFitJson(FitBySimulation(sc, tracks, "t-bone", options));
+  EXPECT_EQ(one, two);
+}
+
 TEST(SimFit, DefaultOptionsAreValid) { EXPECT_NO_THROW(SimFitOptions{}.Check()); }
 
 // Non-finite options are an InputError naming the field, before any work
@@ -139,6 +157,9 @@ TEST(SimFit, NonFiniteOptionsAreAnInputError) {
   o = {};
   o.relative_step = NAN;
   expect_bad(o, "relative_step");
+  o = {};
+  o.jobs = -1;
+  expect_bad(o, "jobs");
 }
 
 TEST(SimFit, UnknownVehicleIsAnInputError) {

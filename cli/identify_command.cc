@@ -1,0 +1,158 @@
+// crashlab identify INPUT --scenario FILE --out DIR: which program is the
+// robot running?
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/options.h"
+#include "cli/print.h"
+#include "cli/progress.h"
+#include "pipeline/identify.h"
+
+namespace crashlab::cli {
+namespace {
+
+// A parameter as a student reads it: value +- sigma.
+std::string Value(const std::string& name, const estimation::Estimate& e) {
+  char text[96];
+  if (e.sigma) {
+    std::snprintf(text, sizeof text, "%s %.4g +- %.2g", name.c_str(), e.value, *e.sigma);
+  } else {
+    std::snprintf(text, sizeof text, "%s %.4g", name.c_str(), e.value);
+  }
+  return text;
+}
+
+void PrintIdentification(const estimation::Identification& id) {
+  std::printf("%s: %d points, %.2f to %.2f s; noise %.2f mm\n", id.vehicle.c_str(), id.points,
+              id.t0_s, id.t1_s, 1e3 * id.noise_sigma_m);
+  std::printf("  %-12s %7s %10s %9s\n", "controller", "weight", "BIC", "rms [mm]");
+  for (const estimation::HypothesisFit& f : id.ranking) {
+    if (!f.fitted) {
+      std::printf("  %-12s not fitted: %s\n", f.hypothesis.label.c_str(),
+                  f.not_fitted_reason.c_str());
+      continue;
+    }
+    std::printf("  %-12s %7.3f %10.1f %9.3f%s\n", f.hypothesis.label.c_str(), f.weight, f.bic,
+                1e3 * f.rms_residual_m, f.hypothesis.student ? "   (your hypothesis)" : "");
+  }
+  const estimation::HypothesisFit& best = id.best();
+  std::printf("  best: %s (weight %.3f)", best.hypothesis.label.c_str(), best.weight);
+  for (std::size_t j = 3; j < best.values.size(); ++j) {
+    std::printf("%s%s", j == 3 ? ": " : ", ",
+                Value(best.values[j].first, best.values[j].second).c_str());
+  }
+  std::printf("\n");
+  for (const estimation::HypothesisFit& f : id.ranking) {
+    if (f.hypothesis.student) {
+      std::printf(
+          "  your hypothesis %s: weight %.3f, rms residual %.3f mm, fails most at t = "
+          "%.2f s near (%.3f, %.3f) m (%.2f mm off)\n",
+          f.hypothesis.label.c_str(), f.weight, 1e3 * f.rms_residual_m, f.worst_t_s, f.worst_x_m,
+          f.worst_y_m, 1e3 * f.worst_residual_m);
+    }
+  }
+  if (id.student_against_custom) std::printf("  %s\n", id.student_against_custom->verdict.c_str());
+  if (id.against_custom) std::printf("  %s\n", id.against_custom->verdict.c_str());
+  for (const std::string& w : id.warnings) {
+    std::fprintf(stderr, "warning (%s): %s\n", id.vehicle.c_str(), w.c_str());
+  }
+}
+
+}  // namespace
+
+void AddIdentifyCommand(CLI::App& app) {
+  struct Args {
+    pipeline::IdentifyOptions options;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  pipeline::IdentifyOptions& o = a->options;
+  CLI::App* cmd = AddSubcommand(app, "identify");
+  cmd->add_option("input", o.input,
+                  "The robot's tracks (tracks.csv, by its extension), or footage to track first "
+                  "(every option of 'track'; the scenario is its vehicles file)")
+      ->required();
+  cmd->add_option("--scenario", o.scenario,
+                  "The scenario as the footage was staged: lamps, floor, the robots' hardware "
+                  "(their controller fields are ignored)")
+      ->required();
+  cmd->add_option("--out", o.out, "Output directory (created if missing)")->required();
+  cmd->add_option("--hypothesis", o.hypothesis,
+                  "A student's hypothesis: YAML with `controller:` in the scenario's syntax (and "
+                  "`pwm:`, or `gains:` and `bias:`), optionally `name:`");
+  cmd->add_option("--noise-sigma-m", o.fit.noise_sigma_m,
+                  "Position noise per axis [m]; 0 estimates it from the residuals")
+      ->capture_default_str()
+      ->check(FiniteRange(0.0, 1.0));
+  cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
+  AddTrackOptions(cmd, o.track, /*with_io=*/false);
+  cmd->callback([a] {
+    pipeline::IdentifyOutput output;
+    {
+      ProgressBars bars(a->quiet);
+      output = pipeline::Identify(a->options, bars.Callback());
+    }
+    if (output.tracked) {
+      PrintTrack(*output.tracked, a->options.input, a->options.out, a->options.track.overlay,
+                 a->options.track.trk_out, a->quiet);
+    }
+    if (a->quiet) return;
+    for (const auto& id : output.identifications) PrintIdentification(id);
+    std::printf("wrote %s\n",
+                (std::filesystem::path(a->options.out) / "identify.json").string().c_str());
+  });
+}
+
+void AddExperimentCommand(CLI::App& app) {
+  struct Args {
+    pipeline::ExperimentOptions options;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  pipeline::ExperimentOptions& o = a->options;
+  CLI::App* cmd = AddSubcommand(app, "experiment");
+  cmd->add_option("--scenario", o.scenario,
+                  "The scenario to improve: its robot, its start, its first lamp (moved)")
+      ->required();
+  cmd->add_option("--hypotheses", o.hypotheses,
+                  "The controllers to tell apart, comma-separated: love, fear, aggression, "
+                  "explorer, none:PWM")
+      ->capture_default_str();
+  cmd->add_option("--vehicle", o.vehicle, "The robot under test (default: the scenario's first)");
+  cmd->add_option("--out", o.out, "Output directory (created if missing)")->required();
+  cmd->add_option("--noise-sigma-m", o.design.noise_sigma_m,
+                  "Tracking noise expected, per axis [m]")
+      ->capture_default_str()
+      ->check(FiniteRange(1e-7, 1.0));
+  cmd->add_option("--fps", o.design.fps, "Frames filmed per second")
+      ->capture_default_str()
+      ->check(FiniteRange(1.0, 1000.0));
+  cmd->add_option("--duration-s", o.design.duration_s, "Length of the run [s]; 0: the scenario's")
+      ->capture_default_str()
+      ->check(FiniteRange(0.0, 120.0));
+  cmd->add_option("--grid-m", o.design.grid_m, "Spacing of the candidate lamp positions [m]")
+      ->capture_default_str()
+      ->check(FiniteRange(0.02, 2.0));
+  cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
+  cmd->callback([a] {
+    const estimation::ExperimentDesign d = pipeline::Experiment(a->options);
+    if (a->quiet) return;
+    std::printf("%zu lamp positions scored for %s\n", d.candidates.size(), d.vehicle.c_str());
+    std::printf("  the scenario's lamp (%.2f, %.2f) m: discrimination %.3g (closest: %s)\n",
+                d.current.lamp_x_m, d.current.lamp_y_m, d.current.discrimination,
+                d.current.closest_pair.c_str());
+    std::printf(
+        "  best: lamp at (%.2f, %.2f) m: discrimination %.3g (closest: %s); about %.2g "
+        "run(s) to a weight of 0.99 on the truth\n",
+        d.best.lamp_x_m, d.best.lamp_y_m, d.best.discrimination, d.best.closest_pair.c_str(),
+        d.runs_to_099);
+    const std::filesystem::path out(a->options.out);
+    std::printf("wrote %s/{scenario.yaml, experiment.json, experiment.svg}\n",
+                out.string().c_str());
+  });
+}
+
+}  // namespace crashlab::cli

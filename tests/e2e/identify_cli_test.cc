@@ -1,0 +1,106 @@
+// crashlab identify and crashlab experiment from the command line: a
+// simulated robot's program identified from its trajectory, the designed
+// experiment written, and bad input (no lamps, an unknown controller in a
+// hypothesis, a track of a vehicle the scenario lacks) refused with exit 2
+// and nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/scenario.h"
+#include "tests/e2e/e2e_util.h"
+
+namespace crashlab::e2e {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kScenario = fs::absolute("datasets/scenarios/lamp-robot.yaml").string();
+
+// The lamp robot simulated under `controller`: its trajectory.csv.
+fs::path Simulated(const fs::path& dir, const std::string& controller) {
+  std::string yaml = ReadFile(kScenario);
+  yaml.replace(yaml.find("controller: love"), 16, "controller: " + controller);
+  WriteFile(dir / "staged.yaml", yaml);
+  const RunResult r = RunCrashlab("simulate " + (dir / "staged.yaml").string() + " --out " +
+                                  (dir / "sim").string() + " -q");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir / "sim" / "trajectory.csv";
+}
+
+TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
+  const fs::path dir = TempDir("identify_cli");
+  const fs::path tracks = Simulated(dir, "explorer");
+  WriteFile(dir / "guess.yaml", "name: Ana's guess\ncontroller: love\n");
+  const RunResult r =
+      RunCrashlab("identify " + tracks.string() + " --scenario " + kScenario + " --hypothesis " +
+                  (dir / "guess.yaml").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("best: explorer"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("your hypothesis Ana's guess"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(dir / "out" / "identify.json"));
+  ASSERT_EQ(j["vehicles"].size(), 1u);
+  const auto& v = j["vehicles"][0];
+  EXPECT_EQ(v["best"], "explorer");
+  double total = 0.0;
+  for (const auto& h : v["ranking"]) total += h["weight"].get<double>();
+  EXPECT_NEAR(total, 1.0, 1e-9);
+  EXPECT_TRUE(v.contains("hypothesis_against_custom"));
+}
+
+TEST(IdentifyCli, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = TempDir("identify_cli_bad");
+  const fs::path tracks = Simulated(dir, "love");
+  auto expect_refused = [&](const std::string& args, const std::string& says) {
+    const fs::path out = dir / "out";
+    const RunResult r = RunCrashlab(args + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  };
+  // A scenario without lamps.
+  std::string dark = ReadFile(kScenario);
+  dark.erase(dark.find("lights:"),
+             dark.find('\n', dark.find("lights:")) - dark.find("lights:") + 1);
+  WriteFile(dir / "dark.yaml", dark);
+  expect_refused("identify " + tracks.string() + " --scenario " + (dir / "dark.yaml").string(),
+                 "no lamps");
+  // An unknown controller in a hypothesis.
+  WriteFile(dir / "bad.yaml", "controller: curiosity\n");
+  expect_refused("identify " + tracks.string() + " --scenario " + kScenario + " --hypothesis " +
+                     (dir / "bad.yaml").string(),
+                 "unknown controller 'curiosity'");
+  // Tracks of vehicles the scenario does not have.
+  const RunResult sim =
+      RunCrashlab("simulate " + fs::absolute("datasets/scenarios/t-bone.yaml").string() +
+                  " --out " + (dir / "tbone").string() + " -q");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  expect_refused(
+      "identify " + (dir / "tbone" / "trajectory.csv").string() + " --scenario " + kScenario,
+      "does not name");
+  // experiment: an unknown hypothesis, and a custom one.
+  expect_refused("experiment --scenario " + kScenario + " --hypotheses love,curiosity",
+                 "unknown controller 'curiosity'");
+  expect_refused("experiment --scenario " + (dir / "dark.yaml").string(), "no lamps");
+}
+
+TEST(ExperimentCli, WritesAScenarioThatRuns) {
+  const fs::path dir = TempDir("experiment_cli");
+  const RunResult r =
+      RunCrashlab("experiment --scenario " + kScenario +
+                  " --hypotheses love,explorer --grid-m 0.4 --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"scenario.yaml", "experiment.json", "experiment.svg"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  }
+  const core::Scenario designed = core::LoadScenario((dir / "out" / "scenario.yaml").string());
+  const auto j = nlohmann::json::parse(ReadFile(dir / "out" / "experiment.json"));
+  EXPECT_DOUBLE_EQ(designed.lights.front().x_m, j["best"]["lamp_x_m"].get<double>());
+  EXPECT_GE(j["best"]["discrimination"].get<double>(),
+            j["current"]["discrimination"].get<double>());
+  EXPECT_NE(ReadFile(dir / "out" / "experiment.svg").find("<polyline"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
