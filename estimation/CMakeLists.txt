@@ -6,6 +6,7 @@ add_library(crashlab_estimation
   contact_point.cc
   experiment.cc
   identify.cc
+  identify_json.cc
   momentum.cc
   momentum_json.cc
   momentum_model.cc

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <utility>
 
@@ -55,6 +54,11 @@ std::vector<ControllerHypothesis> StandardHypotheses() {
 namespace {
 
 using internal::RobotDynamics;
+
+// Two programs command the same along a path within this [PWM counts]: 2 %
+// of full scale, the smooth model's accuracy against the robot's integer
+// PWM, its ADC noise and its controller's 5 ms loop.
+constexpr double kSameCommandsPwm = 5.0;
 
 int ProgramSize(const ControllerHypothesis& h) {
   if (!h.fit_program) return 0;
@@ -356,9 +360,9 @@ double ChiSquareUpperTail(double x, int dof) {
   return std::clamp(std::exp(log_prefix) * f, 0.0, 1.0);
 }
 
-// Each hypothesis fitted: the others side by side, then custom from the best
-// two of them (as gains and bias), so that the general map starts where a
-// named story already fits.
+// Each hypothesis fitted: the others side by side, then custom from each of
+// them (as gains and bias), so that the general map starts where a named
+// story already fits.
 std::vector<Solution> FitAll(const Problem& pb, const core::VehicleTrack& vt,
                              const std::string& source,
                              const std::vector<ControllerHypothesis>& hypotheses) {
@@ -378,12 +382,14 @@ std::vector<Solution> FitAll(const Problem& pb, const core::VehicleTrack& vt,
     const RobotDynamics robot = robot_of(h);
     solutions[simple[j]] = FitStaged(pb, robot, h, Guess(pb, robot, h, vt, source));
   });
-  // The custom starts: the best two simple fits as gains, else love and fear.
+  // The custom starts: every simple fit as gains (a program like love but
+  // lopsided is found from love, one like aggression from aggression), else
+  // love and fear.
   std::vector<std::size_t> by_cost = simple;
   std::sort(by_cost.begin(), by_cost.end(),
             [&](std::size_t a, std::size_t b) { return solutions[a].cost < solutions[b].cost; });
   std::vector<Params> starts;
-  for (std::size_t j = 0; j < std::min<std::size_t>(2, by_cost.size()); ++j) {
+  for (std::size_t j = 0; j < by_cost.size(); ++j) {
     const Solution& s = solutions[by_cost[j]];
     Params p = s.params;
     p.program =
@@ -433,7 +439,7 @@ HypothesisFit Summarise(const Solution& s, const ControllerHypothesis& h, const 
   f.fitted = std::isfinite(s.cost) && s.cost < 1e299;
   if (!f.fitted) f.not_fitted_reason = "the solver found no finite solution";
   f.parameters = 3 + std::max(1, ProgramSize(h));
-  f.chi2 = 2.0 * s.cost / u2;
+  f.chi2 = f.fit_chi2 = 2.0 * s.cost / u2;
   f.bic = f.chi2 + f.parameters * std::log(n_eff);
   double sum2 = 0.0;
   for (std::size_t p = 0; p < points.size() && !s.residuals.empty(); ++p) {
@@ -546,7 +552,7 @@ void Rank(Identification* id, const IdentifyOptions& options) {
   auto test = [&](const HypothesisFit& h) {
     LikelihoodRatioTest t;
     t.simple = h.hypothesis.label;
-    t.statistic = std::max(0.0, h.chi2 - custom->chi2);
+    t.statistic = std::max(0.0, h.fit_chi2 - custom->fit_chi2);
     t.dof = custom->parameters - h.parameters;
     t.p_value = t.dof > 0 ? ChiSquareUpperTail(t.statistic, t.dof) : 1.0;
     t.verdict = t.p_value >= 0.01
@@ -563,7 +569,7 @@ void Rank(Identification* id, const IdentifyOptions& options) {
     // along the path is the smooth model's own error speaking, not another
     // program: say so.
     LikelihoodRatioTest& t = *id->against_custom;
-    if (t.p_value < 0.01 && id->command_gap_pwm <= 5.0) {
+    if (t.p_value < 0.01 && id->command_gap_pwm <= kSameCommandsPwm) {
       t.verdict = "the general map fits a little better than " + t.simple +
                   " (p = " + Format("%.2g", t.p_value) + "), but along the path it commands what " +
                   t.simple + " does within " + Format("%.1f", id->command_gap_pwm) +
@@ -726,70 +732,19 @@ Identification IdentifyController(const core::Scenario& world, const core::Vehic
   if (simple && custom) {
     id.command_gap_pwm = CommandGap(pb, hypotheses[*simple], solutions[*simple],
                                     hypotheses[*custom], solutions[*custom]);
+    // Where custom commands along its path what the best other story
+    // commands, its better fit is the smooth model's own error, no evidence
+    // against that story: its chi-square is taken as the story's, and its
+    // BIC pays for its five more parameters.
+    HypothesisFit& c = id.ranking[*custom];
+    const HypothesisFit& s = id.ranking[*simple];
+    if (id.command_gap_pwm <= kSameCommandsPwm && c.chi2 < s.chi2) {
+      c.bic += s.chi2 - c.chi2;
+      c.chi2 = s.chi2;
+    }
   }
   Rank(&id, options);
   return id;
-}
-
-std::string IdentifyJson(const std::vector<Identification>& identifications) {
-  nlohmann::json vehicles = nlohmann::json::array();
-  for (const Identification& id : identifications) {
-    nlohmann::json ranking = nlohmann::json::array();
-    for (const HypothesisFit& f : id.ranking) {
-      nlohmann::json h;
-      h["controller"] = f.hypothesis.label;
-      h["kind"] = core::ControllerName(f.hypothesis.controller.kind);
-      if (f.hypothesis.student) h["hypothesis"] = true;
-      h["fitted"] = f.fitted;
-      if (!f.fitted) h["not_fitted_reason"] = f.not_fitted_reason;
-      h["weight"] = f.weight;
-      h["bic"] = f.bic;
-      h["chi2"] = f.chi2;
-      h["parameter_count"] = f.parameters;
-      h["rms_residual_m"] = f.rms_residual_m;
-      nlohmann::json params = nlohmann::json::object();
-      for (const auto& [name, e] : f.values) {
-        nlohmann::json v;
-        v["value"] = e.value;
-        v["sigma"] = e.sigma ? nlohmann::json(*e.sigma) : nlohmann::json(nullptr);
-        if (e.sigma) v["interval_95"] = {e.lower, e.upper};
-        params[name] = v;
-      }
-      h["parameters"] = params;
-      h["worst"] = {{"t_s", f.worst_t_s},
-                    {"x_m", f.worst_x_m},
-                    {"y_m", f.worst_y_m},
-                    {"residual_m", f.worst_residual_m}};
-      ranking.push_back(h);
-    }
-    nlohmann::json v;
-    v["name"] = id.vehicle;
-    v["points"] = id.points;
-    v["t0_s"] = id.t0_s;
-    v["t1_s"] = id.t1_s;
-    v["noise_sigma_m"] = id.noise_sigma_m;
-    v["correlation_factor"] = id.correlation_factor;
-    if (id.command_gap_pwm < 1e299) v["command_gap_pwm"] = id.command_gap_pwm;
-    v["best"] = id.ranking.empty() ? "" : id.best().hypothesis.label;
-    v["ranking"] = ranking;
-    v["ties"] = id.ties;
-    auto test_json = [](const LikelihoodRatioTest& t) {
-      return nlohmann::json{{"simple", t.simple},
-                            {"statistic", t.statistic},
-                            {"dof", t.dof},
-                            {"p_value", t.p_value},
-                            {"verdict", t.verdict}};
-    };
-    if (id.against_custom) v["against_custom"] = test_json(*id.against_custom);
-    if (id.student_against_custom) {
-      v["hypothesis_against_custom"] = test_json(*id.student_against_custom);
-    }
-    v["warnings"] = id.warnings;
-    vehicles.push_back(v);
-  }
-  nlohmann::json j;
-  j["vehicles"] = vehicles;
-  return j.dump(2) + "\n";
 }
 
 }  // namespace crashlab::estimation

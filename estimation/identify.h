@@ -75,8 +75,9 @@ struct HypothesisFit {
   ControllerHypothesis hypothesis;
   bool fitted = false;
   std::string not_fitted_reason;
-  int parameters = 0;  // k: pose, and the supply scale or the program's
-  double chi2 = 0.0;   // at the noise the ranking assumes
+  int parameters = 0;     // k: pose, and the supply scale or the program's
+  double chi2 = 0.0;      // at the noise the ranking assumes, as ranked (see command_gap_pwm)
+  double fit_chi2 = 0.0;  // of its own residuals: chi2 before that
   double bic = 0.0;
   double weight = 0.0;
   double rms_residual_m = 0.0;
@@ -109,8 +110,10 @@ struct Identification {
   std::optional<LikelihoodRatioTest> student_against_custom;  // with a student's hypothesis
   // Along custom's fitted path: the largest difference between its motor
   // commands and those of the best other hypothesis (times its supply
-  // scale) [PWM counts]. Small: custom is that story, whatever its gains
-  // (a map saturated along the path leaves them undetermined).
+  // scale) [PWM counts]. Within 5: custom is that story, whatever its gains
+  // (a map saturated along the path leaves them undetermined), and its
+  // better fit the smooth model's own error: it is ranked with that story's
+  // chi-square (its fit_chi2 keeps its own).
   double command_gap_pwm = 1e300;
   std::vector<std::string> warnings;
   const HypothesisFit& best() const { return ranking.front(); }

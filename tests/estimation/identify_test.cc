@@ -64,8 +64,10 @@ void Print(const Identification& id) {
 
 // Each named controller, simulated under the lamp and tracked at 30 fps with
 // 0.3 mm noise: ranked first, and never a wrong one with weight above 0.9.
-// (Measured: weights 0.82-1.00; custom, which nests them all, takes the rest
-// where the smooth model's own error, 0.1-0.2 mm, shows.)
+// (Measured: weight 1.000 each. Custom, which nests them all, fits aggression's
+// and explorer's tracks a little better, by the smooth model's own error of
+// 0.1-0.2 mm, but commands the same along the path within 0.3 and 1.3 PWM
+// counts: it is ranked with the true story's chi-square.)
 TEST(Identify, EachNamedControllerIsRankedFirst) {
   using core::ControllerKind;
   for (ControllerKind kind : {ControllerKind::kLove, ControllerKind::kFear,
@@ -76,7 +78,7 @@ TEST(Identify, EachNamedControllerIsRankedFirst) {
     std::printf("%s:\n", core::ControllerName(kind));
     Print(id);
     EXPECT_EQ(id.best().hypothesis.label, core::ControllerName(kind));
-    EXPECT_GT(id.best().weight, 0.5);
+    EXPECT_GT(id.best().weight, 0.9);
     // The test against the general map: p 0.0006-0.6 for the true
     // controller (the smooth model's own error shows at 0.3 mm over 10 s);
     // where it rejects, custom's gains are the true map's and it says so.

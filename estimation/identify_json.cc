@@ -1,0 +1,70 @@
+// identify.json (docs/identify.md).
+#include <nlohmann/json.hpp>
+
+#include "estimation/identify.h"
+
+namespace crashlab::estimation {
+
+std::string IdentifyJson(const std::vector<Identification>& identifications) {
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const Identification& id : identifications) {
+    nlohmann::json ranking = nlohmann::json::array();
+    for (const HypothesisFit& f : id.ranking) {
+      nlohmann::json h;
+      h["controller"] = f.hypothesis.label;
+      h["kind"] = core::ControllerName(f.hypothesis.controller.kind);
+      if (f.hypothesis.student) h["hypothesis"] = true;
+      h["fitted"] = f.fitted;
+      if (!f.fitted) h["not_fitted_reason"] = f.not_fitted_reason;
+      h["weight"] = f.weight;
+      h["bic"] = f.bic;
+      h["chi2"] = f.chi2;
+      h["fit_chi2"] = f.fit_chi2;
+      h["parameter_count"] = f.parameters;
+      h["rms_residual_m"] = f.rms_residual_m;
+      nlohmann::json params = nlohmann::json::object();
+      for (const auto& [name, e] : f.values) {
+        nlohmann::json v;
+        v["value"] = e.value;
+        v["sigma"] = e.sigma ? nlohmann::json(*e.sigma) : nlohmann::json(nullptr);
+        if (e.sigma) v["interval_95"] = {e.lower, e.upper};
+        params[name] = v;
+      }
+      h["parameters"] = params;
+      h["worst"] = {{"t_s", f.worst_t_s},
+                    {"x_m", f.worst_x_m},
+                    {"y_m", f.worst_y_m},
+                    {"residual_m", f.worst_residual_m}};
+      ranking.push_back(h);
+    }
+    nlohmann::json v;
+    v["name"] = id.vehicle;
+    v["points"] = id.points;
+    v["t0_s"] = id.t0_s;
+    v["t1_s"] = id.t1_s;
+    v["noise_sigma_m"] = id.noise_sigma_m;
+    v["correlation_factor"] = id.correlation_factor;
+    if (id.command_gap_pwm < 1e299) v["command_gap_pwm"] = id.command_gap_pwm;
+    v["best"] = id.ranking.empty() ? "" : id.best().hypothesis.label;
+    v["ranking"] = ranking;
+    v["ties"] = id.ties;
+    auto test_json = [](const LikelihoodRatioTest& t) {
+      return nlohmann::json{{"simple", t.simple},
+                            {"statistic", t.statistic},
+                            {"dof", t.dof},
+                            {"p_value", t.p_value},
+                            {"verdict", t.verdict}};
+    };
+    if (id.against_custom) v["against_custom"] = test_json(*id.against_custom);
+    if (id.student_against_custom) {
+      v["hypothesis_against_custom"] = test_json(*id.student_against_custom);
+    }
+    v["warnings"] = id.warnings;
+    vehicles.push_back(v);
+  }
+  nlohmann::json j;
+  j["vehicles"] = vehicles;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace crashlab::estimation
