@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -148,6 +149,10 @@ MarkerSpec ParseMarker(MapReader& r) {
   MarkerSpec m;
   m.aruco_id = static_cast<int>(r.Integer("aruco_id", -1, -1, 49));
   m.color = r.String("color", std::string());
+  if (std::any_of(m.color.begin(), m.color.end(),
+                  [](unsigned char c) { return c < 0x20 || c == 0x7f; })) {
+    r.Fail("color", "a colour name has no line breaks or control characters");
+  }
   r.Finish();
   if (m.aruco_id >= 0 && !m.color.empty()) {
     r.Fail("color", "a marker is an ArUco tag or a colour, not both");

@@ -151,6 +151,12 @@ TEST(Scenario, BadInputNamesFileLineAndField) {
       {"unknown controller", Replace(kTBone, "controller: love", "controller: hate"), 10,
        "vehicles[0].controller", "unknown controller"},
       {"not yaml", "name: [unclosed\n", 2, "", "not valid YAML"},
+      // Found by scenario_fuzzer: a colour folded over blank lines did not
+      // round-trip through scenario.resolved.yaml.
+      {"colour with a line break",
+       Replace(kTBone, "    mass_kg: 0.6\n",
+               "    mass_kg: 0.6\n    marker: {color: \"b\\nlue\"}\n"),
+       12, "vehicles[0].marker.color", "line breaks"},
   };
   for (const BadCase& c : cases) {
     const InputError e = ErrorOf(c.text);
