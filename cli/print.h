@@ -12,8 +12,12 @@ struct TrackOutput;
 
 namespace crashlab::cli {
 
-// The simulation's summary and every contact.
+// The simulation's summary, what `pwm: auto` chose, the start speeds the
+// motors will not hold (on stderr), and every contact with the speeds at it.
 void PrintSimulation(const pipeline::SimulateOutput& output);
+
+// What `pwm: auto` chose (stdout) and the staging warnings (stderr).
+void PrintStaging(const std::vector<sim::StagingNote>& staging);
 
 // The reconstruction (and the simulation fit): impact, each vehicle, the
 // warnings; `out` is the output folder.

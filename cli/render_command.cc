@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/print.h"
 #include "cli/progress.h"
 #include "pipeline/render.h"
 
@@ -56,6 +57,7 @@ void AddRenderCommand(CLI::App& app) {
     std::printf("%s: %s; %s\n", output.scenario.name.c_str(),
                 output.scene.result.summary.BriefReport().c_str(),
                 output.scene.rendered.summary.BriefReport().c_str());
+    PrintStaging(output.scene.result.staging);
     std::printf(
         "wrote %s/{footage.mp4, camera.yaml, truth.csv, trajectory.csv, events.json, "
         "scenario.resolved.yaml}\n",

@@ -116,7 +116,11 @@ ControllerSpec ParseController(MapReader& v) {
   }
   c.rate_hz = v.Number("control_rate_hz", c.rate_hz, Positive());
   if (c.kind == ControllerKind::kNone) {
-    c.pwm = static_cast<int>(v.Integer("pwm", std::nullopt, 0, 255));
+    if (v.Has("pwm") && v.Child("pwm").IsScalar() && v.Child("pwm").Scalar() == "auto") {
+      c.pwm_auto = true;
+    } else {
+      c.pwm = static_cast<int>(v.Integer("pwm", std::nullopt, 0, 255));
+    }
   } else if (v.Has("pwm")) {
     v.Fail("pwm", "pwm applies only to controller: none");
   }
@@ -209,6 +213,9 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
       spec.start.speed_mps = r.Number("speed_mps", 0.0, InRange(-5.0, 5.0));
     }
     r.Finish();
+  }
+  if (spec.controller.pwm_auto && (spec.start.cruising || !(spec.start.speed_mps > 0.0))) {
+    v.Fail("pwm", "pwm: auto holds the start speed: give start.speed_mps > 0 (a number)");
   }
   v.Finish();
 
@@ -588,7 +595,10 @@ std::string ScenarioToYaml(const Scenario& sc) {
     if (v.marker.aruco_id >= 0) y << "    marker: {aruco_id: " << v.marker.aruco_id << "}\n";
     if (!v.marker.color.empty()) y << "    marker: {color: " << Quote(v.marker.color) << "}\n";
     y << "    controller: " << ControllerName(v.controller.kind) << "\n";
-    if (v.controller.kind == ControllerKind::kNone) y << "    pwm: " << v.controller.pwm << "\n";
+    if (v.controller.kind == ControllerKind::kNone) {
+      y << "    pwm: "
+        << (v.controller.pwm_auto ? std::string("auto") : std::to_string(v.controller.pwm)) << "\n";
+    }
     if (v.controller.kind == ControllerKind::kCustom) {
       const auto& g = v.controller.gains;
       y << "    gains: [[" << Num(g[0][0]) << ", " << Num(g[0][1]) << "], [" << Num(g[1][0]) << ", "

@@ -99,6 +99,9 @@ struct StartState {
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kLove;
   int pwm = 0;                                   // kNone only: constant PWM, 0-255
+  // kNone only, `pwm: auto` in the file: the PWM is the one whose steady speed
+  // is the start speed_mps (solved by sim::ResolveStaging before simulating).
+  bool pwm_auto = false;
   std::array<std::array<double, 2>, 2> gains{};  // kCustom only: pwm = gains * sensors + bias
   std::array<double, 2> bias{};                  // kCustom only: [left, right]
   double rate_hz = 200.0;                        // Arduino loop rate [Hz]

@@ -13,6 +13,7 @@
 #include "estimation/check.h"
 #include "estimation/sim_fit_stages.h"
 #include "sim/simulation.h"
+#include "sim/staging.h"
 
 namespace crashlab::estimation {
 
@@ -193,7 +194,11 @@ void SimulationFit::Step(int count) {
 SimFitResult FitBySimulation(const core::Scenario& scenario,
                              const std::vector<VehicleTrack>& tracks, const std::string& source,
                              const SimFitOptions& options) {
-  return internal::SimulationFit(scenario, tracks, source, options).Run();
+  // `pwm: auto` is solved once, at the scenario's start speeds: the PWM is
+  // the robot's, not something to move with each trial start speed.
+  core::Scenario staged = scenario;
+  sim::ResolveStaging(&staged);
+  return internal::SimulationFit(staged, tracks, source, options).Run();
 }
 
 }  // namespace crashlab::estimation

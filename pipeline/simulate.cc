@@ -39,7 +39,9 @@ void WriteSimulation(const core::Scenario& scenario, const sim::SimResult& resul
   out.Write(prefix + "trajectory.csv", core::TrajectoryCsv(names, result.trajectory));
   out.Write(prefix + "events.json",
             core::EventsJson(names, result.collisions, result.wall_contacts));
-  out.Write(prefix + "scenario.resolved.yaml", core::ScenarioToYaml(scenario));
+  core::Scenario resolved = scenario;
+  sim::ResolveStaging(&resolved);  // `pwm: auto` written as the PWM it solved
+  out.Write(prefix + "scenario.resolved.yaml", core::ScenarioToYaml(resolved));
 }
 
 SimulateOutput Simulate(const SimulateOptions& options) {

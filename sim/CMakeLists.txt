@@ -2,6 +2,7 @@ add_library(crashlab_sim
   contact_episodes.cc
   controller.cc
   drivetrain.cc
+  staging.cc
   light_sensor.cc
   simulation.cc
 )

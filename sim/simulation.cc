@@ -608,8 +608,12 @@ std::string SimSummary::BriefReport() const {
 
 SimResult Simulate(const core::Scenario& scenario, const SimOptions& options) {
   options.Check();
-  World world(scenario);
-  return world.Run(options);
+  core::Scenario staged = scenario;
+  std::vector<StagingNote> staging = ResolveStaging(&staged);
+  World world(staged);
+  SimResult result = world.Run(options);
+  result.staging = std::move(staging);
+  return result;
 }
 
 }  // namespace crashlab::sim

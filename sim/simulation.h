@@ -23,6 +23,7 @@
 #include "core/events.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
+#include "sim/staging.h"
 
 namespace crashlab::sim {
 
@@ -57,11 +58,15 @@ struct SimResult {
   std::vector<core::ContactEvent> wall_contacts;   // vehicle-wall, in time order
   // With SimOptions::record_floor_forces: per step, per vehicle, {fx_n, fy_n, torque_nm}.
   std::vector<std::array<double, 3>> floor_forces;
+  // What `pwm: auto` chose, and the start speeds the motors will not hold
+  // (ResolveStaging).
+  std::vector<StagingNote> staging;
   SimSummary summary;
 };
 
-// Runs the scenario from t = 0 to its duration. Deterministic: the same
-// scenario (including its seed) gives bit-identical results.
+// Runs the scenario from t = 0 to its duration, its `pwm: auto` solved first
+// (ResolveStaging). Deterministic: the same scenario (including its seed)
+// gives bit-identical results.
 SimResult Simulate(const core::Scenario& scenario, const SimOptions& options = {});
 
 }  // namespace crashlab::sim
