@@ -1,4 +1,4 @@
-// crashlab momentum PROBLEM.yaml [--out FILE]
+// crashlab momentum PROBLEM.yaml [--answer TEXT] [--json] [--out FILE]
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,17 +10,34 @@ namespace crashlab::cli {
 
 void AddMomentumCommand(CLI::App& app) {
   struct Args {
-    std::string problem;
-    std::string out;
+    pipeline::MomentumOptions options;
+    double rtol_percent = 2.0;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = AddSubcommand(app, "momentum");
-  cmd->add_option("problem", a->problem, "Problem file (YAML, see docs/momentum.md)")->required();
-  cmd->add_option("--out", a->out, "Also write the JSON to this file (atomically)");
+  cmd->add_option("problem", a->options.problem, "Problem file (YAML, see docs/momentum.md)")
+      ->required();
+  cmd->add_option("--answer", a->options.answer,
+                  "Grade a student's answer: \"car2: 12.0 m/s at 53 deg\" (a body, optionally "
+                  "'before'/'after'; m/s, cm/s, km/h; deg or rad) or \"energy lost: 880 J\"");
+  cmd->add_option("--rtol", a->rtol_percent,
+                  "Tolerance of a graded speed or energy [%] (widened to 2 sigma where the "
+                  "problem gives sigmas)")
+      ->capture_default_str();
+  cmd->add_option("--atol-deg", a->options.tolerance.heading_atol_deg,
+                  "Tolerance of a graded heading [deg]")
+      ->capture_default_str();
+  cmd->add_flag("--json", a->json, "Print the solution as JSON instead of in words");
+  cmd->add_option("--out", a->options.out, "Also write the JSON to this file (atomically)");
   cmd->callback([a] {
-    const pipeline::MomentumOutput output = pipeline::Momentum(a->problem, a->out);
-    std::fwrite(output.json.data(), 1, output.json.size(), stdout);
-    std::fprintf(stderr, "%s\n", output.solution.BriefReport().c_str());
+    a->options.tolerance.speed_rtol = a->rtol_percent / 100.0;
+    a->options.tolerance.energy_rtol = a->rtol_percent / 100.0;
+    const pipeline::MomentumOutput output = pipeline::Momentum(a->options);
+    const std::string& text = a->json ? output.json : output.words;
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    if (output.grade) std::printf("%s", output.grade->Text().c_str());
+    std::fflush(stdout);
     for (const auto& w : output.solution.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   });
 }

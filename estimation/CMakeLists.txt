@@ -8,6 +8,7 @@ add_library(crashlab_estimation
   identify.cc
   identify_json.cc
   momentum.cc
+  momentum_answer.cc
   momentum_json.cc
   momentum_model.cc
   momentum_problem.cc

@@ -148,6 +148,28 @@ InputError NotFinite(const MomentumProblem& problem) {
                     "(a mass or speed far beyond the limits of docs/momentum.md?)");
 }
 
+// Every motion along one line: every heading given (a body at rest has
+// none to give), all on the same line. Momentum across that line is then
+// 0 = 0: no equation.
+bool OneDimensional(const Model& model) {
+  std::optional<double> line;
+  for (std::size_t b = 0; b < model.phase.size(); ++b) {
+    for (int ph = 0; ph < 2; ++ph) {
+      const PhaseModel& p = model.phase[static_cast<std::size_t>(model.phase[b][ph].root)][ph];
+      if (p.heading_unknown) return false;
+      if (p.speed == PhaseModel::Speed::kUnknown) {
+        // An unknown speed along a given heading is still on the line.
+      } else if (p.speed == PhaseModel::Speed::kGiven && model.g[p.speed_index] == 0.0) {
+        continue;  // at rest: no direction
+      }
+      const double h = model.g[p.heading_index];
+      if (!line) line = h;
+      if (std::abs(std::sin(h - *line)) > 1e-9) return false;
+    }
+  }
+  return line.has_value();
+}
+
 // Under-determined by count: more unknowns than equations.
 void RequireEnoughEquations(const MomentumProblem& problem, const Model& model, int equations) {
   if (model.unknowns <= equations) return;
@@ -155,7 +177,9 @@ void RequireEnoughEquations(const MomentumProblem& problem, const Model& model, 
   for (const auto& n : model.unknown_names) names += (names.empty() ? "" : ", ") + n;
   throw InputError(problem.source, problem.bodies_line, "bodies",
                    "under-determined: " + std::to_string(model.unknowns) + " unknowns (" + names +
-                       ") but only " + std::to_string(equations) + " equations (momentum x and y" +
+                       ") but only " + std::to_string(equations) + " equations (" +
+                       (equations < internal::Equations(model) ? "momentum along the line"
+                                                               : "momentum x and y") +
                        (model.elastic ? ", kinetic energy" : "") + "); give " +
                        std::to_string(model.unknowns - equations) + " more value(s)" +
                        (model.elastic ? "" : " or add 'elastic: true'"));
@@ -283,13 +307,15 @@ void SetEnergiesAndResiduals(const MomentumProblem& problem, const Model& model,
   }
   sol->energy_before_j = e[0];
   sol->energy_after_j = e[1];
-  sol->energy_lost_j = e[0] - e[1];
+  // An exact solution's rounding (-5.6e-17 J of an elastic problem) is 0.
+  const double round_off = 1e-12 * std::max(e[0], e[1]);
+  sol->energy_lost_j = std::abs(e[0] - e[1]) <= round_off ? 0.0 : e[0] - e[1];
   sol->momentum_residual_x_kg_mps = p[1][0] - p[0][0];
   sol->momentum_residual_y_kg_mps = p[1][1] - p[0][1];
   sol->momentum_residual_kg_mps =
       std::hypot(sol->momentum_residual_x_kg_mps, sol->momentum_residual_y_kg_mps);
   sol->momentum_residual_relative = sol->momentum_residual_kg_mps / model.momentum_scale;
-  if (model.elastic) sol->energy_residual_j = e[1] - e[0];
+  if (model.elastic) sol->energy_residual_j = -sol->energy_lost_j;
 }
 
 }  // namespace
@@ -299,7 +325,8 @@ MomentumSolution SolveMomentum(const MomentumProblem& problem, const MomentumOpt
   Model model = internal::BuildModel(problem, options);
   MomentumSolution sol;
   sol.unknowns = model.unknowns;
-  sol.equations = internal::Equations(model);
+  sol.one_dimensional = OneDimensional(model);
+  sol.equations = internal::Equations(model) - (sol.one_dimensional ? 1 : 0);
   sol.elastic = model.elastic;
   RequireEnoughEquations(problem, model, sol.equations);
   sol.determination = sol.unknowns == 0               ? "no unknowns"

@@ -73,7 +73,17 @@ struct MomentumProblem {
   bool elastic = false;              // adds conservation of kinetic energy
   std::string source;                // file name, for error messages
   int bodies_line = 0;               // line of `bodies:` in the file
+  // The fewest significant figures of the given masses, speeds and slides as
+  // written ("8.0": 2, "17.0": 3; an integer ending in zeros, "1200", and 0
+  // are not counted), within [2, 6]; 3 when no number says. Answers are
+  // rounded to it.
+  int significant_figures = 3;
 };
+
+// Significant figures of a number as written: "8.0" 2, "17.0" 3, "0.050" 2,
+// "1.20e3" 3, "17" 2; 0 when the text does not say (an integer ending in
+// zeros such as "1200", a zero, not a number).
+int SignificantFigures(const std::string& number_text);
 
 // Reads a problem file (docs/momentum.md). Throws core::InputError naming the
 // file, line and field for an unknown key, a missing or wrong-typed field, a
@@ -118,6 +128,9 @@ struct MomentumSolution {
   int unknowns = 0;
   int equations = 0;
   std::string determination;  // "exactly determined", "over-determined", "no unknowns"
+  // Every motion along one line (every heading given, all on one line): the
+  // momentum across it is 0 = 0, so one equation fewer.
+  bool one_dimensional = false;
   bool elastic = false;
 
   double energy_before_j = 0.0;

@@ -42,6 +42,7 @@ std::string MomentumSolutionJson(const MomentumSolution& s) {
   j["determination"] = s.determination;
   j["unknowns"] = s.unknowns;
   j["equations"] = s.equations;
+  j["one_dimensional"] = s.one_dimensional;
   j["elastic"] = s.elastic;
   j["bodies"] = BodiesJson(s.bodies);
   j["energy_before_J"] = s.energy_before_j;

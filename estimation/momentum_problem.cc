@@ -1,10 +1,9 @@
 // Reading momentum problem files (docs/momentum.md).
 #include <algorithm>
-#include <fstream>
 #include <functional>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/yaml_reader.h"
 #include "estimation/momentum.h"
 #include "estimation/momentum_model.h"
@@ -54,7 +53,14 @@ double Sigma(MapReader& r, const std::string& key, bool value_given, const std::
   return sigma;
 }
 
-MomentumMotion ParseMotion(MapReader& m, bool after) {
+// Notes the significant figures of `key`'s number, as written, in `figures`.
+void NoteFigures(MapReader& r, const std::string& key, std::vector<int>* figures) {
+  if (!r.Has(key)) return;
+  const YAML::Node child = r.Child(key);
+  if (child.IsScalar()) figures->push_back(SignificantFigures(child.Scalar()));
+}
+
+MomentumMotion ParseMotion(MapReader& m, bool after, std::vector<int>* figures) {
   MomentumMotion motion;
   motion.line = m.Line();
   if (m.Has("joined")) {
@@ -71,6 +77,9 @@ MomentumMotion ParseMotion(MapReader& m, bool after) {
     MapReader s(m.Child("slide"), m.file(), m.FieldPath("slide"));
     const auto distance = Within(0.0, false, kMaxSlideDistanceM, "a distance from 0 to 1e4 m");
     const auto speed = Within(0.0, false, kMaxSpeedMps, "a speed from 0 to 1e4 m/s");
+    for (const char* key : {"distance_m", "friction", "end_speed_mps"}) {
+      NoteFigures(s, key, figures);
+    }
     motion.slide_distance_m = s.Number("distance_m", std::nullopt, distance);
     motion.slide_distance_sigma_m = s.Number("distance_sigma_m", 0.0, distance);
     motion.friction = s.Number("friction", std::nullopt,
@@ -88,6 +97,7 @@ MomentumMotion ParseMotion(MapReader& m, bool after) {
       return v <= kMaxSpeedMps ? std::string() : std::string("a speed of at most 1e4 m/s");
     });
     motion.speed_mps = speed;
+    if (speed) NoteFigures(m, "speed_mps", figures);
     motion.speed_sigma_mps =
         Sigma(m, "speed_sigma_mps", speed.has_value(), "speed_mps", kMaxSpeedMps, "1e4 m/s");
   }
@@ -111,6 +121,7 @@ MomentumMotion ParseMotion(MapReader& m, bool after) {
 }  // namespace
 
 MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::string& source_name) {
+  std::vector<int> figures;  // of the given numbers, as written
   const YAML::Node root = ParseYaml(yaml_text, source_name);
   MapReader top(root, source_name, "");
   MomentumProblem problem;
@@ -136,6 +147,7 @@ MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::st
     for (const auto& other : problem.bodies) {
       if (other.name == body.name) b.Fail("name", "duplicate body name '" + body.name + "'");
     }
+    NoteFigures(b, "mass_kg", &figures);
     body.mass_kg = b.Number("mass_kg", std::nullopt,
                             Within(0.0, true, kMaxMassKg, "a mass > 0 and at most 1e6 kg"));
     body.mass_sigma_kg =
@@ -144,7 +156,7 @@ MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::st
       const std::string key = after ? "after" : "before";
       if (!b.Has(key)) b.Fail(key, "missing required map (speed_mps, heading_deg, ...)");
       MapReader m(b.Child(key), source_name, b.FieldPath(key));
-      (after ? body.after : body.before) = ParseMotion(m, after);
+      (after ? body.after : body.before) = ParseMotion(m, after, &figures);
     }
     b.Finish();
     problem.bodies.push_back(std::move(body));
@@ -181,15 +193,34 @@ MomentumProblem ParseMomentumProblem(const std::string& yaml_text, const std::st
     }
   }
   top.Finish();
+  int fewest = 0;
+  for (int f : figures) {
+    if (f > 0 && (fewest == 0 || f < fewest)) fewest = f;
+  }
+  problem.significant_figures = fewest == 0 ? 3 : std::clamp(fewest, 2, 6);
   return problem;
 }
 
+int SignificantFigures(const std::string& number_text) {
+  std::string t = number_text;
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) t.erase(0, 1);
+  const std::size_t e = t.find_first_of("eE");
+  if (e != std::string::npos) t.resize(e);
+  const bool has_point = t.find('.') != std::string::npos;
+  std::string digits;
+  for (char c : t) {
+    if (c == '.') continue;
+    if (c < '0' || c > '9') return 0;
+    digits += c;
+  }
+  digits.erase(0, digits.find_first_not_of('0'));
+  if (digits.empty()) return 0;                      // zero: exact
+  if (!has_point && digits.back() == '0') return 0;  // "1200": ambiguous
+  return static_cast<int>(digits.size());
+}
+
 MomentumProblem LoadMomentumProblem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the problem file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseMomentumProblem(text.str(), path);
+  return ParseMomentumProblem(core::ReadInputFile(path, "problem file"), path);
 }
 
 }  // namespace crashlab::estimation

@@ -1,15 +1,28 @@
 #include "pipeline/momentum.h"
 
+#include "core/error.h"
 #include "core/output_dir.h"
 
 namespace crashlab::pipeline {
 
-MomentumOutput Momentum(const std::string& problem_path, const std::string& out_path) {
-  if (!out_path.empty()) core::CheckOutputFile(out_path);
-  const estimation::MomentumProblem problem = estimation::LoadMomentumProblem(problem_path);
-  MomentumOutput output{estimation::SolveMomentum(problem), {}};
+void MomentumOptions::Check() const {
+  if (problem.empty()) throw core::InputError("", 0, "problem", "give a problem file");
+  if (!out.empty()) core::CheckOutputFile(out);
+  tolerance.Check();
+}
+
+MomentumOutput Momentum(const MomentumOptions& options) {
+  options.Check();
+  const estimation::MomentumProblem problem = estimation::LoadMomentumProblem(options.problem);
+  MomentumOutput output;
+  output.solution = estimation::SolveMomentum(problem);
   output.json = estimation::MomentumSolutionJson(output.solution);
-  if (!out_path.empty()) core::WriteOutputFile(out_path, output.json);
+  output.words = estimation::MomentumAnswerText(problem, output.solution);
+  if (!options.answer.empty()) {
+    output.grade = estimation::GradeMomentumAnswer(problem, output.solution, options.answer,
+                                                   options.tolerance);
+  }
+  if (!options.out.empty()) core::WriteOutputFile(options.out, output.json);
   return output;
 }
 

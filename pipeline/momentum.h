@@ -1,20 +1,34 @@
-// crashlab momentum: a textbook momentum problem solved, as JSON.
+// crashlab momentum: a textbook momentum problem solved, in words and as
+// JSON, and a student's answer graded against it.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "estimation/momentum.h"
+#include "estimation/momentum_answer.h"
 
 namespace crashlab::pipeline {
 
-struct MomentumOutput {
-  estimation::MomentumSolution solution;
-  std::string json;  // estimation::MomentumSolutionJson
+struct MomentumOptions {
+  std::string problem;  // problem file (docs/momentum.md)
+  std::string out;      // also write the JSON here; empty: not
+  std::string answer;   // a student's answer to grade; empty: none
+  estimation::MomentumAnswerOptions tolerance;
+  // Throws core::InputError naming the flag.
+  void Check() const;
 };
 
-// Loads and solves the problem at `problem_path`; with `out_path` also writes
+struct MomentumOutput {
+  estimation::MomentumSolution solution;
+  std::string json;                                // estimation::MomentumSolutionJson
+  std::string words;                               // estimation::MomentumAnswerText
+  std::optional<estimation::MomentumGrade> grade;  // with an answer
+};
+
+// Loads and solves the problem; grades the answer; with `out` also writes
 // the JSON there (never over anything but a regular file). Throws
 // core::InputError for bad input, before anything is written.
-MomentumOutput Momentum(const std::string& problem_path, const std::string& out_path);
+MomentumOutput Momentum(const MomentumOptions& options);
 
 }  // namespace crashlab::pipeline

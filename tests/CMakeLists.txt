@@ -53,6 +53,7 @@ crashlab_add_test(rendered_tracking_tests
 # estimation: momentum problems, motion-model fits (and their CLI commands).
 crashlab_add_test(estimation_tests
   SOURCES estimation/momentum_test.cc estimation/momentum_cli_test.cc
+    estimation/momentum_answer_test.cc
           estimation/motion_fit_test.cc estimation/reconstruction_test.cc
           estimation/fit_cli_test.cc
   LIBS crashlab::estimation Ceres::ceres)

@@ -25,7 +25,7 @@ constexpr const char* kProblem = R"(bodies:
 TEST(MomentumCli, PrintsAndWritesTheSolution) {
   const fs::path dir = TempDir("momentum");
   WriteFile(dir / "problem.yaml", kProblem);
-  const RunResult r = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
+  const RunResult r = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --json --out " +
                                   (dir / "solution.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json = ReadFile(dir / "solution.json");
@@ -36,6 +36,36 @@ TEST(MomentumCli, PrintsAndWritesTheSolution) {
   const RunResult again = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
                                       (dir / "again.json").string());
   EXPECT_EQ(ReadFile(dir / "again.json"), json);
+}
+
+// What a teacher reads: the unknowns in words, rounded to the given data's
+// figures (8.0 m/s: 2), the joined bodies named together; and a student's
+// answer graded, with its likely slip.
+TEST(MomentumCli, AnswersInWordsAndGradesAnAnswer) {
+  const fs::path dir = TempDir("momentum_words");
+  WriteFile(dir / "problem.yaml", kProblem);
+  const std::string problem = (dir / "problem.yaml").string();
+  const RunResult r = RunCrashlab("momentum " + problem);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(
+      r.output.find(
+          "car2 and car1 after the impact (together): 8.46 +- 0.17 m/s at -146.40 +- 0.78 deg"),
+      std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("south of west"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("exactly determined: 2 unknowns, 2 equations"), std::string::npos);
+  const RunResult ok = RunCrashlab("momentum " + problem + " --answer 'car2: 8.5 m/s at -146 deg'");
+  EXPECT_NE(ok.output.find("correct: car2 after the impact"), std::string::npos) << ok.output;
+  EXPECT_EQ(ok.output.find("not correct"), std::string::npos) << ok.output;
+  const RunResult north =
+      RunCrashlab("momentum " + problem + " --answer 'car2: 8.46 m/s at -123.6 deg'");
+  EXPECT_NE(north.output.find("not correct"), std::string::npos) << north.output;
+  EXPECT_NE(north.output.find("measured from north"), std::string::npos) << north.output;
+  const RunResult bad = RunCrashlab("momentum " + problem + " --answer 'car7: 1 m/s'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--answer: cannot read 'car7: 1 m/s': no body named 'car7'"),
+            std::string::npos)
+      << bad.output;
 }
 
 TEST(MomentumCli, BadInputExitsTwoAndWritesNothing) {

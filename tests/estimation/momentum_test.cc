@@ -346,8 +346,8 @@ TEST(Momentum, NonFiniteEquationsAreAnInputError) {
 }
 
 TEST(Momentum, DegenerateUnknownsAreUnderDetermined) {
-  // Two unknown speeds along the same heading: 2 unknowns for 2 equations by
-  // count, but only their sum is fixed (the y equation says 0 = 0).
+  // Two unknown speeds along the same heading: every motion on one line, so
+  // the y equation says 0 = 0 and only their sum is fixed.
   ExpectInputError(R"(
 bodies:
   - name: a
@@ -358,6 +358,20 @@ bodies:
     mass_kg: 1
     before: {speed_mps: unknown, heading_deg: 0}
     after: {speed_mps: 1.0, heading_deg: 0}
+)",
+                   "bodies", "but only 1 equations (momentum along the line)");
+  // Counts that match and still do not fix the unknowns: two unknown
+  // headings of equal speeds whose sum of momenta is given.
+  ExpectInputError(R"(
+bodies:
+  - name: a
+    mass_kg: 1
+    before: {speed_mps: 1.0, heading_deg: unknown}
+    after: {joined: b}
+  - name: b
+    mass_kg: 1
+    before: {speed_mps: 1.0, heading_deg: unknown}
+    after: {speed_mps: 0.0}
 )",
                    "bodies", "do not fix");
 }
