@@ -136,7 +136,8 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
   if (!rec.impact) PrintMotion(rec);
   if (rec.impact) PrintImpact(rec);
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  std::printf("wrote %s\n", (std::filesystem::path(out) / "reconstruction.json").string().c_str());
+  std::printf("wrote %s (and motion.csv, for a spreadsheet)\n",
+              (std::filesystem::path(out) / "reconstruction.json").string().c_str());
   if (!output.simulation_skipped.empty()) {
     std::printf("simulation in the loop skipped: %s\n", output.simulation_skipped.c_str());
   }

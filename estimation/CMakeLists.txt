@@ -15,6 +15,7 @@ add_library(crashlab_estimation
   motion_fit.cc
   reconstruction.cc
   reconstruction_json.cc
+  motion_csv.cc
   sim_fit.cc
   sim_fit_impact.cc
   sim_fit_json.cc

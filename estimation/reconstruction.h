@@ -143,4 +143,11 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
 // reconstruction.json (docs/reconstruction.md).
 std::string ReconstructionJson(const Reconstruction& reconstruction);
 
+// motion.csv (docs/reconstruction.md): one row per tracked point, vehicle by
+// vehicle in time order, of the fitted motion at that time with 1-sigma (position,
+// velocity, speed), the window and model it comes from, and the tracked
+// position beside it; a point in no fit window has only its tracked position.
+std::string MotionCsv(const Reconstruction& reconstruction, const core::TracksFile& tracks,
+                      const ReconstructionOptions& options = {});
+
 }  // namespace crashlab::estimation

@@ -117,6 +117,7 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
     }
   }
   out.Write("reconstruction.json", estimation::ReconstructionJson(output.reconstruction));
+  out.Write("motion.csv", estimation::MotionCsv(output.reconstruction, tracks, options.kinematic));
   if (output.simulation) out.Write(kSimulationFitFile, estimation::SimFitJson(*output.simulation));
   return output;
 }

@@ -136,6 +136,52 @@ TEST(Reconstruction, SyntheticImpactMatchesClosedForm) {
                                   {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml")));
 }
 
+// motion.csv: a row per tracked point; inside a fit window the fitted state
+// at that time (the pre-impact fit's speed at the impact itself is the JSON's
+// pre_impact speed), between windows central differences whose sigma is the
+// noise's sqrt(2) / dt; the tracked position beside every row.
+TEST(Reconstruction, MotionCsvHasEveryPointWithSigmas) {
+  const TracksFile tracks = core::ParseTracksCsv(SyntheticCsv(42), "synthetic.csv");
+  const Reconstruction r =
+      Reconstruct(tracks, {Vehicle("red", 0.6), Vehicle("blue", 0.9)}, "vehicles.yaml");
+  const std::string csv = MotionCsv(r, tracks);
+  const TracksFile back = core::ParseTracksCsv(csv, "motion.csv");  // a tracks file too
+  ASSERT_EQ(back.vehicles.size(), 2u);
+  for (std::size_t v = 0; v < 2; ++v) {
+    EXPECT_EQ(back.vehicles[v].points.size(), tracks.vehicles[v].points.size());
+  }
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t_s,vehicle,x_m,y_m,vx_mps,vy_mps,speed_mps,sigma_x_m", 0), 0u);
+  int before = 0, between = 0, last_before_row = 0;
+  double last_before_speed = 0.0, last_before_sigma = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 16u) << line;
+    if (f[1] != "red") continue;
+    if (f[12] == "before impact") {
+      ++before;
+      last_before_row = before;
+      last_before_speed = std::stod(f[6]);
+      last_before_sigma = std::stod(f[11]);
+    }
+    if (f[12] == "between windows") {
+      ++between;
+      EXPECT_GT(std::stod(f[11]), 0.0) << line;
+    }
+  }
+  EXPECT_GT(before, 3);
+  EXPECT_GT(between, 0);
+  EXPECT_GT(last_before_row, 0);
+  // The window's last point is just before the impact: the same fit, a
+  // sample apart (10 ms), so within its sigma plus 10 ms of deceleration.
+  EXPECT_NEAR(last_before_speed, r.vehicles[0].pre_impact.speed_mps.value, 0.005);
+  EXPECT_GT(last_before_sigma, 0.0);
+}
+
 TEST(Reconstruction, CsvColumnsAreReadByName) {
   const TracksFile f = core::ParseTracksCsv(
       "vehicle,y_m,x_m,t_s,sigma_m\nred,2.0,1.0,0.0,0.01\nred,,,0.1,\nred,2.5,1.5,0.2,\n", "t.csv");
