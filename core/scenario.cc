@@ -323,6 +323,33 @@ bool VehicleSpec::operator==(const VehicleSpec& o) const {
          start == o.start;
 }
 
+// `floor: {friction, tags: [{id, x_m, y_m, side_m, heading_deg}, ...]}`.
+void ParseFloor(MapReader& top, const std::string& source_name, Scenario* sc) {
+  MapReader r(top.Child("floor"), source_name, "floor");
+  sc->floor_friction = r.Number("friction", sc->floor_friction, InRange(0.0, 2.0));
+  const YAML::Node tags = r.Child("tags");
+  if (tags.IsDefined() && !tags.IsNull()) {
+    if (!tags.IsSequence())
+      r.Fail("tags", "expected a list of {id, x_m, y_m, side_m, heading_deg}");
+    std::set<int> ids;
+    for (std::size_t i = 0; i < tags.size(); ++i) {
+      MapReader t(tags[i], source_name, "floor.tags[" + std::to_string(i) + "]");
+      FloorTagSpec tag;
+      tag.id = static_cast<int>(t.Integer("id", std::nullopt, 0, 49));
+      tag.x_m = t.Number("x_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+      tag.y_m = t.Number("y_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
+      tag.side_m = t.Number("side_m", tag.side_m, InRange(0.01, 2.0));
+      tag.heading_deg =
+          t.Number("heading_deg", tag.heading_deg, InRange(-kMaxHeadingDeg, kMaxHeadingDeg));
+      t.Finish();
+      if (!ids.insert(tag.id).second)
+        t.Fail("id", "two floor tags with id " + std::to_string(tag.id));
+      sc->floor_tags.push_back(tag);
+    }
+  }
+  r.Finish();
+}
+
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name) {
   const YAML::Node root = ParseYaml(yaml_text, source_name);
   MapReader top(root, source_name, "");
@@ -344,11 +371,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   if (sc.output_rate_hz > sc.physics_rate_hz) {
     top.Fail("output", "output.rate_hz must not exceed physics.rate_hz");
   }
-  if (top.Has("floor")) {
-    MapReader r(top.Child("floor"), source_name, "floor");
-    sc.floor_friction = r.Number("friction", sc.floor_friction, InRange(0.0, 2.0));
-    r.Finish();
-  }
+  if (top.Has("floor")) ParseFloor(top, source_name, &sc);
   if (top.Has("collision")) {
     MapReader r(top.Child("collision"), source_name, "collision");
     sc.collision_restitution = r.Number("restitution", sc.collision_restitution, InRange(0.0, 1.0));
@@ -444,6 +467,16 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
   top.Finish();
 
   // Cross-field checks.
+  for (std::size_t k = 0; k < sc.floor_tags.size(); ++k) {
+    for (const VehicleSpec& v : sc.vehicles) {
+      if (v.marker.aruco_id == sc.floor_tags[k].id) {
+        throw InputError(source_name, NodeLine(root["floor"]["tags"][k]),
+                         "floor.tags[" + std::to_string(k) + "].id",
+                         "id " + std::to_string(v.marker.aruco_id) + " is the tag of vehicle '" +
+                             v.name + "': a floor tag needs an id of its own");
+      }
+    }
+  }
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
     const auto fi = Footprint(sc.vehicles[i]);
     for (std::size_t j = 0; j < i; ++j) {
@@ -554,7 +587,13 @@ std::string ScenarioToYaml(const Scenario& sc) {
   y << "seed: " << sc.seed << "\n";
   y << "physics: {rate_hz: " << Num(sc.physics_rate_hz) << "}\n";
   y << "output: {rate_hz: " << Num(sc.output_rate_hz) << "}\n";
-  y << "floor: {friction: " << Num(sc.floor_friction) << "}\n";
+  y << "floor:\n  friction: " << Num(sc.floor_friction) << "\n  tags:";
+  if (sc.floor_tags.empty()) y << " []";
+  y << "\n";
+  for (const FloorTagSpec& t : sc.floor_tags) {
+    y << "    - {id: " << t.id << ", x_m: " << Num(t.x_m) << ", y_m: " << Num(t.y_m)
+      << ", side_m: " << Num(t.side_m) << ", heading_deg: " << Num(t.heading_deg) << "}\n";
+  }
   y << "collision: {restitution: " << Num(sc.collision_restitution)
     << ", friction: " << Num(sc.collision_friction) << "}\n";
   y << "walls:\n  restitution: " << Num(sc.wall_restitution)

@@ -98,7 +98,7 @@ struct StartState {
 
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::kLove;
-  int pwm = 0;                                   // kNone only: constant PWM, 0-255
+  int pwm = 0;  // kNone only: constant PWM, 0-255
   // kNone only, `pwm: auto` in the file: the PWM is the one whose steady speed
   // is the start speed_mps (solved by sim::ResolveStaging before simulating).
   bool pwm_auto = false;
@@ -164,15 +164,27 @@ struct CameraSpec {
   bool operator==(const CameraSpec&) const = default;
 };
 
+// A printed ArUco tag (OpenCV's 4x4_50) laid flat on the floor, for
+// calibrating the camera from the footage itself (`crashlab calibrate
+// --floor-tags`; `crashlab render` draws it and writes floor_tags.csv).
+struct FloorTagSpec {
+  int id = 0;
+  double x_m = 0.0, y_m = 0.0;  // centre
+  double side_m = 0.15;         // the black square's side
+  double heading_deg = 90.0;    // the tag image's "up", from +x (default north)
+  bool operator==(const FloorTagSpec&) const = default;
+};
+
 struct Scenario {
   std::string name = "scenario";
   double duration_s = 0.0;      // required, > 0
   unsigned long long seed = 0;  // seeds every random stream of the run
   double physics_rate_hz = 1000.0;
-  double output_rate_hz = 100.0;       // trajectory.csv rows per second per vehicle
-  double floor_friction = 0.8;         // tyre-floor friction coefficient
-  double collision_restitution = 0.3;  // vehicle-vehicle
-  double collision_friction = 0.4;     // vehicle-vehicle
+  double output_rate_hz = 100.0;         // trajectory.csv rows per second per vehicle
+  double floor_friction = 0.8;           // tyre-floor friction coefficient
+  std::vector<FloorTagSpec> floor_tags;  // `floor: {tags: [...]}`; drawn by the renderer only
+  double collision_restitution = 0.3;    // vehicle-vehicle
+  double collision_friction = 0.4;       // vehicle-vehicle
   double wall_restitution = 0.5;
   double wall_friction = 0.3;
   std::vector<WallSegment> walls;

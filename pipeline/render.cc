@@ -1,6 +1,7 @@
 #include "pipeline/render.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/events.h"
@@ -93,6 +94,17 @@ RenderedScene RenderScene(const core::Scenario& scenario, const video::RenderOpt
   }
   out.Write(prefix + "camera.yaml", video::CameraToYaml(scene.camera));
   out.Write(prefix + "truth.csv", video::TruthCsv(names, scene.rendered.truth));
+  if (!scenario.floor_tags.empty()) {
+    // The floor tags as `crashlab calibrate --floor-tags` reads them.
+    std::string csv = "id,x_m,y_m,side_m,heading_deg\n";
+    char row[160];
+    for (const core::FloorTagSpec& t : scenario.floor_tags) {
+      std::snprintf(row, sizeof row, "%d,%.6f,%.6f,%.6f,%.6f\n", t.id, t.x_m, t.y_m, t.side_m,
+                    t.heading_deg);
+      csv += row;
+    }
+    out.Write(prefix + "floor_tags.csv", csv);
+  }
   WriteSimulation(scenario, scene.result, out, prefix);
   return scene;
 }

@@ -80,8 +80,9 @@ crashlab_add_test(real_footage_tests
 # Reconstruction from rendered footage against the simulator's truth (a subset
 # under sanitizers, see the test's header).
 crashlab_add_test(rendered_reconstruction_tests
-  SOURCES e2e/rendered_reconstruction_test.cc
+  SOURCES e2e/rendered_reconstruction_test.cc e2e/classroom_test.cc
   LIBS crashlab::estimation crashlab::video crashlab::sim)
+add_dependencies(rendered_reconstruction_tests crashlab)
 
 # No source file over 800 lines, no function over 150 (docs/layout.md).
 file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS

@@ -109,7 +109,68 @@ cv::Mat FloorTexture(double x0, double y1, int cols, int rows, unsigned long lon
   return tex;
 }
 
-// The image of the floor and the lamps, without vehicles (float BGR).
+cv::Mat TagTexture(int id);
+
+// A floor tag printed on paper (the white quiet zone one cell wide): each
+// pixel it covers is the mean of 4 x 4 samples, each the tag's texel at that
+// sample's floor point or the floor already drawn there, so that its edges
+// are antialiased as a camera's are, through the lens distortion too.
+void DrawFloorTag(const core::FloorTagSpec& tag, const Camera& camera, cv::Mat* bg) {
+  const cv::Mat tex = TagTexture(tag.id);  // 8 cells across
+  const double texel_per_cell = tex.cols / 8.0;
+  const double cell = tag.side_m / 6.0;
+  const double h = tag.heading_deg * M_PI / 180.0;
+  const double ux = std::cos(h), uy = std::sin(h);  // the tag's up
+  const double rx = uy, ry = -ux;                   // its right
+  // The paper's image bounds, from points along its edges (a distorting
+  // lens bends them).
+  double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
+  for (int i = 0; i <= 8; ++i) {
+    for (int j = 0; j <= 8; ++j) {
+      const double a = (i - 4) * cell, b = (j - 4) * cell;
+      const Point2 px =
+          ImageFromFloor(camera, {tag.x_m + a * rx + b * ux, tag.y_m + a * ry + b * uy});
+      umin = std::min(umin, px.x);
+      umax = std::max(umax, px.x);
+      vmin = std::min(vmin, px.y);
+      vmax = std::max(vmax, px.y);
+    }
+  }
+  const int u0 = std::max(0, static_cast<int>(std::floor(umin)) - 2);
+  const int u1 = std::min(bg->cols - 1, static_cast<int>(std::ceil(umax)) + 2);
+  const int v0 = std::max(0, static_cast<int>(std::floor(vmin)) - 2);
+  const int v1 = std::min(bg->rows - 1, static_cast<int>(std::ceil(vmax)) + 2);
+  constexpr int kSub = 4;
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      cv::Vec3f& pixel = bg->at<cv::Vec3f>(v, u);
+      cv::Vec3f sum(0, 0, 0);
+      int on_paper = 0;
+      for (int i = 0; i < kSub; ++i) {
+        for (int j = 0; j < kSub; ++j) {
+          const auto p =
+              FloorFromImage(camera, {u - 0.5 + (i + 0.5) / kSub, v - 0.5 + (j + 0.5) / kSub});
+          if (!p) {
+            sum += pixel;
+            continue;
+          }
+          const double dx = p->x - tag.x_m, dy = p->y - tag.y_m;
+          const double col = (((dx * rx + dy * ry) / cell) + 4.0) * texel_per_cell;
+          const double row = (4.0 - (dx * ux + dy * uy) / cell) * texel_per_cell;
+          if (col >= 0.0 && row >= 0.0 && col < tex.cols && row < tex.rows) {
+            sum += tex.at<cv::Vec3f>(static_cast<int>(row), static_cast<int>(col));
+            ++on_paper;
+          } else {
+            sum += pixel;
+          }
+        }
+      }
+      if (on_paper > 0) pixel = sum * (1.0f / (kSub * kSub));
+    }
+  }
+}
+
+// The image of the floor, its tags and the lamps, without vehicles (float BGR).
 cv::Mat RenderBackground(const core::Scenario& sc, const Camera& camera, const Projector& proj) {
   const int w = camera.width_px, h = camera.height_px;
   // Floor points of every pixel (NaN above the horizon).
@@ -155,6 +216,7 @@ cv::Mat RenderBackground(const core::Scenario& sc, const Camera& camera, const P
   }
   cv::Mat bg;
   cv::remap(tex, bg, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(95, 100, 105));
+  for (const core::FloorTagSpec& t : sc.floor_tags) DrawFloorTag(t, camera, &bg);
   // Lamps: a bright disc with a soft glow on the floor around it.
   for (const core::Light& l : sc.lights) {
     const double depth = proj.Depth({l.x_m, l.y_m, l.z_m});

@@ -1,0 +1,108 @@
+// docs/classroom.md's commands as a teacher runs them, on a rendered phone
+// clip of the classroom scenario: the floor tags rendered where the scenario
+// lays them, `calibrate` from them alone (the focal length estimated too, as
+// for a phone of unknown optics), `reconstruct` with that camera. The floor's
+// pose against the renderer's camera within 5 mm and 0.5 deg, the tracks
+// against the renderer's truth within 2 mm (the accuracies docs/tracking.md
+// promises for tags).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "e2e_util.h"
+#include "video/camera.h"
+
+namespace crashlab::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+
+double RotationErrorDeg(const video::Camera& a, const video::Camera& b) {
+  // The angle of Ra Rb^T: acos((trace - 1) / 2).
+  double trace = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      trace += a.rotation_camera_from_world[3 * i + k] * b.rotation_camera_from_world[3 * i + k];
+    }
+  }
+  return std::acos(std::clamp(0.5 * (trace - 1.0), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+TEST(Classroom, FilmingGuideCommandsRun) {
+  const fs::path dir = TempDir("classroom");
+  const std::string scenario = fs::absolute("datasets/scenarios/classroom.yaml").string();
+  const fs::path render = dir / "render", camera = dir / "camera.yaml", rec = dir / "crash";
+  const RunResult r = RunCrashlab("render " + scenario + " --out " + render.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(render / "floor_tags.csv"));
+  const RunResult c =
+      RunCrashlab("calibrate --floor-tags " + (render / "floor_tags.csv").string() + " --image " +
+                  (render / "footage.mp4").string() + " --out " + camera.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+
+  const video::Camera truth = video::LoadCamera(render / "camera.yaml");
+  const video::Camera fitted = video::LoadCamera(camera);
+  const auto& ta = truth.translation_camera_from_world_m;
+  const auto& tb = fitted.translation_camera_from_world_m;
+  const double floor_origin_mm = 1e3 * std::hypot(ta[0] - tb[0], ta[1] - tb[1], ta[2] - tb[2]);
+  const auto ca = truth.CentreInWorld(), cb = fitted.CentreInWorld();
+  const double centre_mm = 1e3 * std::hypot(ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]);
+  const double rotation_deg = RotationErrorDeg(truth, fitted);
+  std::printf(
+      "classroom: floor origin in the camera off by %.2f mm, camera centre %.2f mm, rotation "
+      "%.3f deg, focal length %.1f px (true %.1f)\n",
+      floor_origin_mm, centre_mm, rotation_deg, fitted.fx_px, truth.fx_px);
+  EXPECT_LT(floor_origin_mm, 5.0);
+  EXPECT_LT(rotation_deg, 0.5);
+
+  const RunResult rc =
+      RunCrashlab("reconstruct " + (render / "footage.mp4").string() + " --camera " +
+                  camera.string() + " --vehicles " + scenario + " --out " + rec.string());
+  ASSERT_EQ(rc.exit_code, 0) << rc.output;
+  std::map<std::pair<std::string, std::string>, std::array<double, 2>> truth_at;
+  {
+    std::istringstream in(ReadFile(render / "truth.csv"));
+    std::string line;
+    std::getline(in, line);  // t_s,frame,vehicle,x_m,y_m,...
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+      truth_at[{f[1], f[2]}] = {std::stod(f[3]), std::stod(f[4])};
+    }
+  }
+  std::istringstream in(ReadFile(rec / "tracks.csv"));
+  std::string line;
+  std::getline(in, line);  // t_s,frame,vehicle,x_m,y_m,...
+  double sum2 = 0.0, worst = 0.0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f.size() < 5 || f[3].empty()) continue;
+    const auto t = truth_at.at({f[1], f[2]});
+    const double e2 = std::pow(std::stod(f[3]) - t[0], 2) + std::pow(std::stod(f[4]) - t[1], 2);
+    sum2 += e2;
+    worst = std::max(worst, std::sqrt(e2));
+    ++n;
+  }
+  ASSERT_GT(n, 200);
+  const double rmse_mm = 1e3 * std::sqrt(sum2 / n);
+  std::printf("classroom: %d tracked points, RMSE %.3f mm, worst %.3f mm\n", n, rmse_mm,
+              1e3 * worst);
+  EXPECT_LT(rmse_mm, 2.0);
+  EXPECT_TRUE(fs::exists(rec / "motion.csv"));
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
