@@ -32,6 +32,7 @@ add_library(crashlab_cli_video STATIC
   print_track.cc
   reconstruct_command.cc
   render_command.cc
+  report_command.cc
   track_command.cc
 )
 target_link_libraries(crashlab_cli_video

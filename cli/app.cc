@@ -57,6 +57,10 @@ const CommandInfo kCommands[] = {
      "Design the next experiment: the lamp position whose footage best tells the given "
      "controller hypotheses apart; write scenario.yaml, experiment.json and experiment.svg",
      "crashlab-video"},
+    {"report",
+     "Write DIR/report.html: one self-contained page of an output folder (paths, speeds, the "
+     "impact, key frames, results with sigmas and warnings), every number traced to its file",
+     "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
      "the recovered initial speeds, headings and impact beside the truth",

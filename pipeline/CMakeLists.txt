@@ -27,11 +27,12 @@ add_library(crashlab_pipeline_video
   markers.cc
   reconstruct.cc
   render.cc
+  report.cc
   track.cc
   ${CMAKE_CURRENT_BINARY_DIR}/bundled_scenarios.cc
 )
 add_library(crashlab::pipeline_video ALIAS crashlab_pipeline_video)
 target_compile_features(crashlab_pipeline_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline_video
-  PUBLIC crashlab::pipeline crashlab::video
+  PUBLIC crashlab::pipeline crashlab::video crashlab::report
   PRIVATE crashlab_build_flags)

@@ -25,6 +25,8 @@ add_library(crashlab_video
   track_overlay.cc
   floor_mapping.cc
   tracks_csv.cc
+  # Key frames for the report page (video/key_frames.h).
+  key_frames.cc
 )
 add_library(crashlab::video ALIAS crashlab_video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)

@@ -1,0 +1,18 @@
+# The report page (report/report.h): HTML and inline SVG written from an output
+# folder's files. No OpenCV, no estimation: the key frames come in as JPEG
+# bytes, drawn by video/ (pipeline/report.cc), so the page's writer and its
+# tests build and run without the video stack.
+add_library(crashlab_report
+  html.cc
+  key_frames.cc
+  plots.cc
+  report.cc
+  source.cc
+  svg.cc
+  tables.cc
+)
+add_library(crashlab::report ALIAS crashlab_report)
+target_compile_features(crashlab_report PUBLIC cxx_std_20)
+target_link_libraries(crashlab_report
+  PUBLIC crashlab::core nlohmann_json::nlohmann_json
+  PRIVATE crashlab_build_flags)

@@ -1,0 +1,353 @@
+// The report's tables (report/sections.h): warnings, fitted results, the
+// impact, simulation in the loop, the simulator's events, the hypotheses,
+// where the tracks come from.
+#include <cmath>
+
+#include "report/sections.h"
+
+namespace crashlab::report {
+namespace {
+
+const char* const kArrow = " \xE2\x86\x92 ";
+
+Cell Num(const JsonNode& n, int digits = 4) {
+  const std::optional<double> v = n.NumberOrNull();
+  return {v ? FormatNumber(*v, digits) : "n/a", n.Source(), true};
+}
+
+// "value ± sigma" with both fields named on hovering.
+Cell NumSigma(const JsonNode& value, const JsonNode& sigma, int decimals = -1) {
+  const std::optional<double> v = value.NumberOrNull();
+  return {v ? WithSigma(*v, sigma, decimals) : "n/a",
+          value.Source() + " \xC2\xB1 " + sigma.Source(), true};
+}
+
+Cell Interval(const JsonNode& parent, const std::string& key) {
+  if (!parent.Has(key)) return {"", "", false};
+  const JsonNode iv = parent[key];
+  return {
+      "[" + FormatNumber(iv.At(0).Number(), 4) + ", " + FormatNumber(iv.At(1).Number(), 4) + "]",
+      iv.Source(), true};
+}
+
+Cell Text(const std::string& text, const std::string& source = "") { return {text, source, false}; }
+
+void StateRows(Table& t, const std::string& name, const JsonNode& v) {
+  for (const auto& [key, s] : FittedStates(v)) {
+    const JsonNode sigma = s["sigma"];
+    std::vector<Cell> row = {Text(name),
+                             Text(key),
+                             Num(s["t_s"]),
+                             Text(s["model"].String(), s["model"].Source()),
+                             NumSigma(s["speed_mps"], sigma["speed_mps"]),
+                             Interval(s["interval"], "speed_mps")};
+    if (s["heading_deg"].IsNull()) {
+      row.push_back(Text("(stationary)", s["heading_deg"].Source()));
+    } else {
+      row.push_back(NumSigma(s["heading_deg"], sigma["heading_deg"]));
+    }
+    row.push_back(Interval(s["interval"], "heading_deg"));
+    row.push_back(NumSigma(s["x_m"], sigma["x_m"], 4));
+    row.push_back(NumSigma(s["y_m"], sigma["y_m"], 4));
+    row.push_back(Num(s["points"]));
+    t.rows.push_back(row);
+  }
+}
+
+// One row per quantity, one column per vehicle where it is per vehicle.
+void ImpactRows(Table& t, const JsonNode& im, const std::vector<std::string>& names) {
+  const JsonNode sigma = im["sigma"];
+  const bool pulse = im.Has("interval_95");
+  auto interval = [&](const std::string& key, const std::string& name) {
+    if (!pulse || !im["interval_95"].Has(key)) return Text("");
+    return name.empty() ? Interval(im["interval_95"], key) : Interval(im["interval_95"][key], name);
+  };
+  for (const std::string& n : names) {
+    if (!im["delta_v_mps"].Has(n)) continue;
+    t.rows.push_back({Text("\xCE\x94v of " + n + " [m/s]"),
+                      sigma["delta_v_mps"].Contains(n)
+                          ? NumSigma(im["delta_v_mps"][n], sigma["delta_v_mps"][n])
+                          : Num(im["delta_v_mps"][n]),
+                      interval("delta_v_mps", n)});
+  }
+  for (const std::string& n : names) {
+    if (!im["pdof_deg"].Has(n)) continue;
+    const bool has_sigma = sigma.Contains("pdof_deg") && sigma["pdof_deg"].Contains(n);
+    t.rows.push_back(
+        {Text("PDOF of " + n + " [deg] (0 frontal, +90 from the left)"),
+         has_sigma ? NumSigma(im["pdof_deg"][n], sigma["pdof_deg"][n]) : Num(im["pdof_deg"][n], 3),
+         interval("pdof_deg", n)});
+  }
+  struct Scalar {
+    const char* key;
+    const char* what;
+  };
+  for (const Scalar& q :
+       {Scalar{"impulse_Ns", "impulse [N s]"}, Scalar{"restitution", "restitution"},
+        Scalar{"energy_lost_J", "energy lost [J]"},
+        Scalar{"momentum_change_relative", "momentum change (relative)"},
+        Scalar{"kinetic_energy_before_J", "kinetic energy before [J]"},
+        Scalar{"kinetic_energy_after_J", "kinetic energy after [J]"}}) {
+    if (!im.Contains(q.key)) continue;
+    t.rows.push_back({Text(q.what),
+                      sigma.Contains(q.key) ? NumSigma(im[q.key], sigma[q.key]) : Num(im[q.key]),
+                      interval(q.key, "")});
+  }
+}
+
+}  // namespace
+
+void WarningsSection(const Folder& f, HtmlPage& page) {
+  std::vector<std::string> items;
+  auto add = [&](const std::optional<JsonNode>& doc, const std::string& key) {
+    if (!doc || !doc->Has(key)) return;
+    const JsonNode w = (*doc)[key];
+    for (std::size_t i = 0; i < w.Size(); ++i) {
+      items.push_back(w.At(i).String() + "  (" + w.At(i).Source() + ")");
+    }
+  };
+  add(f.reconstruction, "warnings");
+  add(f.simulation_fit, "warnings");
+  add(f.tracks_json, "notes");
+  if (f.identify) {
+    const JsonNode v = (*f.identify)["vehicles"];
+    for (std::size_t i = 0; i < v.Size(); ++i) {
+      const JsonNode w = v.At(i)["warnings"];
+      for (std::size_t k = 0; k < w.Size(); ++k) {
+        items.push_back(w.At(k).String() + "  (" + w.At(k).Source() + ")");
+      }
+    }
+  }
+  if (f.reconstruction && f.reconstruction->Has("no_impact_reason")) {
+    const JsonNode r = (*f.reconstruction)["no_impact_reason"];
+    items.push_back("No impact: " + r.String() + "  (" + r.Source() + ")");
+  }
+  page.Heading("Warnings");
+  if (items.empty()) {
+    page.Paragraph("None: the files of this folder carry no warnings.");
+    return;
+  }
+  page.List(items, "warnings");
+}
+
+void ResultsSection(const Folder& f, HtmlPage& page) {
+  if (!f.reconstruction) return;
+  const JsonNode rec = *f.reconstruction;
+  page.Heading("Results");
+  Table states;
+  states.header = {"vehicle",
+                   "state",
+                   "t [s]",
+                   "model",
+                   "speed [m/s] \xC2\xB1 1\xCF\x83",
+                   "95 % interval",
+                   "heading [deg] \xC2\xB1 1\xCF\x83",
+                   "95 % interval",
+                   "x [m]",
+                   "y [m]",
+                   "points"};
+  std::vector<std::string> names;
+  for (const std::string& n : rec["vehicles"].Keys()) {
+    names.push_back(n);
+    StateRows(states, n, rec["vehicles"][n]);
+  }
+  states.source = std::string("reconstruction.json") + kArrow +
+                  "vehicles.NAME.STATE (hover over a cell for its field)";
+  page.AddTable(states);
+  for (const std::string& n : names) {
+    const JsonNode v = rec["vehicles"][n];
+    if (!v.Has("acceleration_mps2")) continue;
+    const JsonNode a = v["acceleration_mps2"];
+    page.Paragraph(n + ": acceleration along the track " +
+                   WithSigma(a["along_track_mps2"].Number(), a["sigma"].Has("along_track_mps2")
+                                                                 ? a["sigma"]["along_track_mps2"]
+                                                                 : a["along_track_mps2"]) +
+                   " m/s\xC2\xB2 (constant-acceleration fit)");
+    page.Source(a.Source());
+  }
+  if (!rec.Has("impact")) return;
+  const JsonNode im = rec["impact"];
+  page.Subheading("The impact at t = " + FormatNumber(im["t_s"].Number()) + " s (" +
+                  im["method"].String() + ")");
+  page.Paragraph("What the numbers include: " + im["includes"].String());
+  Table t;
+  t.header = {"quantity", "value \xC2\xB1 1\xCF\x83", "95 % interval"};
+  ImpactRows(t, im, names);
+  t.source = im.Source() + " (hover over a cell for its field)";
+  page.AddTable(t);
+  if (im.Has("window_average")) {
+    const JsonNode w = im["window_average"];
+    page.Subheading("The same impact over the fit windows (" + w["method"].String() + ")");
+    Table tw;
+    tw.header = t.header;
+    ImpactRows(tw, w, names);
+    tw.source = w.Source();
+    page.AddTable(tw);
+  }
+  const JsonNode wi = WindowImpact(im);
+  if (wi.Has("contact_point")) {
+    const JsonNode cp = wi["contact_point"];
+    page.Paragraph(
+        "At the contact point (" + cp["model"].String() + "): restitution " +
+        WithSigma(cp["restitution"].NumberOrNull().value_or(NAN), cp["sigma"]["restitution"]) +
+        ", energy lost " +
+        WithSigma(cp["energy_lost_J"].NumberOrNull().value_or(NAN), cp["sigma"]["energy_lost_J"]) +
+        " J.");
+    page.Source(cp.Source());
+  } else if (wi.Has("contact_point_note")) {
+    page.Paragraph("Contact point: " + wi["contact_point_note"].String());
+  }
+  if (im.Has("verdict")) {
+    page.Paragraph("Verdict: " + im["verdict"].String());
+    page.Source(im["verdict"].Source());
+  }
+}
+
+void SimulationFitSection(const Folder& f, HtmlPage& page) {
+  if (!f.simulation_fit) return;
+  const JsonNode s = *f.simulation_fit;
+  page.Heading("Simulation in the loop");
+  Table t;
+  t.header = {"vehicle", "quantity", "value \xC2\xB1 1\xCF\x83", "95 % interval"};
+  auto est = [&](const std::string& who, const std::string& what, const JsonNode& e,
+                 int decimals = -1) {
+    const bool sigma = e.Has("sigma");
+    t.rows.push_back({Text(who), Text(what),
+                      sigma ? NumSigma(e["value"], e["sigma"], decimals) : Num(e["value"]),
+                      Interval(e, "interval_95")});
+  };
+  if (s.Has("vehicles")) {
+    for (const std::string& n : s["vehicles"].Keys()) {
+      const JsonNode v = s["vehicles"][n];
+      est(n, "start x [m]", v["x_m"], 4);
+      est(n, "start y [m]", v["y_m"], 4);
+      est(n, "start heading [deg]", v["heading_deg"]);
+      est(n, "start speed [m/s]", v["speed_mps"]);
+      if (v.Has("supply_v")) est(n, "motor supply [V]", v["supply_v"]);
+    }
+  }
+  if (s.Has("restitution")) est("", "restitution (the scenario's parameter)", s["restitution"]);
+  if (s.Has("impact_restitution")) {
+    est("", "restitution at the impact", s["impact_restitution"]);
+  }
+  if (s.Has("floor_friction")) est("", "floor friction", s["floor_friction"]);
+  t.rows.push_back(
+      {Text(""), Text("rms residual, fitted [m]"), Num(s["rms_residual_m"]), Text("")});
+  t.rows.push_back(
+      {Text(""), Text("rms residual, whole tracks [m]"), Num(s["rms_residual_whole_m"]), Text("")});
+  t.rows.push_back({Text(""), Text("simulations run"), Num(s["simulations"], 8), Text("")});
+  t.source = "simulation_fit.json (t0_s = " + FormatNumber(s["t0_s"].Number()) +
+             " s; hover over a cell for its field)";
+  page.AddTable(t);
+}
+
+void EventsSection(const Folder& f, HtmlPage& page) {
+  const std::optional<JsonNode>& ev = f.events ? f.events : f.truth_events;
+  if (!ev) return;
+  page.Heading(f.events ? "Contact events" : "The simulator's truth (render/events.json)");
+  Table t;
+  t.header = {"kind",       "t [s]",       "vehicles",       "impulse [N s]", "\xCE\x94v [m/s]",
+              "PDOF [deg]", "restitution", "energy lost [J]"};
+  for (const char* kind : {"collisions", "wall_contacts"}) {
+    if (!ev->Has(kind)) continue;
+    const JsonNode list = (*ev)[kind];
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      const JsonNode c = list.At(i);
+      std::string who, dv, pdof;
+      for (std::size_t k = 0; k < c["vehicles"].Size(); ++k) {
+        const std::string n = c["vehicles"].At(k).String();
+        who += (who.empty() ? "" : ", ") + n;
+        dv += (dv.empty() ? "" : ", ") + n + " " + FormatNumber(c["delta_v_mps"][n].Number());
+        pdof += (pdof.empty() ? "" : ", ") + n + " " + FormatNumber(c["pdof_deg"][n].Number(), 3);
+      }
+      t.rows.push_back({Text(kind == std::string("collisions") ? "collision" : "wall contact"),
+                        Num(c["t_s"]), Text(who, c["vehicles"].Source()), Num(c["impulse_Ns"]),
+                        Text(dv, c["delta_v_mps"].Source()), Text(pdof, c["pdof_deg"].Source()),
+                        Num(c["restitution"], 3), Num(c["energy_lost_J"])});
+    }
+  }
+  if (t.rows.empty()) {
+    page.Paragraph("No contact in the simulation.");
+    return;
+  }
+  t.source = std::string(f.events ? "events.json" : "render/events.json") +
+             " (the collision pulse: docs/formats.md)";
+  page.AddTable(t);
+}
+
+void IdentifySection(const Folder& f, HtmlPage& page) {
+  if (!f.identify) return;
+  const JsonNode vehicles = (*f.identify)["vehicles"];
+  page.Heading("Which program is the robot running?");
+  for (std::size_t i = 0; i < vehicles.Size(); ++i) {
+    const JsonNode v = vehicles.At(i);
+    page.Subheading(v["name"].String() + ": best " + v["best"].String());
+    page.Paragraph(FormatNumber(v["points"].Number(), 6) + " points from t = " +
+                   FormatNumber(v["t0_s"].Number()) + " to " + FormatNumber(v["t1_s"].Number()) +
+                   " s, noise " + FormatNumber(1000 * v["noise_sigma_m"].Number(), 3) + " mm.");
+    Table t;
+    t.header = {"hypothesis",
+                "kind",
+                "weight",
+                "BIC",
+                "\xCF\x87\xC2\xB2",
+                "parameters",
+                "rms residual [mm]",
+                "fitted values \xC2\xB1 1\xCF\x83"};
+    const JsonNode ranking = v["ranking"];
+    for (std::size_t k = 0; k < ranking.Size(); ++k) {
+      const JsonNode h = ranking.At(k);
+      std::string values;
+      const JsonNode params = h["parameters"];
+      for (const std::string& p : params.Keys()) {
+        values += (values.empty() ? "" : "; ") + p + " " +
+                  WithSigma(params[p]["value"].Number(), params[p]["sigma"]);
+      }
+      if (!h["fitted"].Bool()) values = "not fitted: " + h["not_fitted_reason"].String();
+      t.rows.push_back({Text(h["controller"].String(), h["controller"].Source()),
+                        Text(h["kind"].String()),
+                        Num(h["weight"], 3),
+                        Num(h["bic"], 6),
+                        Num(h["chi2"], 6),
+                        Num(h["parameter_count"], 3),
+                        {FormatNumber(1000 * h["rms_residual_m"].Number(), 3),
+                         h["rms_residual_m"].Source() + " \xC3\x97 1000", true},
+                        Text(values, params.Source())});
+    }
+    t.source = ranking.Source() + " (best first; weights sum to 1)";
+    page.AddTable(t);
+    const JsonNode ties = v["ties"];
+    if (ties.Size() > 0) {
+      std::string names;
+      for (std::size_t k = 0; k < ties.Size(); ++k) {
+        names += (names.empty() ? "" : ", ") + ties.At(k).String();
+      }
+      page.Paragraph("Tied (explain the track equally): " + names + ".");
+    }
+    for (const char* key : {"against_custom", "hypothesis_against_custom"}) {
+      if (!v.Has(key)) continue;
+      page.Paragraph("Test of " + v[key]["simple"].String() +
+                     " against custom: " + v[key]["verdict"].String() +
+                     " (p = " + FormatNumber(v[key]["p_value"].Number(), 3) + ")");
+      page.Source(v[key].Source());
+    }
+  }
+}
+
+void TrackingSection(const Folder& f, HtmlPage& page) {
+  if (!f.tracks_json) return;
+  const JsonNode j = *f.tracks_json;
+  page.Heading("Where the tracks come from");
+  Table t;
+  t.header = {"field", "value"};
+  for (const char* key : {"clip", "frames", "width_px", "height_px", "time_source", "mode",
+                          "mode_reason", "calibration", "floor_axes_angle_deg"}) {
+    if (!j.Has(key)) continue;
+    const JsonNode n = j[key];
+    t.rows.push_back({Text(key), n.IsString() ? Text(n.String(), n.Source()) : Num(n, 6)});
+  }
+  t.source = "tracks.json";
+  page.AddTable(t);
+}
+
+}  // namespace crashlab::report
