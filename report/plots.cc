@@ -103,17 +103,22 @@ void DrawPaths(SvgPlot& plot, const Folder& f, const std::vector<VehiclePath>& p
 }
 
 // The speed along a path: the vehicle's own velocity where the file has it
-// (the simulator's), else finite differences of consecutive positions.
+// (the simulator's), else the distance from the last position seen over the
+// time between (across a gap where the vehicle was not found).
 std::vector<Point> Speeds(const VehiclePath& p) {
   std::vector<Point> pts;
+  std::size_t last = p.t_s.size();  // the last row with a position
   for (std::size_t i = 0; i < p.t_s.size(); ++i) {
     if (std::isfinite(p.vx_mps[i]) && std::isfinite(p.vy_mps[i])) {
       pts.push_back({p.t_s[i], std::hypot(p.vx_mps[i], p.vy_mps[i])});
-    } else if (i > 0 && std::isfinite(p.x_m[i]) && std::isfinite(p.x_m[i - 1]) &&
-               p.t_s[i] > p.t_s[i - 1]) {
-      const double d = std::hypot(p.x_m[i] - p.x_m[i - 1], p.y_m[i] - p.y_m[i - 1]);
-      pts.push_back({0.5 * (p.t_s[i] + p.t_s[i - 1]), d / (p.t_s[i] - p.t_s[i - 1])});
+      continue;
     }
+    if (!std::isfinite(p.x_m[i]) || !std::isfinite(p.y_m[i])) continue;
+    if (last < i && p.t_s[i] > p.t_s[last]) {
+      const double d = std::hypot(p.x_m[i] - p.x_m[last], p.y_m[i] - p.y_m[last]);
+      pts.push_back({0.5 * (p.t_s[i] + p.t_s[last]), d / (p.t_s[i] - p.t_s[last])});
+    }
+    last = i;
   }
   return pts;
 }

@@ -113,6 +113,31 @@ void AddNames(std::vector<std::string>& names, const std::vector<VehiclePath>& p
   }
 }
 
+// Touches every field of reconstruction.json the page reads in every case, so
+// a file without them is named at its first missing field, not shown half.
+void CheckReconstruction(const JsonNode& rec) {
+  const JsonNode vehicles = rec["vehicles"];
+  const bool impact = !rec["impact"].IsNull();
+  rec["warnings"].Size();
+  for (const std::string& name : vehicles.Keys()) {
+    const JsonNode v = vehicles[name];
+    v["model"].String();
+    v["mass_kg"].Number();
+    const std::vector<const char*> keys =
+        impact ? std::vector<const char*>{"initial", "pre_impact", "post_impact"}
+               : std::vector<const char*>{"start", "end"};
+    for (const char* key : keys) {
+      const JsonNode s = v[key];
+      for (const char* field : {"t_s", "x_m", "y_m", "speed_mps", "vx_mps", "vy_mps"}) {
+        s[field].Number();
+      }
+      s["model"].String();
+      s["sigma"].Keys();
+      s["interval"].Keys();
+    }
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& KnownFiles() {
@@ -199,6 +224,7 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
   AddNames(f.names, f.simulated);
   AddNames(f.names, f.truth);
   if (f.reconstruction) {
+    CheckReconstruction(*f.reconstruction);
     for (const std::string& n : (*f.reconstruction)["vehicles"].Keys()) {
       if (std::find(f.names.begin(), f.names.end(), n) == f.names.end()) f.names.push_back(n);
     }

@@ -15,7 +15,8 @@ JsonNode JsonNode::Parse(const std::string& text, const std::string& file) {
   try {
     root = std::make_shared<const Json>(Json::parse(text));
   } catch (const Json::parse_error& e) {
-    const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
+    // e.byte is 1-based: the offending character itself is not counted.
+    const std::size_t upto = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + upto, '\n'));
     throw core::InputError(file, line, "", std::string("not valid JSON: ") + e.what());
   }

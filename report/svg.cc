@@ -97,22 +97,37 @@ double NiceStep(double lo, double hi, int target) {
   return nice * power;
 }
 
-std::vector<double> NiceTicks(double lo, double hi, int target) {
+namespace {
+
+// The multiples of `step` in [lo, hi], each the double nearest its decimal
+// value (3 x 0.2 is 0.6, not 0.6000000000000001): the step's mantissa times
+// k, scaled by its power of ten.
+std::vector<double> TicksAt(double lo, double hi, double step) {
   std::vector<double> ticks;
-  if (!std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  if (!(step > 0) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  const int exponent = static_cast<int>(std::floor(std::log10(step) + 1e-9));
+  const double power = std::pow(10.0, std::abs(exponent));
+  const double mantissa = std::round(exponent < 0 ? step * power : step / power);
+  const double eps = 1e-9 * step;
+  for (double k = std::ceil((lo - eps) / step); k * step <= hi + eps; k += 1) {
+    const double t = exponent < 0 ? k * mantissa / power : k * mantissa * power;
+    ticks.push_back(t == 0 ? 0.0 : t);
+    if (ticks.size() > 100) break;
+  }
+  return ticks;
+}
+
+}  // namespace
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
   if (lo > hi) std::swap(lo, hi);
   const double step = NiceStep(lo, hi, target);
   if (lo == hi) {
     lo -= step;
     hi += step;
   }
-  const double eps = 1e-9 * step;
-  for (double k = std::ceil((lo - eps) / step); k * step <= hi + eps; k += 1) {
-    const double t = k * step;
-    ticks.push_back(std::abs(t) < eps ? 0.0 : t);
-    if (ticks.size() > 100) break;
-  }
-  return ticks;
+  return TicksAt(lo, hi, step);
 }
 
 struct SvgPlot::Frame {
@@ -219,22 +234,14 @@ std::string SvgPlot::Axes(const Frame& f) const {
                   "\" height=\"" + Px(f.height) + "\" fill=\"#ffffff\" stroke=\"#888888\"/>\n";
   const double step_x = NiceStep(f.x_lo, f.x_hi, options_.equal_scale ? 8 : 7);
   const double step_y = options_.equal_scale ? step_x : NiceStep(f.y_lo, f.y_hi, 6);
-  auto ticks = [](double lo, double hi, double step) {
-    std::vector<double> t;
-    for (double k = std::ceil(lo / step); k * step <= hi; k += 1) {
-      t.push_back(std::abs(k) < 0.5 ? 0.0 : k * step);
-      if (t.size() > 100) break;
-    }
-    return t;
-  };
-  for (double t : ticks(f.x_lo, f.x_hi, step_x)) {
+  for (double t : TicksAt(f.x_lo, f.x_hi, step_x)) {
     const std::string x = Px(f.X(t));
     s += "<line x1=\"" + x + "\" y1=\"" + Px(f.top) + "\" x2=\"" + x + "\" y2=\"" +
          Px(f.top + f.height) + "\" stroke=\"#e4e4e4\"/>";
     s += "<text x=\"" + x + "\" y=\"" + Px(f.top + f.height + 15) +
          "\" text-anchor=\"middle\" class=\"tick\">" + FormatNumber(t, 6) + "</text>\n";
   }
-  for (double t : ticks(f.y_lo, f.y_hi, step_y)) {
+  for (double t : TicksAt(f.y_lo, f.y_hi, step_y)) {
     const std::string y = Px(f.Y(t));
     s += "<line x1=\"" + Px(f.left) + "\" y1=\"" + y + "\" x2=\"" + Px(f.left + f.width) +
          "\" y2=\"" + y + "\" stroke=\"#e4e4e4\"/>";

@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev libyaml-dev nlohmann-json3-dev libcli11-dev
   libpugixml-dev libzip-dev   # video/: Tracker projects (.trk) and bundles (.trz)
   libgtest-dev libgmock-dev libbenchmark-dev
+  chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -34,6 +34,17 @@ add_test(NAME HostileInputs
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/hostile_inputs.sh ${PROJECT_BINARY_DIR} --quick)
 set_tests_properties(HostileInputs PROPERTIES TIMEOUT 900)
 
+# The report page: its writer (report/), then the command on rendered and
+# simulated folders with the page opened in headless Chromium (needs the
+# `chromium` package: scripts/setup.sh).
+crashlab_add_test(report_tests
+  SOURCES report/svg_test.cc
+  LIBS crashlab::report)
+crashlab_add_test(report_e2e_tests
+  SOURCES e2e/report_test.cc
+  LIBS crashlab::core opencv_core opencv_imgcodecs)
+add_dependencies(report_e2e_tests crashlab)
+
 # video: Tracker projects, camera model, tracking (real footage from ../shared when present).
 crashlab_add_test(video_tests
   SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
@@ -84,6 +95,7 @@ crashlab_add_test(rendered_reconstruction_tests
 # No source file over 800 lines, no function over 150 (docs/layout.md).
 file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
+     ${PROJECT_SOURCE_DIR}/report/*.cc ${PROJECT_SOURCE_DIR}/report/*.h
      ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
      ${PROJECT_SOURCE_DIR}/video/*.cc ${PROJECT_SOURCE_DIR}/video/*.h
      ${PROJECT_SOURCE_DIR}/estimation/*.cc ${PROJECT_SOURCE_DIR}/estimation/*.h

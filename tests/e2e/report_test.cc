@@ -1,0 +1,273 @@
+// crashlab report, end to end, the page opened in headless Chromium (Debian's
+// `chromium`, installed by scripts/setup.sh): on a reconstruct folder (small
+// rendered T-bone footage, tracked and fitted without simulation in the loop:
+// a few seconds) and on a simulate folder (the render's own, trajectory.csv
+// and events.json). Each page is screenshotted and the screenshot checked
+// (decoded, not blank, the vehicles' colours drawn), its DOM checked for the
+// plots, Chromium's log for console errors (a Content-Security-Policy
+// violation is one), and the page for any URL that could leave it. The
+// folders, pages and screenshots are kept in build/test-output/report/TEST/
+// for a person to look at (the test prints the screenshot's path).
+// Bad input: a corrupt reconstruction.json exits with code 2, names the file
+// and writes no report.html.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "e2e_util.h"
+
+namespace crashlab::e2e {
+namespace {
+
+namespace fs = std::filesystem;
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// Where the test's folders and screenshots stay: beside the crashlab binary.
+fs::path OutputRoot() {
+  const char* bin = std::getenv("CRASHLAB_BIN");
+  return fs::path(bin ? bin : "build/crashlab").parent_path() / "test-output" / "report";
+}
+
+// The chromium executable on PATH, or empty.
+std::string FindChromium() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const fs::path candidate = fs::path(dirs.substr(start, end - start)) / "chromium";
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+    start = end + 1;
+  }
+  return "";
+}
+
+struct Browser {
+  int exit_code = -1;
+  std::string dom;  // --dump-dom
+  std::string log;  // Chromium's own log (stderr)
+};
+
+// Opens `page` in headless Chromium once: the DOM dumped, a screenshot to
+// `png` (when given), every console message logged, and every host name
+// resolving to nothing (a request that got past the CSP would fail, and log).
+Browser OpenInChromium(const fs::path& page, const fs::path& png) {
+  const std::string chromium = FindChromium();
+  Browser b;
+  const fs::path log = png.empty() ? page.string() + ".log" : png.string() + ".log";
+  const std::string command =
+      chromium +
+      " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions"
+      " --enable-logging=stderr --v=0 --host-resolver-rules=\"MAP * ~NOTFOUND\"" +
+      (png.empty() ? "" : " --window-size=1200,3000 --screenshot=" + png.string()) +
+      " --dump-dom file://" + fs::absolute(page).string() + " 2>" + log.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return b;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) b.dom.append(buf, n);
+  const int status = pclose(pipe);
+  b.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  b.log = ReadFile(log);
+  return b;
+}
+
+// The log's lines that are page errors: console messages (the page has no
+// script, so any is an error: a CSP violation, say), uncaught errors, refusals,
+// failed loads.
+std::vector<std::string> PageErrors(const std::string& log) {
+  std::vector<std::string> errors;
+  std::istringstream in(log);
+  const std::regex bad(
+      ":CONSOLE|Uncaught|Refused to|violates the following Content Security|"
+      "net::ERR_");
+  for (std::string line; std::getline(in, line);) {
+    if (std::regex_search(line, bad)) errors.push_back(line);
+  }
+  return errors;
+}
+
+// No URL in a src or href (only data: images), the CSP in place.
+void ExpectNothingLeaves(const std::string& html) {
+  EXPECT_NE(html.find("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src "
+                      "'none'; img-src data:; style-src 'unsafe-inline'\">"),
+            std::string::npos);
+  // By hand, not std::regex: libstdc++'s recurses per character, and a
+  // key frame's data: URI is a hundred kilobytes.
+  for (const std::string attribute : {"src=", "href=", "action="}) {
+    for (std::size_t p = html.find(attribute); p != std::string::npos;
+         p = html.find(attribute, p + 1)) {
+      const std::string value = html.substr(p + attribute.size(), 40);
+      EXPECT_EQ(value.rfind("\"data:image/jpeg;base64,", 0), 0u)
+          << "a reference that is not a data: image: " << attribute << value;
+    }
+  }
+  EXPECT_EQ(html.find("http:"), std::string::npos);
+  EXPECT_EQ(html.find("https:"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("url("), std::string::npos);
+}
+
+// Decodes the screenshot: not blank (1.5 % of it or more not white, grey
+// levels spread: a blank page has neither), and the red and blue of the
+// vehicles drawn in it.
+void ExpectScreenshotShowsThePage(const fs::path& png) {
+  ASSERT_TRUE(fs::exists(png)) << png;
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty()) << "not a decodable PNG: " << png;
+  EXPECT_EQ(image.cols, 1200);
+  int not_white = 0, red = 0, blue = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);  // BGR
+      if (p[0] < 235 || p[1] < 235 || p[2] < 235) ++not_white;
+      if (p[2] > 170 && p[1] < 90 && p[0] < 90) ++red;                 // #d62728
+      if (p[0] > 140 && p[1] > 80 && p[1] < 150 && p[2] < 80) ++blue;  // #1f77b4
+    }
+  }
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(image, mean, stddev);
+  const double fraction = static_cast<double>(not_white) / (image.rows * image.cols);
+  std::printf("screenshot %s: %.1f %% not white, %d red and %d blue pixels, grey sd %.1f\n",
+              fs::absolute(png).c_str(), 100 * fraction, red, blue, stddev[1]);
+  EXPECT_GT(fraction, 0.015);
+  EXPECT_GT(stddev[1], 10.0);
+  EXPECT_GT(red, 500);
+  EXPECT_GT(blue, 500);
+}
+
+// The test's own folder under OutputRoot(), empty (tests may run side by side).
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = OutputRoot() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A small rendered T-bone in `dir` (about 2 s): a simulate folder with footage.
+void Render(const fs::path& dir) {
+  const RunResult r = RunCrashlab(
+      "render datasets/scenarios/t-bone.yaml --width 640 --height 360 --fps 15 --subframes 1 "
+      "-q --out " +
+      dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+class ReportCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(FindChromium().empty())
+        << "chromium is not installed (apt-get install chromium; scripts/setup.sh installs it): "
+           "the report page cannot be checked in a browser";
+  }
+};
+
+TEST_F(ReportCli, ReconstructFolderInChromium) {
+  // Rendered, tracked and fitted without simulation in the loop (about 3 s).
+  const fs::path root = Fresh("reconstruct"), dir = root / "folder";
+  ASSERT_NO_FATAL_FAILURE(Render(root / "render"));
+  const RunResult rec = RunCrashlab(
+      "reconstruct " + (root / "render/footage.mp4").string() + " --camera " +
+      (root / "render/camera.yaml").string() +
+      " --vehicles datasets/scenarios/t-bone.yaml --no-simulation-fit -q --out " + dir.string());
+  ASSERT_EQ(rec.exit_code, 0) << rec.output;
+  const RunResult r = RunCrashlab("report " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("reconstruct folder"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 key frame(s)"), std::string::npos) << r.output;
+  const std::string html = ReadFile(dir / "report.html");
+  ExpectNothingLeaves(html);
+  const fs::path png = root / "report.png";
+  const Browser b = OpenInChromium(dir / "report.html", png);
+  ASSERT_EQ(b.exit_code, 0) << b.log;
+  // Paths, speeds, the impact: three plots; tracks and fits drawn; 95 % ellipses of
+  // every fitted state (2 vehicles x initial, pre, post).
+  EXPECT_EQ(Count(b.dom, "<svg"), 3) << b.dom.substr(0, 2000);
+  EXPECT_GE(Count(b.dom, "<polyline"), 4);
+  EXPECT_GE(Count(b.dom, "<ellipse"), 6);
+  EXPECT_GE(Count(b.dom, "class=\"arrow\""), 10);
+  EXPECT_EQ(Count(b.dom, "<img "), 3);  // first, impact, last frame
+  EXPECT_GE(Count(b.dom, "<table"), 3);
+  EXPECT_NE(b.dom.find("reconstruction.json \xE2\x86\x92 impact.delta_v_mps.red"),
+            std::string::npos);
+  const std::vector<std::string> errors = PageErrors(b.log);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ExpectScreenshotShowsThePage(png);
+  // The same folder, the same bytes.
+  ASSERT_EQ(RunCrashlab("report -q " + dir.string()).exit_code, 0);
+  EXPECT_EQ(ReadFile(dir / "report.html"), html);
+}
+
+TEST_F(ReportCli, SimulateFolderInChromium) {
+  const fs::path root = Fresh("simulate"), dir = root / "render";
+  ASSERT_NO_FATAL_FAILURE(Render(dir));
+  const RunResult r = RunCrashlab("report " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("simulate folder"), std::string::npos) << r.output;
+  const std::string html = ReadFile(dir / "report.html");
+  ExpectNothingLeaves(html);
+  const fs::path png = root / "report.png";
+  const Browser b = OpenInChromium(dir / "report.html", png);
+  ASSERT_EQ(b.exit_code, 0) << b.log;
+  EXPECT_EQ(Count(b.dom, "<svg"), 3);  // paths, speeds, the impact
+  EXPECT_GE(Count(b.dom, "<polyline"), 4);
+  EXPECT_NE(b.dom.find("Contact events"), std::string::npos);
+  EXPECT_NE(b.dom.find("events.json \xE2\x86\x92 collisions[0].impulse_Ns"), std::string::npos);
+  const std::vector<std::string> errors = PageErrors(b.log);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ExpectScreenshotShowsThePage(png);
+}
+
+// The checks above can fail: a page that breaks its own CSP is caught by them.
+TEST_F(ReportCli, TheBrowserChecksCatchAPageThatReachesOut) {
+  const fs::path page = Fresh("reaches-out") / "reaches_out.html";
+  WriteFile(page,
+            "<!DOCTYPE html><html><head><meta http-equiv=\"Content-Security-Policy\" "
+            "content=\"default-src 'none'; img-src data:; style-src 'unsafe-inline'\"></head>"
+            "<body><img src=\"http://example.invalid/x.png\"></body></html>\n");
+  const Browser b = OpenInChromium(page, "");
+  ASSERT_EQ(b.exit_code, 0) << b.log;
+  EXPECT_FALSE(PageErrors(b.log).empty()) << "Chromium's log did not show the blocked image:\n"
+                                          << b.log;
+}
+
+TEST_F(ReportCli, CorruptReconstructionExitsWithCode2AndWritesNothing) {
+  const fs::path dir = Fresh("corrupt");
+  WriteFile(dir / "tracks.csv", "t_s,vehicle,x_m,y_m\n0,red,0,0\n0.1,red,0.01,0\n");
+  WriteFile(dir / "reconstruction.json", "{\"vehicles\": {\"red\": {\"model\": \n");
+  RunResult r = RunCrashlab("report " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find((dir / "reconstruction.json").string() + ":2"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  // Valid JSON without what the report reads: the field is named.
+  WriteFile(dir / "reconstruction.json",
+            "{\"vehicles\": {\"red\": {\"model\": \"x\", \"mass_kg\": 0.6}}, \"impact\": null, "
+            "\"warnings\": []}\n");
+  r = RunCrashlab("report " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("reconstruction.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vehicles.red.start"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  // A folder crashlab did not write.
+  const fs::path empty = Fresh("empty");
+  r = RunCrashlab("report " + empty.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not an output folder of crashlab"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(empty / "report.html"));
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
