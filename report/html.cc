@@ -1,6 +1,8 @@
 // The report page's HTML (report/html.h).
 #include "report/html.h"
 
+#include <cstdio>
+
 #include "report/svg.h"
 
 namespace crashlab::report {
@@ -61,7 +63,17 @@ void HtmlPage::AddTable(const Table& table) {
       s.append("<td");
       if (c.numeric) s.append(" class=\"num\"");
       if (!c.source.empty()) s.append(" title=\"").append(EscapeXml(c.source)).append("\"");
-      s.append(">").append(EscapeXml(c.text)).append("</td>");
+      s.append(">").append(EscapeXml(c.text));
+      if (c.bar >= 0) {
+        char bar[160];
+        std::snprintf(bar, sizeof bar,
+                      " <svg width=\"80\" height=\"9\" class=\"bar\"><rect width=\"80\" "
+                      "height=\"9\" fill=\"#eeeeee\"/><rect width=\"%.1f\" height=\"9\" "
+                      "fill=\"#4a7ab0\"/></svg>",
+                      80 * c.bar);
+        s.append(bar);
+      }
+      s.append("</td>");
     }
     s += "</tr>\n";
   }

@@ -21,6 +21,7 @@ struct Cell {
   std::string text;
   std::string source;  // shown on hovering (title); empty: none
   bool numeric = false;
+  double bar = -1;  // in [0, 1]: a bar that long is drawn after the text; < 0: none
 };
 
 struct Table {

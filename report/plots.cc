@@ -32,14 +32,14 @@ std::vector<Point> FloorPoints(const VehiclePath& p) {
 // velocity arrow. reconstruction.json gives no x-y covariance, so the
 // ellipse's axes are x and y.
 void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const std::string& key,
-               const JsonNode& s, bool labelled) {
+               const JsonNode& s) {
   const double x = s["x_m"].Number(), y = s["y_m"].Number();
   const std::string color = f.Color(vehicle);
   Style mark{color,
              1.0,
              "",
              1,
-             labelled ? vehicle + " fitted states" : "",
+             vehicle + " fitted states",
              s.Source() + ": " + key + " at t = " + FormatNumber(s["t_s"].Number()) + " s"};
   plot.Marker({x, y}, 3.5, mark);
   const std::optional<double> sx = s["sigma"]["x_m"].NumberOrNull();
@@ -49,7 +49,7 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
             1.2,
             "",
             0.15,
-            labelled ? "95 % ellipses (\xCF\x83 x, y)" : "",
+            "95 % ellipses (\xCF\x83 x, y)",
             s["sigma"].Source() + ": 95 % ellipse, " + FormatNumber(kEllipse95, 3) +
                 " \xCF\x83 per axis (no x-y covariance in the file)"};
     e.color = color;
@@ -60,7 +60,7 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
               1.5,
               "",
               0,
-              labelled ? "fitted velocity \xC3\x97 0.25 s" : "",
+              "fitted velocity \xC3\x97 0.25 s",
               s.Source() + ": vx_mps, vy_mps = " + FormatNumber(vx) + ", " + FormatNumber(vy)};
   plot.Arrow({x, y}, {x + vx * kArrowS, y + vy * kArrowS}, arrow);
 }
@@ -196,12 +196,8 @@ void FloorSection(const Folder& f, HtmlPage& page) {
   if (!f.truth.empty()) sources.push_back("render/trajectory.csv (the simulator's truth)");
   if (f.reconstruction) {
     const JsonNode vehicles = (*f.reconstruction)["vehicles"];
-    bool first = true;
     for (const std::string& name : vehicles.Keys()) {
-      for (const auto& [key, s] : FittedStates(vehicles[name])) {
-        DrawState(plot, f, name, key, s, first);
-        first = false;
-      }
+      for (const auto& [key, s] : FittedStates(vehicles[name])) DrawState(plot, f, name, key, s);
     }
     sources.push_back(
         "reconstruction.json \xE2\x86\x92 vehicles.*.{initial, pre_impact, post_impact | start, "

@@ -201,7 +201,8 @@ SvgPlot::Frame SvgPlot::MakeFrame() const {
   Frame f;
   f.left = kLeftPx;
   f.top = kTopPx;
-  f.width = std::max(options_.width_px - kLeftPx - kRightPx, 10.0);
+  const double legend = LegendWidth();
+  f.width = std::max(options_.width_px - kLeftPx - kRightPx - (legend > 0 ? legend + 10 : 0), 10.0);
   f.height = std::max(options_.height_px - kTopPx - kBottomPx, 10.0);
   double x_lo = empty_ ? 0 : x_lo_, x_hi = empty_ ? 1 : x_hi_;
   double y_lo = std::isfinite(y_lo_) ? y_lo_ : 0, y_hi = std::isfinite(y_hi_) ? y_hi_ : 1;
@@ -324,7 +325,7 @@ std::string SvgPlot::Items(const Frame& f) const {
   return s;
 }
 
-std::string SvgPlot::Legend(const Frame& f) const {
+std::vector<const Style*> SvgPlot::LegendEntries() const {
   std::vector<const Style*> entries;
   for (const Item& it : items_) {
     if (it.style.label.empty()) continue;
@@ -332,11 +333,22 @@ std::string SvgPlot::Legend(const Frame& f) const {
                                   [&](const Style* e) { return e->label == it.style.label; });
     if (!seen) entries.push_back(&it.style);
   }
-  if (entries.empty()) return "";
+  return entries;
+}
+
+double SvgPlot::LegendWidth() const {
   std::size_t longest = 0;
+  const std::vector<const Style*> entries = LegendEntries();
   for (const Style* e : entries) longest = std::max(longest, e->label.size());
-  const double w = 40 + 6.2 * static_cast<double>(longest), h = 8 + 16.0 * entries.size();
-  const double x = f.left + f.width - w - 6, y = f.top + 6;
+  return entries.empty() ? 0.0 : 40 + 6.2 * static_cast<double>(longest);
+}
+
+std::string SvgPlot::Legend(const Frame& f) const {
+  const std::vector<const Style*> entries = LegendEntries();
+  if (entries.empty()) return "";
+  // Beside the plot, right of it: it never hides data.
+  const double w = LegendWidth(), h = 8 + 16.0 * entries.size();
+  const double x = f.left + f.width + 10, y = f.top;
   std::string s = "<g class=\"legend\"><rect x=\"" + Px(x) + "\" y=\"" + Px(y) + "\" width=\"" +
                   Px(w) + "\" height=\"" + Px(h) +
                   "\" fill=\"#ffffff\" fill-opacity=\"0.85\" stroke=\"#bbbbbb\"/>";

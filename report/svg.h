@@ -93,6 +93,8 @@ class SvgPlot {
   std::string Axes(const Frame& f) const;
   std::string Items(const Frame& f) const;
   std::string Legend(const Frame& f) const;
+  std::vector<const Style*> LegendEntries() const;  // one per label, first use first
+  double LegendWidth() const;                       // [px]; 0 without a legend
 
   Options options_;
   std::vector<Item> items_;

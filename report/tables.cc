@@ -1,6 +1,7 @@
 // The report's tables (report/sections.h): warnings, fitted results, the
 // impact, simulation in the loop, the simulator's events, the hypotheses,
 // where the tracks come from.
+#include <algorithm>
 #include <cmath>
 
 #include "report/sections.h"
@@ -31,6 +32,13 @@ Cell Interval(const JsonNode& parent, const std::string& key) {
 }
 
 Cell Text(const std::string& text, const std::string& source = "") { return {text, source, false}; }
+
+// A hypothesis' weight, with a bar as long as it.
+Cell WeightCell(const JsonNode& weight) {
+  Cell c = Num(weight, 3);
+  c.bar = std::clamp(weight.Number(), 0.0, 1.0);
+  return c;
+}
 
 void StateRows(Table& t, const std::string& name, const JsonNode& v) {
   for (const auto& [key, s] : FittedStates(v)) {
@@ -113,8 +121,9 @@ void WarningsSection(const Folder& f, HtmlPage& page) {
     const JsonNode v = (*f.identify)["vehicles"];
     for (std::size_t i = 0; i < v.Size(); ++i) {
       const JsonNode w = v.At(i)["warnings"];
+      const std::string name = v.At(i)["name"].String();
       for (std::size_t k = 0; k < w.Size(); ++k) {
-        items.push_back(w.At(k).String() + "  (" + w.At(k).Source() + ")");
+        items.push_back(name + ": " + w.At(k).String() + "  (" + w.At(k).Source() + ")");
       }
     }
   }
@@ -306,7 +315,7 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
       if (!h["fitted"].Bool()) values = "not fitted: " + h["not_fitted_reason"].String();
       t.rows.push_back({Text(h["controller"].String(), h["controller"].Source()),
                         Text(h["kind"].String()),
-                        Num(h["weight"], 3),
+                        WeightCell(h["weight"]),
                         Num(h["bic"], 6),
                         Num(h["chi2"], 6),
                         Num(h["parameter_count"], 3),
