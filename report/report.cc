@@ -3,7 +3,9 @@
 #include "report/report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/scenario.h"

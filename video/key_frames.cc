@@ -27,6 +27,8 @@ void DrawMark(cv::Mat& frame, const DrawnMark& m, double scale) {
   std::vector<cv::Point> trail;
   for (const auto& [u, v] : m.trail_px) trail.push_back(Fixed(u, v));
   if (trail.size() >= 2) {
+    // On a white underlay: a blue mark on a blue floor stays visible.
+    cv::polylines(frame, trail, false, cv::Scalar(255, 255, 255), thick + 2, cv::LINE_AA, kShift);
     cv::polylines(frame, trail, false, color, thick, cv::LINE_AA, kShift);
   }
   const int radius = static_cast<int>(std::lround(9 / scale * kSubPixel));

@@ -1,8 +1,8 @@
 // crashlab report, end to end, the page opened in headless Chromium (Debian's
 // `chromium`, installed by scripts/setup.sh): on a reconstruct folder (small
 // rendered T-bone footage, tracked and fitted without simulation in the loop:
-// a few seconds) and on a simulate folder (the render's own, trajectory.csv
-// and events.json). Each page is screenshotted and the screenshot checked
+// a few seconds) and on a simulate folder (trajectory.csv, events.json,
+// scenario.resolved.yaml). Each page is screenshotted and the screenshot checked
 // (decoded, not blank, the vehicles' colours drawn), its DOM checked for the
 // plots, Chromium's log for console errors (a Content-Security-Policy
 // violation is one), and the page for any URL that could leave it. The
@@ -211,8 +211,10 @@ TEST_F(ReportCli, ReconstructFolderInChromium) {
 }
 
 TEST_F(ReportCli, SimulateFolderInChromium) {
-  const fs::path root = Fresh("simulate"), dir = root / "render";
-  ASSERT_NO_FATAL_FAILURE(Render(dir));
+  const fs::path root = Fresh("simulate"), dir = root / "folder";
+  const RunResult sim =
+      RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + dir.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
   const RunResult r = RunCrashlab("report " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("simulate folder"), std::string::npos) << r.output;
