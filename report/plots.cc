@@ -148,12 +148,11 @@ void DrawImpactTimes(SvgPlot& plot, const Folder& f, double top) {
 }
 
 // A state's speed with its 95 % interval.
-void DrawSpeedState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const JsonNode& s,
-                    bool labelled) {
+void DrawSpeedState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const JsonNode& s) {
   const double t = s["t_s"].Number(), v = s["speed_mps"].Number();
   const std::string color = f.Color(vehicle);
   plot.Marker({t, v}, 3.5,
-              {color, 1, "", 1, labelled ? vehicle + " fit, 95 % interval" : "",
+              {color, 1, "", 1, vehicle + " fit, 95 % interval",
                s.Source() + ".speed_mps = " + FormatNumber(v)});
   if (s["interval"].Has("speed_mps")) {
     const JsonNode iv = s["interval"]["speed_mps"];
@@ -237,14 +236,13 @@ void SpeedSection(const Folder& f, HtmlPage& page) {
   if (f.reconstruction) {
     const JsonNode vehicles = (*f.reconstruction)["vehicles"];
     for (const std::string& name : vehicles.Keys()) {
-      bool first = true;
       DrawSpeedBand(plot, f, name, vehicles[name]);
       for (const auto& [key, s] : FittedStates(vehicles[name])) {
-        DrawSpeedState(plot, f, name, s, first);
+        DrawSpeedState(plot, f, name, s);
+        // The impact line reaches the top of every interval.
         all.push_back(
             {{0, s["interval"].Has("speed_mps") ? s["interval"]["speed_mps"].At(1).Number()
                                                 : s["speed_mps"].Number()}});
-        first = false;
       }
     }
   }

@@ -294,6 +294,7 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
     page.Paragraph(FormatNumber(v["points"].Number(), 6) + " points from t = " +
                    FormatNumber(v["t0_s"].Number()) + " to " + FormatNumber(v["t1_s"].Number()) +
                    " s, noise " + FormatNumber(1000 * v["noise_sigma_m"].Number(), 3) + " mm.");
+    page.Source(v.Source() + ": points, t0_s, t1_s, noise_sigma_m (in m)");
     Table t;
     t.header = {"hypothesis",
                 "kind",
