@@ -204,6 +204,35 @@ TEST(ReportHtml, APageFromATrackedFolderHasItsPlotsAndNoRequest) {
   EXPECT_EQ(plan->frames[1].marks[0].trail_px.size(), 3u);  // not found in frame 2
 }
 
+TEST(ReportHtml, AnIdentifyPageRanksTheHypothesesWithTheirWeights) {
+  FolderContents c;
+  c.folder_name = "lamp";
+  c.files["identify.json"] = R"({"vehicles": [{
+    "name": "red", "points": 300, "t0_s": 0, "t1_s": 9.97, "noise_sigma_m": 0.0003,
+    "best": "love", "ties": ["love", "explorer"], "warnings": ["a <warning>"],
+    "against_custom": {"simple": "love", "statistic": 0.14, "dof": 5, "p_value": 0.99,
+                       "verdict": "the simple story is enough"},
+    "ranking": [
+      {"controller": "love", "kind": "love", "fitted": true, "weight": 0.75, "bic": 11.38,
+       "chi2": 0.158, "parameter_count": 4, "rms_residual_m": 4.98e-05,
+       "parameters": {"supply_scale": {"value": 1.0004, "sigma": 0.0006}}},
+      {"controller": "fear", "kind": "fear", "fitted": false, "not_fitted_reason": "no light",
+       "weight": 0.25, "bic": 13.6, "chi2": 5.2, "parameter_count": 4, "rms_residual_m": 0.2,
+       "parameters": {}}]}]})";
+  const std::string html = ReportHtml(c);
+  EXPECT_NE(html.find("red: best love"), std::string::npos);
+  EXPECT_NE(html.find("title=\"identify.json \xE2\x86\x92 vehicles[0].ranking[0].weight\">0.75"),
+            std::string::npos);
+  EXPECT_NE(html.find("<rect width=\"60.0\""), std::string::npos);  // 0.75 of an 80 px bar
+  EXPECT_NE(html.find("<rect width=\"20.0\""), std::string::npos);
+  EXPECT_NE(html.find("supply_scale 1 \xC2\xB1 0.0006"), std::string::npos);
+  EXPECT_NE(html.find("not fitted: no light"), std::string::npos);
+  EXPECT_NE(html.find("Tied (explain the track equally): love, explorer."), std::string::npos);
+  EXPECT_NE(html.find("red: a &lt;warning&gt;"), std::string::npos);
+  EXPECT_NE(html.find("the simple story is enough (p = 0.99)"), std::string::npos);
+  EXPECT_EQ(Count(html, "<svg"), 2);  // the weight bars; no tracks, no plots
+}
+
 TEST(ReportHtml, BadFilesAreNamedByFileLineAndField) {
   FolderContents c;
   c.folder_name = "f";
