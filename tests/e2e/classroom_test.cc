@@ -4,7 +4,7 @@
 // for a phone of unknown optics), `reconstruct` with that camera. The floor's
 // pose against the renderer's camera within 5 mm and 0.5 deg, the tracks
 // against the renderer's truth within 2 mm (the accuracies docs/tracking.md
-// promises for tags).
+// promises for tags), and `report` writes the page.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -102,6 +102,14 @@ TEST(Classroom, FilmingGuideCommandsRun) {
               1e3 * worst);
   EXPECT_LT(rmse_mm, 2.0);
   EXPECT_TRUE(fs::exists(rec / "motion.csv"));
+
+  // The guide's last command: the page a teacher looks at (checked in a
+  // browser by ReportCli.*).
+  const RunResult page = RunCrashlab("report " + rec.string());
+  ASSERT_EQ(page.exit_code, 0) << page.output;
+  const std::string html = ReadFile(rec / "report.html");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("data:image/jpeg;base64,"), std::string::npos);  // the key frames
 }
 
 }  // namespace
