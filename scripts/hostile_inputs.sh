@@ -194,6 +194,11 @@ begin "scenario: billion laughs"; {
 begin "scenario: heading 1e12"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" simulate s.yaml --out out
 begin "scenario: heading 1e12 (render)"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" render s.yaml --out out
 begin "scenario: heading 1e12 (sim fit)"; tbone_with s.yaml 's/heading_deg: 0,/heading_deg: 1e12,/'; expect 2 "heading_deg" fit "$TRAJ" --vehicles s.yaml --simulation-fit --out out
+begin "scenario: pwm auto at rest"; tbone_with s.yaml 's/pwm: 200/pwm: auto/; s/speed_mps: cruise}/speed_mps: 0}/'; expect 2 "pwm" simulate s.yaml --out out
+begin "scenario: pwm fast"; tbone_with s.yaml 's/pwm: 200/pwm: fast/'; expect 2 "pwm" simulate s.yaml --out out
+begin "scenario: floor tag id 99"; tbone_with s.yaml 's/^floor: {friction: 0.8}/floor: {friction: 0.8, tags: [{id: 99, x_m: 0, y_m: 0}]}/'; expect 2 "floor.tags[0].id" simulate s.yaml --out out
+begin "scenario: floor tags twice"; tbone_with s.yaml 's/^floor: {friction: 0.8}/floor: {friction: 0.8, tags: [{id: 9, x_m: 0, y_m: 0}, {id: 9, x_m: 1, y_m: 0}]}/'; expect 2 "floor.tags[1].id" simulate s.yaml --out out
+begin "scenario: floor tags a map"; tbone_with s.yaml 's/^floor: {friction: 0.8}/floor: {friction: 0.8, tags: {id: 9}}/'; expect 2 "floor.tags" simulate s.yaml --out out
 begin "scenario: mass 1e308"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: 1e308/'; expect 2 "mass_kg" simulate s.yaml --out out
 begin "scenario: mass 1e-300"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: 1e-300/'; expect 2 "mass_kg" simulate s.yaml --out out
 begin "scenario: mass nan"; tbone_with s.yaml 's/mass_kg: 0.6/mass_kg: .nan/'; expect 2 "mass_kg" simulate s.yaml --out out
@@ -250,9 +255,21 @@ mom_case "mass 0" "mass_kg" 's/mass_kg: 1200/mass_kg: 0/'
 mom_case "heading nan" "heading_deg" 's/heading_deg: -90/heading_deg: .nan/'
 mom_case "joined to itself" "joined" 's/joined: car2/joined: car1/'
 mom_case "duplicate key" "duplicate key" 's/mass_kg: 1200/mass_kg: 1200\n    mass_kg: 1300/'
+for answer in "car2 12 m/s" "car9: 1 m/s" "car2: 1 furlong/s" "car2: nan m/s" "energy lost: 5 cal" "car2: 1e999 m/s"; do
+  begin "momentum: --answer '$answer'"; expect 2 "--answer" momentum "$FIX/momentum.yaml" --answer "$answer"
+done
+begin "momentum: --rtol 0"; expect 2 "--rtol" momentum "$FIX/momentum.yaml" --answer "car2: 1 m/s" --rtol 0
+begin "momentum: --atol-deg nan"; expect 2 "--atol-deg" momentum "$FIX/momentum.yaml" --answer "car2: 1 m/s" --atol-deg nan
 begin "momentum: binary"; head -c 3000 /dev/urandom >"$D/p.yaml"; expect 2 "p.yaml" momentum p.yaml
 begin "momentum: --out /dev/full"; expect 2 "/dev/full" momentum "$FIX/momentum.yaml" --out /dev/full
 begin "momentum: --out a directory"; mkdir -p "$D/out"; expect 2 "--out" momentum "$FIX/momentum.yaml" --out out
+
+# Reports.
+begin "report: missing folder"; expect 2 "nope" report nope
+begin "report: empty folder"; mkdir -p "$D/empty"; expect 2 "empty" report empty
+begin "report: a file"; echo x >"$D/f"; expect 2 "f" report f
+begin "report: corrupt reconstruction.json"; mkdir -p "$D/rep"; printf '{"vehicles": [' >"$D/rep/reconstruction.json"; expect 2 "reconstruction.json" report rep
+begin "report: binary tracks.csv"; mkdir -p "$D/rep2"; head -c 3000 /dev/urandom >"$D/rep2/tracks.csv"; expect 2 "tracks.csv" report rep2
 
 # Calibration.
 begin "calibrate: checkerboard 99999x99999"; expect 2 "--checkerboard" calibrate --checkerboard 99999x99999:0.01 --views x.png --out cam.yaml
