@@ -114,8 +114,9 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
     for (const auto& w : sim_fit->warnings)
       std::printf("warning (simulation fit): %s\n", w.c_str());
   }
-  std::printf("\nfiles: %s/{render/, tracks.csv, tracks.json, reconstruction.json%s}\n",
+  std::printf("\nfiles: %s/{render/, tracks.csv, tracks.json, reconstruction.json, motion.csv%s}\n",
               options.out.c_str(), sim_fit ? ", simulation_fit.json" : "");
+  std::printf("page: %s (open it in a browser)\n", output.report.path.c_str());
 }
 
 }  // namespace

@@ -67,6 +67,9 @@ DemoOutput Demo(const DemoOptions& options, const Progress& progress) {
   fit.simulation.exposure_s = render.exposure_s;  // the footage's motion blur
   output.fitted = FitTracks(output.tracked.tracks, vehicles, fit, out, progress);
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
+  ReportOptions report;
+  report.folder = options.out;
+  output.report = Report(report);
   return output;
 }
 

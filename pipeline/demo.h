@@ -9,6 +9,7 @@
 #include "pipeline/fit.h"
 #include "pipeline/progress.h"
 #include "pipeline/render.h"
+#include "pipeline/report.h"
 #include "pipeline/track.h"
 
 namespace crashlab::pipeline {
@@ -32,10 +33,12 @@ struct DemoOutput {
   std::string mode;         // the tracking mode used
   TrackOutput tracked;
   FitOutput fitted;
+  ReportOutput report;  // the folder's page, written after the rest is committed
 };
 
 // Runs every stage into options.out ({render/, tracks.csv,
-// reconstruction.json, simulation_fit.json}), committed together.
+// reconstruction.json, motion.csv, simulation_fit.json}), committed together,
+// then writes its page (report.html).
 DemoOutput Demo(const DemoOptions& options, const Progress& progress);
 
 }  // namespace crashlab::pipeline
