@@ -47,6 +47,10 @@ void TrackPage(const Folder& f, HtmlPage& page) {
   TrackingSection(f, page);
 }
 
+void HomeworkClassPage(const Folder& f, HtmlPage& page) { HomeworkClassSection(f, page); }
+
+void HomeworkKeyPage(const Folder& f, HtmlPage& page) { HomeworkKeySection(f, page); }
+
 void SimulationPage(const Folder& f, HtmlPage& page) {
   WarningsSection(f, page);
   EventsSection(f, page);
@@ -59,6 +63,14 @@ void SimulationPage(const Folder& f, HtmlPage& page) {
 // A new kind is one entry here (its files, its page).
 const std::vector<KindEntry>& Kinds() {
   static const std::vector<KindEntry> kinds = {
+      {{"homework check",
+        {"summary.json", "grades.csv"},
+        "a class's answers graded (crashlab homework check)"},
+       &HomeworkClassPage},
+      {{"homework make",
+        {"key.json", "key.csv"},
+        "an assignment and its key (crashlab homework make)"},
+       &HomeworkKeyPage},
       {{"identify", {"identify.json"}, "which program the robot runs (crashlab identify)"},
        &IdentifyPage},
       {{"reconstruct",
@@ -153,7 +165,11 @@ const std::vector<std::string>& KnownFiles() {
                                                  "scenario.resolved.yaml",
                                                  "render/events.json",
                                                  "render/trajectory.csv",
-                                                 "render/scenario.resolved.yaml"};
+                                                 "render/scenario.resolved.yaml",
+                                                 "summary.json",
+                                                 "grades.csv",
+                                                 "key.json",
+                                                 "key.csv"};
   return files;
 }
 
@@ -215,6 +231,11 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
   f.tracked = PathsOfFile(c, "tracks.csv");
   f.simulated = PathsOfFile(c, "trajectory.csv");
   f.truth = PathsOfFile(c, "render/trajectory.csv");
+  f.homework_summary = JsonOf(c, "summary.json");
+  for (auto [name, table] : {std::pair{"grades.csv", &f.grades}, {"key.csv", &f.homework_key}}) {
+    const auto it = c.files.find(name);
+    if (it != c.files.end()) *table = CsvTable::Parse(it->second, name);
+  }
   for (const char* name : {"scenario.resolved.yaml", "render/scenario.resolved.yaml"}) {
     const auto it = c.files.find(name);
     if (it == c.files.end() || !f.masses_kg.empty()) continue;

@@ -39,6 +39,9 @@ struct Folder {
   std::vector<VehiclePath> tracked;                       // tracks.csv
   std::vector<VehiclePath> simulated;                     // trajectory.csv
   std::vector<VehiclePath> truth;                         // a demo's render/trajectory.csv
+  std::optional<JsonNode> homework_summary;               // homework check: summary.json
+  std::optional<CsvTable> grades;                         // homework check: grades.csv
+  std::optional<CsvTable> homework_key;                   // homework make: key.csv
   std::vector<std::pair<std::string, double>> masses_kg;  // scenario.resolved.yaml
   std::vector<std::string> names;                         // every vehicle, in the order first seen
 
@@ -75,5 +78,9 @@ void SimulationFitSection(const Folder& f, HtmlPage& page);
 void EventsSection(const Folder& f, HtmlPage& page);
 void IdentifySection(const Folder& f, HtmlPage& page);
 void TrackingSection(const Folder& f, HtmlPage& page);
+
+// homework.cc
+void HomeworkClassSection(const Folder& f, HtmlPage& page);
+void HomeworkKeySection(const Folder& f, HtmlPage& page);
 
 }  // namespace crashlab::report

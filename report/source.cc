@@ -95,10 +95,25 @@ std::string JsonNode::Source() const {
 
 namespace {
 
+// The fields of one line; a field in double quotes may hold commas, and ""
+// in it is one quote (RFC 4180, as homework's grades.csv writes them).
 std::vector<std::string> SplitFields(const std::string& line) {
   std::vector<std::string> fields(1);
-  for (const char c : line) {
-    if (c == ',') {
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"' && fields.back().empty()) {
+      quoted = true;
+    } else if (c == ',') {
       fields.emplace_back();
     } else if (c != '\r') {
       fields.back() += c;

@@ -66,8 +66,8 @@ class JsonNode {
   std::string path_;
 };
 
-// A CSV file with a header row, read by column name. Fields are plain (no
-// quoting: crashlab's CSVs hold none).
+// A CSV file with a header row, read by column name. A field may be quoted
+// ("a, b", "say ""hi"""), on one line.
 class CsvTable {
  public:
   // Throws core::InputError naming `file` and the line for a row whose field

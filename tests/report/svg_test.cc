@@ -233,6 +233,40 @@ TEST(ReportHtml, AnIdentifyPageRanksTheHypothesesWithTheirWeights) {
   EXPECT_EQ(Count(html, "<svg"), 2);  // the weight bars; no tracks, no plots
 }
 
+// A graded class: the per-question table from summary.json, and the answers
+// against the key as (answer - key) / tolerance, stacked by credit, from
+// grades.csv (its quoted feedback read whole).
+TEST(ReportHtml, AHomeworkPageHistogramsTheClassAgainstTheKey) {
+  FolderContents c;
+  c.folder_name = "graded";
+  c.files["summary.json"] = R"({"homework": "hw3", "students": 3, "submissions": 1,
+    "bad_files": 1, "total_points": 1, "mean_score": 0.5,
+    "questions": [{"id": "v", "text": "speed", "answered": 3, "mean_credit": 0.5,
+                   "full_credit": 1, "common_wrong_answers": [{"answer": "42 m/s", "count": 1}],
+                   "slips": [{"slip": "units", "count": 1}]}],
+    "errors": [{"file": "bad.zip", "error": "zip slip"}]})";
+  c.files["grades.csv"] =
+      "student,question,answer,key,tolerance,credit,feedback,slip,source,answer_si,key_si,"
+      "tolerance_si\n"
+      "a,v,0.42,0.42,0.01,1,correct,,x.csv,0.42,0.42,0.01\n"
+      "b,v,0.435,0.42,0.01,0.5,\"close, not within\",,x.csv,0.435,0.42,0.01\n"
+      "c,v,42,0.42,0.01,0,\"wrong: \"\"cm\"\"?\",units,x.csv,42,0.42,0.01\n";
+  EXPECT_EQ(DetectFolderKind({"summary.json", "grades.csv"}, "d").name, "homework check");
+  const std::string html = ReportHtml(c);
+  EXPECT_NE(html.find("The class: hw3"), std::string::npos);
+  EXPECT_NE(html.find("42 m/s \xC3\x97"
+                      "1"),
+            std::string::npos);
+  EXPECT_NE(html.find("units \xC3\x97"
+                      "1"),
+            std::string::npos);
+  EXPECT_NE(html.find("bad.zip: zip slip"), std::string::npos);
+  EXPECT_EQ(Count(html, "<svg"), 2);  // the mean-credit bar and the histogram
+  EXPECT_GE(Count(html, "<polygon"), 3);  // a bar per credit class
+  EXPECT_NE(html.find("full credit"), std::string::npos);
+  EXPECT_NE(html.find("no credit"), std::string::npos);
+}
+
 TEST(ReportHtml, BadFilesAreNamedByFileLineAndField) {
   FolderContents c;
   c.folder_name = "f";
