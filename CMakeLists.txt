@@ -76,6 +76,7 @@ endif()
 
 # ---------------------------------------------------------------- modules
 add_subdirectory(core)
+add_subdirectory(homework)
 add_subdirectory(sim)
 add_subdirectory(video)
 add_subdirectory(estimation)

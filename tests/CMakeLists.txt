@@ -94,3 +94,8 @@ file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
 add_test(NAME SourceSizes
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --max 150 --max-file 800
                  ${crashlab_sources})
+
+# homework: the grading unit (answers, units, rules, slips).
+crashlab_add_test(homework_tests
+  SOURCES homework/grading_test.cc
+  LIBS crashlab::homework)

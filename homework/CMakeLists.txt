@@ -1,0 +1,12 @@
+# Grading homework answers: reading an answer, units, rules, partial credit
+# and the slip that explains a wrong answer. Core only (no OpenCV, no Ceres),
+# so `momentum --answer` and `homework check` share it.
+add_library(crashlab_homework
+  answer.cc
+  grading.cc
+)
+add_library(crashlab::homework ALIAS crashlab_homework)
+target_compile_features(crashlab_homework PUBLIC cxx_std_20)
+target_link_libraries(crashlab_homework
+  PUBLIC crashlab::core
+  PRIVATE crashlab_build_flags)
