@@ -27,6 +27,7 @@ target_link_options(crashlab-fit PRIVATE -Wl,--as-needed)
 add_library(crashlab_cli_video STATIC
   calibrate_command.cc
   demo_command.cc
+  homework_command.cc
   identify_command.cc
   markers_command.cc
   print_track.cc

@@ -57,6 +57,11 @@ const CommandInfo kCommands[] = {
      "Design the next experiment: the lamp position whose footage best tells the given "
      "controller hypotheses apart; write scenario.yaml, experiment.json and experiment.svg",
      "crashlab-video"},
+    {"homework",
+     "Physics homework: 'make' every student's variant of a momentum problem, a scenario or a "
+     "real clip, with the questions and one key; 'check' a class's answers (CSV, YAML, their own "
+     "Tracker .trk, zips) against it: grades, summary, gradebook",
+     "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
      "the recovered initial speeds, headings and impact beside the truth",

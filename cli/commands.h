@@ -54,5 +54,6 @@ void AddReconstructCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddIdentifyCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
+void AddHomeworkCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

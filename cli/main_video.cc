@@ -18,5 +18,6 @@ int main(int argc, char** argv) {
   AddDemoCommand(app);
   AddIdentifyCommand(app);
   AddExperimentCommand(app);
+  AddHomeworkCommand(app);
   return RunApp(app, argc, argv);
 }

@@ -15,6 +15,7 @@ enum class RandomStream : std::uint64_t {
   kSensorNoise = 1,
   kRenderNoise = 2,
   kMonteCarlo = 3,
+  kHomeworkVariant = 4,  // homework make: a student's variant
 };
 
 class Rng {

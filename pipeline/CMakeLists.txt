@@ -23,6 +23,12 @@ target_link_libraries(crashlab_pipeline
 add_library(crashlab_pipeline_video
   calibrate.cc
   demo.cc
+  homework_check.cc
+  homework_common.cc
+  homework_make.cc
+  homework_outcome.cc
+  homework_spec.cc
+  homework_submissions.cc
   identify.cc
   markers.cc
   reconstruct.cc
@@ -33,5 +39,5 @@ add_library(crashlab_pipeline_video
 add_library(crashlab::pipeline_video ALIAS crashlab_pipeline_video)
 target_compile_features(crashlab_pipeline_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline_video
-  PUBLIC crashlab::pipeline crashlab::video
+  PUBLIC crashlab::pipeline crashlab::video crashlab::homework
   PRIVATE crashlab_build_flags)

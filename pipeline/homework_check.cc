@@ -1,0 +1,239 @@
+// crashlab homework check: a class's submissions graded against the key.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/error.h"
+#include "core/input_file.h"
+#include "core/output_dir.h"
+#include "pipeline/homework.h"
+#include "pipeline/homework_submissions.h"
+
+namespace crashlab::pipeline {
+namespace {
+
+using hw::Json;
+
+std::string Fmt(double v, int digits = 4) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+struct KeyStudent {
+  std::string id, name, email, section;
+  std::map<std::string, homework::KeyValue> values;  // question id -> key
+};
+
+struct Key {
+  std::string source, homework;
+  std::vector<hw::Question> questions;
+  std::vector<KeyStudent> students;
+  std::optional<hw::ClipInfo> clip;
+};
+
+Key LoadKey(const std::string& path) {
+  const std::string text = core::ReadInputFile(path, "homework key");
+  Key k;
+  k.source = path;
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::exception& e) {
+    throw core::InputError(path, 0, "",
+                           std::string("not a key (key.json of homework make): ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("crashlab_homework_key")) {
+    throw core::InputError(path, 0, "crashlab_homework_key",
+                           "not a key: homework make writes key.json (key.csv is for reading)");
+  }
+  try {
+    k.homework = j.at("homework").get<std::string>();
+    const Json& qs = j.at("questions");
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      k.questions.push_back(
+          hw::QuestionFromJson(qs[i], path, "questions[" + std::to_string(i) + "]"));
+    }
+    if (j.contains("clip")) k.clip = hw::ClipFromJson(j.at("clip"), path);
+    const Json& ss = j.at("students");
+    for (std::size_t i = 0; i < ss.size(); ++i) {
+      const Json& s = ss[i];
+      const std::string field = "students[" + std::to_string(i) + "]";
+      KeyStudent st;
+      st.id = s.at("student").get<std::string>();
+      st.name = s.value("name", "");
+      st.email = s.value("email", "");
+      st.section = s.value("section", "");
+      for (const hw::Question& q : k.questions) {
+        homework::KeyValue v =
+            hw::KeyValueFromJson(s.at("key").at(q.id).at("truth"), path, field + ".key." + q.id);
+        v.dimension = q.dimension;
+        st.values[q.id] = v;
+      }
+      k.students.push_back(st);
+    }
+  } catch (const Json::exception& e) {
+    throw core::InputError(path, 0, "", std::string("not a key: ") + e.what());
+  }
+  return k;
+}
+
+struct Row {
+  std::string student, question, answer, key, tolerance, feedback, slip, source;
+  double credit = 0.0;
+  std::string wrong_as;  // the answer as the summary groups wrong ones
+};
+
+Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions& subs) {
+  const homework::KeyValue& k = st.values.at(q.id);
+  Row r;
+  r.student = st.id;
+  r.question = q.id;
+  r.key = homework::KeyAnswerText(k);
+  const bool text = q.dimension == homework::Dimension::kText;
+  r.tolerance = text ? "exact" : homework::FormatInUnit(homework::Tolerance(k, q.rule), q.unit, 4);
+  const auto s = subs.answers.find(st.id);
+  const hw::AnswerEntry* a = nullptr;
+  if (s != subs.answers.end()) {
+    const auto e = s->second.find(q.id);
+    if (e != s->second.end()) a = &e->second;
+  }
+  if (!a) {
+    r.feedback = "no answer";
+    return r;
+  }
+  r.answer = a->text;
+  r.source = a->source;
+  const homework::Grade g = homework::GradeAnswer(a->text, k, q.rule, a->sigma_si);
+  if (!text) r.tolerance = homework::FormatInUnit(g.tolerance_si, q.unit, 4);
+  r.credit = g.credit;
+  r.feedback = g.feedback;
+  r.slip = g.slip;
+  if (g.credit < 1.0) {
+    r.wrong_as =
+        g.answer_si ? homework::FormatInUnit(*g.answer_si, q.unit, 3) : a->text.substr(0, 40);
+  }
+  return r;
+}
+
+Json QuestionSummary(const hw::Question& q, const std::vector<Row>& rows, std::string& csv) {
+  int answered = 0, full = 0, n = 0;
+  double sum = 0.0;
+  std::map<std::string, int> wrong, slips;
+  for (const Row& r : rows) {
+    if (r.question != q.id) continue;
+    ++n;
+    sum += r.credit;
+    if (!r.answer.empty()) ++answered;
+    if (r.credit == 1.0) ++full;
+    if (!r.wrong_as.empty()) ++wrong[r.wrong_as];
+    if (!r.slip.empty() && r.credit < 1.0) ++slips[r.slip];
+  }
+  auto top = [](const std::map<std::string, int>& m, const char* label) {
+    std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
+    std::stable_sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.second > b.second; });
+    if (v.size() > 5) v.resize(5);
+    Json j = Json::array();
+    for (const auto& [k, c] : v) j.push_back({{label, k}, {"count", c}});
+    return j;
+  };
+  const Json wrong_j = top(wrong, "answer"), slips_j = top(slips, "slip");
+  auto joined = [](const Json& j, const char* label) {
+    std::string s;
+    for (const Json& e : j)
+      s += (s.empty() ? "" : "; ") + e[label].get<std::string>() + " (" +
+           std::to_string(e["count"].get<int>()) + ")";
+    return s;
+  };
+  const double mean = n ? sum / n : 0.0;
+  csv += hw::CsvLine({q.id, std::to_string(n), std::to_string(answered), Fmt(mean),
+                      std::to_string(full), joined(wrong_j, "answer"), joined(slips_j, "slip")});
+  return {{"id", q.id},
+          {"text", q.text},
+          {"quantity", q.quantity},
+          {"students", n},
+          {"answered", answered},
+          {"mean_credit", mean},
+          {"full_credit", full},
+          {"common_wrong_answers", wrong_j},
+          {"slips", slips_j}};
+}
+
+}  // namespace
+
+void HomeworkCheckOptions::Check() const {
+  if (key.empty())
+    throw core::InputError("", 0, "KEY", "the key (key.json of homework make) is needed");
+  core::CheckOutputFolder(out);
+}
+
+HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
+  options.Check();
+  const Key key = LoadKey(options.key);
+  hw::KeyContext ctx;
+  for (const KeyStudent& s : key.students) ctx.students.insert(s.id);
+  ctx.questions = key.questions;
+  ctx.clip = key.clip;
+  hw::Submissions subs;
+  for (const std::string& path : options.answers) hw::ReadSubmissionFile(path, ctx, subs);
+
+  std::vector<Row> rows;
+  std::string grades = "student,question,answer,key,tolerance,credit,feedback,slip,source\n";
+  double total_points = 0.0;
+  for (const hw::Question& q : key.questions) total_points += q.points;
+  std::string gradebook_header = key.homework + " (" + Fmt(total_points) + ")";
+  std::string gradebook =
+      hw::CsvLine({"Student", "ID", "SIS User ID", "SIS Login ID", "Section", gradebook_header});
+  gradebook += hw::CsvLine({"Points Possible", "", "", "", "", Fmt(total_points)});
+  Json per_student = Json::array();
+  double score_sum = 0.0;
+  for (const KeyStudent& st : key.students) {
+    double score = 0.0;
+    for (const hw::Question& q : key.questions) {
+      Row r = GradeOne(st, q, subs);
+      score += r.credit * q.points;
+      grades += hw::CsvLine({r.student, r.question, r.answer, r.key, r.tolerance, Fmt(r.credit),
+                             r.feedback, r.slip, r.source});
+      rows.push_back(r);
+    }
+    score_sum += score;
+    gradebook += hw::CsvLine(
+        {st.name.empty() ? st.id : st.name, "", st.id, st.email, st.section, Fmt(score, 6)});
+    per_student.push_back({{"student", st.id}, {"score", score}, {"points", total_points}});
+  }
+  std::string summary_csv =
+      "question,students,answered,mean_credit,full_credit,common_wrong_answers,slips\n";
+  Json questions = Json::array();
+  for (const hw::Question& q : key.questions)
+    questions.push_back(QuestionSummary(q, rows, summary_csv));
+  std::string errors = "file,line,field,error\n";
+  Json errors_j = Json::array();
+  HomeworkCheckOutput o;
+  for (const hw::ErrorRow& e : subs.errors) {
+    errors += hw::CsvLine({e.file, std::to_string(e.line), e.field, e.message});
+    errors_j.push_back(
+        {{"file", e.file}, {"line", e.line}, {"field", e.field}, {"error", e.message}});
+    o.errors.push_back(e.file + ": " + e.message);
+  }
+  o.students = static_cast<int>(key.students.size());
+  o.submissions = subs.files;
+  o.bad_files = subs.bad_files;
+  o.total_points = total_points;
+  o.mean_score = o.students ? score_sum / o.students : 0.0;
+  const Json summary = {{"homework", key.homework},   {"key", options.key},
+                        {"students", o.students},     {"submissions", o.submissions},
+                        {"bad_files", o.bad_files},   {"total_points", total_points},
+                        {"mean_score", o.mean_score}, {"questions", questions},
+                        {"scores", per_student},      {"errors", errors_j}};
+  core::OutputDir out(options.out);
+  out.Write("grades.csv", grades);
+  out.Write("summary.json", summary.dump(2) + "\n");
+  out.Write("summary.csv", summary_csv);
+  out.Write("gradebook.csv", gradebook);
+  out.Write("errors.csv", errors);
+  out.Commit();
+  return o;
+}
+
+}  // namespace crashlab::pipeline
