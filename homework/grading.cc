@@ -56,18 +56,17 @@ std::vector<Slip> GenericSlips(Dimension d, double v, const std::string& unit) {
   if (d == Dimension::kText) return s;
   if (d != Dimension::kDimensionless) {
     const std::string si = unit.empty() ? "SI" : unit;
-    s.push_back(
-        {"units",
-         "units: the answer is 100 times the key: centimetres taken for metres (" + si + ")?",
-         100.0 * v});
-    s.push_back({"units", "units: the answer is 1/100 of the key: metres taken for centimetres?",
-                 0.01 * v});
     s.push_back({"units",
-                 "units: the answer is 1000 times the key: millimetres (or grams) taken "
+                 "the answer is 100 times the key: centimetres taken for metres (" + si + ")?",
+                 100.0 * v});
+    s.push_back(
+        {"units", "the answer is 1/100 of the key: metres taken for centimetres?", 0.01 * v});
+    s.push_back({"units",
+                 "the answer is 1000 times the key: millimetres (or grams) taken "
                  "for metres (kilograms)?",
                  1000.0 * v});
     s.push_back(
-        {"units", "units: the answer is 1/1000 of the key: grams taken for kilograms?", 0.001 * v});
+        {"units", "the answer is 1/1000 of the key: grams taken for kilograms?", 0.001 * v});
   }
   if (d == Dimension::kEnergy) {
     s.push_back({"half", "the answer is twice the key: the 1/2 of 1/2 m v^2 left out?", 2.0 * v});

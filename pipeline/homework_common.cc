@@ -100,8 +100,12 @@ std::string CsvField(const std::string& value) {
 
 std::string CsvLine(const std::vector<std::string>& fields) {
   std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + CsvField(fields[i]);
-  return s + "\n";
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i) s += ',';
+    s += CsvField(fields[i]);
+  }
+  s += '\n';
+  return s;
 }
 
 Json QuestionJson(const Question& q) {

@@ -99,3 +99,6 @@ add_test(NAME SourceSizes
 crashlab_add_test(homework_tests
   SOURCES homework/grading_test.cc
   LIBS crashlab::homework)
+crashlab_add_test(homework_pipeline_tests
+  SOURCES homework/class_test.cc
+  LIBS crashlab::pipeline_video)

@@ -1,9 +1,10 @@
 # The base of momentum.yaml: two cars collide at an intersection and stick
-# together (docs/momentum.md's example). homework make varies the given values.
+# together (docs/momentum.md's example, car1 driving north instead of south).
+# homework make varies the given values.
 bodies:
   - name: car1
     mass_kg: 1200
-    before: {speed_mps: 8.0, heading_deg: -90}
+    before: {speed_mps: 8.0, heading_deg: 90}
     after: {joined: car2}
   - name: car2
     mass_kg: 850
