@@ -75,6 +75,7 @@ struct BodyOutcome {
 };
 struct Outcome {
   std::vector<BodyOutcome> bodies;
+  std::optional<double> impact_t_s;  // where the source has one
   std::optional<Valued> impulse_ns, restitution, energy_lost_j;
 };
 // The key value of `q` in `outcome`, or nullopt and `*why` (a body it does
@@ -90,10 +91,15 @@ struct ClipInfo {
   std::string trk_unit;  // the length unit of a project that names none
   std::vector<std::pair<std::string, std::string>> tracks;  // vehicle name, .trk track name
   std::vector<core::VehicleSpec> vehicles;
+  // The impact time crashlab found in the teacher's marks: where a student's
+  // marks show no contact (a wrong scale puts the pucks metres apart), each
+  // track is fitted either side of it instead.
+  std::optional<double> impact_t_s;
 };
 // The marks of a Tracker project (its text) fitted: the collision they
-// imply. A track missing by name is taken by its place among the point-mass
-// tracks. Throws core::InputError naming `source` for a project that is not
+// imply (or, without a contact in them, the motion either side of
+// clip.impact_t_s). A track missing by name is taken by its place among the
+// point-mass tracks. Throws core::InputError naming `source` for a project that is not
 // one, has too few marks, or no collision in them.
 Outcome OutcomeFromTrk(const std::string& text, const std::string& source, const ClipInfo& clip);
 Json ClipJson(const ClipInfo& clip);

@@ -266,11 +266,13 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
   std::optional<hw::Outcome> marks;
   video::TrkProject project;
   std::string video_bytes;
+  hw::ClipInfo clip = spec.clip;
   if (spec.base == "momentum") problem = estimation::LoadMomentumProblem(spec.base_file);
   if (spec.base == "scenario") scenario = core::LoadScenario(spec.base_file);
   if (spec.base == "clip") {
     const std::string trk = core::ReadInputFile(spec.clip_trk, "Tracker project");
     marks = hw::OutcomeFromTrk(trk, spec.clip_trk, spec.clip);
+    clip.impact_t_s = marks->impact_t_s;
     video::TrkOptions o;
     o.length_unit = spec.clip.trk_unit;
     project = video::ParseTrk(trk, spec.clip_trk, o);
@@ -315,7 +317,7 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
   for (const hw::Question& q : spec.questions) questions.push_back(hw::QuestionJson(q));
   Json key = {{"crashlab_homework_key", 1}, {"homework", spec.name}, {"title", spec.title},
               {"base", spec.base},          {"seed", spec.seed},     {"questions", questions}};
-  if (spec.base == "clip") key["clip"] = hw::ClipJson(spec.clip);
+  if (spec.base == "clip") key["clip"] = hw::ClipJson(clip);
   key["students"] = students;
   out.Write("key.json", key.dump(2) + "\n");
   out.Write("key.csv", key_csv);

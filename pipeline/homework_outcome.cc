@@ -148,6 +148,38 @@ bool GlobalValue(const Outcome& o, const std::string& prop, KeyValue& k, std::st
   return true;
 }
 
+// Each track fitted before and after `t_s` (no contact found in it).
+Outcome SplitAt(const core::TracksFile& tracks, const ClipInfo& clip, double t_s,
+                const std::string& source) {
+  Outcome o;
+  o.impact_t_s = t_s;
+  for (const core::VehicleTrack& v : tracks.vehicles) {
+    std::vector<core::TrackPoint> before, after;
+    for (const core::TrackPoint& p : v.points) (p.t_s < t_s ? before : after).push_back(p);
+    if (before.size() < 2 || after.size() < 2) {
+      throw core::InputError(source, 0, "tracks",
+                             "too few marks of " + v.name + " either side of the impact");
+    }
+    const auto pre = estimation::StateAt(estimation::FitMotion(before, source).Selected(), t_s);
+    const auto post = estimation::StateAt(estimation::FitMotion(after, source).Selected(), t_s);
+    BodyOutcome b;
+    b.name = v.name;
+    for (const core::VehicleSpec& s : clip.vehicles) {
+      if (s.name == v.name) b.mass_kg = s.mass_kg;
+    }
+    b.vx_before = pre.vx_mps.value;
+    b.vy_before = pre.vy_mps.value;
+    b.vx_after = post.vx_mps.value;
+    b.vy_after = post.vy_mps.value;
+    b.speed_before_sigma = pre.speed_mps.sigma;
+    b.heading_before_sigma = pre.heading_rad.sigma;
+    b.speed_after_sigma = post.speed_mps.sigma;
+    b.heading_after_sigma = post.heading_rad.sigma;
+    o.bodies.push_back(b);
+  }
+  return o;
+}
+
 }  // namespace
 
 std::optional<std::pair<Dimension, std::string>> QuantityDimension(const std::string& quantity,
@@ -214,6 +246,7 @@ Outcome OutcomeFromReconstruction(const estimation::Reconstruction& r, const std
     b.delta_v_sigma = im.delta_v_mps[i].sigma;
     o.bodies.push_back(b);
   }
+  o.impact_t_s = im.t_s;
   o.impulse_ns = Valued{im.impulse_ns.value, im.impulse_ns.sigma};
   o.restitution = Valued{im.restitution.value, im.restitution.sigma};
   o.energy_lost_j = Valued{im.energy_lost_j.value, im.energy_lost_j.sigma};
@@ -256,14 +289,21 @@ Outcome OutcomeFromTrk(const std::string& text, const std::string& source, const
     }
     tracks.vehicles.push_back(vt);
   }
+  // Hand marks are sparse (Tracker users mark every few frames): a fit window
+  // of three marks is allowed, the least a constant-velocity fit with a
+  // sigma needs. The teacher's marks and the students' are fitted alike.
+  estimation::ReconstructionOptions options;
+  options.min_points = 3;
   const estimation::Reconstruction r =
-      estimation::Reconstruct(tracks, clip.vehicles, source + " (vehicles of the key)");
+      estimation::Reconstruct(tracks, clip.vehicles, source + " (vehicles of the key)", options);
+  if (!r.impact && clip.impact_t_s) return SplitAt(tracks, clip, *clip.impact_t_s, source);
   return OutcomeFromReconstruction(r, source);
 }
 
 Json ClipJson(const ClipInfo& clip) {
   Json j;
   j["trk_unit"] = clip.trk_unit;
+  if (clip.impact_t_s) j["impact_t_s"] = *clip.impact_t_s;
   Json tracks = Json::array();
   for (const auto& [v, t] : clip.tracks) tracks.push_back({{"vehicle", v}, {"track", t}});
   j["tracks"] = tracks;
@@ -283,6 +323,7 @@ ClipInfo ClipFromJson(const Json& j, const std::string& source) {
   ClipInfo c;
   try {
     c.trk_unit = j.at("trk_unit").get<std::string>();
+    if (j.contains("impact_t_s")) c.impact_t_s = j.at("impact_t_s").get<double>();
     for (const Json& t : j.at("tracks")) {
       c.tracks.emplace_back(t.at("vehicle").get<std::string>(), t.at("track").get<std::string>());
     }

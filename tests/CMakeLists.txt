@@ -100,5 +100,5 @@ crashlab_add_test(homework_tests
   SOURCES homework/grading_test.cc
   LIBS crashlab::homework)
 crashlab_add_test(homework_pipeline_tests
-  SOURCES homework/class_test.cc
+  SOURCES homework/class_test.cc homework/student_trk_test.cc
   LIBS crashlab::pipeline_video)
