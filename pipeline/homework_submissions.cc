@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/yaml_reader.h"
+#include "video/trk.h"
 #include "video/zip_archive.h"
 
 namespace crashlab::pipeline::hw {
@@ -30,6 +31,15 @@ AnswerEntry Entry(std::string text, double sigma_si = 0.0) {
   e.text = std::move(text);
   e.sigma_si = sigma_si;
   return e;
+}
+
+// A zip entry's name as messages show it: control characters as '?', at most
+// 120 bytes, quoted when it is not safe (it is never used as a path).
+std::string Printable(const std::string& name) {
+  std::string p;
+  for (unsigned char c : name.substr(0, 120))
+    p += c < 0x20 || c == 0x7f ? '?' : static_cast<char>(c);
+  return SafeEntryName(name) ? p : "\"" + p + "\"";
 }
 
 std::string Extension(const std::string& name) {
@@ -147,6 +157,14 @@ void CheckJsonDepth(const std::string& text, const std::string& source) {
 void ReadTrkAnswers(const std::string& text, const std::string& source, const std::string& name,
                     const KeyContext& key, Submissions& s) {
   if (!key.clip) {
+    // The project is read first, so that a hostile one is named for what it is.
+    video::TrkOptions any_unit;
+    any_unit.length_unit = "m";
+    try {
+      video::ParseTrk(text, source, any_unit);
+    } catch (const core::InputError& e) {
+      if (e.field() != "length_unit") throw;
+    }
     throw core::InputError(
         source, 0, "", "a Tracker project answers only a clip's homework; this key's is not one");
   }
@@ -188,7 +206,13 @@ void ReadBytes(const std::string& name, const std::string& source, const std::st
 }
 
 void ReadZip(const std::string& path, const KeyContext& key, Submissions& s) {
-  const video::ZipArchive zip(path);
+  std::optional<video::ZipArchive> opened;
+  try {
+    opened.emplace(path);
+  } catch (const core::InputError& e) {
+    throw core::InputError(path, 0, "", "not a zip archive");
+  }
+  const video::ZipArchive& zip = *opened;
   const std::vector<std::string> names = zip.Names();
   if (static_cast<int>(names.size()) > kMaxZipEntries) {
     throw core::InputError(path, 0, "", "more than " + std::to_string(kMaxZipEntries) + " entries");
@@ -196,8 +220,7 @@ void ReadZip(const std::string& path, const KeyContext& key, Submissions& s) {
   std::size_t total = 0;
   for (long i = 0; i < static_cast<long>(names.size()); ++i) {
     const std::string& n = names[i];
-    const std::string source =
-        path + ":" + (SafeEntryName(n) ? n : std::string("(entry ") + std::to_string(i) + ")");
+    const std::string source = path + ":" + Printable(n);
     if (!n.empty() && n.back() == '/') continue;  // a folder
     if (n.rfind("__MACOSX/", 0) == 0) continue;   // a Mac's resource forks
     ++s.files;
@@ -253,7 +276,7 @@ void ReadSubmissionFile(const std::string& path, const KeyContext& key, Submissi
       return;
     }
     ++s.files;
-    ReadBytes(path, path, core::ReadInputFile(path, "answers file"), key, s);
+    ReadBytes(path, path, core::ReadInputFile(path, "submission"), key, s);
   } catch (const core::InputError& e) {
     s.errors.push_back({e.file().empty() ? path : e.file(), e.line(), e.field(), e.message()});
     ++s.bad_files;

@@ -101,4 +101,5 @@ crashlab_add_test(homework_tests
   LIBS crashlab::homework)
 crashlab_add_test(homework_pipeline_tests
   SOURCES homework/class_test.cc homework/student_trk_test.cc
-  LIBS crashlab::pipeline_video)
+          homework/hostile_submissions_test.cc
+  LIBS crashlab::pipeline_video PkgConfig::LIBZIP)

@@ -51,7 +51,8 @@ std::string StudentTrk(const std::string& trk, std::uint64_t seed, const std::st
 
 TEST(HomeworkTrk, StudentMarksOfThePuckClipAreGraded) {
   if (!std::filesystem::exists(video::testing::kPucksTrk)) {
-    GTEST_SKIP() << "the puck clip is not at " << std::filesystem::absolute(video::testing::kPucksTrk)
+    GTEST_SKIP() << "the puck clip is not at "
+                 << std::filesystem::absolute(video::testing::kPucksTrk)
                  << " (it lives in ../shared/datasets/real beside the project)";
   }
   testing::ScratchDir dir("hw_trk");
@@ -72,9 +73,9 @@ TEST(HomeworkTrk, StudentMarksOfThePuckClipAreGraded) {
   for (const char* q : {"v_blue", "v_red_after", "p_before"}) {
     for (const char* s : {"ana", "ben"}) {
       const auto& r = grades.at(std::string(s) + "/" + q);
-      std::printf("%-4s %-12s %-22s %-22s %-12s %-6s %s\n", s, q, r.at("answer").substr(0, 22).c_str(),
-                  r.at("key").substr(0, 22).c_str(), r.at("tolerance").c_str(),
-                  r.at("credit").c_str(), r.at("feedback").c_str());
+      std::printf("%-4s %-12s %-22s %-22s %-12s %-6s %s\n", s, q,
+                  r.at("answer").substr(0, 22).c_str(), r.at("key").substr(0, 22).c_str(),
+                  r.at("tolerance").c_str(), r.at("credit").c_str(), r.at("feedback").c_str());
     }
     EXPECT_EQ(grades.at(std::string("ana/") + q).at("credit"), "1") << q;
     const auto& ben = grades.at(std::string("ben/") + q);
