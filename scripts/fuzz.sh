@@ -15,7 +15,7 @@ ROOT=$PWD
 seconds=${1:-60}
 shift || true
 all=(scenario_fuzzer vehicles_fuzzer momentum_fuzzer tracks_fuzzer camera_fuzzer trk_fuzzer
-  calibration_points_fuzzer cli_fuzzer)
+  calibration_points_fuzzer cli_fuzzer answer_fuzzer)
 harnesses=("${@:-${all[@]}}")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=("${all[@]}")
 
@@ -42,6 +42,7 @@ seeds() {
       ;;
     calibration_points_fuzzer) echo fuzz/corpus/points ;;
     cli_fuzzer) echo fuzz/corpus/cli ;;
+    answer_fuzzer) echo fuzz/corpus/answers ;;
   esac
 }
 

@@ -84,6 +84,7 @@ crashlab_add_test(rendered_reconstruction_tests
 # No source file over 800 lines, no function over 150 (docs/layout.md).
 file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
+     ${PROJECT_SOURCE_DIR}/homework/*.cc ${PROJECT_SOURCE_DIR}/homework/*.h
      ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
      ${PROJECT_SOURCE_DIR}/video/*.cc ${PROJECT_SOURCE_DIR}/video/*.h
      ${PROJECT_SOURCE_DIR}/estimation/*.cc ${PROJECT_SOURCE_DIR}/estimation/*.h
@@ -101,5 +102,6 @@ crashlab_add_test(homework_tests
   LIBS crashlab::homework)
 crashlab_add_test(homework_pipeline_tests
   SOURCES homework/class_test.cc homework/student_trk_test.cc
-          homework/hostile_submissions_test.cc
+          homework/hostile_submissions_test.cc homework/homework_cli_test.cc
   LIBS crashlab::pipeline_video PkgConfig::LIBZIP)
+add_dependencies(homework_pipeline_tests crashlab)

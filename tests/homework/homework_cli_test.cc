@@ -1,0 +1,99 @@
+// crashlab homework make / check as a teacher runs them: help, exit codes
+// (0 when the class was graded, bad files listed; 2 only for a bad key, spec,
+// roster or flag, with nothing written), YAML answers, and a scenario base
+// whose key carries crashlab's reconstruction beside the simulator's truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/homework.h"
+#include "tests/e2e/e2e_util.h"
+#include "tests/homework/homework_test_util.h"
+
+namespace crashlab::homework {
+namespace {
+
+using e2e::RunCrashlab;
+using pipeline::hw::Json;
+using testing::ReadText;
+using testing::WriteText;
+
+TEST(HomeworkCli, HelpNamesBothSubcommands) {
+  const auto top = RunCrashlab("--help");
+  EXPECT_NE(top.output.find("homework"), std::string::npos) << top.output;
+  const auto help = RunCrashlab("homework --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("make"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("check"), std::string::npos) << help.output;
+  const auto make = RunCrashlab("homework make --help");
+  EXPECT_NE(make.output.find("--roster"), std::string::npos) << make.output;
+}
+
+TEST(HomeworkCli, ExitCodes) {
+  testing::ScratchDir dir("hw_cli");
+  WriteText(dir / "roster.csv", "student,name\nx1,X\nx2,Y\n");
+  auto r = RunCrashlab("homework make datasets/homework/momentum.yaml --roster " +
+                       dir / "roster.csv" + " --out " + dir / "made");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  WriteText(dir / "bad.csv", std::string("\x00\x01\x02", 3));
+  WriteText(dir / "x1.yaml", "student: x1\nanswers:\n  heading: 12 deg\n  p_total: 1e3\n");
+  r = RunCrashlab("homework check " + dir / "made/key.json" + " " + dir / "bad.csv" + " " +
+                  dir / "x1.yaml" + " --out " + dir / "graded");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("bad.csv"), std::string::npos) << r.output;
+  const auto grades = testing::ReadGrades(dir.path() / "graded/grades.csv");
+  EXPECT_EQ(grades.at("x1/heading").at("answer"), "12 deg");
+  EXPECT_EQ(grades.at("x1/p_total").at("answer"), "1e3");
+  EXPECT_EQ(grades.at("x2/heading").at("feedback"), "no answer");
+  // A bad key: exit 2, nothing written.
+  WriteText(dir / "key.json", "[1, 2");
+  r = RunCrashlab("homework check " + dir / "key.json" + " --out " + dir / "nothing");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("key.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "nothing"));
+  // A bad spec names its file, line and field.
+  std::string spec = ReadText("datasets/homework/momentum.yaml");
+  spec.replace(spec.find("car2.velocity_after"), 19, "car2.velocity_later");
+  WriteText(dir / "datasets/spec.yaml", spec);
+  WriteText(dir / "datasets/intersection.yaml", ReadText("datasets/homework/intersection.yaml"));
+  r = RunCrashlab("homework make " + dir / "datasets/spec.yaml" + " --roster " +
+                  dir / "roster.csv" + " --out " + dir / "nothing");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("spec.yaml:17"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("questions[0].quantity"), std::string::npos) << r.output;
+  // A roster id that would leave the packs folder.
+  WriteText(dir / "evil.csv", "student\n../../etc\n");
+  r = RunCrashlab("homework make datasets/homework/momentum.yaml --roster " + dir / "evil.csv" +
+                  " --out " + dir / "nothing");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("evil.csv:2"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "nothing"));
+}
+
+TEST(HomeworkScenario, KeyHasTruthAndReconstruction) {
+  testing::ScratchDir dir("hw_scenario");
+  WriteText(dir / "roster.csv", "student\nr1\nr2\n");
+  const pipeline::HomeworkMakeOutput made = pipeline::HomeworkMake(
+      {"datasets/homework/t-bone.yaml", dir / "roster.csv", dir / "made"}, {});
+  EXPECT_EQ(made.base, "scenario");
+  const Json key = Json::parse(ReadText(dir / "made/key.json"));
+  for (const Json& st : key["students"]) {
+    const Json& v = st["key"]["v_red"];
+    const double truth = v["truth"]["value_si"], rec = v["reconstruction"]["value_si"];
+    const double sigma = v["truth"]["sigma_si"];
+    // The T-bone's red is tracked noise-free from the simulator's trajectory:
+    // the fit of the tracks recovers the pre-impact speed within 1 %.
+    EXPECT_NEAR(rec, truth, 0.01 * truth) << st["student"];
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_EQ(st["key"]["program"]["truth"]["text"], "love");
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "made/packs" /
+                                        st["student"].get<std::string>() / "trajectory.csv"));
+  }
+  EXPECT_NE(key["students"][0]["variant"], key["students"][1]["variant"]);
+  const pipeline::HomeworkCheckOutput o =
+      pipeline::HomeworkCheck({dir / "made/key.json", {dir / "made/key.json"}, dir / "graded"});
+  EXPECT_EQ(o.mean_score, o.total_points);
+}
+
+}  // namespace
+}  // namespace crashlab::homework
