@@ -344,6 +344,36 @@ begin "experiment: none:300"; expect 2 "--hypotheses" experiment --scenario "$LA
 begin "experiment: --grid-m 0"; expect 2 "--grid-m" experiment --scenario "$LAMP" --grid-m 0 --out out
 begin "experiment: a scenario without lamps"; grep -v '^lights:' "$LAMP" >"$D/s.yaml"; expect 2 "s.yaml" experiment --scenario s.yaml --out out
 
+# homework make / check: a bad spec, roster or key is refused (exit 2, nothing
+# written); hostile submissions are listed in errors.csv and the class is
+# graded (exit 0).
+HWSPEC=$ROOT/datasets/homework/momentum.yaml
+printf 'student\ns1\ns2\n' >"$FIX/roster.csv"
+"$BIN" homework make "$HWSPEC" --roster "$FIX/roster.csv" --out "$FIX/hw" >/dev/null 2>&1
+begin "homework make: spec without base"; grep -v -e '^base:' -e '^  momentum:' "$HWSPEC" >"$D/s.yaml"; expect 2 "s.yaml" homework make s.yaml --roster "$FIX/roster.csv" --out out
+begin "homework make: binary spec"; head -c 3000 /dev/urandom >"$D/s.yaml"; expect 2 "s.yaml" homework make s.yaml --roster "$FIX/roster.csv" --out out
+begin "homework make: roster id ../x"; printf 'student\n../x\n' >"$D/r.csv"; expect 2 "r.csv:2" homework make "$HWSPEC" --roster r.csv --out out
+begin "homework make: roster id twice"; printf 'student\na\na\n' >"$D/r.csv"; expect 2 "r.csv:3" homework make "$HWSPEC" --roster r.csv --out out
+begin "homework make: roster in UTF-16"; printf '\xff\xfes\x00t\x00\n\x00' >"$D/r.csv"; expect 2 "r.csv" homework make "$HWSPEC" --roster r.csv --out out
+begin "homework check: key not JSON"; echo '{"crashlab_homework_key": 1' >"$D/k.json"; expect 2 "k.json" homework check k.json --out out
+begin "homework check: key is a roster"; expect 2 "roster.csv" homework check "$FIX/roster.csv" --out out
+begin "homework check: hostile submissions"
+python3 - "$D" <<'PY'
+import sys, zipfile
+d = sys.argv[1]
+with zipfile.ZipFile(d + "/class.zip", "w") as z:
+    z.writestr("../../slip.csv", "student,question,answer\ns1,heading,1\n")
+    z.writestr("ok/s2.csv", "student,question,answer\ns2,heading,1\n")
+laughs = '<?xml version="1.0"?><!DOCTYPE l [<!ENTITY a "aaaaaaaaaa">' + ''.join(
+    '<!ENTITY %s "%s">' % (chr(98 + i), ('&%s;' % chr(97 + i)) * 10) for i in range(8)) + ']><x>&i;</x>'
+open(d + "/laughs.trk", "w").write(laughs)
+open(d + "/u16.csv", "wb").write("student,question,answer\n".encode("utf-16"))
+PY
+truncate -s 1G "$D/huge.csv"; head -c 2000 /dev/urandom >"$D/junk.yaml"
+expect 0 "" homework check "$FIX/hw/key.json" class.zip laughs.trk u16.csv huge.csv junk.yaml --out out
+[ -e "$WORK/slip.csv" ] || [ -e "$D/../slip.csv" ] && fail "a zip entry was written outside"
+[ "$(grep -c -e slip.csv -e laughs.trk -e u16.csv -e huge.csv -e junk.yaml "$D/out/errors.csv" 2>/dev/null)" = 5 ] || fail "errors.csv does not name every bad file"
+
 if [ "$QUICK" -eq 0 ]; then
   # A file-size limit stands in for a full disk: the footage cannot be written whole.
   begin "render: disk full (ulimit -f)"
