@@ -56,13 +56,14 @@ std::vector<std::pair<std::string, double>> Draw(const hw::Spec& spec, const std
 std::string MotionText(const estimation::MomentumMotion& m) {
   using K = estimation::MomentumMotion::Kind;
   if (m.kind == K::kJoined) return "moves with " + m.joined + " (they stick)";
+  if (m.kind == K::kVelocity && !m.speed_mps && !m.heading_rad) return "to be found";
   const std::string heading =
-      m.heading_rad ? Fmt(core::DegFromRad(*m.heading_rad)) + " deg" : std::string("unknown");
+      m.heading_rad ? Fmt(core::DegFromRad(*m.heading_rad)) + " deg" : std::string("to be found");
   if (m.kind == K::kSlide) {
     return "slides " + Fmt(m.slide_distance_m) + " m (friction " + Fmt(m.friction) +
            ") on heading " + heading;
   }
-  const std::string speed = m.speed_mps ? Fmt(*m.speed_mps) + " m/s" : std::string("unknown");
+  const std::string speed = m.speed_mps ? Fmt(*m.speed_mps) + " m/s" : std::string("a speed to be found");
   return speed + " on heading " + heading;
 }
 
