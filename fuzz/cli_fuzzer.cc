@@ -33,6 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cli::AddFitCommand(app);
   cli::AddReconstructCommand(app);
   cli::AddDemoCommand(app);
+  cli::AddHomeworkCommand(app);
   struct Parsed {};
   app.parse_complete_callback([] { throw Parsed{}; });
   std::vector<const char*> argv;
