@@ -4,6 +4,7 @@
 add_library(crashlab_homework
   answer.cc
   grading.cc
+  outcome.cc
 )
 add_library(crashlab::homework ALIAS crashlab_homework)
 target_compile_features(crashlab_homework PUBLIC cxx_std_20)

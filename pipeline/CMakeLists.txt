@@ -10,13 +10,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 # so it starts without loading OpenCV.
 add_library(crashlab_pipeline
   fit.cc
+  homework_momentum.cc
   momentum.cc
   simulate.cc
 )
 add_library(crashlab::pipeline ALIAS crashlab_pipeline)
 target_compile_features(crashlab_pipeline PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline
-  PUBLIC crashlab::core crashlab::sim crashlab::estimation
+  PUBLIC crashlab::core crashlab::sim crashlab::estimation crashlab::homework
   PRIVATE crashlab_build_flags)
 
 # The stages on footage.
@@ -39,5 +40,5 @@ add_library(crashlab_pipeline_video
 add_library(crashlab::pipeline_video ALIAS crashlab_pipeline_video)
 target_compile_features(crashlab_pipeline_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline_video
-  PUBLIC crashlab::pipeline crashlab::video crashlab::homework
+  PUBLIC crashlab::pipeline crashlab::video
   PRIVATE crashlab_build_flags)

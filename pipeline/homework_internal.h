@@ -12,6 +12,7 @@
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
 #include "homework/grading.h"
+#include "homework/outcome.h"
 
 namespace crashlab::pipeline::hw {
 
@@ -46,9 +47,6 @@ struct Question {
   double points = 1.0;
   int line = 0;
 };
-// The dimension and default unit of a quantity, or nullopt and `*why`.
-std::optional<std::pair<homework::Dimension, std::string>> QuantityDimension(
-    const std::string& quantity, std::string* why);
 
 Json QuestionJson(const Question& q);
 // Throws core::InputError naming `source` and the field for a bad entry.
@@ -58,30 +56,15 @@ homework::KeyValue KeyValueFromJson(const Json& j, const std::string& source,
                                     const std::string& field);
 
 // ---------------------------------------------------------------- outcomes
-struct Valued {
-  double value = 0.0;
-  std::optional<double> sigma;
-};
-// One body's velocities just before and just after the collision (SI).
-struct BodyOutcome {
-  std::string name;
-  double mass_kg = 0.0;
-  double vx_before = 0.0, vy_before = 0.0, vx_after = 0.0, vy_after = 0.0;
-  std::optional<double> speed_before_sigma, heading_before_sigma;
-  std::optional<double> speed_after_sigma, heading_after_sigma;
-  std::optional<double> delta_v_sigma;
-  std::optional<double> delta_v;  // where the source measures it (else |v after - v before|)
-  std::string controller;         // scenarios: the program's name
-};
-struct Outcome {
-  std::vector<BodyOutcome> bodies;
-  std::optional<double> impact_t_s;  // where the source has one
-  std::optional<Valued> impulse_ns, restitution, energy_lost_j;
-};
-// The key value of `q` in `outcome`, or nullopt and `*why` (a body it does
-// not have, a heading of a body at rest, a quantity it does not define).
-std::optional<homework::KeyValue> Evaluate(const Outcome& outcome, const Question& q,
-                                           std::string* why);
+using homework::BodyOutcome;
+using homework::Outcome;
+using homework::QuantityDimension;
+using homework::Valued;
+// The key value of question `q` in `outcome` (homework::Evaluate).
+inline std::optional<homework::KeyValue> Evaluate(const Outcome& outcome, const Question& q,
+                                                  std::string* why) {
+  return homework::Evaluate(outcome, q.quantity, q.unit, why);
+}
 // The reconstruction's impact as an outcome. Throws core::InputError naming
 // `source` when it found no impact.
 Outcome OutcomeFromReconstruction(const estimation::Reconstruction& r, const std::string& source);

@@ -10,6 +10,7 @@
 #include "core/trajectory.h"
 #include "core/units.h"
 #include "pipeline/homework.h"
+#include "pipeline/homework_momentum.h"
 #include "pipeline/homework_spec.h"
 #include "pipeline/render.h"
 #include "pipeline/simulate.h"
@@ -63,35 +64,16 @@ std::string MotionText(const estimation::MomentumMotion& m) {
     return "slides " + Fmt(m.slide_distance_m) + " m (friction " + Fmt(m.friction) +
            ") on heading " + heading;
   }
-  const std::string speed = m.speed_mps ? Fmt(*m.speed_mps) + " m/s" : std::string("a speed to be found");
+  const std::string speed =
+      m.speed_mps ? Fmt(*m.speed_mps) + " m/s" : std::string("a speed to be found");
   return speed + " on heading " + heading;
-}
-
-hw::Outcome OutcomeOfMomentum(const estimation::MomentumSolution& s) {
-  hw::Outcome o;
-  for (const estimation::MomentumBodyResult& r : s.bodies) {
-    hw::BodyOutcome b;
-    b.name = r.name;
-    b.mass_kg = r.mass_kg;
-    b.vx_before = r.before.speed_mps * std::cos(r.before.heading_rad);
-    b.vy_before = r.before.speed_mps * std::sin(r.before.heading_rad);
-    b.vx_after = r.after.speed_mps * std::cos(r.after.heading_rad);
-    b.vy_after = r.after.speed_mps * std::sin(r.after.heading_rad);
-    b.speed_before_sigma = r.before.speed_sigma_mps;
-    b.heading_before_sigma = r.before.heading_sigma_rad;
-    b.speed_after_sigma = r.after.speed_sigma_mps;
-    b.heading_after_sigma = r.after.heading_sigma_rad;
-    o.bodies.push_back(b);
-  }
-  o.energy_lost_j = hw::Valued{s.energy_lost_j, s.energy_lost_sigma_j};
-  return o;
 }
 
 void MakeMomentum(const hw::Spec& spec, Variant& v) {
   estimation::MomentumProblem p = estimation::LoadMomentumProblem(spec.base_file);
   for (const auto& [field, value] : v.values) hw::ApplyVary(p, field, value);
   const estimation::MomentumSolution s = estimation::SolveMomentum(p);
-  v.truth = OutcomeOfMomentum(s);
+  v.truth = MomentumOutcome(s);
   Json bodies = Json::array();
   v.given_md = "| body | mass | before | after |\n|---|---|---|---|\n";
   for (const estimation::MomentumBody& b : p.bodies) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "homework/outcome.h"
 
 namespace crashlab::homework {
 namespace {
@@ -151,6 +152,34 @@ TEST(HomeworkGrade, RulesAreChecked) {
     EXPECT_EQ(e.line(), 7);
   }
   EXPECT_NO_THROW(Rtol(0.1).Check("s", 1, "r"));
+}
+
+TEST(HomeworkOutcome, QuantitiesAndTheirSlips) {
+  Outcome o;  // 2 kg east at 3 m/s meets 1 kg north at 4 m/s; they stick
+  o.bodies.push_back({"a", 2.0, 3.0, 0.0, 2.0, 4.0 / 3.0});
+  o.bodies.push_back({"b", 1.0, 0.0, 4.0, 2.0, 4.0 / 3.0});
+  o.bodies[0].speed_before_sigma = 0.1;
+  std::string why;
+  const auto p = Evaluate(o, "momentum_before", "", &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_DOUBLE_EQ(p->value_si, std::hypot(6.0, 4.0));
+  EXPECT_EQ(p->unit, "kg m/s");
+  EXPECT_DOUBLE_EQ(*p->sigma_si, 0.2);
+  GradingRule r;
+  r.rtol = 0.01;
+  EXPECT_EQ(GradeAnswer("6 kg m/s", *p, r).slip, "one-body");
+  EXPECT_EQ(GradeAnswer("10", *p, r).slip, "magnitudes-added");
+  const auto v = Evaluate(o, "a.velocity_after", "km/h", &why);
+  ASSERT_TRUE(v && v->heading_rad);
+  EXPECT_NEAR(*v->heading_rad, std::atan2(4.0 / 3.0, 2.0), 1e-12);
+  EXPECT_EQ(GradeAnswer(KeyAnswerText(*v), *v, r).credit, 1.0) << KeyAnswerText(*v);
+  const auto lost = Evaluate(o, "energy_lost", "J", &why);
+  ASSERT_TRUE(lost);
+  EXPECT_NEAR(lost->value_si, 9.0 + 8.0 - 0.5 * 3.0 * (4.0 + 16.0 / 9.0), 1e-12);
+  EXPECT_FALSE(Evaluate(o, "restitution", "", &why));
+  EXPECT_FALSE(Evaluate(o, "c.speed_before", "", &why));
+  EXPECT_NE(why.find("'c'"), std::string::npos) << why;
+  EXPECT_FALSE(Evaluate(o, "a.speed_sideways", "", &why));
 }
 
 }  // namespace
