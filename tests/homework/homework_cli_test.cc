@@ -95,5 +95,25 @@ TEST(HomeworkScenario, KeyHasTruthAndReconstruction) {
   EXPECT_EQ(o.mean_score, o.total_points);
 }
 
+// footage: render puts each student's footage in the pack, and nothing that
+// gives the answers away (truth.csv, events.json, the resolved scenario).
+TEST(HomeworkScenario, RenderedFootageIsInThePack) {
+  testing::ScratchDir dir("hw_render");
+  std::string spec = ReadText("datasets/homework/t-bone.yaml");
+  spec.replace(spec.find("footage: none"), 13, "footage: render");
+  spec.replace(spec.find("../scenarios/t-bone.yaml"), 24,
+               std::filesystem::absolute("datasets/scenarios/t-bone.yaml").string());
+  WriteText(dir / "spec.yaml", spec);
+  WriteText(dir / "roster.csv", "student\nr1\n");
+  const pipeline::HomeworkMakeOutput made =
+      pipeline::HomeworkMake({dir / "spec.yaml", dir / "roster.csv", dir / "made"}, {});
+  EXPECT_TRUE(made.rendered);
+  const std::filesystem::path footage = dir.path() / "made/packs/r1/footage";
+  EXPECT_GT(std::filesystem::file_size(footage / "footage.mp4"), 10000u);
+  EXPECT_TRUE(std::filesystem::exists(footage / "camera.yaml"));
+  for (const char* f : {"truth.csv", "events.json", "scenario.resolved.yaml", "trajectory.csv"})
+    EXPECT_FALSE(std::filesystem::exists(footage / f)) << f;
+}
+
 }  // namespace
 }  // namespace crashlab::homework
