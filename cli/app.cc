@@ -61,6 +61,11 @@ const CommandInfo kCommands[] = {
      "Write DIR/report.html: one self-contained page of an output folder (paths, speeds, the "
      "impact, key frames, results with sigmas and warnings), every number traced to its file",
      "crashlab-video"},
+    {"homework",
+     "Physics homework: 'make' every student's variant of a momentum problem, a scenario or a "
+     "real clip, with the questions and one key; 'check' a class's answers (CSV, YAML, their own "
+     "Tracker .trk, zips) against it: grades, summary, gradebook",
+     "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
      "the recovered initial speeds, headings and impact beside the truth",

@@ -55,5 +55,6 @@ void AddDemoCommand(CLI::App& app);
 void AddIdentifyCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
+void AddHomeworkCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

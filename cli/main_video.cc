@@ -19,5 +19,6 @@ int main(int argc, char** argv) {
   AddIdentifyCommand(app);
   AddExperimentCommand(app);
   AddReportCommand(app);
+  AddHomeworkCommand(app);
   return RunApp(app, argc, argv);
 }

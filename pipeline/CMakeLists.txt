@@ -10,19 +10,26 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 # so it starts without loading OpenCV.
 add_library(crashlab_pipeline
   fit.cc
+  homework_momentum.cc
   momentum.cc
   simulate.cc
 )
 add_library(crashlab::pipeline ALIAS crashlab_pipeline)
 target_compile_features(crashlab_pipeline PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline
-  PUBLIC crashlab::core crashlab::sim crashlab::estimation
+  PUBLIC crashlab::core crashlab::sim crashlab::estimation crashlab::homework
   PRIVATE crashlab_build_flags)
 
 # The stages on footage.
 add_library(crashlab_pipeline_video
   calibrate.cc
   demo.cc
+  homework_check.cc
+  homework_common.cc
+  homework_make.cc
+  homework_outcome.cc
+  homework_spec.cc
+  homework_submissions.cc
   identify.cc
   markers.cc
   reconstruct.cc

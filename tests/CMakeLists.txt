@@ -99,6 +99,7 @@ add_dependencies(rendered_reconstruction_tests crashlab)
 file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/core/*.cc ${PROJECT_SOURCE_DIR}/core/*.h
      ${PROJECT_SOURCE_DIR}/report/*.cc ${PROJECT_SOURCE_DIR}/report/*.h
+     ${PROJECT_SOURCE_DIR}/homework/*.cc ${PROJECT_SOURCE_DIR}/homework/*.h
      ${PROJECT_SOURCE_DIR}/sim/*.cc ${PROJECT_SOURCE_DIR}/sim/*.h
      ${PROJECT_SOURCE_DIR}/video/*.cc ${PROJECT_SOURCE_DIR}/video/*.h
      ${PROJECT_SOURCE_DIR}/estimation/*.cc ${PROJECT_SOURCE_DIR}/estimation/*.h
@@ -109,3 +110,13 @@ file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
 add_test(NAME SourceSizes
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --max 150 --max-file 800
                  ${crashlab_sources})
+
+# homework: the grading unit (answers, units, rules, slips).
+crashlab_add_test(homework_tests
+  SOURCES homework/grading_test.cc
+  LIBS crashlab::homework)
+crashlab_add_test(homework_pipeline_tests
+  SOURCES homework/class_test.cc homework/student_trk_test.cc
+          homework/hostile_submissions_test.cc homework/homework_cli_test.cc
+  LIBS crashlab::pipeline_video PkgConfig::LIBZIP)
+add_dependencies(homework_pipeline_tests crashlab)

@@ -1,0 +1,176 @@
+// A collision's outcome from a reconstruction or a student's Tracker marks,
+// the clip block of the key, and the variants' seeds.
+#include <cmath>
+
+#include "core/error.h"
+#include "pipeline/homework_internal.h"
+#include "video/trk.h"
+
+namespace crashlab::pipeline::hw {
+namespace {
+
+// Each track fitted before and after `t_s` (no contact found in it).
+Outcome SplitAt(const core::TracksFile& tracks, const ClipInfo& clip, double t_s,
+                const std::string& source) {
+  Outcome o;
+  o.impact_t_s = t_s;
+  for (const core::VehicleTrack& v : tracks.vehicles) {
+    std::vector<core::TrackPoint> before, after;
+    for (const core::TrackPoint& p : v.points) (p.t_s < t_s ? before : after).push_back(p);
+    if (before.size() < 2 || after.size() < 2) {
+      throw core::InputError(source, 0, "tracks",
+                             "too few marks of " + v.name + " either side of the impact");
+    }
+    const auto pre = estimation::StateAt(estimation::FitMotion(before, source).Selected(), t_s);
+    const auto post = estimation::StateAt(estimation::FitMotion(after, source).Selected(), t_s);
+    BodyOutcome b;
+    b.name = v.name;
+    for (const core::VehicleSpec& s : clip.vehicles) {
+      if (s.name == v.name) b.mass_kg = s.mass_kg;
+    }
+    b.vx_before = pre.vx_mps.value;
+    b.vy_before = pre.vy_mps.value;
+    b.vx_after = post.vx_mps.value;
+    b.vy_after = post.vy_mps.value;
+    b.speed_before_sigma = pre.speed_mps.sigma;
+    b.heading_before_sigma = pre.heading_rad.sigma;
+    b.speed_after_sigma = post.speed_mps.sigma;
+    b.heading_after_sigma = post.heading_rad.sigma;
+    o.bodies.push_back(b);
+  }
+  return o;
+}
+
+}  // namespace
+
+Outcome OutcomeFromReconstruction(const estimation::Reconstruction& r, const std::string& source) {
+  if (!r.impact) {
+    throw core::InputError(source, 0, "",
+                           "no collision found in the tracks (" + r.no_impact_reason + ")");
+  }
+  Outcome o;
+  const estimation::ImpactEstimate& im = *r.impact;
+  for (std::size_t i = 0; i < r.vehicles.size() && i < 2; ++i) {
+    const estimation::VehicleReconstruction& v = r.vehicles[i];
+    BodyOutcome b;
+    b.name = v.name;
+    b.mass_kg = v.mass_kg;
+    b.vx_before = v.pre_impact.vx_mps.value;
+    b.vy_before = v.pre_impact.vy_mps.value;
+    b.vx_after = v.post_impact.vx_mps.value;
+    b.vy_after = v.post_impact.vy_mps.value;
+    b.speed_before_sigma = v.pre_impact.speed_mps.sigma;
+    b.heading_before_sigma = v.pre_impact.heading_rad.sigma;
+    b.speed_after_sigma = v.post_impact.speed_mps.sigma;
+    b.heading_after_sigma = v.post_impact.heading_rad.sigma;
+    b.delta_v = im.delta_v_mps[i].value;
+    b.delta_v_sigma = im.delta_v_mps[i].sigma;
+    o.bodies.push_back(b);
+  }
+  o.impact_t_s = im.t_s;
+  o.impulse_ns = Valued{im.impulse_ns.value, im.impulse_ns.sigma};
+  o.restitution = Valued{im.restitution.value, im.restitution.sigma};
+  o.energy_lost_j = Valued{im.energy_lost_j.value, im.energy_lost_j.sigma};
+  return o;
+}
+
+Outcome OutcomeFromTrk(const std::string& text, const std::string& source, const ClipInfo& clip) {
+  video::TrkProject p;
+  try {
+    p = video::ParseTrk(text, source);
+  } catch (const core::InputError& e) {
+    if (e.field() != "length_unit" || clip.trk_unit.empty()) throw;
+    video::TrkOptions o;
+    o.length_unit = clip.trk_unit;  // a project naming no unit: the clip's
+    p = video::ParseTrk(text, source, o);
+  }
+  std::vector<const video::TrkTrack*> marked;
+  for (const video::TrkTrack& t : p.tracks) {
+    if (t.kind == "PointMass" && !t.points.empty()) marked.push_back(&t);
+  }
+  core::TracksFile tracks;
+  tracks.source = source;
+  for (std::size_t i = 0; i < clip.tracks.size(); ++i) {
+    const video::TrkTrack* t = p.FindTrack(clip.tracks[i].second);
+    if (!t && i < marked.size()) t = marked[i];
+    if (!t || t->points.empty()) {
+      throw core::InputError(source, 0, "tracks",
+                             "no marks for " + clip.tracks[i].first +
+                                 " (a point-mass track named '" + clip.tracks[i].second + "')");
+    }
+    core::VehicleTrack vt;
+    vt.name = clip.tracks[i].first;
+    for (const video::TrkPoint& m : t->points) {
+      const video::Point2 f = p.FloorFromImage(m.frame, {m.x_px, m.y_px});
+      const double t_s = p.start_time_s + m.frame * p.delta_t_s;
+      if (!vt.points.empty() && t_s <= vt.points.back().t_s) continue;
+      vt.points.push_back({t_s, f.x, f.y, 0.0, m.line});
+      vt.heading_rad.push_back(std::nan(""));
+      vt.heading_is_axis.push_back(false);
+    }
+    tracks.vehicles.push_back(vt);
+  }
+  // Hand marks are sparse (Tracker users mark every few frames): a fit window
+  // of three marks is allowed, the least a constant-velocity fit with a
+  // sigma needs. The teacher's marks and the students' are fitted alike.
+  estimation::ReconstructionOptions options;
+  options.min_points = 3;
+  const estimation::Reconstruction r =
+      estimation::Reconstruct(tracks, clip.vehicles, source + " (vehicles of the key)", options);
+  if (!r.impact && clip.impact_t_s) return SplitAt(tracks, clip, *clip.impact_t_s, source);
+  return OutcomeFromReconstruction(r, source);
+}
+
+Json ClipJson(const ClipInfo& clip) {
+  Json j;
+  j["trk_unit"] = clip.trk_unit;
+  if (clip.impact_t_s) j["impact_t_s"] = *clip.impact_t_s;
+  Json tracks = Json::array();
+  for (const auto& [v, t] : clip.tracks) tracks.push_back({{"vehicle", v}, {"track", t}});
+  j["tracks"] = tracks;
+  Json vehicles = Json::array();
+  for (const core::VehicleSpec& v : clip.vehicles) {
+    vehicles.push_back({{"name", v.name},
+                        {"mass_kg", v.mass_kg},
+                        {"length_m", v.length_m},
+                        {"width_m", v.width_m},
+                        {"height_m", v.height_m}});
+  }
+  j["vehicles"] = vehicles;
+  return j;
+}
+
+ClipInfo ClipFromJson(const Json& j, const std::string& source) {
+  ClipInfo c;
+  try {
+    c.trk_unit = j.at("trk_unit").get<std::string>();
+    if (j.contains("impact_t_s")) c.impact_t_s = j.at("impact_t_s").get<double>();
+    for (const Json& t : j.at("tracks")) {
+      c.tracks.emplace_back(t.at("vehicle").get<std::string>(), t.at("track").get<std::string>());
+    }
+    for (const Json& v : j.at("vehicles")) {
+      core::VehicleSpec s;
+      s.name = v.at("name").get<std::string>();
+      s.mass_kg = v.at("mass_kg").get<double>();
+      s.length_m = v.at("length_m").get<double>();
+      s.width_m = v.at("width_m").get<double>();
+      s.height_m = v.at("height_m").get<double>();
+      c.vehicles.push_back(s);
+    }
+  } catch (const Json::exception& e) {
+    throw core::InputError(source, 0, "clip", std::string("not a key's clip block: ") + e.what());
+  }
+  return c;
+}
+
+std::uint64_t VariantSeed(std::uint64_t spec_seed, const std::string& student) {
+  std::uint64_t h = 14695981039346656037ull;
+  const std::string text = std::to_string(spec_seed) + ":" + student;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace crashlab::pipeline::hw
