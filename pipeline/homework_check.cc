@@ -83,7 +83,16 @@ struct Row {
   std::string student, question, answer, key, tolerance, feedback, slip, source;
   double credit = 0.0;
   std::string wrong_as;  // the answer as the summary groups wrong ones
+  // Numeric questions: the answer, the key and the tolerance in SI (a
+  // vector's magnitude), for plotting the class against the key.
+  std::string answer_si, key_si, tolerance_si;
 };
+
+std::string Si(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
 
 Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions& subs) {
   const homework::KeyValue& k = st.values.at(q.id);
@@ -93,6 +102,10 @@ Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions&
   r.key = homework::KeyAnswerText(k);
   const bool text = q.dimension == homework::Dimension::kText;
   r.tolerance = text ? "exact" : homework::FormatInUnit(homework::Tolerance(k, q.rule), q.unit, 4);
+  if (!text) {
+    r.key_si = Si(k.value_si);
+    r.tolerance_si = Si(homework::Tolerance(k, q.rule));
+  }
   const auto s = subs.answers.find(st.id);
   const hw::AnswerEntry* a = nullptr;
   if (s != subs.answers.end()) {
@@ -106,7 +119,11 @@ Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions&
   r.answer = a->text;
   r.source = a->source;
   const homework::Grade g = homework::GradeAnswer(a->text, k, q.rule, a->sigma_si);
-  if (!text) r.tolerance = homework::FormatInUnit(g.tolerance_si, q.unit, 4);
+  if (!text) {
+    r.tolerance = homework::FormatInUnit(g.tolerance_si, q.unit, 4);
+    r.tolerance_si = Si(g.tolerance_si);
+    if (g.answer_si) r.answer_si = Si(*g.answer_si);
+  }
   r.credit = g.credit;
   r.feedback = g.feedback;
   r.slip = g.slip;
@@ -179,7 +196,9 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
   for (const std::string& path : options.answers) hw::ReadSubmissionFile(path, ctx, subs);
 
   std::vector<Row> rows;
-  std::string grades = "student,question,answer,key,tolerance,credit,feedback,slip,source\n";
+  std::string grades =
+      "student,question,answer,key,tolerance,credit,feedback,slip,source,answer_si,key_si,"
+      "tolerance_si\n";
   double total_points = 0.0;
   for (const hw::Question& q : key.questions) total_points += q.points;
   std::string gradebook_header = key.homework + " (" + Fmt(total_points) + ")";
@@ -194,7 +213,7 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
       Row r = GradeOne(st, q, subs);
       score += r.credit * q.points;
       grades += hw::CsvLine({r.student, r.question, r.answer, r.key, r.tolerance, Fmt(r.credit),
-                             r.feedback, r.slip, r.source});
+                             r.feedback, r.slip, r.source, r.answer_si, r.key_si, r.tolerance_si});
       rows.push_back(r);
     }
     score_sum += score;

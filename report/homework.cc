@@ -61,6 +61,12 @@ std::string AnswerHistogram(const CsvTable& g, const std::string& question, int*
   o.height_px = 300;
   o.include_y = {0.0};
   SvgPlot plot(o);
+  // The baseline over the whole reach, so that every question's plot has the
+  // same axis: -reach - a bin (the end bin) to reach + a bin.
+  Style base;
+  base.color = "#999999";
+  base.width_px = 1.0;
+  plot.Polyline({{-kHistogramReach - kBinWidth, 0.0}, {kHistogramReach + kBinWidth, 0.0}}, base);
   const struct {
     const char* label;
     const char* color;

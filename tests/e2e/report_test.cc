@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -122,30 +123,36 @@ void ExpectNothingLeaves(const std::string& html) {
 
 // Decodes the screenshot: not blank (1.5 % of it or more not white, grey
 // levels spread: a blank page has neither), and the red and blue of the
-// vehicles drawn in it.
-void ExpectScreenshotShowsThePage(const fs::path& png) {
+// vehicles drawn in it (or, `vehicles` false, the green of full credit).
+void ExpectScreenshotShowsThePage(const fs::path& png, bool vehicles = true) {
   ASSERT_TRUE(fs::exists(png)) << png;
   const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(image.empty()) << "not a decodable PNG: " << png;
   EXPECT_EQ(image.cols, 1200);
-  int not_white = 0, red = 0, blue = 0;
+  int not_white = 0, red = 0, blue = 0, green = 0;
   for (int y = 0; y < image.rows; ++y) {
     for (int x = 0; x < image.cols; ++x) {
       const cv::Vec3b p = image.at<cv::Vec3b>(y, x);  // BGR
       if (p[0] < 235 || p[1] < 235 || p[2] < 235) ++not_white;
       if (p[2] > 170 && p[1] < 90 && p[0] < 90) ++red;                 // #d62728
       if (p[0] > 140 && p[1] > 80 && p[1] < 150 && p[2] < 80) ++blue;  // #1f77b4
+      if (p[1] > 130 && p[0] < 110 && p[2] < 110) ++green;             // #2ca02c
     }
   }
   cv::Scalar mean, stddev;
   cv::meanStdDev(image, mean, stddev);
   const double fraction = static_cast<double>(not_white) / (image.rows * image.cols);
-  std::printf("screenshot %s: %.1f %% not white, %d red and %d blue pixels, grey sd %.1f\n",
-              fs::absolute(png).c_str(), 100 * fraction, red, blue, stddev[1]);
+  std::printf(
+      "screenshot %s: %.1f %% not white, %d red, %d blue and %d green pixels, grey sd %.1f\n",
+      fs::absolute(png).c_str(), 100 * fraction, red, blue, green, stddev[1]);
   EXPECT_GT(fraction, 0.015);
   EXPECT_GT(stddev[1], 10.0);
-  EXPECT_GT(red, 500);
-  EXPECT_GT(blue, 500);
+  if (vehicles) {
+    EXPECT_GT(red, 500);
+    EXPECT_GT(blue, 500);
+  } else {
+    EXPECT_GT(green, 500);
+  }
 }
 
 // The test's own folder under OutputRoot(), empty (tests may run side by side).
@@ -230,6 +237,64 @@ TEST_F(ReportCli, SimulateFolderInChromium) {
   const std::vector<std::string> errors = PageErrors(b.log);
   EXPECT_TRUE(errors.empty()) << errors.front();
   ExpectScreenshotShowsThePage(png);
+}
+
+// A graded class: the bundled momentum homework made for the bundled roster,
+// checked with every student's key as their answers except a few slips, and
+// the page of the graded folder in the browser: the per-question table and a
+// histogram of each question's answers against the key.
+TEST_F(ReportCli, HomeworkFolderInChromium) {
+  const fs::path root = Fresh("homework"), made = root / "made", dir = root / "graded";
+  const RunResult m = RunCrashlab(
+      "homework make datasets/homework/momentum.yaml --roster datasets/homework/roster.csv "
+      "--out " +
+      made.string());
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  // key.csv as the class's answers, the first two rows' numbers times 100
+  // (cm taken for m) and every `lost` answer of the last student dropped.
+  std::istringstream key(ReadFile(made / "key.csv"));
+  std::string line, answers;
+  std::getline(key, line);
+  answers = "student,question,answer\n";
+  std::vector<std::string> rows;
+  while (std::getline(key, line)) rows.push_back(line);
+  ASSERT_GT(rows.size(), 4u);
+  const std::string last = rows.back().substr(0, rows.back().find(','));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::vector<std::string> f;
+    std::stringstream row(rows[i]);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f[0] == last && f[1] == "lost") continue;
+    std::string a = f[2];
+    if (i < 2) {
+      const std::size_t end = a.find(' ');
+      a = std::to_string(100.0 * std::stod(a.substr(0, end))) + a.substr(end);
+    }
+    answers += f[0] + "," + f[1] + "," + a + "\n";
+  }
+  WriteFile(root / "class.csv", answers);
+  const RunResult c = RunCrashlab("homework check " + (made / "key.json").string() + " " +
+                                  (root / "class.csv").string() + " --out " + dir.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const RunResult r = RunCrashlab("report " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("homework check folder"), std::string::npos) << r.output;
+  const std::string html = ReadFile(dir / "report.html");
+  ExpectNothingLeaves(html);
+  const fs::path png = root / "report.png";
+  const Browser b = OpenInChromium(dir / "report.html", png);
+  ASSERT_EQ(b.exit_code, 0) << b.log;
+  EXPECT_NE(b.dom.find("The class: "), std::string::npos);
+  EXPECT_NE(b.dom.find("units \xC3\x97"), std::string::npos);  // the slips column
+  EXPECT_GE(Count(b.dom, "<svg"), 6);                          // a histogram per question
+  EXPECT_GE(Count(b.dom, "<polygon"), 5);
+  EXPECT_NE(b.dom.find("summary.json \xE2\x86\x92 questions[0].mean_credit"), std::string::npos);
+  const std::vector<std::string> errors = PageErrors(b.log);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ExpectScreenshotShowsThePage(png, false);
+  // The assignment's own folder has a page too: its key.
+  ASSERT_EQ(RunCrashlab("report -q " + made.string()).exit_code, 0);
+  EXPECT_NE(ReadFile(made / "report.html").find("The key"), std::string::npos);
 }
 
 // The checks above can fail: a page that breaks its own CSP is caught by them.
