@@ -29,6 +29,31 @@ TEST(HomeworkCli, HelpNamesBothSubcommands) {
   EXPECT_NE(make.output.find("--roster"), std::string::npos) << make.output;
 }
 
+// The README's walk-through: the bundled homework for the bundled roster,
+// checked against the bundled example answers: the slips it was written with
+// named (cm for m, from north, the sign of the energy lost), a blank left
+// without credit, the rest right: 24 of the 30 points.
+TEST(HomeworkCli, TheReadmeWalkThrough) {
+  testing::ScratchDir dir("hw_readme");
+  auto r = RunCrashlab(
+      "homework make datasets/homework/momentum.yaml --roster datasets/homework/roster.csv "
+      "--out " +
+      dir / "hw");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunCrashlab("homework check " + dir / "hw/key.json" +
+                  " datasets/homework/answers-example.csv --out " + dir / "graded");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("mean 4.00 of 5 points"), std::string::npos) << r.output;
+  const auto grades = testing::ReadGrades(dir.path() / "graded/grades.csv");
+  EXPECT_EQ(grades.at("s002/velocity").at("slip"), "units");
+  EXPECT_EQ(grades.at("s004/heading").at("slip"), "from-north");
+  EXPECT_EQ(grades.at("s004/lost").at("slip"), "sign");
+  EXPECT_EQ(grades.at("s006/ke1").at("feedback"), "no answer");
+  EXPECT_EQ(grades.at("s006/lost").at("credit"), "1");  // 79.9 kJ
+  r = RunCrashlab("report " + dir / "graded");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(HomeworkCli, ExitCodes) {
   testing::ScratchDir dir("hw_cli");
   WriteText(dir / "roster.csv", "student,name\nx1,X\nx2,Y\n");
