@@ -28,4 +28,4 @@ add_library(crashlab::estimation ALIAS crashlab_estimation)
 target_compile_features(crashlab_estimation PUBLIC cxx_std_20)
 target_link_libraries(crashlab_estimation
   PUBLIC crashlab::core
-  PRIVATE crashlab::sim Ceres::ceres Eigen3::Eigen crashlab_build_flags)
+  PRIVATE crashlab::sim crashlab::homework Ceres::ceres Eigen3::Eigen crashlab_build_flags)

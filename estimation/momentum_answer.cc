@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <optional>
 #include <sstream>
@@ -12,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "homework/grading.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -224,59 +224,32 @@ std::string Trim(const std::string& s) {
   throw InputError("", 0, "--answer", "cannot read '" + answer + "': " + why);
 }
 
-// Numbers and unit words of the value part: "12.0 m/s at 53 deg".
-std::vector<std::string> Tokens(std::string text) {
-  for (std::size_t at; (at = text.find("\xc2\xb0")) != std::string::npos;) {
-    text.replace(at, 2, " deg ");  // the degree sign
-  }
-  std::vector<std::string> tokens;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    if (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',') {
-      ++i;
-      continue;
-    }
-    char* end = nullptr;
-    std::strtod(text.c_str() + i, &end);
-    std::size_t j = static_cast<std::size_t>(end - text.c_str());
-    if (j == i) {  // a word
-      while (j < text.size() && !std::isspace(static_cast<unsigned char>(text[j])) &&
-             text[j] != ',')
-        ++j;
-    }
-    tokens.push_back(text.substr(i, j - i));
-    i = j;
-  }
-  return tokens;
-}
-
-bool IsNumber(const std::string& t, double* value) {
-  char* end = nullptr;
-  *value = std::strtod(t.c_str(), &end);
-  return end == t.c_str() + t.size() && !t.empty() && std::isfinite(*value);
-}
-
+// The answer read as homework's grading reads every answer (homework/grading.h:
+// numbers, units, "at" headings, a label before a colon), then its label
+// matched to a body of the problem (or the energy lost).
 ReadAnswer Read(const MomentumProblem& problem, const MomentumSolution& solution,
                 const std::string& answer) {
-  const std::size_t colon = answer.find(':');
-  if (colon == std::string::npos) {
+  std::string why;
+  const std::optional<homework::ParsedAnswer> p = homework::ParseAnswer(answer, &why);
+  if (!p) Unreadable(answer, why);
+  if (p->label.empty()) {
     Unreadable(answer, "expected 'NAME: SPEED m/s at HEADING deg' or 'energy lost: ENERGY J'");
   }
+  if (p->is_text) Unreadable(answer, "expected a number, not '" + p->text + "'");
   ReadAnswer a;
-  a.subject = Lower(Trim(answer.substr(0, colon)));
-  const std::vector<std::string> tokens = Tokens(Lower(answer.substr(colon + 1)));
+  a.subject = Lower(p->label);
+  const double si = p->unit ? p->unit->si_per_unit : 1.0;
+  a.value = p->number.value * si;
   if (a.subject == "energy lost" || a.subject == "energy" || a.subject == "kinetic energy lost") {
     a.energy = true;
-    if (tokens.empty() || tokens.size() > 2 || !IsNumber(tokens[0], &a.value)) {
-      Unreadable(answer, "expected an energy: 'energy lost: 880 J'");
-    }
-    const std::string unit = tokens.size() == 2 ? tokens[1] : "j";
-    if (unit == "kj") {
-      a.value *= 1e3;
-    } else if (unit != "j") {
-      Unreadable(answer, "unknown energy unit '" + unit + "' (J or kJ)");
+    if (p->heading) Unreadable(answer, "an energy has no direction");
+    if (p->unit && p->unit->dimension != homework::Dimension::kEnergy) {
+      Unreadable(answer, "'" + p->unit->name + "' is not an energy unit (J, kJ)");
     }
     return a;
+  }
+  if (p->unit && p->unit->dimension != homework::Dimension::kSpeed) {
+    Unreadable(answer, "'" + p->unit->name + "' is not a speed unit (m/s, cm/s, km/h)");
   }
   std::string name = a.subject;
   a.phase = -1;
@@ -299,38 +272,11 @@ ReadAnswer Read(const MomentumProblem& problem, const MomentumSolution& solution
     a.phase =
         Solved(solution.bodies[a.body].before) && !Solved(solution.bodies[a.body].after) ? 0 : 1;
   }
-  std::size_t k = 0;
-  if (k >= tokens.size() || !IsNumber(tokens[k], &a.value)) Unreadable(answer, "expected a speed");
-  ++k;
-  const struct {
-    const char* unit;
-    double to_mps;
-  } units[] = {{"m/s", 1.0}, {"mps", 1.0}, {"cm/s", 0.01}, {"mm/s", 1e-3}, {"km/h", 1 / 3.6}};
-  if (k < tokens.size() && tokens[k] != "at" && tokens[k] != "@") {
-    bool known = false;
-    for (const auto& u : units) {
-      if (tokens[k] == u.unit) {
-        a.value *= u.to_mps;
-        known = true;
-      }
-    }
-    if (!known) Unreadable(answer, "unknown speed unit '" + tokens[k] + "' (m/s, cm/s, km/h)");
-    ++k;
+  if (p->heading) {
+    // A bare heading is degrees.
+    a.heading_deg =
+        p->heading->value * (p->heading_unit ? p->heading_unit->si_per_unit * kDegPerRad : 1.0);
   }
-  if (k < tokens.size() && (tokens[k] == "at" || tokens[k] == "@")) ++k;
-  if (k < tokens.size()) {
-    double h = 0.0;
-    if (!IsNumber(tokens[k], &h)) Unreadable(answer, "expected a heading after the speed");
-    ++k;
-    const std::string unit = k < tokens.size() ? tokens[k++] : "deg";
-    if (unit == "rad") {
-      h *= kDegPerRad;
-    } else if (unit != "deg" && unit != "degrees" && unit != "degree") {
-      Unreadable(answer, "unknown angle unit '" + unit + "' (deg or rad)");
-    }
-    a.heading_deg = h;
-  }
-  if (k != tokens.size()) Unreadable(answer, "unexpected '" + tokens[k] + "'");
   if (a.value < 0.0) {  // a signed speed along a line
     a.value = -a.value;
     a.heading_deg = a.heading_deg.value_or(0.0) + 180.0;

@@ -7,7 +7,8 @@
 // the propagated 1-sigma where the problem gives sigmas.
 //
 // A student's answer ("car2: 12.0 m/s at 53 deg", "energy lost: 8.8e4 J") is
-// read, compared with the key within a tolerance (relative for speeds and
+// read as homework's grading reads every answer (homework::ParseAnswer: the
+// same numbers, units and labels), compared with the key within a tolerance (relative for speeds and
 // energies, absolute for headings, widened to 2 sigma where the key has
 // one), and, when it is wrong, tested against the common slips: units (cm/s,
 // km/h, kJ), the heading from north or clockwise, the direction reversed, the
@@ -50,8 +51,8 @@ struct MomentumGrade {
 
 // Grades `answer` ("NAME[ before| after]: SPEED [UNIT] [at HEADING [deg|rad]]"
 // or "energy lost: ENERGY [J|kJ]"; a body without a phase means the phase
-// with unknowns, else after). Units: m/s (default), cm/s, mm/s, km/h; J
-// (default), kJ. Throws core::InputError naming "--answer" for text it
+// with unknowns, else after). Units: any speed or energy unit of
+// homework::FindUnit, m/s and J when none is written. Throws core::InputError naming "--answer" for text it
 // cannot read or a body the problem does not have.
 MomentumGrade GradeMomentumAnswer(const MomentumProblem& problem, const MomentumSolution& solution,
                                   const std::string& answer,
