@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <set>
 
 #include "pipeline/homework.h"
 #include "tests/e2e/e2e_util.h"
@@ -118,6 +120,29 @@ TEST(HomeworkScenario, KeyHasTruthAndReconstruction) {
   const pipeline::HomeworkCheckOutput o =
       pipeline::HomeworkCheck({dir / "made/key.json", {dir / "made/key.json"}, dir / "graded"});
   EXPECT_EQ(o.mean_score, o.total_points);
+}
+
+// Variants staged by speed (#14 item 7): blue's motors at `pwm: auto`, each
+// student's start speed drawn; the simulator solves the PWM that holds it, so
+// the key's speed at the impact is the variant's to within half a PWM step
+// (1.7 mm/s a step at 0.33 m/s: 0.26 %).
+TEST(HomeworkScenario, VariantsStagedBySpeedStrikeAtThatSpeed) {
+  testing::ScratchDir dir("hw_speed");
+  WriteText(dir / "roster.csv", "student\nq1\nq2\nq3\nq4\n");
+  pipeline::HomeworkMake({"datasets/homework/classroom.yaml", dir / "roster.csv", dir / "made"},
+                         {});
+  const Json key = Json::parse(ReadText(dir / "made/key.json"));
+  std::set<double> speeds;
+  for (const Json& st : key["students"]) {
+    const double asked = st["variant"]["blue.start.speed_mps"];
+    const double at_impact = st["key"]["v_blue"]["truth"]["value_si"];
+    std::printf("%s: blue staged at %.3f m/s, strikes at %.4f m/s (%+.2f %%)\n",
+                st["student"].get<std::string>().c_str(), asked, at_impact,
+                100.0 * (at_impact / asked - 1.0));
+    EXPECT_NEAR(at_impact, asked, 0.003 * asked) << st["student"];
+    speeds.insert(asked);
+  }
+  EXPECT_GT(speeds.size(), 1u);
 }
 
 // footage: render puts each student's footage in the pack, and nothing that
