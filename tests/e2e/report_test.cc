@@ -217,6 +217,31 @@ TEST_F(ReportCli, ReconstructFolderInChromium) {
   EXPECT_EQ(ReadFile(dir / "report.html"), html);
 }
 
+// The demo's own folder, as `crashlab demo` leaves it (it writes the page
+// itself): simulation in the loop beside the fit, the simulator's truth from
+// render/, key frames of the footage.
+TEST_F(ReportCli, DemoFolderInChromium) {
+  const fs::path root = Fresh("demo"), dir = root / "demo";
+  const RunResult d = RunCrashlab("demo --out " + dir.string());
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("page: " + (dir / "report.html").string()), std::string::npos)
+      << d.output;
+  const std::string html = ReadFile(dir / "report.html");
+  ExpectNothingLeaves(html);
+  const fs::path png = root / "report.png";
+  const Browser b = OpenInChromium(dir / "report.html", png);
+  ASSERT_EQ(b.exit_code, 0) << b.log;
+  EXPECT_EQ(Count(b.dom, "<svg"), 3);   // paths, speeds, the impact
+  EXPECT_EQ(Count(b.dom, "<img "), 3);  // first, impact, last frame
+  EXPECT_GE(Count(b.dom, "<ellipse"), 6);
+  EXPECT_NE(b.dom.find("Simulation in the loop"), std::string::npos);
+  EXPECT_NE(b.dom.find("simulation_fit.json"), std::string::npos);
+  EXPECT_NE(b.dom.find("render/events.json"), std::string::npos);  // the truth beside
+  const std::vector<std::string> errors = PageErrors(b.log);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ExpectScreenshotShowsThePage(png);
+}
+
 TEST_F(ReportCli, SimulateFolderInChromium) {
   const fs::path root = Fresh("simulate"), dir = root / "folder";
   const RunResult sim =
