@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/output_dir.h"
 
 namespace crashlab::pipeline {
@@ -118,7 +119,9 @@ IdentifyOutput Identify(const IdentifyOptions& options, const Progress& progress
   IdentifyOutput output;
   core::TracksFile tracks;
   if (IsTracksCsv(options.input)) {
-    tracks = core::LoadTracksCsv(options.input);
+    const std::string text = core::ReadInputFile(options.input, "tracks file");
+    tracks = core::ParseTracksCsv(text, options.input);
+    out.Write("tracks.csv", text);  // beside identify.json: the tracks it names the program of
   } else {
     TrackOptions t = options.track;
     t.video = options.input;

@@ -40,6 +40,7 @@ TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
   EXPECT_NE(r.output.find("best: explorer"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("your hypothesis Ana's guess"), std::string::npos) << r.output;
   const auto j = nlohmann::json::parse(ReadFile(dir / "out" / "identify.json"));
+  EXPECT_EQ(ReadFile(dir / "out" / "tracks.csv"), ReadFile(tracks));  // for its report's plots
   ASSERT_EQ(j["vehicles"].size(), 1u);
   const auto& v = j["vehicles"][0];
   EXPECT_EQ(v["best"], "explorer");
