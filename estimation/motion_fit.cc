@@ -552,6 +552,9 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
     svy = std::sqrt(std::max(0.0, ct(3, 3)));
     const Eigen::Matrix2d cv = ct.block<2, 2>(2, 2);
     s.velocity_covariance = {cv(0, 0), cv(0, 1), cv(1, 0), cv(1, 1)};
+    if (*sx > 0.0 && *sy > 0.0) {
+      s.xy_correlation = std::clamp(ct(0, 1) / (*sx * *sy), -1.0, 1.0);
+    }
     if (speed > 0.0) {
       // d|v|/dv = u, d(atan2)/dv = w / |v| with u = v/|v|, w = u turned 90 deg.
       const Eigen::Vector2d u(vx / speed, vy / speed), w(-vy / speed, vx / speed);

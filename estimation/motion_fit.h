@@ -114,6 +114,9 @@ struct MotionState {
   bool heading_defined = true;  // false for a (statistically) stationary vehicle
   // Covariance of (vx, vy), row-major [m^2/s^2]; zero when not available.
   std::array<double, 4> velocity_covariance{};
+  // Correlation of the x and y errors [-], in [-1, 1]: with x_m.sigma and
+  // y_m.sigma, the position's error ellipse; 0 when not available.
+  double xy_correlation = 0.0;
   double confidence = 0.95;
   std::vector<std::string> warnings;  // not observable, extrapolating, ...
 };

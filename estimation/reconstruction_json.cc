@@ -30,6 +30,7 @@ Json StateJson(const MotionFit& fit, const MotionState& s) {
   j["heading_deg"] = s.heading_defined ? Json(s.heading_rad.value * kDegPerRad) : Json(nullptr);
   j["sigma"] = {{"x_m", Value(s.x_m.sigma)},
                 {"y_m", Value(s.y_m.sigma)},
+                {"xy_correlation", s.x_m.sigma && s.y_m.sigma ? Json(s.xy_correlation) : Json()},
                 {"speed_mps", Value(s.speed_mps.sigma)},
                 {"heading_deg", Value(s.heading_rad.sigma, kDegPerRad)}};
   Json interval;

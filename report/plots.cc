@@ -45,15 +45,26 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
   const std::optional<double> sx = s["sigma"]["x_m"].NumberOrNull();
   const std::optional<double> sy = s["sigma"]["y_m"].NumberOrNull();
   if (sx && sy) {
+    // The 95 % ellipse of the position: the covariance's eigenvectors, its
+    // semi-axes kEllipse95 sqrt(eigenvalue) (an older file without the
+    // correlation: the axes' sigmas).
+    const std::optional<double> rho = s["sigma"].Contains("xy_correlation")
+                                          ? s["sigma"]["xy_correlation"].NumberOrNull()
+                                          : std::nullopt;
+    const double sxy = rho.value_or(0.0) * *sx * *sy;
+    const double a = *sx * *sx, c = *sy * *sy;
+    const double mean = 0.5 * (a + c), diff = std::hypot(0.5 * (a - c), sxy);
+    const double angle = 0.5 * std::atan2(2.0 * sxy, a - c);
     Style e{color,
             1.2,
             "",
             0.15,
-            "95 % ellipses (\xCF\x83 x, y)",
-            s["sigma"].Source() + ": 95 % ellipse, " + FormatNumber(kEllipse95, 3) +
-                " \xCF\x83 per axis (no x-y covariance in the file)"};
+            "95 % ellipses (position)",
+            s["sigma"].Source() + ": 95 % ellipse from x_m, y_m and " +
+                (rho ? "xy_correlation" : "no correlation (not in the file)")};
     e.color = color;
-    plot.Ellipse({x, y}, kEllipse95 * *sx, kEllipse95 * *sy, 0.0, e);
+    plot.Ellipse({x, y}, kEllipse95 * std::sqrt(mean + diff),
+                 kEllipse95 * std::sqrt(std::max(0.0, mean - diff)), angle, e);
   }
   const double vx = s["vx_mps"].Number(), vy = s["vy_mps"].Number();
   Style arrow{color,
