@@ -8,13 +8,12 @@
 //
 // A student's answer ("car2: 12.0 m/s at 53 deg", "energy lost: 8.8e4 J") is
 // read as homework's grading reads every answer (homework::ParseAnswer: the
-// same numbers, units and labels), compared with the key within a tolerance (relative for speeds and
-// energies, absolute for headings, widened to 2 sigma where the key has
-// one), and, when it is wrong, tested against the common slips: units (cm/s,
-// km/h, kJ), the heading from north or clockwise, the direction reversed, the
-// angle from the nearest axis without its quadrant, one body's momentum
-// left out, speeds added as numbers, kinetic energy without the square or
-// the 1/2, after - before for the energy lost. docs/momentum.md lists them.
+// same numbers, units and labels), compared with the key within a tolerance (relative for speeds
+// and energies, absolute for headings, widened to 2 sigma where the key has one), and, when it is
+// wrong, tested against the common slips: units (cm/s, km/h, kJ), the heading from north or
+// clockwise, the direction reversed, the angle from the nearest axis without its quadrant, one
+// body's momentum left out, speeds added as numbers, kinetic energy without the square or the 1/2,
+// after - before for the energy lost. docs/momentum.md lists them.
 #pragma once
 
 #include <string>
@@ -52,8 +51,8 @@ struct MomentumGrade {
 // Grades `answer` ("NAME[ before| after]: SPEED [UNIT] [at HEADING [deg|rad]]"
 // or "energy lost: ENERGY [J|kJ]"; a body without a phase means the phase
 // with unknowns, else after). Units: any speed or energy unit of
-// homework::FindUnit, m/s and J when none is written. Throws core::InputError naming "--answer" for text it
-// cannot read or a body the problem does not have.
+// homework::FindUnit, m/s and J when none is written. Throws core::InputError naming "--answer" for
+// text it cannot read or a body the problem does not have.
 MomentumGrade GradeMomentumAnswer(const MomentumProblem& problem, const MomentumSolution& solution,
                                   const std::string& answer,
                                   const MomentumAnswerOptions& options = {});

@@ -261,7 +261,7 @@ TEST(ReportHtml, AHomeworkPageHistogramsTheClassAgainstTheKey) {
                       "1"),
             std::string::npos);
   EXPECT_NE(html.find("bad.zip: zip slip"), std::string::npos);
-  EXPECT_EQ(Count(html, "<svg"), 2);  // the mean-credit bar and the histogram
+  EXPECT_EQ(Count(html, "<svg"), 2);      // the mean-credit bar and the histogram
   EXPECT_GE(Count(html, "<polygon"), 3);  // a bar per credit class
   EXPECT_NE(html.find("full credit"), std::string::npos);
   EXPECT_NE(html.find("no credit"), std::string::npos);
