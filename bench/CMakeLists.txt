@@ -19,7 +19,7 @@ if(CRASHLAB_BUILD_TESTS)
   add_test(NAME ImpactCoverageSmall COMMAND impact_coverage --crashes 8 --jobs 2 --min-coverage 0.7)
   set_tests_properties(ImpactCoverageSmall PROPERTIES TIMEOUT 600)
 endif()
-# Real footage against Tracker's hand marks (../shared/datasets/real): RMSE,
+# Real footage against Tracker's hand marks (datasets/real): RMSE,
 # swaps and untracked marks per clip, printed; exit 1 past a limit.
 add_executable(real_footage real_footage.cc)
 target_link_libraries(real_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_videoio opencv_tracking crashlab_build_flags)

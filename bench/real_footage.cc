@@ -1,4 +1,4 @@
-// Tracking real footage against Tracker's hand marks (../shared/datasets/real):
+// Tracking real footage against Tracker's hand marks (datasets/real):
 // each clip tracked with crashlab's defaults plus only its calibration (the
 // .trk, or the .trz's own), then per hand-marked track: RMSE to the marks,
 // the limit hypot(1.5 px, the marks' own scatter), identity swaps, and marked
@@ -454,7 +454,7 @@ bool RunClip(const Clip& clip, const fs::path& real, int* found) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  fs::path real = "../shared/datasets/real";
+  fs::path real = "datasets/real";
   int min_clips = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];

@@ -38,7 +38,7 @@ seeds() {
     camera_fuzzer) echo fuzz/corpus/camera ;;
     trk_fuzzer)
       echo fuzz/corpus/trk
-      for f in ../shared/datasets/real/*/*.trk; do [ -f "$f" ] && dirname "$f"; done | sort -u
+      for f in datasets/real/*/*.trk; do [ -f "$f" ] && dirname "$f"; done | sort -u
       ;;
     calibration_points_fuzzer) echo fuzz/corpus/points ;;
     cli_fuzzer) echo fuzz/corpus/cli ;;

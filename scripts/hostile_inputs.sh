@@ -301,7 +301,7 @@ begin "track: camera binary"; head -c 3000 /dev/urandom >"$D/cam.yaml"; expect 2
 begin "track: video missing"; expect 2 "nope.mp4" track nope.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
 begin "track: video is text"; cp "$TBONE" "$D/v.mp4"; expect 2 "v.mp4" track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
 begin "track: video is a directory"; mkdir -p "$D/v.mp4"; expect 2 "v.mp4" track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
-begin "track: camera of another size"; expect 2 "image_width" track "$ROOT/../shared/datasets/real/pucks_collide/videos/PucksCollide.mp4" --camera "$CAM" --vehicles "$PUCKS" --out out
+begin "track: camera of another size"; expect 2 "image_width" track "$ROOT/datasets/real/pucks_collide/videos/PucksCollide.mp4" --camera "$CAM" --vehicles "$PUCKS" --out out
 begin "track: --out is a file"; echo keep >"$D/out"; expect 2 "--out" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --out out
 begin "track: --trk-unit without --trk"; expect 2 "--trk-unit" track x.mp4 --camera c.yaml --trk-unit cm --vehicles "$TBONE" --out out
 begin "track: two vehicles of one colour"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "s.yaml" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --mode color --out out
@@ -314,9 +314,9 @@ begin "track: .trz that is not a zip"; cp "$TBONE" "$D/b.trz"; expect 2 "b.trz" 
 begin "track: .trz without a .trk"; python3 -c "import zipfile; zipfile.ZipFile('$D/b.trz','w').writestr('readme.txt','hi')"; expect 2 "no Tracker project" track b.trz --vehicles "$TBONE" --out out
 begin "track: .trz naming a missing clip"; python3 -c "
 import zipfile
-t=open('$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk').read() if __import__('os').path.exists('$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk') else ''
+t=open('$ROOT/datasets/real/pucks_collide/PucksCollide.trk').read() if __import__('os').path.exists('$ROOT/datasets/real/pucks_collide/PucksCollide.trk') else ''
 zipfile.ZipFile('$D/b.trz','w').writestr('p.trk', t)"; expect 2 "b.trz" track b.trz --trk-unit cm --vehicles "$TBONE" --out out
-begin "track: .trk naming a missing clip"; cp "$ROOT/../shared/datasets/real/pucks_collide/PucksCollide.trk" "$D/p.trk" 2>/dev/null || echo "<x/>" >"$D/p.trk"; expect 2 "p.trk" track p.trk --trk-unit cm --vehicles "$TBONE" --out out
+begin "track: .trk naming a missing clip"; cp "$ROOT/datasets/real/pucks_collide/PucksCollide.trk" "$D/p.trk" 2>/dev/null || echo "<x/>" >"$D/p.trk"; expect 2 "p.trk" track p.trk --trk-unit cm --vehicles "$TBONE" --out out
 begin "track: --init outside the frame"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "--init" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --init red:99999,5 --out out
 begin "track: --init of an unknown vehicle"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "--init" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --init nobody:5,5 --out out
 begin "track: --fps nan"; expect 2 "--fps" track x.mp4 --fps nan --camera "$CAM" --vehicles "$TBONE" --out out

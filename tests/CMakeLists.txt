@@ -1,5 +1,5 @@
 # One helper adds a test: crashlab_add_test(NAME SOURCES... LIBS...).
-# Tests run from the project root so they can find datasets/ and ../shared.
+# Tests run from the project root so they can find datasets/ (real footage included).
 include(GoogleTest)
 function(crashlab_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -46,7 +46,7 @@ crashlab_add_test(report_e2e_tests
   LIBS crashlab::core opencv_core opencv_imgcodecs)
 add_dependencies(report_e2e_tests crashlab)
 
-# video: Tracker projects, camera model, tracking (real footage from ../shared when present).
+# video: Tracker projects, camera model, tracking (the real footage of datasets/real).
 crashlab_add_test(video_tests
   SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
           video/morphology_test.cc video/tag_alignment_test.cc

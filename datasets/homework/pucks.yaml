@@ -1,12 +1,12 @@
 # A real-clip homework: every student gets the same air-puck clip (from
-# ../shared, beside the project) and answers from their own marks; the key is
+# datasets/real, bundled) and answers from their own marks; the key is
 # crashlab's reconstruction of Tracker's hand marks, graded within 3 sigma.
 name: pucks
 title: "Lab 6: colliding air pucks"
 seed: 3
 base:
-  clip: ../../../shared/datasets/real/pucks_collide/videos/PucksCollide.mp4
-  trk: ../../../shared/datasets/real/pucks_collide/PucksCollide.trk
+  clip: ../real/pucks_collide/videos/PucksCollide.mp4
+  trk: ../real/pucks_collide/PucksCollide.trk
   trk_unit: cm
   vehicles: ../vehicles/pucks.yaml
   tracks: {blue: "blue puck", red: "red puck"}

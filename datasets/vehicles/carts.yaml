@@ -1,4 +1,4 @@
-# The two carts of ../shared/datasets/real/two_carts, filmed side on: cart 1
+# The two carts of datasets/real/two_carts, filmed side on: cart 1
 # (with the fan) accelerates on the upper rail, cart 2 rolls at constant speed
 # on the lower one. Unmarked: --mode auto follows them by their looks. Tracker's
 # project gives each a placeholder mass of 1 kg; the sizes are read off the

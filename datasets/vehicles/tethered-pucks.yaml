@@ -1,4 +1,4 @@
-# The two air pucks of ../shared/datasets/real/collision_tethered (a Tracker
+# The two air pucks of datasets/real/collision_tethered (a Tracker
 # bundle): the same green, so crashlab tells them apart by their looks
 # (appearance mode). Masses as the project's tracks give them ("mass A"
 # 1.35 kg, "mass B" 1.0 kg, the tethered one); the diameter, about 19 cm, is

@@ -1,4 +1,4 @@
-// The second real clip, ../shared/datasets/real/two_carts: not a collision,
+// The second real clip, datasets/real/two_carts: not a collision,
 // but a fan cart accelerating on one rail while a second cart rolls at
 // constant speed on another, filmed side on at 5 fps, with Tracker's hand
 // marks (on each cart's yellow dot) and calibration (a 1 m stick). crashlab's
@@ -44,10 +44,6 @@ double Along(const estimation::MotionFit& f) {  // acceleration along the motion
 double SigmaOf(const estimation::MotionFit& f, int i) { return std::sqrt(f.covariance[7 * i]); }
 
 TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
-  if (!std::filesystem::exists(kCartsTrk) || !std::filesystem::exists(kCartsVideo)) {
-    GTEST_SKIP() << "the two-carts clip is not at " << std::filesystem::absolute(kCartsTrk)
-                 << " (it lives in ../shared/datasets/real beside the project)";
-  }
   const video::TrkProject project = video::LoadTrk(kCartsTrk.string());
   const char* names[2] = {"cart 1", "cart 2"};
   video::TrackerOptions options;

@@ -15,7 +15,7 @@ namespace crashlab::e2e {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kReal = "../shared/datasets/real/pucks_collide";
+const fs::path kReal = "datasets/real/pucks_collide";
 
 // `crashlab reconstruct` on the real clip with its Tracker calibration.
 RunResult ReconstructPucks(const std::string& options, const fs::path& out) {
@@ -26,9 +26,6 @@ RunResult ReconstructPucks(const std::string& options, const fs::path& out) {
 }
 
 TEST(ReconstructCli, RealPucksBalanceMomentum) {
-  if (!fs::exists(kReal / "videos/PucksCollide.mp4")) {
-    GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
-  }
   const fs::path out = TempDir("pucks");
   const RunResult r = ReconstructPucks("--post-window-s 0.3", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -84,9 +81,6 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
 // Simulation in the loop needs a whole scenario; reconstruct says so before
 // tracking, and writes nothing.
 TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
-  if (!fs::exists(kReal / "videos/PucksCollide.mp4")) {
-    GTEST_SKIP() << "real footage not found at " << kReal << " (a clone without ../shared)";
-  }
   const fs::path out = TempDir("pucks_simfit");
   const RunResult r = ReconstructPucks("--simulation-fit", out);
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -1,9 +1,9 @@
-// A student's own Tracker project of the shared puck clip: Tracker's hand
+// A student's own Tracker project of the bundled puck clip: Tracker's hand
 // marks moved by 1-3 px each (seeded), written as the student's .trk, graded
 // against datasets/homework/pucks.yaml's key (crashlab's reconstruction of
 // the hand marks, within 3 sigma): full credit. The same marks with the
 // calibration's centimetres taken for metres: no credit, and the units slip
-// named. Skips when ../shared is absent. `ctest -R HomeworkTrk -V` prints the table.
+// named. `ctest -R HomeworkTrk -V` prints the table.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,11 +50,6 @@ std::string StudentTrk(const std::string& trk, std::uint64_t seed, const std::st
 }
 
 TEST(HomeworkTrk, StudentMarksOfThePuckClipAreGraded) {
-  if (!std::filesystem::exists(video::testing::kPucksTrk)) {
-    GTEST_SKIP() << "the puck clip is not at "
-                 << std::filesystem::absolute(video::testing::kPucksTrk)
-                 << " (it lives in ../shared/datasets/real beside the project)";
-  }
   testing::ScratchDir dir("hw_trk");
   WriteText(dir / "roster.csv", "student\nana\nben\n");
   pipeline::HomeworkMake({"datasets/homework/pucks.yaml", dir / "roster.csv", dir / "made"}, {});

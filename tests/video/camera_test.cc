@@ -256,7 +256,6 @@ TEST(CameraTest, BadFilesAreInputErrors) {
 // every pixel to the same floor point as Tracker's own formula (after the
 // half-pixel shift between Tracker's and OpenCV's pixel conventions).
 TEST(CameraTest, CameraFromTrkReproducesTrackerCalibration) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   TrkOptions o;
   o.length_unit = "cm";
   const TrkProject p = LoadTrk(testing::kPucksTrk.string(), o);

@@ -253,7 +253,6 @@ TEST(TrzTest, InitOutsideTheFrameIsRefused) {
 // docs/tracking.md); here, what holds: each within 3.5 px RMSE.
 TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
   const fs::path trz = testing::kRealDir / "collision_tethered" / "collision_tethered.trz";
-  if (!fs::exists(trz)) GTEST_SKIP() << trz << " not present";
   const fs::path dir = TempDir("trz_real");
   pipeline::TrackOptions o;
   o.video = trz.string();
@@ -317,7 +316,6 @@ std::vector<std::string> PropertyNames(const std::string& xml, std::size_t objec
 // tracks as they were tracked (to the file's 0.01 px), the hand marks as they
 // were, and the added tracks have the layout of the project's own.
 TEST(TrkOutTest, TracksReadBackBesideTheHandMarks) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const fs::path dir = TempDir("trk_out");
   pipeline::TrackOptions o;
   o.video = testing::kPucksVideo.string();

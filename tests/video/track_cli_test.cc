@@ -37,7 +37,6 @@ int CountLinesWith(const std::string& text, const std::string& needle) {
 }
 
 TEST(TrackCliTest, PucksWithTrkCalibrationAndOverlay) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const auto r = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
@@ -68,7 +67,6 @@ TEST(TrackCliTest, PucksWithTrkCalibrationAndOverlay) {
 }
 
 TEST(TrackCliTest, TrkWithoutUnitIsAnError) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const auto r =
@@ -132,7 +130,6 @@ TEST(TrackCliTest, ArucoModeNeedsOneIdPerVehicleNamedInTheFile) {
 }
 
 TEST(TrackCliTest, MissingVideo) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const auto r = RunCrashlab("track " + (dir / "nope.mp4").string() + " --trk " + Abs(kPucksTrk) +
@@ -144,7 +141,6 @@ TEST(TrackCliTest, MissingVideo) {
 }
 
 TEST(TrackCliTest, NotAVideo) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   WriteFile(dir / "clip.mp4", kPucksVehicles);  // text, named like a video
@@ -159,7 +155,6 @@ TEST(TrackCliTest, NotAVideo) {
 // A Tracker project given as the clip: the video it names, beside it, and
 // its calibration.
 TEST(TrackCliTest, ProjectAsTheClip) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const auto r = RunCrashlab("track " + Abs(kPucksTrk) + " --trk-unit cm --vehicles " +
@@ -172,7 +167,6 @@ TEST(TrackCliTest, ProjectAsTheClip) {
 // so the first half still decodes): the frames up to the cut are tracked and
 // kept, the cut is flagged in the file, and the exit code says it failed.
 TEST(TrackCliTest, TruncatedVideoKeepsTracksAndFails) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const std::string bytes = ReadFile(kPucksVideo);
@@ -197,7 +191,6 @@ TEST(TrackCliTest, TruncatedVideoKeepsTracksAndFails) {
 }
 
 TEST(TrackCliTest, VehicleNeverFoundIsNamedAndNothingWritten) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const auto dir = TempDir("track");
   WriteFile(dir / "v.yaml",
             "vehicles:\n  - {name: blue, marker: {color: blue}}\n  - {name: plum, marker: {color: "
@@ -211,7 +204,6 @@ TEST(TrackCliTest, VehicleNeverFoundIsNamedAndNothingWritten) {
 }
 
 TEST(TrackCliTest, CameraFileCalibration) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   // A camera that does not match the video's size is refused.
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);

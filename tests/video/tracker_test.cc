@@ -433,7 +433,6 @@ MarkErrors CompareToMarks(const TrackResult& r, const HandMarks& h) {
 }
 
 TEST(TrackerRealTest, ColorModeMatchesHandMarks) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const HandMarks h = LoadHandMarks();
   const TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
   const MarkErrors e = CompareToMarks(r, h);
@@ -450,7 +449,6 @@ TEST(TrackerRealTest, ColorModeMatchesHandMarks) {
 }
 
 TEST(TrackerRealTest, MotionModeMatchesHandMarks) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const HandMarks h = LoadHandMarks();
   TrackerOptions o;
   o.mode = TrackMode::kMotion;
@@ -470,7 +468,6 @@ TEST(TrackerRealTest, MotionModeMatchesHandMarks) {
 // so instead of inventing a position. And every frame has its container time,
 // the last ones included (OpenCV alone reports 0 for them).
 TEST(TrackerRealTest, TimestampsAndHonestGaps) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const HandMarks h = LoadHandMarks();
   const TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
   ASSERT_EQ(r.summary.frames_read, 33);
@@ -494,7 +491,6 @@ TEST(TrackerRealTest, TimestampsAndHonestGaps) {
 // the centre of mass moves at constant velocity through the collision, along
 // the x axis the project's author chose.
 TEST(TrackerRealTest, CentreOfMassMovesUniformlyOnTheFloor) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const HandMarks h = LoadHandMarks();
   TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
   MapTracksToFloor(h.project, 0.02, r);
@@ -538,7 +534,6 @@ TEST(TrackerRealTest, CentreOfMassMovesUniformlyOnTheFloor) {
 // detection, against crashlab's colour tracker, both on the hand marks.
 // Timings are printed, never asserted.
 TEST(TrackerRealTest, CsrtSideBySide) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const HandMarks h = LoadHandMarks();
   const auto t0 = std::chrono::steady_clock::now();
   const TrackResult ours = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});

@@ -287,7 +287,6 @@ TEST(TrkHostileTest, StrictXmlNamesTheLine) {
 }
 
 TEST(TrkRealTest, PucksProjectSettings) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   TrkOptions o;
   o.length_unit = "cm";
   const TrkProject p = LoadTrk(kPucksTrk.string(), o);
@@ -321,7 +320,6 @@ TEST(TrkRealTest, PucksProjectSettings) {
 // In floor coordinates it must therefore stay on y = 0 and advance uniformly;
 // a wrong sign of the angle or of the y axis would send it off at 80 degrees.
 TEST(TrkRealTest, PucksCentreOfMassRunsAlongWorldX) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   TrkOptions o;
   o.length_unit = "cm";
   const TrkProject p = LoadTrk(kPucksTrk.string(), o);
@@ -351,7 +349,6 @@ TEST(TrkRealTest, PucksCentreOfMassRunsAlongWorldX) {
 }
 
 TEST(TrkRealTest, RoundTripImageFloorImage) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   TrkOptions o;
   o.length_unit = "cm";
   const TrkProject p = LoadTrk(kPucksTrk.string(), o);
@@ -364,7 +361,6 @@ TEST(TrkRealTest, RoundTripImageFloorImage) {
 }
 
 TEST(TrkRealTest, TwoCartsNamesItsUnits) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   const TrkProject p = LoadTrk(kCartsTrk.string());
   EXPECT_EQ(p.length_unit, "m");
   EXPECT_EQ(p.mass_unit, "kg");
@@ -393,7 +389,6 @@ namespace {
 // Cut the real project anywhere: every prefix is either an InputError or (the
 // whole file) a project; never a crash or a silently partial project.
 TEST(TrkRealTest, EveryPrefixFailsCleanly) {
-  CRASHLAB_REQUIRE_REAL_FOOTAGE();
   std::ifstream in(testing::kPucksTrk, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 1000u);
