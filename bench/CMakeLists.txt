@@ -23,6 +23,13 @@ endif()
 # swaps and untracked marks per clip, printed; exit 1 past a limit.
 add_executable(real_footage real_footage.cc)
 target_link_libraries(real_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_videoio opencv_tracking crashlab_build_flags)
+if(CRASHLAB_BUILD_TESTS)
+  # In the suite on the four bundled clips, every way (as written, renamed,
+  # sizes 15 % off, a wrong colour): the table is in the log.
+  add_test(NAME RealFootage COMMAND real_footage --min-clips 4
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(RealFootage PROPERTIES TIMEOUT 600)
+endif()
 # Simulation in the loop on the demo clip: as it was, serial, and the default.
 add_executable(sim_fit_bench sim_fit_bench.cc)
 target_link_libraries(sim_fit_bench PRIVATE crashlab::pipeline_video crashlab_build_flags)

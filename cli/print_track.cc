@@ -14,6 +14,9 @@ void PrintTrack(const pipeline::TrackOutput& output, const std::string& video,
       std::fprintf(stderr, "crashlab: note: %s\n", note.c_str());
     }
   }
+  for (const std::string& w : output.warnings) {
+    std::fprintf(stderr, "crashlab: warning: %s\n", w.c_str());
+  }
   // Gaps are reported, never filled.
   for (const video::TrackGap& g : output.result.summary.gaps) {
     std::fprintf(stderr,

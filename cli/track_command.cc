@@ -36,16 +36,19 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o, bool with_io) {
   cmd->add_option("--mode", o.mode,
                   "auto (default): chosen from the vehicles file, said in the summary; color: a "
                   "marker colour per vehicle; aruco: an ArUco tag (DICT_4X4_50, marker.aruco_id) "
-                  "per vehicle, which also gives its heading; appearance: look-alike objects (one "
-                  "colour, or none), each followed by its template; motion: unmarked moving "
+                  "per vehicle, which also gives its heading; appearance: objects followed by "
+                  "their looks, each found by its own colour or none; motion: unmarked moving "
                   "silhouettes against the median background")
       ->check(CLI::IsMember({"auto", "color", "aruco", "appearance", "motion"}));
   cmd->add_option("--init", o.init,
-                  "Appearance mode: a vehicle's position in the first frame, NAME:u,v (pixels; "
-                  "repeat per vehicle); default: found by colour and size");
+                  "Appearance mode: a vehicle's position NAME:u,v (pixels, in the first frame) "
+                  "or NAME:u,v@FRAME (in that 0-based frame; it is followed from there on); "
+                  "repeat per vehicle; default: found in the first frame where it is whole, by "
+                  "its colour (or its difference from the background) and size");
   cmd->add_flag("--init-from-trk", o.init_from_trk,
-                "Appearance mode: start each vehicle at the first hand mark of the Tracker "
-                "project's track of its name (by default only tracks marked from frame 0)");
+                "Appearance mode: start each vehicle at the first hand mark (in whichever "
+                "frame) of the Tracker project's track of its name (by default only tracks "
+                "marked from frame 0); the vehicles without such a track are found");
   cmd->add_option("--count", o.count,
                   "Motion mode: number of moving objects (default: the vehicles' count)")
       ->check(CLI::Range(1, 6));

@@ -102,8 +102,9 @@ TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
       continue;
     }
     // A tracker's "merged" rows split touching blobs: their positions are
-    // biased by millimetres exactly where the impact is measured.
-    if (column.count("quality") && field("quality") == "merged") {
+    // biased by millimetres exactly where the impact is measured. "border"
+    // rows are of objects cut by the picture's edge: biased inward.
+    if (column.count("quality") && (field("quality") == "merged" || field("quality") == "border")) {
       ++file.skipped_rows;
       continue;
     }

@@ -45,7 +45,8 @@ struct TracksFile {
 // trajectory.csv reads too). Required columns: t_s, vehicle, x_m, y_m; optional:
 // heading_deg, sigma_m, quality; any others are ignored. Rows with empty x_m
 // or y_m, and rows whose quality is "merged" (a tracker's split of touching
-// blobs, biased where the impact is measured), are skipped (counted). Throws core::InputError
+// blobs, biased where the impact is measured) or "border" (an object cut by
+// the picture's edge, biased inward), are skipped (counted). Throws core::InputError
 // naming the file, line and column for a missing column, a field that is not a number (NaN and inf
 // included), a sigma_m neither 0 (not given) nor in [kMinPositionSigmaM, kMaxPositionSigmaM], a
 // wrong number of fields, a time or position of magnitude over kMaxTrackValue, or time not

@@ -96,7 +96,8 @@ const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicle
 }
 
 FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
-                    const FitOptions& options, core::OutputDir& out, const Progress& progress) {
+                    const FitOptions& options, core::OutputDir& out, const Progress& progress,
+                    const std::vector<std::string>& tracking_warnings) {
   options.Check();
   const SimulationFitOptions& sim = options.simulation;
   if (sim.enabled && !sim.when_possible) ScenarioForSimulationFit(vehicles);
@@ -106,6 +107,8 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
   FitOutput output;
   output.reconstruction =
       estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, options.kinematic, world);
+  auto& warnings = output.reconstruction.warnings;
+  warnings.insert(warnings.begin(), tracking_warnings.begin(), tracking_warnings.end());
   if (sim.enabled && sim.when_possible) {
     output.simulation_skipped = SimulationFitObstacle(tracks, vehicles, output.reconstruction);
   }

@@ -54,9 +54,11 @@ struct FitOutput {
 // of `vehicles`, and with simulation in the loop the scenario there;
 // computes everything, then stages reconstruction.json (and
 // simulation_fit.json) in `out`. Throws core::InputError for bad input, a
-// vehicles-only file for simulation in the loop included.
+// vehicles-only file for simulation in the loop included. `tracking_warnings`
+// (what the tracker doubted) lead the reconstruction's warnings.
 FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
-                    const FitOptions& options, core::OutputDir& out, const Progress& progress);
+                    const FitOptions& options, core::OutputDir& out, const Progress& progress,
+                    const std::vector<std::string>& tracking_warnings = {});
 
 // Reads the tracks file and the vehicles file, FitTracks into `out_path`,
 // committed (removing a previous run's simulation_fit.json when none is

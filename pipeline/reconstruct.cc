@@ -25,7 +25,9 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
         output.tracked.result.summary.truncation + "; the tracks up to the failure are in " +
             (out.out() / "tracks.csv").string() + ", flagged 'truncated'; nothing was fitted");
   }
-  output.fitted = FitTracks(output.tracked.tracks, vehicles, options.fit, out, progress);
+  // What the tracker doubted is part of the answer's warnings too.
+  output.fitted = FitTracks(output.tracked.tracks, vehicles, options.fit, out, progress,
+                            output.tracked.warnings);
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
   return output;
 }

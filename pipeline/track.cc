@@ -1,5 +1,6 @@
 #include "pipeline/track.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -103,17 +104,19 @@ double SizeInImage(const core::VehicleSpec& v, const std::optional<video::Camera
   return std::hypot(scale.x * (e.x - centre.x), scale.y * (e.y - centre.y));
 }
 
-// Appearance mode's start pixels, in the vehicles' order: --init NAME:u,v,
-// then (with --init-from-trk, or by default when the project has tracks of
-// the vehicles' names) the first hand mark of the project's track of that
-// name. Throws core::InputError naming --init for a malformed entry, an
-// unknown name, or a pixel outside the frame.
-std::vector<std::optional<video::Point2>> StartPixels(const TrackOptions& options,
-                                                      const std::vector<core::VehicleSpec>& specs,
-                                                      const std::optional<video::TrkProject>& trk,
-                                                      const video::ClipInfo& info,
-                                                      std::vector<std::string>& notes) {
-  std::vector<std::optional<video::Point2>> start(specs.size());
+// Appearance mode's start pixels and frames, in the vehicles' order: --init
+// NAME:u,v[@FRAME], then (with --init-from-trk, or by default when the
+// project has tracks of the vehicles' names marked from frame 0) the first
+// hand mark of the project's track of that name. Throws core::InputError
+// naming --init for a malformed entry, an unknown name, a vehicle given twice,
+// a pixel outside the frame or a frame outside the clip.
+void StartPixels(const TrackOptions& options, const std::vector<core::VehicleSpec>& specs,
+                 const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
+                 video::TrackerOptions& tracker, std::vector<std::string>& notes) {
+  std::vector<std::optional<video::Point2>>& start = tracker.start_px;
+  std::vector<int>& frame = tracker.start_frame;
+  start.assign(specs.size(), std::nullopt);
+  frame.assign(specs.size(), 0);
   const auto index_of = [&](const std::string& name) -> long {
     for (std::size_t k = 0; k < specs.size(); ++k) {
       if (specs[k].name == name) return static_cast<long>(k);
@@ -123,51 +126,155 @@ std::vector<std::optional<video::Point2>> StartPixels(const TrackOptions& option
   for (const std::string& entry : options.init) {
     const std::size_t colon = entry.rfind(':');
     double u = 0, v = 0;
-    char extra = 0;
-    if (colon == std::string::npos ||
-        std::sscanf(entry.c_str() + colon + 1, "%lf,%lf%c", &u, &v, &extra) != 2) {
-      throw core::InputError("", 0, "--init", "expected NAME:u,v (pixels), got '" + entry + "'");
+    int f = 0, used = 0;
+    const char* rest = colon == std::string::npos ? "" : entry.c_str() + colon + 1;
+    const int got = std::sscanf(rest, "%lf,%lf%n@%d%n", &u, &v, &used, &f, &used);
+    if (colon == std::string::npos || got < 2 || rest[used] != '\0' ||
+        (got == 2 && std::string(rest).find('@') != std::string::npos)) {
+      throw core::InputError("", 0, "--init",
+                             "expected NAME:u,v or NAME:u,v@FRAME (pixels; the frame 0-based), "
+                             "got '" +
+                                 entry + "'");
     }
     const long k = index_of(entry.substr(0, colon));
     if (k < 0) {
       throw core::InputError("", 0, "--init",
                              "no vehicle named '" + entry.substr(0, colon) + "' in the file");
     }
+    if (start[static_cast<std::size_t>(k)]) {
+      throw core::InputError("", 0, "--init",
+                             "vehicle '" + entry.substr(0, colon) + "' is given twice");
+    }
     if (!(u >= 0 && v >= 0 && u <= info.width_px - 1 && v <= info.height_px - 1)) {
       throw core::InputError("", 0, "--init",
                              "'" + entry + "' lies outside the " + std::to_string(info.width_px) +
                                  "x" + std::to_string(info.height_px) + " frame");
     }
+    if (f < 0 || (info.frames > 0 && f >= info.frames)) {
+      throw core::InputError("", 0, "--init",
+                             "'" + entry + "': frame " + std::to_string(f) +
+                                 " is outside the clip (frames 0-" +
+                                 std::to_string(info.frames - 1) + ")");
+    }
     start[static_cast<std::size_t>(k)] = video::Point2{u, v};
+    frame[static_cast<std::size_t>(k)] = f;
   }
   if (!trk) {
     if (options.init_from_trk) {
       throw core::InputError("", 0, "--init-from-trk", "needs a Tracker project (--trk or .trz)");
     }
-    return start;
+    return;
   }
   const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
   int taken = 0;
+  std::vector<std::string> unmatched;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const video::TrkTrack* track = trk->FindTrack(specs[k].name);
-    if (start[k] || !track || track->points.empty()) continue;
+    if (start[k]) continue;
+    if (!track || track->points.empty()) {
+      unmatched.push_back(specs[k].name);
+      continue;
+    }
     const video::TrkPoint& p = track->points.front();
     if (p.frame != 0 && !options.init_from_trk) continue;  // marked from frame 0 only by default
     start[k] = video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
                              scale.y * p.y_px - video::kTrackerPixelOffsetPx};
+    frame[k] = p.frame;
     ++taken;
   }
   if (options.init_from_trk && taken == 0) {
+    std::string tracks;
+    for (const video::TrkTrack& t : trk->tracks) {
+      if (!t.points.empty()) tracks += (tracks.empty() ? "'" : ", '") + t.name + "'";
+    }
     throw core::InputError(trk->source, 0, "--init-from-trk",
-                           "the project has no marked track named like a vehicle");
+                           "the project has no marked track named like a vehicle (its marked "
+                           "tracks: " +
+                               (tracks.empty() ? std::string("none") : tracks) +
+                               "; name the vehicles after them)");
   }
   if (taken > 0) {
-    notes.push_back("appearance mode: " + std::to_string(taken) +
-                    " vehicle(s) started at the first hand mark of the project's track of their "
-                    "name, as a click in Tracker starts its autotracker (that point is followed; "
-                    "every later position is tracked)");
+    std::string which;
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (start[k] && trk->FindTrack(specs[k].name)) {
+        which += (which.empty() ? "" : ", ") + specs[k].name + " (frame " +
+                 std::to_string(frame[k]) + ")";
+      }
+    }
+    notes.push_back("appearance mode: " + which +
+                    " started at the first hand mark of the project's track of that name, as a "
+                    "click in Tracker starts its autotracker (that point is followed; every later "
+                    "position is tracked)" +
+                    (options.init_from_trk && !unmatched.empty()
+                         ? "; no track named like " + std::to_string(unmatched.size()) +
+                               " vehicle(s), found automatically"
+                         : std::string()));
   }
-  return start;
+}
+
+// Appearance mode: each vehicle's size as measured in the picture beside
+// the one stated (a note), and a warning where they differ by more than
+// kSizeWarnShare; then the tracker's own warnings.
+constexpr double kSizeWarnShare = 0.25;
+void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
+                   const std::vector<video::VehicleToTrack>& vehicles, TrackOutput& output) {
+  const video::TrackSummary& s = output.result.summary;
+  std::string sizes;
+  for (std::size_t k = 0; k < vehicles.size() && k < s.measured_size_px.size(); ++k) {
+    const double stated_m = std::max(specs[k].length_m, specs[k].width_m);
+    if (!(s.measured_size_px[k] > 0.0) || !(vehicles[k].size_px > 0.0)) continue;
+    const double measured_m = stated_m * s.measured_size_px[k] / vehicles[k].size_px;
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "%s%s: %.3f m across in the picture, %.3f m stated",
+                  sizes.empty() ? "" : "; ", specs[k].name.c_str(), measured_m, stated_m);
+    sizes += buf;
+    if (std::fabs(measured_m / stated_m - 1.0) > kSizeWarnShare) {
+      std::snprintf(buf, sizeof buf,
+                    "vehicle '%s' measures %.3f m across in the picture but %.3f m is stated "
+                    "(%+.0f %%): check its size in the vehicles file, or whether the tracker "
+                    "follows the right object (--overlay)",
+                    specs[k].name.c_str(), measured_m, stated_m,
+                    100.0 * (measured_m / stated_m - 1.0));
+      output.warnings.push_back(buf);
+    }
+  }
+  if (!sizes.empty()) output.notes.push_back("sizes measured in the picture: " + sizes);
+  for (const std::string& w : s.warnings) output.warnings.push_back(w);
+}
+
+// Colour mode: a vehicle whose marker region is under a share of its stated
+// size across (median over the frames it was found in) may follow a speck of
+// its colour, not its marker: said, naming it. A round vehicle (a puck, its
+// own colour) is its marker: half; a robot's cap is a third of it or more.
+constexpr double kTinyMarkerShareRound = 0.5;
+constexpr double kTinyMarkerShare = 0.15;
+void TinyMarkers(const core::VehiclesFile& file, const std::optional<video::Camera>& camera,
+                 const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
+                 TrackOutput& output) {
+  for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
+    std::vector<double> across;
+    for (const video::Detection& d : output.result.points) {
+      if (d.vehicle == static_cast<int>(k) && d.quality == video::TrackQuality::kOk) {
+        across.push_back(2.0 * std::sqrt(d.area_px2 / M_PI));
+      }
+    }
+    const double size_px = SizeInImage(file.vehicles[k], camera, trk, info);
+    if (across.empty() || !(size_px > 0.0)) continue;
+    std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
+    const double median = across[across.size() / 2];
+    const core::VehicleSpec& v = file.vehicles[k];
+    const bool round = std::min(v.length_m, v.width_m) > 0.8 * std::max(v.length_m, v.width_m);
+    if (median < (round ? kTinyMarkerShareRound : kTinyMarkerShare) * size_px) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "vehicle '%s': its marker region is only %.1f px across (median of %zu "
+                    "frames), %.0f %% of the vehicle's %.0f px: it may follow a speck of the "
+                    "colour %s, not its marker; check its colour (--overlay)",
+                    file.vehicles[k].name.c_str(), median, across.size(), 100.0 * median / size_px,
+                    size_px, file.vehicles[k].marker.color.c_str());
+      output.warnings.push_back(buf);
+    }
+  }
 }
 
 struct LoadedVehicles {
@@ -275,6 +382,7 @@ std::string Provenance(const TrackOptions& options, const video::ClipSource& cli
   j["floor_axes_angle_deg"] = axes_angle_rad * 180.0 / M_PI;
   j["vehicles"] = output.names;
   j["notes"] = output.notes;
+  j["warnings"] = output.warnings;
   return j.dump(2) + "\n";
 }
 
@@ -385,9 +493,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                                std::to_string(info.height_px));
   }
   if (tracker.mode == video::TrackMode::kAppearance) {
-    tracker.start_px = StartPixels(options, file.vehicles, trk, info, output.notes);
+    StartPixels(options, file.vehicles, trk, info, tracker, output.notes);
     for (std::size_t k = 0; k < loaded.vehicles.size(); ++k) {
       loaded.vehicles[k].size_px = SizeInImage(file.vehicles[k], camera, trk, info);
+      const core::VehicleSpec& v = file.vehicles[k];
+      loaded.vehicles[k].aspect = std::min(v.length_m, v.width_m) / std::max(v.length_m, v.width_m);
     }
   } else if (!options.init.empty() || options.init_from_trk) {
     throw core::InputError("", 0, options.init.empty() ? "--init-from-trk" : "--init",
@@ -434,6 +544,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     video::MapTracksToFloor(*trk, tracker.min_speed_for_heading_mps, output.result);
   }
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
+  if (tracker.mode == video::TrackMode::kAppearance) {
+    MeasuredSizes(file.vehicles, loaded.vehicles, output);
+  } else if (tracker.mode == video::TrackMode::kColor) {
+    TinyMarkers(file, camera, trk, info, output);
+  }
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
   out.Write("tracks.json", Provenance(options, clip, info, output,

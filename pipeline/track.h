@@ -45,6 +45,9 @@ struct TrackOutput {
   std::string mode;                // the mode used
   std::string mode_reason;         // why (auto mode)
   std::vector<std::string> notes;  // what was adjusted on the way (a resized clip)
+  // What the tracker found doubtful (a size unlike the stated one, a poor
+  // match, drift off the object's centre), each naming the vehicle.
+  std::vector<std::string> warnings;
 };
 
 // Validates everything, tracks, maps to the floor and stages tracks.csv (and

@@ -1,10 +1,12 @@
-// Appearance mode: look-alike objects (one colour for all, or no marker),
-// found in the first frame and then each followed by its own template
-// (docs/tracking.md, "Appearance mode").
+// Appearance mode: objects followed by their looks, each found by its own
+// description (a colour, or none), in the first frame where it is whole, and
+// then followed by its own template (docs/tracking.md, "Appearance mode").
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "video/tracker_internal.h"
@@ -25,6 +27,19 @@ constexpr double kTouchDiameters = 1.1;
 constexpr double kExclusionDiameters = 0.75;
 // The prediction's pull: the score loses this much at the window's edge.
 constexpr double kPriorWeight = 0.2;
+// A found region may be this much larger than the stated size (a hint,
+// read off the picture by eye) and still be the object.
+constexpr double kMaxSizeOverStated = 1.35;
+// The symmetry that centres an object is taken over this many diameters.
+constexpr double kSymmetryDiameters = 0.55;
+// A match whose template peak lies farther than this many diameters from the
+// object's centre of symmetry has drifted: re-centred, and counted.
+constexpr double kDriftDiameters = 0.08;
+// A found object less asymmetric than this (Asymmetry: 0 symmetric, about 1
+// unstructured) is re-centred on its symmetry every frame.
+constexpr double kMaxAsymmetry = 0.3;
+// The checks say so when more than this share of a vehicle's frames fails.
+constexpr double kWarnShare = 0.2;
 
 cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
   cv::Point2d p(peak.x, peak.y);
@@ -43,13 +58,13 @@ cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
   return p;
 }
 
-// The pixels that may be the objects in the first frame: of their common
-// colour, else unlike the background.
-cv::Mat CandidateMask(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
-                      const cv::Mat& background, double foreground_threshold) {
+// The pixels that may be vehicle `v`: of its colour, else unlike the
+// background.
+cv::Mat CandidateMask(const cv::Mat& bgr, const VehicleToTrack& v, const cv::Mat& background,
+                      double foreground_threshold) {
   cv::Mat mask;
-  if (vehicles[0].color) {
-    const ColorRange& c = *vehicles[0].color;
+  if (v.color) {
+    const ColorRange& c = *v.color;
     cv::Mat hsv;
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
     double h0 = c.hue_min_deg, h1 = c.hue_max_deg;
@@ -109,7 +124,8 @@ cv::Mat FeaturesOf(const cv::Mat& bgr, cv::Rect rect) {
 // the object's centre, which a colour region's centroid is not when light
 // falls on the object unevenly, and which a template carries along. Sub-pixel
 // by a parabola through the best cost and its neighbours.
-cv::Point2d SymmetricCentre(const cv::Mat& features, cv::Point2d guess, double radius, int range) {
+cv::Point2d SymmetricCentre(const cv::Mat& features, cv::Point2d guess, double radius, int range,
+                            double* asymmetry = nullptr) {
   const int r = std::max(2, static_cast<int>(std::lround(radius)));
   const cv::Point g(cvRound(guess.x), cvRound(guess.y));
   const int side = 2 * range + 1;
@@ -137,6 +153,7 @@ cv::Point2d SymmetricCentre(const cv::Mat& features, cv::Point2d guess, double r
   cv::Point best;
   double least = 0.0;
   cv::minMaxLoc(cost, &least, nullptr, &best, nullptr);
+  if (asymmetry != nullptr) *asymmetry = least;
   if (least >= 1e9) return guess;  // too near the frame's edge to tell
   cv::Point2d out(g.x + best.x - range, g.y + best.y - range);
   const auto offset = [](double a, double b, double c) {
@@ -154,128 +171,304 @@ cv::Point2d SymmetricCentre(const cv::Mat& features, cv::Point2d guess, double r
   return out;
 }
 
+// How far the features within `radius` of `c` are from point symmetry:
+// sum (a - b)^2 over pairs of opposite pixels, over their summed squared
+// deviations from the disc's mean: 0 for a symmetric object, about 1 for an
+// unstructured one. 1 when too near the frame's edge to tell.
+double Asymmetry(const cv::Mat& features, cv::Point2d c, double radius) {
+  const int r = std::max(2, static_cast<int>(std::lround(radius)));
+  const cv::Point g(cvRound(c.x), cvRound(c.y));
+  if (g.x - r < 0 || g.y - r < 0 || g.x + r >= features.cols || g.y + r >= features.rows)
+    return 1.0;
+  double sum = 0.0;
+  int count = 0;
+  for (int y = -r; y <= r; ++y) {
+    for (int x = -r; x <= r; ++x) {
+      if (x * x + y * y > r * r) continue;
+      sum += features.at<float>(g.y + y, g.x + x);
+      ++count;
+    }
+  }
+  const double mean = sum / count;
+  double diff = 0.0, spread = 0.0;
+  for (int y = 0; y <= r; ++y) {
+    for (int x = (y == 0 ? 1 : -r); x <= r; ++x) {
+      if (x * x + y * y > r * r) continue;
+      const double a = features.at<float>(g.y + y, g.x + x) - mean;
+      const double b = features.at<float>(g.y - y, g.x - x) - mean;
+      diff += (a - b) * (a - b);
+      spread += a * a + b * b;
+    }
+  }
+  return spread > 0.0 ? diff / spread : 1.0;
+}
+
+// The object's box in the picture [px]: its region's (a marker smaller than
+// its vehicle, a cap on a robot, is its own size), no more than 1.35 times
+// the stated size (a hint read off the picture by eye); the stated size and
+// proportions where no region was measured.
+cv::Size2d MeasuredExtent(std::optional<cv::Size2d> region, const VehicleToTrack& v) {
+  const double stated_px = v.size_px;
+  if (!region) {
+    const double s = stated_px > 0 ? stated_px : 20.0;
+    return {s, v.round() ? s : std::max(7.0, v.aspect * s)};
+  }
+  if (stated_px <= 0.0) return *region;
+  const double d = std::max(region->width, region->height);
+  // A round object (a puck: its colour is itself) found smaller than most of
+  // its stated size is seen through uneven light: the stated size is the
+  // better measure.
+  if (v.round() && d < 0.8 * stated_px && d > 0.6 * stated_px) return {stated_px, stated_px};
+  const double cap = kMaxSizeOverStated * stated_px;
+  return {std::min(region->width, cap), std::min(region->height, cap)};
+}
+
+// Whether an object of `extent` about `c` lies wholly in a frame of `size`.
+bool Whole(cv::Point2d c, cv::Size2d extent, cv::Size size) {
+  const double mx = 0.5 * extent.width + 1.0, my = 0.5 * extent.height + 1.0;
+  return c.x >= mx && c.y >= my && c.x <= size.width - 1 - mx && c.y <= size.height - 1 - my;
+}
+
+// A template's size for an object of `extent`: the object and a rim of
+// floor, odd sides.
+cv::Size TemplateSize(cv::Size2d extent) {
+  const auto odd = [](double s) {
+    return std::max(7, static_cast<int>(std::lround(kTemplateDiameters * s)) | 1);
+  };
+  return {odd(extent.width), odd(extent.height)};
+}
+
+// "frames 3, 5-9 and 12" of a sorted list.
+std::string FrameList(const std::vector<int>& frames) {
+  std::string out;
+  std::size_t runs = 0;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (runs > 0) out += ", ";
+    if (runs == 6) {
+      out += "...";
+      break;
+    }
+    out += std::to_string(frames[i]);
+    if (j > i) out += "-" + std::to_string(frames[j]);
+    ++runs;
+    i = j + 1;
+  }
+  return (frames.size() > 1 ? "frames " : "frame ") + out;
+}
+
 }  // namespace
 
 AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicles,
                                        const TrackerOptions& options, cv::Mat background)
-    : vehicles_(vehicles), options_(options), background_(std::move(background)) {}
+    : vehicles_(vehicles),
+      options_(options),
+      background_(std::move(background)),
+      masks_(vehicles.size()),
+      start_frame_(vehicles.size(), -1),
+      diameter_px_(vehicles.size(), 0.0),
+      extent_px_(vehicles.size()),
+      tsize_(vehicles.size()),
+      recentre_(vehicles.size(), false),
+      starts_(vehicles.size()),
+      templates_(vehicles.size()),
+      score_(vehicles.size(), 0.0),
+      weak_frames_(vehicles.size()),
+      drift_frames_(vehicles.size()),
+      worst_drift_px_(vehicles.size(), 0.0) {}
 
-std::vector<std::optional<cv::Point2d>> AppearanceDetector::FindObjects(const cv::Mat& bgr,
-                                                                        double* diameter_px) {
-  const std::size_t n = vehicles_.size();
-  const double expected = vehicles_[0].size_px;
-  cv::Mat mask = CandidateMask(bgr, vehicles_, background_, options_.foreground_threshold);
+std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const cv::Mat& bgr,
+                                                                           std::size_t k) {
+  const double expected = vehicles_[k].size_px;
+  const double scale = expected > 0 ? expected : 20.0;
+  cv::Mat mask = CandidateMask(bgr, vehicles_[k], background_, options_.foreground_threshold);
   // A marker with an uncoloured middle (a ring, a logo) is closed, and its
-  // holes filled, so that its region is the whole object.
-  const int r = std::max(1, static_cast<int>(std::lround((expected > 0 ? expected : 20.0) / 12)));
+  // holes filled (outer contours), so that its region is the whole object.
+  const int r = std::max(1, static_cast<int>(std::lround(scale / 10)));
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  struct Candidate {
-    cv::Point2d centre;
-    double diameter = 0.0, misfit = 0.0;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  struct Blob {
+    cv::Rect box;
+    double area = 0.0;
+    cv::Point2d moment;  // area-weighted centre
+    std::vector<cv::Point> outline;
   };
-  std::vector<Candidate> found;
-  for (int i = 1; i < count; ++i) {
-    const double w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (area < options_.min_area_px2) continue;
-    const double d = std::max(w, h);
-    // Compact, and no larger than the vehicle (when the calibration says how
-    // big it is): an arm, a shadow or a strip of tape is neither. A marker
-    // may be smaller than its vehicle (a cap on a robot).
-    if (std::min(w, h) < 0.5 * d || area < 0.3 * w * h) continue;
-    if (expected > 0 && (d < 0.2 * expected || d > 1.3 * expected)) continue;
-    const cv::Point2d c(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
-    found.push_back({c, d, -area});
+  std::vector<Blob> blobs;
+  for (const auto& c : contours) {
+    const cv::Moments m = cv::moments(c);
+    if (m.m00 < options_.min_area_px2) continue;
+    blobs.push_back({cv::boundingRect(c), m.m00, {m.m10, m.m01}, c});
   }
-  // The largest regions are the objects.
-  std::sort(found.begin(), found.end(),
-            [](const Candidate& a, const Candidate& b) { return a.misfit < b.misfit; });
-  if (found.size() > n) found.resize(n);
-  // Named left to right (then top to bottom): the caller names them
-  // otherwise when it knows better (start pixels, a Tracker project).
-  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
-    return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
-  });
-  std::vector<std::optional<cv::Point2d>> out(n);
-  double sum = 0.0;
-  for (std::size_t k = 0; k < found.size(); ++k) {
-    out[k] = found[k].centre;
-    sum += found[k].diameter;
-  }
-  // A region most of the vehicle's size is the vehicle itself, seen through
-  // an uneven light (a puck): the calibration's size is the better measure.
-  // A smaller one is a marker on it (a cap on a robot): its own size.
-  const double mean = found.empty() ? 0.0 : sum / static_cast<double>(found.size());
-  *diameter_px = expected > 0 && (found.empty() || mean > 0.6 * expected) ? expected : mean;
-  return out;
-}
-
-void AppearanceDetector::TakeTemplate(std::size_t k, const cv::Mat& features, cv::Point2d centre) {
-  cv::Mat patch;
-  cv::getRectSubPix(features, {side_, side_}, cv::Point2f(centre), patch, CV_32F);
-  templates_[k] = patch;
-}
-
-void AppearanceDetector::Start(const cv::Mat& bgr) {
-  const std::size_t n = vehicles_.size();
-  templates_.assign(n, cv::Mat());
-  score_.assign(n, 0.0);
-  starts_.assign(n, std::nullopt);
-  std::vector<std::optional<cv::Point2d>> found = FindObjects(bgr, &diameter_px_);
-  bool all_given = true;
-  for (std::size_t k = 0; k < n; ++k) {
-    all_given = all_given && k < options_.start_px.size() && options_.start_px[k].has_value();
-  }
-  // A given start is the point followed, as a click in Tracker is; a found
-  // object's is its centre of symmetry (below).
-  std::vector<bool> given(n, false);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k < options_.start_px.size() && options_.start_px[k]) {
-      starts_[k] = cv::Point2d(options_.start_px[k]->x, options_.start_px[k]->y);
-      given[k] = true;
-    } else if (!all_given) {
-      // The found objects not at a given start, in their order.
-      for (const auto& f : found) {
-        if (!f) continue;
-        bool taken = false;
-        for (std::size_t j = 0; j < n; ++j) {
-          taken = taken || (starts_[j] && cv::norm(*starts_[j] - *f) < 0.5 * diameter_px_);
-        }
-        if (!taken) {
-          starts_[k] = f;
-          break;
-        }
+  // A logo that reaches the object's rim splits its colour into pieces: the
+  // pieces close together whose union is no larger than the object are one.
+  const double join = 0.15 * scale;
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t a = 0; a < blobs.size() && !merged; ++a) {
+      for (std::size_t b = a + 1; b < blobs.size() && !merged; ++b) {
+        const cv::Rect grown(blobs[a].box.x - cvRound(join), blobs[a].box.y - cvRound(join),
+                             blobs[a].box.width + 2 * cvRound(join),
+                             blobs[a].box.height + 2 * cvRound(join));
+        const cv::Rect u = blobs[a].box | blobs[b].box;
+        if ((grown & blobs[b].box).area() == 0) continue;
+        if (expected > 0 && std::max(u.width, u.height) > kMaxSizeOverStated * expected) continue;
+        blobs[a].box = u;
+        blobs[a].area += blobs[b].area;
+        blobs[a].moment += blobs[b].moment;
+        blobs[a].outline.insert(blobs[a].outline.end(), blobs[b].outline.begin(),
+                                blobs[b].outline.end());
+        blobs.erase(blobs.begin() + static_cast<long>(b));
+        merged = true;
       }
     }
   }
-  if (diameter_px_ <= 0.0) diameter_px_ = 20.0;
-  side_ = std::max(7, static_cast<int>(std::lround(kTemplateDiameters * diameter_px_)) | 1);
-  const int range = std::max(2, static_cast<int>(std::lround(0.3 * diameter_px_)));
-  const int reach = range + std::max(static_cast<int>(0.6 * diameter_px_) + 1, side_ / 2) + 2;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!starts_[k]) continue;
-    // The features around the object only (the whole frame's there).
-    const cv::Rect around = cv::Rect(cvRound(starts_[k]->x) - reach, cvRound(starts_[k]->y) - reach,
-                                     2 * reach + 1, 2 * reach + 1) &
-                            cv::Rect(0, 0, bgr.cols, bgr.rows);
-    const cv::Mat features = FeaturesOf(bgr, around);
-    const cv::Point2d tl(around.tl());
-    const cv::Point2d centre =
-        SymmetricCentre(features, *starts_[k] - tl, 0.6 * diameter_px_, range) + tl;
-    if (!given[k]) starts_[k] = centre;
-    TakeTemplate(k, features, *starts_[k] - tl);
+  std::vector<Candidate> found;
+  for (const Blob& b : blobs) {
+    const cv::Rect& box = b.box;
+    // Cut by the picture's edge: not whole, so neither its centre nor its
+    // looks are known yet.
+    if (box.x == 0 || box.y == 0 || box.x + box.width >= bgr.cols ||
+        box.y + box.height >= bgr.rows) {
+      continue;
+    }
+    const double w = box.width, h = box.height, d = std::max(w, h);
+    if (expected > 0 && (d < 0.2 * expected || d > kMaxSizeOverStated * expected)) continue;
+    // Compact (its convex hull, which a logo's notch in a ring of colour
+    // does not change, fills most of its box; as long as wide as the vehicle
+    // is, or a fifth of its length when it is not round: a cart seen from
+    // the side), and no larger than the vehicle: an arm, a shadow or a strip
+    // of tape is not. A marker may be smaller than its vehicle (a cap on a
+    // robot).
+    std::vector<cv::Point> hull;
+    cv::convexHull(b.outline, hull);
+    const double min_aspect = vehicles_[k].round() ? 0.5 : 0.2;
+    const bool compact = std::min(w, h) >= min_aspect * d && cv::contourArea(hull) >= 0.5 * w * h;
+    found.push_back({b.moment / b.area, {w, h}, b.area, compact});
   }
-  started_ = true;
+  // The largest regions are the objects.
+  std::sort(found.begin(), found.end(),
+            [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  return found;
+}
+
+void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at, bool given,
+                               cv::Size2d extent, int frame_index) {
+  const double d = std::max(extent.width, extent.height);
+  const int range = std::max(2, static_cast<int>(std::lround(0.3 * d)));
+  const cv::Size tsize = TemplateSize(extent);
+  const int reach = range +
+                    std::max(static_cast<int>(kSymmetryDiameters * d) + 1,
+                             std::max(tsize.width, tsize.height) / 2) +
+                    2;
+  // The features around the object only (the whole frame's there).
+  const cv::Rect around =
+      cv::Rect(cvRound(at.x) - reach, cvRound(at.y) - reach, 2 * reach + 1, 2 * reach + 1) &
+      cv::Rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Mat features = FeaturesOf(bgr, around);
+  const cv::Point2d tl(around.tl());
+  diameter_px_[k] = d;
+  extent_px_[k] = extent;
+  tsize_[k] = tsize;
+  // A given start is the point followed, as a click in Tracker is; a found
+  // object's is its centre of symmetry, where it has one (a puck, a cap
+  // seen from above: it is kept there every frame).
+  const cv::Point2d centre = SymmetricCentre(features, at - tl, kSymmetryDiameters * d, range) + tl;
+  const double asymmetry = Asymmetry(features, centre - tl, kSymmetryDiameters * d);
+  recentre_[k] = !given && vehicles_[k].round() && asymmetry < kMaxAsymmetry;
+  starts_[k] = given ? at : centre;
+  start_frame_[k] = frame_index;
+  cv::Mat patch;
+  cv::getRectSubPix(features, tsize, cv::Point2f(*starts_[k] - tl), patch, CV_32F);
+  templates_[k] = patch;
+}
+
+void AppearanceDetector::StartMissing(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
+                                      double t, int frame_index) {
+  const std::size_t n = vehicles_.size();
+  // Where the started ones are now: a found object there is theirs.
+  std::vector<std::pair<cv::Point2d, double>> taken;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (start_frame_[j] < 0) continue;
+    const cv::Point2d p = predictors[j].seen ? predictors[j].At(t) : *starts_[j];
+    taken.push_back({p, diameter_px_[j]});
+  }
+  // Given starts first.
+  for (std::size_t k = 0; k < n; ++k) {
+    const int given_frame = k < options_.start_frame.size() ? options_.start_frame[k] : 0;
+    if (start_frame_[k] >= 0 || k >= options_.start_px.size() || !options_.start_px[k] ||
+        given_frame != frame_index) {
+      continue;
+    }
+    const cv::Point2d at(options_.start_px[k]->x, options_.start_px[k]->y);
+    // Its size: the region of its description about the start, if any.
+    std::optional<cv::Size2d> region;
+    for (const Candidate& c : FindObjects(bgr, k)) {
+      if (std::fabs(c.centre.x - at.x) < 0.5 * c.extent.width &&
+          std::fabs(c.centre.y - at.y) < 0.5 * c.extent.height) {
+        region = c.extent;
+        break;
+      }
+    }
+    SetUp(k, bgr, at, true, MeasuredExtent(region, vehicles_[k]), frame_index);
+    taken.push_back({at, diameter_px_[k]});
+  }
+  // The others, found: the vehicles of one description (a colour, or none)
+  // share its regions, coloured ones first (a plain vehicle's regions, unlike
+  // the background, hold the coloured ones too).
+  std::vector<bool> done(n, false);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (done[k] || start_frame_[k] >= 0 || (k < options_.start_px.size() && options_.start_px[k]))
+        continue;
+      if ((pass == 0) != vehicles_[k].color.has_value()) continue;
+      std::vector<std::size_t> group;
+      for (std::size_t j = k; j < n; ++j) {
+        if (!done[j] && start_frame_[j] < 0 &&
+            !(j < options_.start_px.size() && options_.start_px[j]) &&
+            vehicles_[j].color == vehicles_[k].color) {
+          group.push_back(j);
+        }
+      }
+      for (std::size_t j : group) done[j] = true;
+      std::vector<Candidate> found;
+      for (const Candidate& c : FindObjects(bgr, k)) {
+        if (!c.compact) continue;
+        bool theirs = false;
+        for (const auto& [p, d] : taken) theirs = theirs || cv::norm(p - c.centre) < 0.75 * d;
+        if (!theirs) found.push_back(c);
+      }
+      if (found.size() > group.size()) found.resize(group.size());
+      // Named left to right (then top to bottom): the caller names them
+      // otherwise when it knows better (start pixels, a Tracker project).
+      std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+        return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
+      });
+      for (std::size_t i = 0; i < found.size(); ++i) {
+        const std::size_t v = group[i];
+        SetUp(v, bgr, found[i].centre, false, MeasuredExtent(found[i].extent, vehicles_[v]),
+              frame_index);
+        if (!Whole(*starts_[v], extent_px_[v], bgr.size())) {
+          start_frame_[v] = -1;  // its centre is not whole in the picture: the next frame
+          templates_[v] = cv::Mat();
+          starts_[v].reset();
+          continue;
+        }
+        taken.push_back({*starts_[v], diameter_px_[v]});
+      }
+    }
+  }
 }
 
 void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
                                 double t, int frame_index, std::vector<Detection>& rows,
                                 TrackSummary& summary) {
   const std::size_t n = vehicles_.size();
-  if (!started_) Start(bgr);
+  if (std::find(start_frame_.begin(), start_frame_.end(), -1) != start_frame_.end()) {
+    StartMissing(bgr, predictors, t, frame_index);
+  }
   struct Match {
     cv::Mat features;  // of the window
     cv::Rect window;
@@ -287,7 +480,7 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
   std::vector<Match> matches(n);
   std::vector<std::size_t> order;
   for (std::size_t k = 0; k < n; ++k) {
-    if (templates_[k].empty()) continue;  // not found in the first frame
+    if (templates_[k].empty()) continue;  // not found yet
     Match& m = matches[k];
     const Predictor& p = predictors[k];
     m.predicted = p.seen ? p.At(t) : *starts_[k];
@@ -297,18 +490,23 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     // frame once its velocity is known (1.5 before: the second frame of a
     // clip that starts with the objects moving).
     const double error = p.updates == 0 ? 1.5 : 0.4;
-    m.reach = error * diameter_px_ * since + moved;
-    const int half = side_ / 2;
-    cv::Rect window(static_cast<int>(std::floor(m.predicted.x - m.reach)) - half,
-                    static_cast<int>(std::floor(m.predicted.y - m.reach)) - half,
-                    static_cast<int>(std::ceil(2 * m.reach)) + side_ + 1,
-                    static_cast<int>(std::ceil(2 * m.reach)) + side_ + 1);
-    window &= cv::Rect(0, 0, bgr.cols, bgr.rows);
-    if (window.width <= side_ || window.height <= side_) continue;
+    m.reach = error * diameter_px_[k] * since + moved;
+    const cv::Size ts = tsize_[k];
+    const int hw = ts.width / 2, hh = ts.height / 2;
+    // The window may reach past the picture's edge (padded by replicating
+    // it), so that an object near the edge is still matched where it is.
+    const cv::Rect window(static_cast<int>(std::floor(m.predicted.x - m.reach)) - hw,
+                          static_cast<int>(std::floor(m.predicted.y - m.reach)) - hh,
+                          static_cast<int>(std::ceil(2 * m.reach)) + ts.width + 1,
+                          static_cast<int>(std::ceil(2 * m.reach)) + ts.height + 1);
+    const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    if (inside.width <= ts.width / 2 || inside.height <= ts.height / 2) continue;
     m.window = window;
-    m.features = FeaturesOf(bgr, window);
+    cv::copyMakeBorder(FeaturesOf(bgr, inside), m.features, inside.y - window.y,
+                       window.br().y - inside.br().y, inside.x - window.x,
+                       window.br().x - inside.br().x, cv::BORDER_REPLICATE);
     cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
-    m.origin = {window.x + half, window.y + half};
+    m.origin = {window.x + hw, window.y + hh};
     // The prediction pulls: a look-alike farther off must match better.
     const double pull = kPriorWeight / (m.reach * m.reach);
     for (int y = 0; y < m.response.rows; ++y) {
@@ -333,7 +531,7 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
       if (!chosen[j]) continue;
       cv::circle(m.response,
                  cv::Point(cvRound(chosen[j]->x) - m.origin.x, cvRound(chosen[j]->y) - m.origin.y),
-                 static_cast<int>(kExclusionDiameters * diameter_px_), cv::Scalar(-2.0), -1);
+                 static_cast<int>(kExclusionDiameters * diameter_px_[j]), cv::Scalar(-2.0), -1);
     }
     double score = 0.0;
     cv::Point peak;
@@ -342,10 +540,15 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     chosen[k] = SubPixelPeak(m.response, peak) + cv::Point2d(m.origin);
     score_[k] = score;
   }
-  // Touching objects are flagged; the others' templates take in this view.
+  // Touching objects are flagged; so are objects cut by the picture's edge
+  // (or so near it that their template is): both keep their templates. The
+  // others are re-centred on their symmetry, and their templates take in
+  // this view there.
   const auto touching = [&](std::size_t k) {
     for (std::size_t j = 0; j < n; ++j) {
-      if (j != k && chosen[j] && cv::norm(*chosen[j] - *chosen[k]) < kTouchDiameters * diameter_px_)
+      if (j != k && chosen[j] &&
+          cv::norm(*chosen[j] - *chosen[k]) <
+              kTouchDiameters * 0.5 * (diameter_px_[j] + diameter_px_[k]))
         return true;
     }
     return false;
@@ -354,20 +557,68 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     if (!chosen[k]) continue;
     Detection& r = rows[k];
     r.quality = TrackQuality::kOk;
+    const double d = diameter_px_[k];
     if (touching(k)) {
       r.quality = TrackQuality::kMerged;
       ++summary.merged_frames[k];
+    } else if (!Whole(*chosen[k], extent_px_[k], bgr.size())) {
+      r.quality = TrackQuality::kBorder;
     } else {
+      const Match& m = matches[k];
+      const cv::Point2d tl(m.window.tl());
+      if (recentre_[k]) {
+        const int range = std::max(2, static_cast<int>(std::lround(0.1 * d)));
+        const cv::Point2d centre =
+            SymmetricCentre(m.features, *chosen[k] - tl, kSymmetryDiameters * d, range) + tl;
+        const double drift = cv::norm(centre - *chosen[k]);
+        if (drift < 0.25 * d) {
+          if (drift > kDriftDiameters * d) drift_frames_[k].push_back(frame_index);
+          worst_drift_px_[k] = std::max(worst_drift_px_[k], drift);
+          chosen[k] = centre;
+        }
+      }
       if (score_[k] > kUpdateScore) {
         cv::Mat patch;
-        const cv::Point2d at = *chosen[k] - cv::Point2d(matches[k].window.tl());
-        cv::getRectSubPix(matches[k].features, {side_, side_}, cv::Point2f(at), patch, CV_32F);
+        cv::getRectSubPix(m.features, tsize_[k], cv::Point2f(*chosen[k] - tl), patch, CV_32F);
         templates_[k] = (1.0 - kTemplateRate) * templates_[k] + kTemplateRate * patch;
       }
     }
+    if (score_[k] < kUpdateScore) weak_frames_[k].push_back(frame_index);
     r.u_px = chosen[k]->x;
     r.v_px = chosen[k]->y;
-    r.area_px2 = 0.25 * M_PI * diameter_px_ * diameter_px_;
+    r.area_px2 = 0.25 * M_PI * d * d;
+  }
+}
+
+void AppearanceDetector::Finish(TrackSummary& summary) const {
+  const std::size_t n = vehicles_.size();
+  summary.measured_size_px = diameter_px_;
+  summary.start_frames = start_frame_;
+  for (std::size_t k = 0; k < n; ++k) {
+    const int found = k < summary.found_frames.size() ? summary.found_frames[k] : 0;
+    if (found == 0) continue;
+    const std::string who = "vehicle '" + vehicles_[k].name + "'";
+    char buf[400];
+    if (weak_frames_[k].size() > kWarnShare * found) {
+      std::snprintf(buf, sizeof buf,
+                    "%s matches its own looks poorly (normalised correlation under %.1f) in %zu "
+                    "of %d frames (%s): the track may follow something else; check it on the "
+                    "overlay",
+                    who.c_str(), kUpdateScore, weak_frames_[k].size(), found,
+                    FrameList(weak_frames_[k]).c_str());
+      summary.warnings.push_back(buf);
+    }
+    if (drift_frames_[k].size() > kWarnShare * found) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: its template drifted off the object's centre of symmetry by up to %.1f "
+                    "px (%.0f %% of its %.0f px diameter) in %zu of %d frames (%s), re-centred "
+                    "each time: an object that is not point-symmetric (a cart seen from the "
+                    "side, a logo) may be followed off its centre",
+                    who.c_str(), worst_drift_px_[k], 100.0 * worst_drift_px_[k] / diameter_px_[k],
+                    diameter_px_[k], drift_frames_[k].size(), found,
+                    FrameList(drift_frames_[k]).c_str());
+      summary.warnings.push_back(buf);
+    }
   }
 }
 

@@ -67,13 +67,7 @@ void CheckVehicles(const std::string& video_path, const std::vector<VehicleToTra
       }
     }
   } else if (options.mode == TrackMode::kAppearance) {
-    for (std::size_t i = 1; i < vehicles.size(); ++i) {
-      if (vehicles[i].color != vehicles[0].color) {
-        throw core::InputError("", 0, "vehicles[" + std::to_string(i) + "].marker.color",
-                               "appearance mode follows look-alike objects: give all vehicles "
-                               "the same colour, or none (distinct colours: colour mode)");
-      }
-    }
+    // Each is found by its own description: a colour, or none.
   } else if (static_cast<int>(vehicles.size()) != options.count) {
     throw core::InputError("", 0, "count",
                            "motion mode follows --count " + std::to_string(options.count) +
@@ -130,11 +124,13 @@ class FrameTracker {
     return true;
   }
 
-  // After the last frame: the gaps still open are closed.
-  void CloseGaps() {
+  // After the last frame: the gaps still open are closed, and the
+  // detector's checks of itself summarised.
+  void Finish() {
     for (std::size_t k = 0; k < open_gaps_.size(); ++k) {
       if (open_gaps_[k]) summary_.gaps.push_back(*open_gaps_[k]);
     }
+    if (options_.mode == TrackMode::kAppearance) appearance_.Finish(summary_);
   }
 
   const std::vector<Predictor>& predictors() const { return predictors_; }
@@ -223,10 +219,12 @@ void CheckAllFound(const std::string& video_path, const std::vector<VehicleToTra
               ? "no ArUco tag (DICT_4X4_50) with id " + std::to_string(vehicles[k].aruco_id) +
                     " in any frame"
           : options.mode == TrackMode::kAppearance
-              ? "fewer than " + std::to_string(n) + " look-alike objects" +
-                    (vehicles[0].color ? " of the colour " + ColorText(*vehicles[0].color) : "") +
-                    " and the vehicles' size in the first frame (give their start pixels with "
-                    "--init NAME:u,v)"
+              ? std::string("no whole object (not cut by the picture's edge) ") +
+                    (vehicles[k].color ? "of the colour " + ColorText(*vehicles[k].color)
+                                       : "unlike the clip's median background") +
+                    " and at most 1.35 times the vehicle's stated size, other than the vehicles "
+                    "already followed, in any frame (check its colour and size, or give its "
+                    "start pixel with --init NAME:u,v@FRAME)"
               : "fewer than " + std::to_string(n) + " moving objects in every frame";
       throw core::InputError(video_path, 0, "vehicles[" + std::to_string(k) + "]",
                              "vehicle '" + vehicles[k].name + "' was never found in " +
@@ -277,13 +275,15 @@ std::string TrackSummary::BriefReport() const {
   return s.str();
 }
 
-TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrack>& vehicles,
-                       const TrackerOptions& options,
-                       const std::function<void(int, int)>& progress) {
-  options.Check();
+namespace {
+
+// One pass of the tracking loop over the clip (TrackVideo, without its check
+// that every vehicle was found).
+TrackResult TrackOnce(const ClipSource& source, const std::vector<VehicleToTrack>& vehicles,
+                      const TrackerOptions& options,
+                      const std::function<void(int, int)>& progress) {
   const auto started = std::chrono::steady_clock::now();
   const std::string video_path = source.Name();
-  CheckVehicles(video_path, vehicles, options);
 
   std::unique_ptr<Clip> clip = OpenClip(source);
   TrackResult result;
@@ -297,8 +297,9 @@ TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrac
   summary.merged_frames.assign(n, 0);
 
   cv::Mat background;
-  if (options.mode == TrackMode::kMotion ||
-      (options.mode == TrackMode::kAppearance && !vehicles[0].color)) {
+  const bool plain = std::any_of(vehicles.begin(), vehicles.end(),
+                                 [](const VehicleToTrack& v) { return !v.color; });
+  if (options.mode == TrackMode::kMotion || (options.mode == TrackMode::kAppearance && plain)) {
     background = MedianBackground(source, options.background_samples, summary.frames_in_container);
   }
   FrameTracker tracker(vehicles, options, std::move(background), summary);
@@ -334,7 +335,7 @@ TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrac
     if (progress) progress(frame_index + 1, summary.frames_in_container);
   }
   summary.frames_read = frame_index;
-  tracker.CloseGaps();
+  tracker.Finish();
   std::stable_sort(summary.gaps.begin(), summary.gaps.end(),
                    [](const TrackGap& a, const TrackGap& b) {
                      return a.first_frame < b.first_frame ||
@@ -343,10 +344,56 @@ TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrac
   if (frame_index == 0)
     throw core::InputError(video_path, 0, "", "the video has no decodable frame");
   MarkTruncation(frame_index, last_t, n, result);
-  CheckAllFound(video_path, vehicles, options, frame_index, summary);
-  if (overlay) overlay->Commit();
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (overlay) {
+    const bool all_found = std::find(summary.found_frames.begin(), summary.found_frames.end(), 0) ==
+                           summary.found_frames.end();
+    if (all_found) overlay->Commit();
+  }
+  return result;
+}
+
+}  // namespace
+
+TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrack>& vehicles,
+                       const TrackerOptions& options,
+                       const std::function<void(int, int)>& progress) {
+  options.Check();
+  CheckVehicles(source.Name(), vehicles, options);
+  TrackResult result = TrackOnce(source, vehicles, options, progress);
+  // A vehicle never found by its colour: its colour is likely described
+  // wrongly. Followed by its looks instead (appearance mode, unlike the
+  // background), and said.
+  std::vector<VehicleToTrack> plain = vehicles;
+  std::vector<std::string> lost;
+  if (options.mode == TrackMode::kColor || options.mode == TrackMode::kAppearance) {
+    for (std::size_t k = 0; k < vehicles.size(); ++k) {
+      if (result.summary.found_frames[k] == 0 && vehicles[k].color) {
+        lost.push_back("vehicle '" + vehicles[k].name + "' has no region of its marker colour " +
+                       ColorText(*vehicles[k].color) + " in any frame");
+        plain[k].color.reset();
+      }
+    }
+  }
+  if (!lost.empty()) {
+    TrackerOptions looks = options;
+    looks.mode = TrackMode::kAppearance;
+    const double first_seconds = result.summary.seconds;
+    result = TrackOnce(source, plain, looks, progress);
+    result.summary.seconds += first_seconds;
+    for (const std::string& what : lost) {
+      result.summary.warnings.insert(
+          result.summary.warnings.begin(),
+          what +
+              ": followed by its looks instead (appearance mode, unlike the clip's median "
+              "background); its colour in the vehicles file is likely wrong, check the track "
+              "on the overlay");
+    }
+    CheckAllFound(source.Name(), plain, looks, result.summary.frames_read, result.summary);
+    return result;
+  }
+  CheckAllFound(source.Name(), vehicles, options, result.summary.frames_read, result.summary);
   return result;
 }
 

@@ -103,6 +103,12 @@ struct VehicleToTrack {
   // Appearance mode: the vehicle's size in the image (its length through the
   // calibration) [px]; 0: unknown (then taken from what is found).
   double size_px = 0.0;
+  // Appearance mode: its width over its length (<= 1). Round or square from
+  // above (a puck, a cap: over 0.8), it is found only as a compact region
+  // and kept on its centre of symmetry; otherwise (a cart) as an elongated
+  // one too, its box of these proportions where no region measures it.
+  double aspect = 1.0;
+  bool round() const { return aspect > 0.8; }
 };
 
 // colour: a distinct marker colour per vehicle; ArUco: a tag per vehicle;
@@ -149,9 +155,11 @@ struct TrackerOptions {
   // travel is undefined at rest (a tag's axis is not: ArUco rows always have
   // one) [m/s].
   double min_speed_for_heading_mps = 0.02;
-  // Appearance mode: where each vehicle is in the first frame (OpenCV
-  // pixels), in the vehicles' order; nullopt (or a short list): found.
+  // Appearance mode: where each vehicle is (OpenCV pixels) in its start
+  // frame (start_frame, default 0), in the vehicles' order; nullopt (or a
+  // short list): found, in the first frame where it is whole in the picture.
   std::vector<std::optional<Point2>> start_px;
+  std::vector<int> start_frame;
   // Write the detections drawn on the footage here (empty: none).
   std::string overlay_path;
   // The overlay's floor frame: a floor point [m] to its image pixel (OpenCV),
@@ -164,9 +172,10 @@ struct TrackerOptions {
 
 // How a row was obtained. A gap row has no position.
 enum class TrackQuality { kOk, kBorder, kMerged, kGap, kTruncated };
-// "ok", "border" (region touches the image edge: centroid biased inward),
-// "merged" (split from a merged silhouette; colour mode: touching markers),
-// "gap", "truncated".
+// "ok", "border" (cut by the picture's edge: the region touches it, or the
+// object's disc reaches past it; its position is biased inward and the fits
+// leave it out), "merged" (split from a merged silhouette; colour mode:
+// touching markers; left out of the fits too), "gap", "truncated".
 const char* TrackQualityName(TrackQuality quality);
 
 // One vehicle in one frame: where the tracker found it in the image and, once
@@ -215,6 +224,14 @@ struct TrackSummary {
   std::vector<int> found_frames;   // per vehicle
   std::vector<int> merged_frames;  // per vehicle
   std::vector<TrackGap> gaps;
+  // Appearance mode: each vehicle's diameter as measured in the picture
+  // [px] (0: not measured), and the frame it was started in (-1: never).
+  std::vector<double> measured_size_px;
+  std::vector<int> start_frames;
+  // What the tracker's checks of itself found doubtful, each naming the
+  // vehicle, the frames and what is off (match score, drift off the
+  // object's centre).
+  std::vector<std::string> warnings;
   double seconds = 0.0;  // wall-clock time of the run
   std::string BriefReport() const;
 };

@@ -244,39 +244,70 @@ void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOp
 // ---------------------------------------------------------------- appearance mode
 // (appearance_detector.cc)
 
-// Appearance mode: look-alike objects (one colour for all, or no marker). In
-// the first frame each is placed at its start pixel (TrackerOptions::start_px)
-// or found: a compact region of the vehicles' colour (without one: unlike the
-// median background) of the vehicles' size in the image (VehicleToTrack::
-// size_px), which an arm, a shadow or a strip of tape is not; the regions are
-// named left to right. From then on each object is its template (the first
-// view, slowly taking in new ones), matched in a window around its
-// prediction with a sub-pixel peak; the surest object is placed first and no
-// other may take its place, so look-alikes never swap; touching objects are
-// flagged "merged".
+// Appearance mode: objects followed by their looks, each found by its own
+// description (its colour, or none: unlike the median background). Each is
+// placed at its start pixel (TrackerOptions::start_px, in its start frame) or
+// found in the first frame where it is whole in the picture (not cut by the
+// edge): a compact region of its description no larger than 1.35 times its
+// stated size in the image (VehicleToTrack::size_px, a hint), which an arm, a
+// shadow or a strip of tape is not; regions found in the same frame are named
+// left to right. Its centre is refined on its point symmetry and its size
+// measured on its outline (the stated size only bounds the search). From
+// then on each object is its template (the first view, slowly taking in new
+// ones), matched in a window around its prediction with a sub-pixel peak,
+// and re-centred on its symmetry every frame (so the template cannot drift
+// off the object); the surest object is placed first and no other may take
+// its place, so look-alikes never swap; touching objects are flagged
+// "merged", objects cut by the picture's edge "border".
 class AppearanceDetector {
  public:
   AppearanceDetector(const std::vector<VehicleToTrack>& vehicles, const TrackerOptions& options,
                      cv::Mat background);
 
   // One frame: rows[k] (a gap row on entry) filled where vehicle k is found.
+  // A vehicle not yet started is looked for in every frame until it is found
+  // whole (or its start frame comes, options.start_frame).
   void Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors, double t,
               int frame_index, std::vector<Detection>& rows, TrackSummary& summary);
 
+  // After the last frame: each vehicle's measured size and the checks it
+  // failed (size, match score, drift off its centre), into the summary.
+  void Finish(TrackSummary& summary) const;
+
  private:
-  std::vector<std::optional<cv::Point2d>> FindObjects(const cv::Mat& bgr, double* diameter_px);
-  void Start(const cv::Mat& bgr);
-  void TakeTemplate(std::size_t k, const cv::Mat& features, cv::Point2d centre);
+  struct Candidate {
+    cv::Point2d centre;
+    cv::Size2d extent;  // its box [px]
+    double area = 0.0;
+    bool compact = false;  // of an object's shape (not an arm, a strip of tape)
+  };
+  // The whole regions of vehicle k's description in the frame (its colour,
+  // else unlike the background) no larger than it, largest first.
+  std::vector<Candidate> FindObjects(const cv::Mat& bgr, std::size_t k);
+  // Vehicles not started yet, started where they are found whole in this
+  // frame (or at their given start); those found are set up (centre, size,
+  // template).
+  void StartMissing(const cv::Mat& bgr, const std::vector<Predictor>& predictors, double t,
+                    int frame_index);
+  void SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at, bool given, cv::Size2d extent,
+             int frame_index);
 
   const std::vector<VehicleToTrack>& vehicles_;
   const TrackerOptions& options_;
   const cv::Mat background_;
-  bool started_ = false;
-  double diameter_px_ = 0.0;
-  int side_ = 0;  // template side [px], odd
+  std::vector<cv::Mat> masks_;         // this frame's candidate masks, by vehicle
+  std::vector<int> start_frame_;       // where each was started; -1 not yet
+  std::vector<double> diameter_px_;    // each object's measured size (larger side)
+  std::vector<cv::Size2d> extent_px_;  // each object's measured box
+  std::vector<cv::Size> tsize_;        // each template's size [px], odd sides
+  std::vector<bool> recentre_;         // kept on its centre of symmetry
   std::vector<std::optional<cv::Point2d>> starts_;
   std::vector<cv::Mat> templates_;  // of the smoothed grey image, CV_32F
   std::vector<double> score_;       // this frame's match of each
+  // The checks of each vehicle: frames matched poorly, frames whose template
+  // peak had drifted off the object's centre, the largest drift.
+  std::vector<std::vector<int>> weak_frames_, drift_frames_;
+  std::vector<double> worst_drift_px_;
 };
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)

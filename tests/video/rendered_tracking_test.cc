@@ -56,6 +56,13 @@ bool SubsetOnly() {
   return kSanitized || (subset != nullptr && std::string(subset) == "1");
 }
 
+// The scenarios instantiated: all, or the T-bone only under sanitizers (so
+// nothing is registered only to be skipped).
+std::vector<std::string> Scenarios() {
+  if (SubsetOnly()) return {"t-bone"};
+  return {"t-bone", "head-on", "rear-end", "glancing", "love-lamp", "dark-crossing"};
+}
+
 struct Accuracy {
   int frames = 0;
   std::vector<int> found;
@@ -148,7 +155,6 @@ class RenderedTrackingTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RenderedTrackingTest, ArucoAndColourMatchTruth) {
   const auto& [stem, tilt_deg] = GetParam();
-  if (SubsetOnly() && stem != "t-bone") GTEST_SKIP() << "subset (sanitizers): t-bone only";
   const core::Scenario colour = core::LoadScenario("datasets/scenarios/" + stem + ".yaml");
   core::Scenario tagged = colour;
   for (std::size_t i = 0; i < tagged.vehicles.size(); ++i) {
@@ -333,7 +339,6 @@ class RenderedCapColoursTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RenderedCapColoursTest, EveryColourAndLookAlikes) {
   const std::string stem = GetParam();
-  if (SubsetOnly() && stem != "t-bone") GTEST_SKIP() << "subset (sanitizers): t-bone only";
   const core::Scenario base = core::LoadScenario("datasets/scenarios/" + stem + ".yaml");
   ASSERT_EQ(base.vehicles.size(), 2u);
   const Scene scene = SceneOf(base, 0.0);
@@ -377,9 +382,7 @@ TEST_P(RenderedCapColoursTest, EveryColourAndLookAlikes) {
   std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedCapColoursTest,
-                         ::testing::Values("t-bone", "head-on", "rear-end", "glancing", "love-lamp",
-                                           "dark-crossing"),
+INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedCapColoursTest, ::testing::ValuesIn(Scenarios()),
                          [](const ::testing::TestParamInfo<std::string>& param_info) {
                            std::string name = param_info.param;
                            for (char& c : name) {
@@ -389,9 +392,7 @@ INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedCapColoursTest,
                          });
 
 INSTANTIATE_TEST_SUITE_P(BundledScenarios, RenderedTrackingTest,
-                         ::testing::Combine(::testing::Values("t-bone", "head-on", "rear-end",
-                                                              "glancing", "love-lamp",
-                                                              "dark-crossing"),
+                         ::testing::Combine(::testing::ValuesIn(Scenarios()),
                                             ::testing::Values(0.0, 35.0)),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            std::string name =

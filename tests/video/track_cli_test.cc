@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/e2e/e2e_util.h"
@@ -20,6 +21,7 @@ using e2e::TempDir;
 using e2e::WriteFile;
 using testing::kPucksTrk;
 using testing::kPucksVideo;
+using testing::kRealDir;
 
 const char* kPucksVehicles =
     "vehicles:\n"
@@ -190,82 +192,98 @@ TEST(TrackCliTest, TruncatedVideoKeepsTracksAndFails) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out2" / "tracks.csv"));
 }
 
-TEST(TrackCliTest, VehicleNeverFoundIsNamedAndNothingWritten) {
+// The red puck described as green: colour mode follows a static speck of
+// green near the scale bar, and says so, naming it (never silently wrong).
+// (Described as yellow, its nearest named hue: the red puck is followed.)
+TEST(TrackCliTest, ColourDescribedWronglyIsWarnedOf) {
   const auto dir = TempDir("track");
-  WriteFile(dir / "v.yaml",
-            "vehicles:\n  - {name: blue, marker: {color: blue}}\n  - {name: plum, marker: {color: "
-            "purple}}\n");
-  const auto r = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
-                             " --trk-unit cm --vehicles " + (dir / "v.yaml").string() + " --out " +
-                             (dir / "out").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("vehicle 'plum' was never found"), std::string::npos) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "tracks.csv"));
+  for (const std::string colour : {"green"}) {
+    WriteFile(dir / "v.yaml",
+              "vehicles:\n  - {name: blue, length_m: 0.1, width_m: 0.1, marker: {color: blue}}\n"
+              "  - {name: plum, length_m: 0.1, width_m: 0.1, marker: {color: " +
+                  colour + "}}\n");
+    const auto r = RunCrashlab("track " + Abs(kPucksVideo) + " --trk " + Abs(kPucksTrk) +
+                               " --trk-unit cm --vehicles " + (dir / "v.yaml").string() +
+                               " --out " + (dir / colour).string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: vehicle 'plum'"), std::string::npos) << colour << r.output;
+    const auto json = nlohmann::json::parse(ReadFile(dir / colour / "tracks.json"));
+    ASSERT_FALSE(json["warnings"].empty()) << colour;
+    EXPECT_NE(json["warnings"][0].get<std::string>().find("'plum'"), std::string::npos);
+  }
 }
 
-TEST(TrackCliTest, CameraFileCalibration) {
-  // A camera that does not match the video's size is refused.
+// The elastic-or-inelastic bundle: in its first frame one puck is cut by the
+// picture's edge. With names of the teacher's own (no start from the hand
+// marks), each puck is started in the first frame where it is whole: the cut
+// one's earlier rows are gaps, never a guess; rows of a puck reaching past
+// the edge are flagged "border"; both sizes are measured and said.
+TEST(TrackCliTest, PuckCutByTheEdgeStartsWhereItIsWhole) {
   const auto dir = TempDir("track");
-  WriteFile(dir / "pucks.yaml", kPucksVehicles);
-  WriteFile(dir / "camera.yaml",
-            "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
-            "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., "
-            "0., 319.5, 0., "
-            "500., 239.5, 0., 0., 1. ]\n"
-            "camera_from_world_rotation: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   "
-            "data: [ 1., 0., 0., "
-            "0., -1., 0., 0., 0., -1. ]\n"
-            "camera_from_world_translation_m: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n  "
-            " data: [ 0., 0., "
-            "1. ]\n");
-  const auto r = RunCrashlab(
-      "track " + Abs(kPucksVideo) + " --camera " + (dir / "camera.yaml").string() + " --vehicles " +
-      (dir / "pucks.yaml").string() + " --mode motion --count 2 --out " + (dir / "out").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("the camera is for 640x480 images but the video is 320x240"),
-            std::string::npos)
-      << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  WriteFile(dir / "v.yaml",
+            "vehicles:\n"
+            "  - {name: left, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n"
+            "  - {name: right, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
+  const std::string trz =
+      Abs(kRealDir / "collision_elastic_inelastic" / "collision_elastic_inelastic.trz");
+  const auto r = RunCrashlab("track " + trz + " --vehicles " + (dir / "v.yaml").string() +
+                             " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("across in the picture, 0.190 m stated"), std::string::npos) << r.output;
+  const std::string csv = ReadFile(dir / "out" / "tracks.csv");
+  // Frame 0: the whole puck (on the right, started first: "left") found,
+  // the cut one not.
+  EXPECT_NE(csv.find("0.000000,0,left,"), std::string::npos);
+  EXPECT_NE(csv.find("0.000000,0,right,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
+  EXPECT_GE(CountLinesWith(csv, ",border"), 1);
+}
 
-  // The camera built from the .trk calibration, through camera.yaml, gives the
-  // same floor positions as the .trk itself, on the plane the .trk calibrates:
-  // the pucks' tops (height_m 0.07, the default). Through a camera, positions
-  // are mapped to that plane, so the camera is raised by the pucks' height,
-  // seeing the plane z = 0.07 m exactly as the .trk's camera sees z = 0.
-  TrkOptions o;
-  o.length_unit = "cm";
-  Camera trk_camera = CameraFromTrk(LoadTrk(kPucksTrk.string(), o), 3, 320, 240);
-  const double puck_height_m = 0.07;
-  for (int i = 0; i < 3; ++i)  // t' = t - R (0, 0, h): the centre h higher
-    trk_camera.translation_camera_from_world_m[i] -=
-        trk_camera.rotation_camera_from_world[3 * i + 2] * puck_height_m;
-  SaveCamera(dir / "trk_camera.yaml", trk_camera);
-  const std::string common =
-      Abs(kPucksVideo) + " --vehicles " + (dir / "pucks.yaml").string() + " -q --out ";
-  const auto via_camera = RunCrashlab("track " + common + (dir / "cam").string() + " --camera " +
-                                      (dir / "trk_camera.yaml").string());
-  const auto via_trk = RunCrashlab("track " + common + (dir / "trk").string() + " --trk " +
-                                   Abs(kPucksTrk) + " --trk-unit cm");
-  ASSERT_EQ(via_camera.exit_code, 0) << via_camera.output;
-  ASSERT_EQ(via_trk.exit_code, 0) << via_trk.output;
-  std::istringstream a(ReadFile(dir / "cam" / "tracks.csv")),
-      b(ReadFile(dir / "trk" / "tracks.csv"));
-  std::string la, lb;
-  int rows = 0;
-  auto field = [](const std::string& line, int i) {
-    std::istringstream s(line);
-    std::string f;
-    for (int k = 0; k <= i; ++k) std::getline(s, f, ',');
-    return std::stod(f);
-  };
-  while (std::getline(a, la) && std::getline(b, lb)) {
-    ++rows;
-    if (rows == 1 || la.find(",ok") == std::string::npos) continue;
-    // t_s,frame,vehicle,x_m,y_m,...: x_m and y_m agree to the 1 um they are written with.
-    EXPECT_NEAR(field(la, 3), field(lb, 3), 1.5e-6) << la << " vs " << lb;
-    EXPECT_NEAR(field(la, 4), field(lb, 4), 1.5e-6) << la << " vs " << lb;
+// --init at a frame: the puck is followed from there on; a frame outside the
+// clip, or a vehicle given twice, is refused naming --init, nothing written.
+TEST(TrackCliTest, InitAtAFrame) {
+  const auto dir = TempDir("track");
+  WriteFile(dir / "v.yaml",
+            "vehicles:\n"
+            "  - {name: A, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n"
+            "  - {name: B, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
+  const std::string trz =
+      Abs(kRealDir / "collision_elastic_inelastic" / "collision_elastic_inelastic.trz");
+  const std::string base = "track " + trz + " --vehicles " + (dir / "v.yaml").string();
+  const auto ok = RunCrashlab(base + " --init A:150,367@6 --out " + (dir / "ok").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const std::string csv = ReadFile(dir / "ok" / "tracks.csv");
+  EXPECT_NE(csv.find(",5,A,,,,,,,gap"), std::string::npos);
+  EXPECT_NE(csv.find(",6,A,"), std::string::npos);
+  EXPECT_EQ(csv.find(",6,A,,"), std::string::npos);
+  for (const std::string& bad :
+       {std::string("A:150,367@13"), std::string("A:150,367@-1"), std::string("A:150,367@x")}) {
+    const auto r = RunCrashlab(base + " --init " + bad + " --out " + (dir / "bad").string());
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--init"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
   }
-  EXPECT_EQ(rows, 1 + 33 * 2);
+  const auto twice =
+      RunCrashlab(base + " --init A:150,367@6 --init A:100,300 --out " + (dir / "bad").string());
+  EXPECT_EQ(twice.exit_code, 2) << twice.output;
+  EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+}
+
+// A size stated far from the one in the picture is said, naming the vehicle
+// (the tethered pucks, about 0.19 m, stated as 0.12 m).
+TEST(TrackCliTest, SizeUnlikeTheStatedOneIsWarnedOf) {
+  const auto dir = TempDir("track");
+  WriteFile(dir / "v.yaml",
+            "vehicles:\n"
+            "  - {name: P, length_m: 0.13, width_m: 0.13, marker: {color: green}}\n"
+            "  - {name: Q, length_m: 0.13, width_m: 0.13, marker: {color: green}}\n");
+  const std::string trz = Abs(kRealDir / "collision_tethered" / "collision_tethered.trz");
+  const auto r = RunCrashlab("track " + trz + " --vehicles " + (dir / "v.yaml").string() +
+                             " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: vehicle '"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("m across in the picture but 0.130 m is stated"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

@@ -326,18 +326,21 @@ TEST(TrackerSyntheticTest, VariableFrameRateUsesContainerTime) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(TrackerSyntheticTest, VehicleNeverFoundIsNamed) {
+// A vehicle described with a colour nothing in the clip has: followed by
+// its looks instead, and the first warning says so, naming it (a colour
+// described wrongly is never silent). A clip without it at all (the stub):
+// never found, named, exit 2.
+TEST(TrackerSyntheticTest, VehicleNeverFoundByItsColourIsNamed) {
   const auto dir = FreshDir("synth");
   const SyntheticClip clip = MakeCollisionClip(dir, 5);
-  try {
-    TrackVideo(clip.path.string(),
-               {{"blue", ParseMarkerColor("blue")}, {"lime", ParseMarkerColor("green")}},
-               TrackerOptions{});
-    FAIL() << "expected InputError";
-  } catch (const core::InputError& e) {
-    EXPECT_EQ(e.field(), "vehicles[1]");
-    EXPECT_NE(std::string(e.what()).find("'lime' was never found"), std::string::npos) << e.what();
-  }
+  const TrackResult r = TrackVideo(
+      clip.path.string(), {{"blue", ParseMarkerColor("blue")}, {"lime", ParseMarkerColor("green")}},
+      TrackerOptions{});
+  ASSERT_FALSE(r.summary.warnings.empty());
+  EXPECT_NE(r.summary.warnings[0].find("vehicle 'lime' has no region of its marker colour"),
+            std::string::npos)
+      << r.summary.warnings[0];
+  EXPECT_NE(r.summary.warnings[0].find("followed by its looks instead"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
