@@ -106,7 +106,7 @@ const std::vector<Clip> kClips = {
      {"mass B"},
      true,
      false,
-     {"as written"}},
+     {"as written", "wrong colour"}},
     {"elastic_inelastic",
      "collision_elastic_inelastic/collision_elastic_inelastic.trz",
      "",

@@ -242,13 +242,36 @@ void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
   for (const std::string& w : s.warnings) output.warnings.push_back(w);
 }
 
+// A vehicle found mostly cut by the picture's edge (more than half of the
+// frames it was found in) may be something else at the edge (a sleeve, a
+// floor mat of its colour): said, naming it.
+void EdgeOnly(TrackOutput& output) {
+  for (std::size_t k = 0; k < output.names.size(); ++k) {
+    int found = 0, border = 0;
+    for (const video::Detection& d : output.result.points) {
+      if (d.vehicle != static_cast<int>(k) || !d.found()) continue;
+      ++found;
+      if (d.quality == video::TrackQuality::kBorder) ++border;
+    }
+    if (found > 0 && 2 * border > found) {
+      output.warnings.push_back("vehicle '" + output.names[k] + "' was found cut by the "
+                                "picture's edge in " + std::to_string(border) + " of the " +
+                                std::to_string(found) +
+                                " frames it was found in: it may be something else at the edge; "
+                                "check its description (--overlay)");
+    }
+  }
+}
+
 // Colour mode: a vehicle whose marker region is under a share of its stated
 // size across (median over the frames it was found in) may follow a speck of
 // its colour, not its marker: said, naming it. A round vehicle (a puck, its
 // own colour) is its marker: half; a robot's cap is a third of it or more.
 constexpr double kTinyMarkerShareRound = 0.5;
 constexpr double kTinyMarkerShare = 0.15;
-void TinyMarkers(const core::VehiclesFile& file, const std::optional<video::Camera>& camera,
+// ... and over this share, larger than the vehicle.
+constexpr double kLargeMarkerShare = 1.35;
+void MarkerSizes(const core::VehiclesFile& file, const std::optional<video::Camera>& camera,
                  const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
                  TrackOutput& output) {
   for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
@@ -264,7 +287,17 @@ void TinyMarkers(const core::VehiclesFile& file, const std::optional<video::Came
     const double median = across[across.size() / 2];
     const core::VehicleSpec& v = file.vehicles[k];
     const bool round = std::min(v.length_m, v.width_m) > 0.8 * std::max(v.length_m, v.width_m);
-    if (median < (round ? kTinyMarkerShareRound : kTinyMarkerShare) * size_px) {
+    if (median > kLargeMarkerShare * size_px) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "vehicle '%s': its marker region is %.1f px across (median of %zu frames), "
+                    "%.0f %% of the vehicle's %.0f px: larger than the vehicle, it may follow "
+                    "something else of the colour %s (an arm, a floor); check its colour and "
+                    "size (--overlay)",
+                    v.name.c_str(), median, across.size(), 100.0 * median / size_px, size_px,
+                    v.marker.color.c_str());
+      output.warnings.push_back(buf);
+    } else if (median < (round ? kTinyMarkerShareRound : kTinyMarkerShare) * size_px) {
       char buf[400];
       std::snprintf(buf, sizeof buf,
                     "vehicle '%s': its marker region is only %.1f px across (median of %zu "
@@ -544,10 +577,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     video::MapTracksToFloor(*trk, tracker.min_speed_for_heading_mps, output.result);
   }
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
+  EdgeOnly(output);
   if (tracker.mode == video::TrackMode::kAppearance) {
     MeasuredSizes(file.vehicles, loaded.vehicles, output);
   } else if (tracker.mode == video::TrackMode::kColor) {
-    TinyMarkers(file, camera, trk, info, output);
+    MarkerSizes(file, camera, trk, info, output);
   }
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
