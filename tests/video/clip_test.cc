@@ -248,9 +248,10 @@ TEST(TrzTest, InitOutsideTheFrameIsRefused) {
 
 // The real bundle: two same-green pucks, an arm in the frame. With defaults
 // (the bundle's own calibration): appearance mode, both pucks in every frame,
-// no swap. Accuracy against the hand marks is printed by bench/real_footage
-// (the tethered striker "mass A" is 2.4 px RMSE there, past its 1.9 px limit:
-// docs/tracking.md); here, what holds: each within 3.5 px RMSE.
+// no swap, each within the limit bench/real_footage holds it to (RealFootage:
+// hypot(1.5 px, the marks' own scatter), 1.86 px for the striker "mass A" and
+// 1.53 px for the tethered "mass B"; docs/tracking.md), merged frames
+// included here.
 TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
   const fs::path trz = testing::kRealDir / "collision_tethered" / "collision_tethered.trz";
   const fs::path dir = TempDir("trz_real");
@@ -288,7 +289,7 @@ TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
     const double rmse = std::sqrt(ss / n);
     std::printf("[ tethered ] %s: RMSE %.2f px over %d hand marks\n", out.names[k].c_str(), rmse,
                 n);
-    EXPECT_LT(rmse, 3.5);
+    EXPECT_LT(rmse, out.names[k] == "mass A" ? 1.86 : 1.53) << out.names[k];
   }
 }
 
