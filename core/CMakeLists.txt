@@ -1,5 +1,7 @@
 add_library(crashlab_core
+  csv.cc
   error.cc
+  estimate.cc
   events.cc
   input_file.cc
   interrupt.cc
