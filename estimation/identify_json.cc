@@ -1,16 +1,17 @@
 // identify.json (docs/identify.md).
 #include <nlohmann/json.hpp>
 
+#include "core/estimate.h"
 #include "estimation/identify.h"
 
 namespace crashlab::estimation {
 
 std::string IdentifyJson(const std::vector<Identification>& identifications) {
-  nlohmann::json vehicles = nlohmann::json::array();
+  nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (const Identification& id : identifications) {
-    nlohmann::json ranking = nlohmann::json::array();
+    nlohmann::ordered_json ranking = nlohmann::ordered_json::array();
     for (const HypothesisFit& f : id.ranking) {
-      nlohmann::json h;
+      nlohmann::ordered_json h;
       h["controller"] = f.hypothesis.label;
       h["kind"] = core::ControllerName(f.hypothesis.controller.kind);
       if (f.hypothesis.student) h["hypothesis"] = true;
@@ -22,13 +23,9 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
       h["fit_chi2"] = f.fit_chi2;
       h["parameter_count"] = f.parameters;
       h["rms_residual_m"] = f.rms_residual_m;
-      nlohmann::json params = nlohmann::json::object();
+      nlohmann::ordered_json params = nlohmann::ordered_json::object();
       for (const auto& [name, e] : f.values) {
-        nlohmann::json v;
-        v["value"] = e.value;
-        v["sigma"] = e.sigma ? nlohmann::json(*e.sigma) : nlohmann::json(nullptr);
-        if (e.sigma) v["interval_95"] = {e.lower, e.upper};
-        params[name] = v;
+        params[name] = core::EstimateJson(e);
       }
       h["parameters"] = params;
       h["worst"] = {{"t_s", f.worst_t_s},
@@ -37,7 +34,7 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
                     {"residual_m", f.worst_residual_m}};
       ranking.push_back(h);
     }
-    nlohmann::json v;
+    nlohmann::ordered_json v;
     v["name"] = id.vehicle;
     v["points"] = id.points;
     v["t0_s"] = id.t0_s;
@@ -49,11 +46,11 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
     v["ranking"] = ranking;
     v["ties"] = id.ties;
     auto test_json = [](const LikelihoodRatioTest& t) {
-      return nlohmann::json{{"simple", t.simple},
-                            {"statistic", t.statistic},
-                            {"dof", t.dof},
-                            {"p_value", t.p_value},
-                            {"verdict", t.verdict}};
+      return nlohmann::ordered_json{{"simple", t.simple},
+                                    {"statistic", t.statistic},
+                                    {"dof", t.dof},
+                                    {"p_value", t.p_value},
+                                    {"verdict", t.verdict}};
     };
     if (id.against_custom) v["against_custom"] = test_json(*id.against_custom);
     if (id.student_against_custom) {
@@ -62,7 +59,7 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
     v["warnings"] = id.warnings;
     vehicles.push_back(v);
   }
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["vehicles"] = vehicles;
   return j.dump(2) + "\n";
 }

@@ -1,6 +1,8 @@
 // The solution of a momentum problem as JSON (docs/momentum.md).
 #include <nlohmann/json.hpp>
 
+#include "core/estimate.h"
+#include "estimation/estimate.h"
 #include "estimation/momentum.h"
 #include "estimation/momentum_model.h"
 
@@ -8,13 +10,15 @@ namespace crashlab::estimation {
 namespace {
 
 using internal::kDegPerRad;
+// The two-sided 95 % point of the normal distribution: the linearised
+// sigmas' interval.
+constexpr double kZ95 = 1.959963984540054;
 
 nlohmann::ordered_json VelocityJson(const MomentumVelocity& v) {
   nlohmann::ordered_json j;
-  j["speed_mps"] = v.speed_mps;
-  j["heading_deg"] = v.heading_rad * kDegPerRad;
-  if (v.speed_sigma_mps) j["speed_sigma_mps"] = *v.speed_sigma_mps;
-  if (v.heading_sigma_rad) j["heading_sigma_deg"] = *v.heading_sigma_rad * kDegPerRad;
+  j["speed_mps"] = core::EstimateJson(MakeEstimate(v.speed_mps, v.speed_sigma_mps, kZ95));
+  j["heading_deg"] =
+      core::EstimateJson(MakeEstimate(v.heading_rad, v.heading_sigma_rad, kZ95), kDegPerRad);
   nlohmann::ordered_json solved = nlohmann::ordered_json::array();
   if (v.speed_solved) solved.push_back("speed_mps");
   if (v.heading_solved) solved.push_back("heading_deg");
@@ -47,8 +51,8 @@ std::string MomentumSolutionJson(const MomentumSolution& s) {
   j["bodies"] = BodiesJson(s.bodies);
   j["energy_before_J"] = s.energy_before_j;
   j["energy_after_J"] = s.energy_after_j;
-  j["energy_lost_J"] = s.energy_lost_j;
-  if (s.energy_lost_sigma_j) j["energy_lost_sigma_J"] = *s.energy_lost_sigma_j;
+  j["energy_lost_J"] =
+      core::EstimateJson(MakeEstimate(s.energy_lost_j, s.energy_lost_sigma_j, kZ95));
   j["momentum_residual"] = {{"x_kg_mps", s.momentum_residual_x_kg_mps},
                             {"y_kg_mps", s.momentum_residual_y_kg_mps},
                             {"norm_kg_mps", s.momentum_residual_kg_mps},

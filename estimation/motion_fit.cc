@@ -294,6 +294,20 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
 
 }  // namespace
 
+AccelerationEstimate AccelerationOf(const MotionFit& fit, double z) {
+  const auto& c = fit.covariance;
+  const double ax = fit.state[4], ay = fit.state[5];
+  const double vx = fit.state[2], vy = fit.state[3], speed = std::hypot(vx, vy);
+  const double ux = speed > 0 ? vx / speed : 1.0, uy = speed > 0 ? vy / speed : 0.0;
+  auto sigma = [&](double var) {
+    return fit.covariance_ok ? std::optional<double>(std::sqrt(std::max(0.0, var))) : std::nullopt;
+  };
+  const double var_along =
+      ux * ux * c[4 * 6 + 4] + 2 * ux * uy * c[4 * 6 + 5] + uy * uy * c[5 * 6 + 5];
+  return {MakeEstimate(ax, sigma(c[4 * 6 + 4]), z), MakeEstimate(ay, sigma(c[5 * 6 + 5]), z),
+          MakeEstimate(ax * ux + ay * uy, sigma(var_along), z)};
+}
+
 double TwoSidedZ(double confidence) {
   CRASHLAB_CHECK(confidence > 0.0 && confidence < 1.0, "confidence must be in (0, 1)");
   double lo = 0.0, hi = 40.0;

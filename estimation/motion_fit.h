@@ -168,6 +168,14 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
                           const BraitenbergRobot* robot = nullptr,
                           const std::string& no_robot_reason = "no robot given");
 
+// A constant-acceleration fit's acceleration at its reference time t_ref_s:
+// x, y and along the direction of travel [m/s^2], their sigmas from its
+// covariance (unset without a valid one), intervals at z sigma.
+struct AccelerationEstimate {
+  Estimate x_mps2, y_mps2, along_track_mps2;
+};
+AccelerationEstimate AccelerationOf(const MotionFit& constant_acceleration, double z);
+
 // z such that P(|N(0, 1)| <= z) = confidence (1.96 for 0.95).
 double TwoSidedZ(double confidence);
 

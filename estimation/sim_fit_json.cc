@@ -2,27 +2,22 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/estimate.h"
+#include "core/units.h"
 #include "estimation/impact_json.h"
 #include "estimation/sim_fit.h"
 
 namespace crashlab::estimation {
 
 std::string SimFitJson(const SimFitResult& fit) {
-  constexpr double kRadToDeg = 180.0 / M_PI;
   nlohmann::ordered_json j;
-  auto est = [](const Estimate& e, double scale) {
-    nlohmann::ordered_json o;
-    o["value"] = e.value * scale;
-    if (e.sigma) o["sigma"] = *e.sigma * scale;
-    if (e.sigma) o["interval_95"] = {e.lower * scale, e.upper * scale};
-    return o;
-  };
+  auto est = [](const Estimate& e, double scale) { return core::EstimateJson(e, scale); };
   j["t0_s"] = fit.t0_s;
   for (const auto& v : fit.vehicles) {
     auto& o = j["vehicles"][v.name];
     o["x_m"] = est(v.x_m, 1.0);
     o["y_m"] = est(v.y_m, 1.0);
-    o["heading_deg"] = est(v.heading_rad, kRadToDeg);
+    o["heading_deg"] = est(v.heading_rad, core::kDegPerRad);
     o["speed_mps"] = est(v.speed_mps, 1.0);
     if (v.supply_v) o["supply_v"] = est(*v.supply_v, 1.0);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/units.h"
 #include "report/sections.h"
 
 namespace crashlab::report {
@@ -12,7 +13,6 @@ namespace {
 constexpr double kEllipse95 = 2.4477468306808161;
 // Velocity arrows on the floor plan are the distance covered in this time.
 constexpr double kArrowS = 0.25;
-constexpr double kDegToRad = M_PI / 180.0;
 
 std::string Joined(const std::vector<std::string>& parts) {
   std::string all;
@@ -28,12 +28,11 @@ std::vector<Point> FloorPoints(const VehiclePath& p) {
   return pts;
 }
 
-// A state's position, its 95 % ellipse from the per-axis sigmas and its
-// velocity arrow. reconstruction.json gives no x-y covariance, so the
-// ellipse's axes are x and y.
+// A state's position, its 95 % ellipse from the per-axis sigmas and their
+// correlation, and its velocity arrow.
 void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const std::string& key,
                const JsonNode& s) {
-  const double x = s["x_m"].Number(), y = s["y_m"].Number();
+  const double x = s["x_m"]["value"].Number(), y = s["y_m"]["value"].Number();
   const std::string color = f.Color(vehicle);
   Style mark{color,
              1.0,
@@ -42,15 +41,13 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
              vehicle + " fitted states",
              s.Source() + ": " + key + " at t = " + FormatNumber(s["t_s"].Number()) + " s"};
   plot.Marker({x, y}, 3.5, mark);
-  const std::optional<double> sx = s["sigma"]["x_m"].NumberOrNull();
-  const std::optional<double> sy = s["sigma"]["y_m"].NumberOrNull();
+  const std::optional<double> sx = s["x_m"]["sigma"].NumberOrNull();
+  const std::optional<double> sy = s["y_m"]["sigma"].NumberOrNull();
   if (sx && sy) {
     // The 95 % ellipse of the position: the covariance's eigenvectors, its
-    // semi-axes kEllipse95 sqrt(eigenvalue) (an older file without the
-    // correlation: the axes' sigmas).
-    const std::optional<double> rho = s["sigma"].Contains("xy_correlation")
-                                          ? s["sigma"]["xy_correlation"].NumberOrNull()
-                                          : std::nullopt;
+    // semi-axes kEllipse95 sqrt(eigenvalue).
+    const std::optional<double> rho =
+        s.Contains("xy_correlation") ? s["xy_correlation"].NumberOrNull() : std::nullopt;
     const double sxy = rho.value_or(0.0) * *sx * *sy;
     const double a = *sx * *sx, c = *sy * *sy;
     const double mean = 0.5 * (a + c), diff = std::hypot(0.5 * (a - c), sxy);
@@ -60,13 +57,13 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
             "",
             0.15,
             "95 % ellipses (position)",
-            s["sigma"].Source() + ": 95 % ellipse from x_m, y_m and " +
+            s.Source() + ": 95 % ellipse from x_m.sigma, y_m.sigma and " +
                 (rho ? "xy_correlation" : "no correlation (not in the file)")};
     e.color = color;
     plot.Ellipse({x, y}, kEllipse95 * std::sqrt(mean + diff),
                  kEllipse95 * std::sqrt(std::max(0.0, mean - diff)), angle, e);
   }
-  const double vx = s["vx_mps"].Number(), vy = s["vy_mps"].Number();
+  const double vx = s["vx_mps"]["value"].Number(), vy = s["vy_mps"]["value"].Number();
   Style arrow{color,
               1.5,
               "",
@@ -93,7 +90,7 @@ void DrawSimulationFitStarts(SvgPlot& plot, const Folder& f) {
       plot.Ellipse({x, y}, kEllipse95 * v["x_m"]["sigma"].Number(),
                    kEllipse95 * v["y_m"]["sigma"].Number(), 0.0, e);
     }
-    const double h = v["heading_deg"]["value"].Number() * kDegToRad;
+    const double h = core::RadFromDeg(v["heading_deg"]["value"].Number());
     const double speed = v["speed_mps"]["value"].Number();
     Style a = s;
     a.label.clear();
@@ -160,13 +157,13 @@ void DrawImpactTimes(SvgPlot& plot, const Folder& f, double top) {
 
 // A state's speed with its 95 % interval.
 void DrawSpeedState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const JsonNode& s) {
-  const double t = s["t_s"].Number(), v = s["speed_mps"].Number();
+  const double t = s["t_s"].Number(), v = s["speed_mps"]["value"].Number();
   const std::string color = f.Color(vehicle);
   plot.Marker({t, v}, 3.5,
               {color, 1, "", 1, vehicle + " fit, 95 % interval",
                s.Source() + ".speed_mps = " + FormatNumber(v)});
-  if (s["interval"].Has("speed_mps")) {
-    const JsonNode iv = s["interval"]["speed_mps"];
+  if (s["speed_mps"].Has("interval_95")) {
+    const JsonNode iv = s["speed_mps"]["interval_95"];
     plot.ErrorBar(t, iv.At(0).Number(), iv.At(1).Number(), {color, 1.5, "", 0, "", iv.Source()});
   }
 }
@@ -177,18 +174,18 @@ void DrawSpeedBand(SvgPlot& plot, const Folder& f, const std::string& vehicle, c
   if (!v.Has("start") || !v.Has("end")) return;
   const JsonNode a = v["start"], b = v["end"];
   const std::string color = f.Color(vehicle);
-  if (a["interval"].Has("speed_mps") && b["interval"].Has("speed_mps")) {
-    const JsonNode ia = a["interval"]["speed_mps"], ib = b["interval"]["speed_mps"];
+  if (a["speed_mps"].Has("interval_95") && b["speed_mps"].Has("interval_95")) {
+    const JsonNode ia = a["speed_mps"]["interval_95"], ib = b["speed_mps"]["interval_95"];
     plot.Polygon({{a["t_s"].Number(), ia.At(0).Number()},
                   {b["t_s"].Number(), ib.At(0).Number()},
                   {b["t_s"].Number(), ib.At(1).Number()},
                   {a["t_s"].Number(), ia.At(1).Number()}},
                  {color, 0.5, "", 0.18, "", ia.Source() + " to " + ib.Source()});
   }
-  plot.Polyline(
-      {{a["t_s"].Number(), a["speed_mps"].Number()}, {b["t_s"].Number(), b["speed_mps"].Number()}},
-      {color, 2, "", 0, vehicle + " fit (" + v["model"].String() + ")",
-       v.Source() + ": start.speed_mps to end.speed_mps"});
+  plot.Polyline({{a["t_s"].Number(), a["speed_mps"]["value"].Number()},
+                 {b["t_s"].Number(), b["speed_mps"]["value"].Number()}},
+                {color, 2, "", 0, vehicle + " fit (" + v["model"].String() + ")",
+                 v.Source() + ": start.speed_mps.value to end.speed_mps.value"});
 }
 
 }  // namespace
@@ -211,7 +208,7 @@ void FloorSection(const Folder& f, HtmlPage& page) {
     }
     sources.push_back(
         "reconstruction.json \xE2\x86\x92 vehicles.*.{initial, pre_impact, post_impact | start, "
-        "end}: x_m, y_m, sigma.x_m, sigma.y_m, vx_mps, vy_mps");
+        "end}: x_m, y_m (value, sigma), xy_correlation, vx_mps, vy_mps");
     if (f.reconstruction->Has("impact")) {
       const JsonNode p = WindowImpact((*f.reconstruction)["impact"])["point_m"];
       plot.Marker({p.At(0).Number(), p.At(1).Number()}, 5,
@@ -252,8 +249,8 @@ void SpeedSection(const Folder& f, HtmlPage& page) {
         DrawSpeedState(plot, f, name, s);
         // The impact line reaches the top of every interval.
         all.push_back(
-            {{0, s["interval"].Has("speed_mps") ? s["interval"]["speed_mps"].At(1).Number()
-                                                : s["speed_mps"].Number()}});
+            {{0, s["speed_mps"].Has("interval_95") ? s["speed_mps"]["interval_95"].At(1).Number()
+                                                   : s["speed_mps"]["value"].Number()}});
       }
     }
   }
@@ -269,8 +266,8 @@ void SpeedSection(const Folder& f, HtmlPage& page) {
   if (!f.truth.empty()) sources.push_back("truth: |(vx_mps, vy_mps)| of render/trajectory.csv");
   if (f.reconstruction) {
     sources.push_back(
-        "fits: reconstruction.json \xE2\x86\x92 vehicles.*.*.speed_mps and "
-        "interval.speed_mps (95 %)");
+        "fits: reconstruction.json \xE2\x86\x92 vehicles.*.*.speed_mps: value and "
+        "interval_95");
     if (f.reconstruction->Has("impact")) {
       sources.push_back("impact: reconstruction.json \xE2\x86\x92 impact.t_s");
     }
@@ -303,17 +300,20 @@ std::vector<ImpactBody> ReconstructedBodies(const JsonNode& rec) {
     const double m = v["mass_kg"].Number();
     ImpactBody b;
     b.name = name;
-    b.centre = {pre["x_m"].Number(), pre["y_m"].Number()};
-    const double vx = pre["vx_mps"].Number(), vy = pre["vy_mps"].Number();
-    const std::optional<double> h = pre["heading_deg"].NumberOrNull();
-    b.heading_rad = h ? *h * kDegToRad : std::atan2(vy, vx);
+    b.centre = {pre["x_m"]["value"].Number(), pre["y_m"]["value"].Number()};
+    const double vx = pre["vx_mps"]["value"].Number(), vy = pre["vy_mps"]["value"].Number();
+    const JsonNode h = pre["heading_deg"];
+    b.heading_rad = h.IsNull() ? std::atan2(vy, vx) : core::RadFromDeg(h["value"].Number());
     b.p_before = {m * vx, m * vy};
-    b.p_after = {m * post["vx_mps"].Number(), m * post["vy_mps"].Number()};
+    b.p_after = {m * post["vx_mps"]["value"].Number(), m * post["vy_mps"]["value"].Number()};
     b.source_before = v.Source() + ": mass_kg \xC3\x97 pre_impact.(vx_mps, vy_mps)";
     b.source_after = v.Source() + ": mass_kg \xC3\x97 post_impact.(vx_mps, vy_mps)";
     if (impact["pdof_deg"].Has(name)) {
-      b.pdof_deg = impact["pdof_deg"][name].Number();
-      b.source_pdof = impact["pdof_deg"][name].Source() + " (heading: pre_impact.heading_deg)";
+      // The simulation's pulse gives an estimate, the windows a number.
+      const JsonNode pdof = impact["pdof_deg"][name];
+      const JsonNode value = pdof.IsObject() ? pdof["value"] : pdof;
+      b.pdof_deg = value.Number();
+      b.source_pdof = value.Source() + " (heading: pre_impact.heading_deg)";
     }
     bodies.push_back(b);
   }
@@ -336,7 +336,7 @@ std::vector<ImpactBody> SimulatedBodies(const Folder& f, const JsonNode& c,
     ImpactBody b;
     b.name = p.name;
     b.centre = {p.x_m[i], p.y_m[i]};
-    b.heading_rad = p.heading_deg[i] * kDegToRad;
+    b.heading_rad = core::RadFromDeg(p.heading_deg[i]);
     const JsonNode before = c["before"][p.name], after = c["after"][p.name];
     b.p_before = {m->second * before["vx_mps"].Number(), m->second * before["vy_mps"].Number()};
     b.p_after = {m->second * after["vx_mps"].Number(), m->second * after["vy_mps"].Number()};
@@ -371,7 +371,7 @@ void DrawImpact(SvgPlot& plot, const Folder& f, const std::vector<ImpactBody>& b
                {color, 2, "6 3", 0, "momentum after", b.source_after});
     if (b.pdof_deg) {
       // The force comes from pdof in the vehicle's frame: the arrow points at the centre.
-      const double a = b.heading_rad + *b.pdof_deg * kDegToRad;
+      const double a = b.heading_rad + core::RadFromDeg(*b.pdof_deg);
       plot.Arrow({cx + 0.09 * std::cos(a), cy + 0.09 * std::sin(a)},
                  {cx + 0.015 * std::cos(a), cy + 0.015 * std::sin(a)},
                  {"#444444", 1.5, "1 2", 0, "PDOF (direction of force)",

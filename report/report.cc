@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/estimate.h"
 #include "core/scenario.h"
 #include "report/sections.h"
 
@@ -127,6 +128,17 @@ void AddNames(std::vector<std::string>& names, const std::vector<VehiclePath>& p
   }
 }
 
+// An estimate {value, sigma, interval_95} (docs/formats.md): throws naming
+// the field where it is not one.
+void CheckEstimate(const JsonNode& e) {
+  e["value"].Number();
+  e["sigma"].NumberOrNull();
+  if (e.Has("interval_95")) {
+    e["interval_95"].At(0).Number();
+    e["interval_95"].At(1).Number();
+  }
+}
+
 // Touches every field of reconstruction.json the page reads in every case, so
 // a file without them is named at its first missing field, not shown half.
 void CheckReconstruction(const JsonNode& rec) {
@@ -142,12 +154,12 @@ void CheckReconstruction(const JsonNode& rec) {
                : std::vector<const char*>{"start", "end"};
     for (const char* key : keys) {
       const JsonNode s = v[key];
-      for (const char* field : {"t_s", "x_m", "y_m", "speed_mps", "vx_mps", "vy_mps"}) {
-        s[field].Number();
+      s["t_s"].Number();
+      for (const char* field : {"x_m", "y_m", "speed_mps", "vx_mps", "vy_mps"}) {
+        CheckEstimate(s[field]);
       }
+      if (!s["heading_deg"].IsNull()) CheckEstimate(s["heading_deg"]);
       s["model"].String();
-      s["sigma"].Keys();
-      s["interval"].Keys();
     }
   }
 }
@@ -298,9 +310,7 @@ JsonNode WindowImpact(const JsonNode& impact) {
 }
 
 std::string WithSigma(double value, const JsonNode& sigma, int decimals) {
-  const std::optional<double> s = sigma.NumberOrNull();
-  return (decimals >= 0 ? FormatFixed(value, decimals) : FormatNumber(value, 4)) +
-         (s ? " \xC2\xB1 " + FormatNumber(*s, 2) : " (\xCF\x83 n/a)");
+  return core::FormatEstimate(core::MakeEstimate(value, sigma.NumberOrNull(), 0.0), 1.0, decimals);
 }
 
 std::string ReportHtml(const FolderContents& contents) {

@@ -62,8 +62,9 @@ std::vector<std::pair<std::string, JsonNode>> FittedStates(const JsonNode& vehic
 // momenta): `impact` itself, or its window_average with simulation in the loop.
 JsonNode WindowImpact(const JsonNode& impact);
 
-// "0.4323 ± 0.0013" from a value and a sigma node (null: "σ n/a"); with
-// `decimals` >= 0 the value has that many decimals (positions in metres).
+// "0.4323 ± 0.0013" from a value and a sigma node (null: "σ n/a"), as
+// core::FormatEstimate writes every estimate: sigma to two significant
+// figures, the value to its place; `decimals` >= 0 fixes both instead.
 std::string WithSigma(double value, const JsonNode& sigma, int decimals = -1);
 
 // plots.cc

@@ -33,6 +33,19 @@ Cell Interval(const JsonNode& parent, const std::string& key) {
 
 Cell Text(const std::string& text, const std::string& source = "") { return {text, source, false}; }
 
+// An estimate {value, sigma, interval_95} (docs/formats.md) as "value ±
+// sigma"; a plain number as itself.
+Cell Est(const JsonNode& e, int decimals = -1) {
+  if (!e.IsObject()) return Num(e);
+  return NumSigma(e["value"], e["sigma"], decimals);
+}
+
+// An estimate's 95 % interval; empty where it has none.
+Cell EstInterval(const JsonNode& e) {
+  if (!e.IsObject() || !e.Has("interval_95")) return Text("");
+  return Interval(e, "interval_95");
+}
+
 // A hypothesis' weight, with a bar as long as it.
 Cell WeightCell(const JsonNode& weight) {
   Cell c = Num(weight, 3);
@@ -42,21 +55,18 @@ Cell WeightCell(const JsonNode& weight) {
 
 void StateRows(Table& t, const std::string& name, const JsonNode& v) {
   for (const auto& [key, s] : FittedStates(v)) {
-    const JsonNode sigma = s["sigma"];
-    std::vector<Cell> row = {Text(name),
-                             Text(key),
-                             Num(s["t_s"]),
-                             Text(s["model"].String(), s["model"].Source()),
-                             NumSigma(s["speed_mps"], sigma["speed_mps"]),
-                             Interval(s["interval"], "speed_mps")};
+    std::vector<Cell> row = {Text(name),          Text(key),
+                             Num(s["t_s"]),       Text(s["model"].String(), s["model"].Source()),
+                             Est(s["speed_mps"]), EstInterval(s["speed_mps"])};
     if (s["heading_deg"].IsNull()) {
       row.push_back(Text("(stationary)", s["heading_deg"].Source()));
+      row.push_back(Text(""));
     } else {
-      row.push_back(NumSigma(s["heading_deg"], sigma["heading_deg"]));
+      row.push_back(Est(s["heading_deg"]));
+      row.push_back(EstInterval(s["heading_deg"]));
     }
-    row.push_back(Interval(s["interval"], "heading_deg"));
-    row.push_back(NumSigma(s["x_m"], sigma["x_m"], 4));
-    row.push_back(NumSigma(s["y_m"], sigma["y_m"], 4));
+    row.push_back(Est(s["x_m"]));
+    row.push_back(Est(s["y_m"]));
     row.push_back(Num(s["points"]));
     t.rows.push_back(row);
   }
@@ -64,27 +74,16 @@ void StateRows(Table& t, const std::string& name, const JsonNode& v) {
 
 // One row per quantity, one column per vehicle where it is per vehicle.
 void ImpactRows(Table& t, const JsonNode& im, const std::vector<std::string>& names) {
-  const JsonNode sigma = im["sigma"];
-  const bool pulse = im.Has("interval_95");
-  auto interval = [&](const std::string& key, const std::string& name) {
-    if (!pulse || !im["interval_95"].Has(key)) return Text("");
-    return name.empty() ? Interval(im["interval_95"], key) : Interval(im["interval_95"][key], name);
-  };
   for (const std::string& n : names) {
     if (!im["delta_v_mps"].Has(n)) continue;
-    t.rows.push_back({Text("\xCE\x94v of " + n + " [m/s]"),
-                      sigma["delta_v_mps"].Contains(n)
-                          ? NumSigma(im["delta_v_mps"][n], sigma["delta_v_mps"][n])
-                          : Num(im["delta_v_mps"][n]),
-                      interval("delta_v_mps", n)});
+    const JsonNode e = im["delta_v_mps"][n];
+    t.rows.push_back({Text("\xCE\x94v of " + n + " [m/s]"), Est(e), EstInterval(e)});
   }
   for (const std::string& n : names) {
     if (!im["pdof_deg"].Has(n)) continue;
-    const bool has_sigma = sigma.Contains("pdof_deg") && sigma["pdof_deg"].Contains(n);
-    t.rows.push_back(
-        {Text("PDOF of " + n + " [deg] (0 frontal, +90 from the left)"),
-         has_sigma ? NumSigma(im["pdof_deg"][n], sigma["pdof_deg"][n]) : Num(im["pdof_deg"][n], 3),
-         interval("pdof_deg", n)});
+    const JsonNode e = im["pdof_deg"][n];
+    t.rows.push_back({Text("PDOF of " + n + " [deg] (0 frontal, +90 from the left)"),
+                      e.IsObject() ? Est(e) : Num(e, 3), EstInterval(e)});
   }
   struct Scalar {
     const char* key;
@@ -97,9 +96,7 @@ void ImpactRows(Table& t, const JsonNode& im, const std::vector<std::string>& na
         Scalar{"kinetic_energy_before_J", "kinetic energy before [J]"},
         Scalar{"kinetic_energy_after_J", "kinetic energy after [J]"}}) {
     if (!im.Contains(q.key)) continue;
-    t.rows.push_back({Text(q.what),
-                      sigma.Contains(q.key) ? NumSigma(im[q.key], sigma[q.key]) : Num(im[q.key]),
-                      interval(q.key, "")});
+    t.rows.push_back({Text(q.what), Est(im[q.key]), EstInterval(im[q.key])});
   }
 }
 
@@ -167,11 +164,10 @@ void ResultsSection(const Folder& f, HtmlPage& page) {
     const JsonNode v = rec["vehicles"][n];
     if (!v.Has("acceleration_mps2")) continue;
     const JsonNode a = v["acceleration_mps2"];
-    page.Paragraph(n + ": acceleration along the track " +
-                   WithSigma(a["along_track_mps2"].Number(), a["sigma"].Has("along_track_mps2")
-                                                                 ? a["sigma"]["along_track_mps2"]
-                                                                 : a["along_track_mps2"]) +
-                   " m/s\xC2\xB2 (constant-acceleration fit)");
+    page.Paragraph(
+        n + ": acceleration along the track " +
+        WithSigma(a["along_track_mps2"]["value"].Number(), a["along_track_mps2"]["sigma"]) +
+        " m/s\xC2\xB2 (constant-acceleration fit)");
     page.Source(a.Source());
   }
   if (!rec.Has("impact")) return;
@@ -196,12 +192,13 @@ void ResultsSection(const Folder& f, HtmlPage& page) {
   const JsonNode wi = WindowImpact(im);
   if (wi.Has("contact_point")) {
     const JsonNode cp = wi["contact_point"];
-    page.Paragraph(
-        "At the contact point (" + cp["model"].String() + "): restitution " +
-        WithSigma(cp["restitution"].NumberOrNull().value_or(NAN), cp["sigma"]["restitution"]) +
-        ", energy lost " +
-        WithSigma(cp["energy_lost_J"].NumberOrNull().value_or(NAN), cp["sigma"]["energy_lost_J"]) +
-        " J.");
+    page.Paragraph("At the contact point (" + cp["model"].String() + "): restitution " +
+                   WithSigma(cp["restitution"]["value"].NumberOrNull().value_or(NAN),
+                             cp["restitution"]["sigma"]) +
+                   ", energy lost " +
+                   WithSigma(cp["energy_lost_J"]["value"].NumberOrNull().value_or(NAN),
+                             cp["energy_lost_J"]["sigma"]) +
+                   " J.");
     page.Source(cp.Source());
   } else if (wi.Has("contact_point_note")) {
     page.Paragraph("Contact point: " + wi["contact_point_note"].String());
@@ -220,16 +217,13 @@ void SimulationFitSection(const Folder& f, HtmlPage& page) {
   t.header = {"vehicle", "quantity", "value \xC2\xB1 1\xCF\x83", "95 % interval"};
   auto est = [&](const std::string& who, const std::string& what, const JsonNode& e,
                  int decimals = -1) {
-    const bool sigma = e.Has("sigma");
-    t.rows.push_back({Text(who), Text(what),
-                      sigma ? NumSigma(e["value"], e["sigma"], decimals) : Num(e["value"]),
-                      Interval(e, "interval_95")});
+    t.rows.push_back({Text(who), Text(what), Est(e, decimals), EstInterval(e)});
   };
   if (s.Has("vehicles")) {
     for (const std::string& n : s["vehicles"].Keys()) {
       const JsonNode v = s["vehicles"][n];
-      est(n, "start x [m]", v["x_m"], 4);
-      est(n, "start y [m]", v["y_m"], 4);
+      est(n, "start x [m]", v["x_m"]);
+      est(n, "start y [m]", v["y_m"]);
       est(n, "start heading [deg]", v["heading_deg"]);
       est(n, "start speed [m/s]", v["speed_mps"]);
       if (v.Has("supply_v")) est(n, "motor supply [V]", v["supply_v"]);

@@ -48,6 +48,20 @@ TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
   for (const auto& h : v["ranking"]) total += h["weight"].get<double>();
   EXPECT_NEAR(total, 1.0, 1e-9);
   EXPECT_TRUE(v.contains("hypothesis_against_custom"));
+  // Each fitted parameter is an estimate {value, sigma, interval_95}
+  // (docs/formats.md): sigma and interval both numbers or both null.
+  for (const auto& h : v["ranking"]) {
+    if (!h["fitted"].get<bool>()) continue;
+    for (const auto& [name, e] : h["parameters"].items()) {
+      EXPECT_TRUE(e["value"].is_number()) << name;
+      ASSERT_TRUE(e.contains("sigma") && e.contains("interval_95")) << name;
+      EXPECT_EQ(e["sigma"].is_null(), e["interval_95"].is_null()) << name;
+      if (e["sigma"].is_number()) {
+        EXPECT_LE(e["interval_95"][0].get<double>(), e["value"].get<double>()) << name;
+        EXPECT_GE(e["interval_95"][1].get<double>(), e["value"].get<double>()) << name;
+      }
+    }
+  }
 }
 
 TEST(IdentifyCli, BadInputExitsTwoAndWritesNothing) {

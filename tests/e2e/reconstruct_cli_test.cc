@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/units.h"
 #include "e2e_util.h"
 
 namespace crashlab::e2e {
@@ -39,14 +40,16 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   double px_before = 0, py_before = 0, px_after = 0, py_after = 0;
   for (const char* name : {"blue", "red"}) {
     const auto& v = j["vehicles"][name];
-    const double before = v["pre_impact"]["speed_mps"], after = v["post_impact"]["speed_mps"];
-    const double sb = v["pre_impact"]["sigma"]["speed_mps"];
-    const double sa = v["post_impact"]["sigma"]["speed_mps"];
-    const double hb = double(v["pre_impact"]["heading_deg"]) * M_PI / 180;
-    const double ha = double(v["post_impact"]["heading_deg"]) * M_PI / 180;
+    // Each an estimate {value, sigma, interval_95} (docs/formats.md).
+    const double before = v["pre_impact"]["speed_mps"]["value"];
+    const double after = v["post_impact"]["speed_mps"]["value"];
+    const double sb = v["pre_impact"]["speed_mps"]["sigma"];
+    const double sa = v["post_impact"]["speed_mps"]["sigma"];
+    const double hb = core::RadFromDeg(v["pre_impact"]["heading_deg"]["value"]);
+    const double ha = core::RadFromDeg(v["post_impact"]["heading_deg"]["value"]);
     std::printf(
         "%s puck: before %.4f +- %.4f m/s at %.1f deg, after %.4f +- %.4f m/s at %.1f deg\n", name,
-        before, sb, hb * 180 / M_PI, after, sa, ha * 180 / M_PI);
+        before, sb, core::DegFromRad(hb), after, sa, core::DegFromRad(ha));
     // Pucks from a vehicles-only file: no Braitenberg model, and the reason says so.
     const std::string why = v["model_selection"]["pre_impact"];
     EXPECT_NE(why.find("braitenberg not fitted: the vehicles file is not a whole scenario"),
@@ -66,13 +69,13 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   // Equal masses: the sum of the velocities is conserved on an air table.
   const double imbalance =
       std::hypot(px_after - px_before, py_after - py_before) / std::hypot(px_before, py_before);
-  const double restitution = j["impact"]["restitution"];
+  const double restitution = j["impact"]["restitution"]["value"];
   std::printf(
       "momentum (per unit mass) before (%.4f, %.4f), after (%.4f, %.4f) m/s: imbalance "
       "%.1f %% of the total; residual %.1f %% of the impulse; restitution %.3f +- %.3f\n",
       px_before, py_before, px_after, py_after, 100 * imbalance,
       100 * double(j["impact"]["momentum_residual_relative"]), restitution,
-      double(j["impact"]["sigma"]["restitution"]));
+      double(j["impact"]["restitution"]["sigma"]));
   EXPECT_LT(imbalance, 0.05);
   EXPECT_GT(restitution, 0.3);  // air pucks bounce
   EXPECT_LT(restitution, 1.05);

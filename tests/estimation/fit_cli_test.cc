@@ -35,9 +35,10 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
       "(simulator, impulsive phase only: %.3f / %.3f); restitution %.3f (simulator %.3f); "
       "momentum residual %.1f%% of the impulse\n",
       impact["t_s"].get<double>(), truth["t_s"].get<double>(),
-      impact["delta_v_mps"]["red"].get<double>(), impact["delta_v_mps"]["blue"].get<double>(),
+      impact["delta_v_mps"]["red"]["value"].get<double>(),
+      impact["delta_v_mps"]["blue"]["value"].get<double>(),
       truth["delta_v_mps"]["red"].get<double>(), truth["delta_v_mps"]["blue"].get<double>(),
-      impact["restitution"].get<double>(), truth["restitution"].get<double>(),
+      impact["restitution"]["value"].get<double>(), truth["restitution"].get<double>(),
       100.0 * impact["momentum_residual_relative"].get<double>());
   // The impact time to one output sample (10 ms).
   EXPECT_NEAR(impact["t_s"].get<double>(), truth["t_s"].get<double>(), 0.011);
@@ -45,18 +46,22 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
   for (const char* name : {"red", "blue"}) {
     const auto& pre = rec["vehicles"][name]["pre_impact"];
     const auto& before = truth["before"][name];
-    EXPECT_NEAR(pre["vx_mps"].get<double>(), before["vx_mps"].get<double>(), 0.005) << name;
-    EXPECT_NEAR(pre["vy_mps"].get<double>(), before["vy_mps"].get<double>(), 0.005) << name;
+    EXPECT_NEAR(pre["vx_mps"]["value"].get<double>(), before["vx_mps"].get<double>(), 0.005)
+        << name;
+    EXPECT_NEAR(pre["vy_mps"]["value"].get<double>(), before["vy_mps"].get<double>(), 0.005)
+        << name;
     EXPECT_NEAR(rec["vehicles"][name]["initial"]["t_s"].get<double>(), 0.0, 1e-9);
   }
   // The start pose and speed; t-bone.yaml starts both robots cruising: red
   // (love) at 0.42452 m/s, blue (constant PWM) at 0.33555 m/s, trajectory.csv's
   // first rows. Blue's model is exact (measured: 1e-7); red's within 0.1 %:
   // its integer PWM, which the model sees only on average (measured: 0.06 %).
-  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["x_m"].get<double>(), -0.8, 0.01);
-  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["y_m"].get<double>(), -0.78, 0.01);
-  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["speed_mps"].get<double>(), 0.42452, 0.0004);
-  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["speed_mps"].get<double>(), 0.33555, 0.00001);
+  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["x_m"]["value"].get<double>(), -0.8, 0.01);
+  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["y_m"]["value"].get<double>(), -0.78, 0.01);
+  EXPECT_NEAR(rec["vehicles"]["red"]["initial"]["speed_mps"]["value"].get<double>(), 0.42452,
+              0.0004);
+  EXPECT_NEAR(rec["vehicles"]["blue"]["initial"]["speed_mps"]["value"].get<double>(), 0.33555,
+              0.00001);
   // The robots keep pushing after the impact, and the fit says that its
   // restitution is the post-impact window's, not the rebound's.
   bool says_window = false;
@@ -73,9 +78,9 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
   }
   // The positions see the whole contact episode (the vehicles keep pushing),
   // so only a broad agreement of delta-v with the impulsive phase is expected.
-  EXPECT_GT(impact["delta_v_mps"]["red"].get<double>(),
+  EXPECT_GT(impact["delta_v_mps"]["red"]["value"].get<double>(),
             0.5 * truth["delta_v_mps"]["red"].get<double>());
-  EXPECT_LT(impact["delta_v_mps"]["red"].get<double>(),
+  EXPECT_LT(impact["delta_v_mps"]["red"]["value"].get<double>(),
             2.0 * truth["delta_v_mps"]["red"].get<double>());
 }
 

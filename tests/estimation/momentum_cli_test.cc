@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "../e2e/e2e_util.h"
@@ -30,9 +31,19 @@ TEST(MomentumCli, PrintsAndWritesTheSolution) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string json = ReadFile(dir / "solution.json");
   EXPECT_NE(r.output.find(json), std::string::npos);  // same JSON on stdout
-  EXPECT_NE(json.find("\"speed_mps\": 8.46257"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"heading_deg\": -146.40"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"speed_sigma_mps\""), std::string::npos) << json;
+  // Read back as docs/momentum.md describes it: each speed and heading an
+  // estimate {value, sigma, interval_95}.
+  const auto j = nlohmann::ordered_json::parse(json);
+  const auto& after = j["bodies"][1]["after"];
+  EXPECT_NEAR(after["speed_mps"]["value"].get<double>(), 8.46257, 1e-5) << json;
+  EXPECT_NEAR(after["heading_deg"]["value"].get<double>(), -146.40, 0.01) << json;
+  const double sigma = after["speed_mps"]["sigma"].get<double>();
+  EXPECT_GT(sigma, 0.0) << json;
+  EXPECT_NEAR(after["speed_mps"]["interval_95"][1].get<double>() -
+                  after["speed_mps"]["interval_95"][0].get<double>(),
+              2 * 1.96 * sigma, 1e-3 * sigma);
+  EXPECT_TRUE(j["bodies"][0]["before"]["heading_deg"]["sigma"].is_number()) << json;
+  EXPECT_TRUE(j["energy_lost_J"]["value"].is_number()) << json;
   const RunResult again = RunCrashlab("momentum " + (dir / "problem.yaml").string() + " --out " +
                                       (dir / "again.json").string());
   EXPECT_EQ(ReadFile(dir / "again.json"), json);
