@@ -1,14 +1,16 @@
 #include "core/tracks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
-#include <sstream>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/scenario.h"
 #include "core/units.h"
 
 namespace crashlab::core {
@@ -20,26 +22,6 @@ std::string Format(const char* fmt, double a, double b) {
   char buf[256];
   std::snprintf(buf, sizeof buf, fmt, a, b);
   return buf;
-}
-
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(
-        Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return fields;
 }
 
 double ParseNumber(const std::string& text, const std::string& source, int line,
@@ -58,24 +40,51 @@ double ParseNumber(const std::string& text, const std::string& source, int line,
 
 }  // namespace
 
-TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
-  // Vehicle names go into JSON, which must be UTF-8.
-  if (const int bad = FirstLineNotText(text); bad > 0) {
-    throw InputError(source, bad, "",
-                     "not CSV text: a control character or a byte that is not UTF-8");
+std::array<double, 2> PositionAt(const VehicleTrack& track, double t_s) {
+  const auto& p = track.points;
+  const auto it = std::lower_bound(p.begin(), p.end(), t_s,
+                                   [](const TrackPoint& a, double time) { return a.t_s < time; });
+  if (it == p.begin()) return {p.front().x_m, p.front().y_m};
+  if (it == p.end()) return {p.back().x_m, p.back().y_m};
+  const TrackPoint& b = *it;
+  const TrackPoint& a = *(it - 1);
+  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return {a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m)};
+}
+
+double ContactReachM(const VehicleSpec& a, const VehicleSpec& b, double margin_m) {
+  return 0.5 * (std::hypot(a.length_m, a.width_m) + std::hypot(b.length_m, b.width_m)) + margin_m;
+}
+
+TrackApproach ApproachOf(const VehicleTrack& a, const VehicleTrack& b, double reach_m) {
+  TrackApproach r;
+  if (a.points.empty() || b.points.empty()) return r;
+  const double t_lo = std::max(a.points.front().t_s, b.points.front().t_s);
+  r.span_end_s = std::min(a.points.back().t_s, b.points.back().t_s);
+  for (const TrackPoint& p : a.points) {
+    if (p.t_s < t_lo || p.t_s > r.span_end_s) continue;
+    const std::array<double, 2> q = PositionAt(b, p.t_s);
+    const double d = std::hypot(q[0] - p.x_m, q[1] - p.y_m);
+    if (d < r.closest_m) {
+      r.closest_m = d;
+      r.closest_t_s = p.t_s;
+    }
+    if (d <= reach_m && !r.first_within_s) r.first_within_s = p.t_s;
   }
+  return r;
+}
+
+TracksFile ParseTracksCsv(const std::string& text, const std::string& source) {
+  // Vehicle names go into JSON, which must be UTF-8: ParseCsv refuses
+  // anything else.
   TracksFile file;
   file.source = source;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
   std::vector<std::string> header;
   std::map<std::string, int> column;
   std::map<std::string, std::size_t> index_of_vehicle;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (Trim(line).empty()) continue;
-    const auto fields = SplitCsv(line);
+  for (CsvRow& row : ParseCsv(text, source, {.trim = true, .unguard_formulas = true})) {
+    const int line_no = row.line;
+    const std::vector<std::string>& fields = row.fields;
     if (header.empty()) {
       header = fields;
       for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = static_cast<int>(i);

@@ -5,6 +5,8 @@
 // come from.)
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,31 @@ struct TracksFile {
   std::vector<VehicleTrack> vehicles;  // in order of first appearance
   int skipped_rows = 0;                // rows without a position (vehicle not found)
 };
+
+// The position of `track` at `t_s` [m], linear between its points; its first
+// or last point outside its span. The track must have a point.
+std::array<double, 2> PositionAt(const VehicleTrack& track, double t_s);
+
+// The margin kept beyond the sum of two vehicles' half-diagonals before they
+// may be in contact [m]: tracking noise and a frame's travel.
+inline constexpr double kContactMarginM = 0.02;
+
+struct VehicleSpec;  // core/scenario.h
+// How close two vehicles' centres may come before they can touch [m]: the sum
+// of their half-diagonals (their footprints' corners) plus `margin_m`.
+double ContactReachM(const VehicleSpec& a, const VehicleSpec& b, double margin_m);
+
+// How two tracks approach each other over the span both are tracked: at each
+// point of `a` in it, the distance of its centre from `b`'s (PositionAt).
+struct TrackApproach {
+  std::optional<double> first_within_s;  // the first such time within reach; none: never
+  double closest_m = 1e300;              // the closest approach (1e300: no common span)
+  double closest_t_s = 0.0;
+  double span_end_s = 0.0;  // where the common span ends
+};
+// Where `a` first comes within `reach_m` of `b` (core::ContactReachM: the
+// first possible contact), and its closest approach.
+TrackApproach ApproachOf(const VehicleTrack& a, const VehicleTrack& b, double reach_m);
 
 // Reads a tracks CSV (docs/tracking.md: tracks.csv; the simulator's
 // trajectory.csv reads too). Required columns: t_s, vehicle, x_m, y_m; optional:

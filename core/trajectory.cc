@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/units.h"
 
@@ -32,11 +33,14 @@ std::string TrajectoryCsv(const std::vector<std::string>& vehicle_names,
     out.append(field, r.ptr);
     out.push_back(end);
   };
+  // The names as CSV fields (quoted where needed, guarded against formulas).
+  std::vector<std::string> names;
+  for (const std::string& n : vehicle_names) names.push_back(CsvField(n));
   for (const auto& s : samples) {
     CRASHLAB_CHECK(s.vehicle >= 0 && s.vehicle < static_cast<int>(vehicle_names.size()),
                    "sample names an unknown vehicle");
     fixed(s.t_s, 6);
-    out.append(vehicle_names[s.vehicle]);
+    out.append(names[s.vehicle]);
     out.push_back(',');
     fixed(s.x_m, 7);
     fixed(s.y_m, 7);

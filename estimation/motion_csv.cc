@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "estimation/reconstruction.h"
 
 namespace crashlab::estimation {
@@ -62,6 +63,7 @@ std::string MotionCsv(const Reconstruction& reconstruction, const core::TracksFi
       if (t.name == v.name) track = &t;
     }
     if (track == nullptr) continue;
+    const std::string name = core::CsvField(v.name);  // quoted, guarded against formulas
     // The tracking noise, for the central differences between windows: the
     // opening fit's (estimated from its residuals, or the tracks' sigma_m).
     const double noise_m = v.initial_fit.Selected().noise_sigma_m;
@@ -74,9 +76,9 @@ std::string MotionCsv(const Reconstruction& reconstruction, const core::TracksFi
                    {&v.post_fit, "after impact"},
                    {&v.initial_fit, reconstruction.impact ? "opening" : "whole track"}};
     for (const core::TrackPoint& p : track->points) {
-      char head[96];
-      std::snprintf(head, sizeof head, "%.6f,%s", p.t_s, v.name.c_str());
-      std::string row = head;
+      char head[32];
+      std::snprintf(head, sizeof head, "%.6f,", p.t_s);
+      std::string row = head + name;
       const MotionFitResult* in = nullptr;
       const char* window = "";
       for (const auto& w : windows) {

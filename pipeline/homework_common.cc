@@ -3,12 +3,13 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/units.h"
 #include "pipeline/homework_internal.h"
 
 namespace crashlab::pipeline::hw {
 namespace {
 
-constexpr double kRadPerDeg = M_PI / 180.0;
+using core::kRadPerDeg;
 
 double UnitFactor(const std::string& unit) {
   const std::optional<homework::Unit> u = homework::FindUnit(unit);
@@ -16,97 +17,6 @@ double UnitFactor(const std::string& unit) {
 }
 
 }  // namespace
-
-std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& source,
-                             std::size_t max_rows) {
-  const std::string_view body = core::WithoutByteOrderMark(text);
-  if (const int bad = core::FirstLineNotText(body); bad != 0) {
-    throw core::InputError(source, bad, "",
-                           "not UTF-8 text (binary data, or another encoding such as UTF-16)");
-  }
-  std::vector<CsvRow> rows;
-  CsvRow row;
-  std::string field;
-  int line = 1;
-  bool quoted = false, any = false;
-  row.line = 1;
-  auto end_row = [&] {
-    row.fields.push_back(field);
-    field.clear();
-    const bool blank = row.fields.size() == 1 && row.fields[0].empty();
-    if (!blank) rows.push_back(row);
-    if (rows.size() > max_rows) {
-      throw core::InputError(source, line, "", "more than " + std::to_string(max_rows) + " rows");
-    }
-    row = CsvRow{};
-    any = false;
-  };
-  for (std::size_t i = 0; i < body.size(); ++i) {
-    const char c = body[i];
-    if (c == '\n') ++line;
-    if (quoted) {
-      if (c == '"' && i + 1 < body.size() && body[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-      continue;
-    }
-    if (!any) row.line = line - (c == '\n' ? 1 : 0);
-    any = true;
-    if (c == '"' && field.empty()) {
-      quoted = true;
-    } else if (c == ',') {
-      row.fields.push_back(field);
-      field.clear();
-    } else if (c == '\n') {
-      if (!field.empty() && field.back() == '\r') field.pop_back();
-      end_row();
-    } else {
-      field += c;
-    }
-  }
-  if (quoted) throw core::InputError(source, line, "", "a quoted field is not closed");
-  if (any || !field.empty()) end_row();
-  return rows;
-}
-
-int ColumnOf(const CsvRow& header, const std::string& name) {
-  for (std::size_t i = 0; i < header.fields.size(); ++i) {
-    std::string f = header.fields[i];
-    while (!f.empty() && f.back() == ' ') f.pop_back();
-    while (!f.empty() && f.front() == ' ') f.erase(f.begin());
-    if (f == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-std::string CsvField(const std::string& value) {
-  std::string v = value;
-  if (!v.empty() &&
-      (v[0] == '=' || v[0] == '+' || v[0] == '@' ||
-       (v[0] == '-' &&
-        (v.size() == 1 || !(std::isdigit(static_cast<unsigned char>(v[1])) || v[1] == '.'))))) {
-    v = "'" + v;
-  }
-  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string CsvLine(const std::vector<std::string>& fields) {
-  std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (i) s += ',';
-    s += CsvField(fields[i]);
-  }
-  s += '\n';
-  return s;
-}
 
 Json QuestionJson(const Question& q) {
   Json rule = Json::object();

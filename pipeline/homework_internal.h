@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/scenario.h"
 #include "estimation/reconstruction.h"
 #include "homework/grading.h"
@@ -19,22 +20,10 @@ namespace crashlab::pipeline::hw {
 using Json = nlohmann::ordered_json;
 
 // ---------------------------------------------------------------- CSV
-struct CsvRow {
-  int line = 0;  // 1-based
-  std::vector<std::string> fields;
-};
-// RFC 4180 CSV (quoted fields, "" for a quote, CRLF or LF). Throws
-// core::InputError naming `source` and the line for text that is not UTF-8,
-// an unterminated quote, or more than `max_rows` rows.
-std::vector<CsvRow> ParseCsv(const std::string& text, const std::string& source,
-                             std::size_t max_rows = 100000);
-// The index of column `name` in `header`, or -1.
-int ColumnOf(const CsvRow& header, const std::string& name);
-// A field written for CSV: quoted where needed; a text a spreadsheet would
-// run as a formula (starting = + @, or - not followed by a digit or a point)
-// is prefixed with a quote mark.
-std::string CsvField(const std::string& value);
-std::string CsvLine(const std::vector<std::string>& fields);
+// core/csv.h's: a class's files are read with the formula guard undone
+// (core::CsvReadOptions::unguard_formulas) and written with it.
+using core::CsvLine;
+using core::CsvRow;
 
 // ---------------------------------------------------------------- questions
 struct Question {

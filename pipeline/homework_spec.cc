@@ -164,12 +164,13 @@ Spec LoadSpec(const std::string& path) {
 }
 
 std::vector<Student> LoadRoster(const std::string& path) {
-  const std::vector<CsvRow> rows = ParseCsv(core::ReadInputFile(path, "roster"), path, 10000);
+  const std::vector<CsvRow> rows = core::ParseCsv(core::ReadInputFile(path, "roster"), path,
+                                                  {.unguard_formulas = true, .max_rows = 10000});
   if (rows.empty()) throw core::InputError(path, 0, "", "empty roster: expected a header row");
-  const int id = ColumnOf(rows[0], "student");
+  const int id = core::CsvColumn(rows[0], "student");
   if (id < 0) throw core::InputError(path, rows[0].line, "student", "expected a 'student' column");
-  const int name = ColumnOf(rows[0], "name"), email = ColumnOf(rows[0], "email"),
-            section = ColumnOf(rows[0], "section");
+  const int name = core::CsvColumn(rows[0], "name"), email = core::CsvColumn(rows[0], "email"),
+            section = core::CsvColumn(rows[0], "section");
   std::vector<Student> out;
   std::set<std::string> seen;
   for (std::size_t i = 1; i < rows.size(); ++i) {

@@ -73,10 +73,11 @@ void Add(const std::string& source, int line, const std::string& student,
 
 void ReadCsvAnswers(const std::string& text, const std::string& source, const KeyContext& key,
                     Submissions& s) {
-  const std::vector<CsvRow> rows = ParseCsv(text, source);
+  const std::vector<CsvRow> rows =
+      core::ParseCsv(text, source, {.unguard_formulas = true, .max_rows = 100000});
   if (rows.empty()) throw core::InputError(source, 0, "", "empty: expected a header row");
-  const int st = ColumnOf(rows[0], "student"), q = ColumnOf(rows[0], "question"),
-            a = ColumnOf(rows[0], "answer");
+  const int st = core::CsvColumn(rows[0], "student"), q = core::CsvColumn(rows[0], "question"),
+            a = core::CsvColumn(rows[0], "answer");
   if (st < 0 || q < 0 || a < 0) {
     throw core::InputError(source, rows[0].line, "",
                            "expected the columns student, question, answer in the header");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace crashlab::report {
@@ -93,63 +94,23 @@ std::string JsonNode::Source() const {
   return path_.empty() ? *file_ : *file_ + " \xE2\x86\x92 " + path_;
 }
 
-namespace {
-
-// The fields of one line; a field in double quotes may hold commas, and ""
-// in it is one quote (RFC 4180, as homework's grades.csv writes them).
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"' && fields.back().empty()) {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
-}  // namespace
-
 CsvTable CsvTable::Parse(const std::string& text, const std::string& file) {
   CsvTable t;
   t.file_ = file;
-  std::size_t pos = 0;
-  int line = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    const std::string row = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (row.empty() || row == "\r") continue;
-    std::vector<std::string> fields = SplitFields(row);
-    if (t.header_.empty()) {
-      t.header_ = std::move(fields);
-      continue;
-    }
-    if (fields.size() != t.header_.size()) {
-      throw core::InputError(file, line, "",
+  // grades.csv and the key are guarded against formulas: read them back as
+  // they were given.
+  std::vector<core::CsvRow> rows = core::ParseCsv(text, file, {.unguard_formulas = true});
+  if (rows.empty()) throw core::InputError(file, 0, "", "empty file: expected a header row");
+  t.header_ = std::move(rows[0].fields);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].fields.size() != t.header_.size()) {
+      throw core::InputError(file, rows[i].line, "",
                              "expected " + std::to_string(t.header_.size()) + " fields, got " +
-                                 std::to_string(fields.size()));
+                                 std::to_string(rows[i].fields.size()));
     }
-    t.rows_.push_back(std::move(fields));
-    t.lines_.push_back(line);
+    t.rows_.push_back(std::move(rows[i].fields));
+    t.lines_.push_back(rows[i].line);
   }
-  if (t.header_.empty()) throw core::InputError(file, 0, "", "empty file: expected a header row");
   return t;
 }
 

@@ -66,8 +66,9 @@ class JsonNode {
   std::string path_;
 };
 
-// A CSV file with a header row, read by column name. A field may be quoted
-// ("a, b", "say ""hi"""), on one line.
+// A CSV file with a header row, read by column name, as core/csv.h reads it:
+// a field may be quoted ("a, b", "say ""hi""", a line break), and text the
+// writer guarded against formulas reads back as it was given.
 class CsvTable {
  public:
   // Throws core::InputError naming `file` and the line for a row whose field

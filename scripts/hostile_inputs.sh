@@ -391,6 +391,44 @@ expect 0 "" homework check "$FIX/hw/key.json" class.zip laughs.trk u16.csv huge.
 [ -e "$WORK/slip.csv" ] || [ -e "$D/../slip.csv" ] && fail "a zip entry was written outside"
 [ "$(grep -c -e slip.csv -e laughs.trk -e u16.csv -e huge.csv -e junk.yaml "$D/out/errors.csv" 2>/dev/null)" = 5 ] || fail "errors.csv does not name every bad file"
 
+# ------------------------------------------------------------------ spreadsheet formulas
+# Cells a spreadsheet would run as formulas (OWASP's CSV injection: = + - @
+# tab CR first): every CSV written holds them as text (a leading '), plain
+# numbers stay numbers, and crashlab reads its own files back as given.
+formula_cells() {  # formula_cells FILE...: fails the case for a cell a spreadsheet would run
+  local bad
+  bad=$(python3 - "$@" <<'PY'
+import csv, re, sys
+number = re.compile(r'-?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$')
+for name in sys.argv[1:]:
+    for row in csv.reader(open(name, newline='', encoding='utf-8')):
+        for cell in row:
+            if cell and cell[0] in '=+-@\t\r' and not number.match(cell):
+                print('%s: %r' % (name.rsplit('/', 1)[-1], cell))
+PY
+  )
+  [ -z "$bad" ] || fail "a formula cell: $(echo "$bad" | head -n 2 | tr '\n' ' ')"
+}
+begin "homework check: formula answers, ids and names stay text"
+printf 'student,name\n-1-1,=1+1\nx2,"@SUM(A1)"\n' >"$D/r.csv"
+"$BIN" homework make "$HWSPEC" --roster "$D/r.csv" --out "$D/hw" >/dev/null 2>&1 || fail "homework make refused the roster"
+printf 'student: "-1-1"\nanswers:\n  heading: "12 deg\\nor 13"\n  p_total: "-1+cmd|'"'"' /C calc'"'"'!A0"\n  velocity: "-2+3"\n' >"$D/a.yaml"
+printf 'student: x2\nanswers:\n  heading: "\\t=1+1"\n  lost: "-1.2e+05 J"\n  ke1: -12\n' >"$D/b.yaml"
+expect 0 "" homework check hw/key.json a.yaml b.yaml --out out
+formula_cells "$D/out/grades.csv" "$D/out/summary.csv" "$D/out/gradebook.csv" "$D/out/errors.csv"
+grep -q "'-1+cmd" "$D/out/grades.csv" || fail "grades.csv lost the guarded answer"
+FORMULAS=$D
+begin "report: grades.csv whose answers hold a line break and formulas"
+cp -r "$FORMULAS/out" "$D/out"; expect 0 "" report out
+begin "simulate: vehicles named as formulas"
+tbone_with s.yaml 's/  - name: red/  - name: "=1+1"/; s/  - name: blue/  - name: "-2+3"/'
+expect 0 "" simulate s.yaml --out out
+formula_cells "$D/out/trajectory.csv"
+FORMULAS=$D
+begin "fit: tracks of vehicles named as formulas read back"
+expect 0 "" fit "$FORMULAS/out/trajectory.csv" --vehicles "$FORMULAS/s.yaml" --out out
+formula_cells "$D/out/motion.csv"
+
 if [ "$QUICK" -eq 0 ]; then
   # A file-size limit stands in for a full disk: the footage cannot be written whole.
   begin "render: disk full (ulimit -f)"

@@ -13,8 +13,10 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/units.h"
 
 namespace crashlab::video {
 namespace {
@@ -25,43 +27,23 @@ struct Csv {
   std::vector<std::pair<int, std::vector<std::string>>> rows;
 };
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) {
-    field.erase(0, field.find_first_not_of(" \t\r"));
-    field.erase(field.find_last_not_of(" \t\r") + 1);
-    fields.push_back(field);
-  }
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 Csv ParseCsv(const std::string& text, const std::string& path,
              const std::vector<std::string>& required) {
-  std::istringstream in(text);
+  std::vector<core::CsvRow> rows =
+      core::ParseCsv(text, path, {.trim = true, .comments = true, .max_rows = 100000});
+  if (rows.empty()) throw core::InputError(path, 0, "", "empty file (no header)");
   Csv csv;
-  std::string line;
-  int number = 0;
-  bool header = true;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const std::vector<std::string> fields = SplitCsvLine(line);
-    if (header) {
-      for (std::size_t i = 0; i < fields.size(); ++i) csv.columns[fields[i]] = static_cast<int>(i);
-      for (const std::string& r : required) {
-        if (csv.columns.count(r) == 0) {
-          throw core::InputError(path, number, r, "missing column (the header needs " + r + ")");
-        }
-      }
-      header = false;
-      continue;
-    }
-    csv.rows.emplace_back(number, fields);
+  for (std::size_t i = 0; i < rows[0].fields.size(); ++i) {
+    csv.columns[rows[0].fields[i]] = static_cast<int>(i);
   }
-  if (header) throw core::InputError(path, 0, "", "empty file (no header)");
+  for (const std::string& r : required) {
+    if (csv.columns.count(r) == 0) {
+      throw core::InputError(path, rows[0].line, r, "missing column (the header needs " + r + ")");
+    }
+  }
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    csv.rows.emplace_back(rows[i].line, std::move(rows[i].fields));
+  }
   return csv;
 }
 
@@ -250,7 +232,7 @@ CalibrationResult CalibrateFloorPose(const Camera& camera,
     // The optical axis's angle from straight down: below ~10 degrees the
     // focal length trades against the height and is not determined.
     const double axis_z = -cam.rotation_camera_from_world[8];
-    const double tilt_deg = std::acos(std::clamp(axis_z, -1.0, 1.0)) * 180.0 / M_PI;
+    const double tilt_deg = core::DegFromRad(std::acos(std::clamp(axis_z, -1.0, 1.0)));
     if (tilt_deg < 10.0) {
       result.summary.warnings.push_back(
           "the camera looks nearly straight down (" + std::to_string(tilt_deg) +
@@ -323,7 +305,7 @@ std::vector<FloorCorrespondence> DetectFloorTags(const std::string& image_path,
     const auto tag =
         std::find_if(tags.begin(), tags.end(), [&](const FloorTag& t) { return t.id == ids[k]; });
     if (tag == tags.end()) continue;
-    const double h = tag->heading_deg * M_PI / 180.0, a = 0.5 * tag->side_m;
+    const double h = core::RadFromDeg(tag->heading_deg), a = 0.5 * tag->side_m;
     const double ux = std::cos(h), uy = std::sin(h);  // the tag's "up"
     const double rx = uy, ry = -ux;                   // its right
     // OpenCV's corner order: top-left, top-right, bottom-right, bottom-left.

@@ -4,7 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "video/tracker.h"
 
 namespace crashlab::video {
@@ -28,6 +30,9 @@ const char* TrackQualityName(TrackQuality quality) {
 std::string TracksCsv(const std::vector<std::string>& vehicle_names, const TrackResult& result) {
   std::string out = "t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality\n";
   char buf[256];
+  // The names as CSV fields (quoted where needed, guarded against formulas).
+  std::vector<std::string> names;
+  for (const std::string& n : vehicle_names) names.push_back(core::CsvField(n));
   for (const Detection& p : result.points) {
     CRASHLAB_CHECK(p.vehicle >= 0 && p.vehicle < static_cast<int>(vehicle_names.size()),
                    "vehicle index");
@@ -36,7 +41,7 @@ std::string TracksCsv(const std::vector<std::string>& vehicle_names, const Track
     out += t;
     std::snprintf(buf, sizeof buf, ",%d,", p.frame);
     out += buf;
-    out += vehicle_names[p.vehicle];
+    out += names[p.vehicle];
     if (p.floor_m) {
       std::snprintf(buf, sizeof buf, ",%.6f,%.6f", p.floor_m->x, p.floor_m->y);
       out += buf;
@@ -44,7 +49,7 @@ std::string TracksCsv(const std::vector<std::string>& vehicle_names, const Track
       out += ",,";
     }
     if (p.heading_rad) {
-      std::snprintf(buf, sizeof buf, ",%.3f,%s", *p.heading_rad * 180.0 / M_PI,
+      std::snprintf(buf, sizeof buf, ",%.3f,%s", core::DegFromRad(*p.heading_rad),
                     p.heading_from_travel ? "travel" : "axis");
       out += buf;
     } else {

@@ -214,7 +214,7 @@ TEST(HomeworkClass, ThirtySeededStudentsAreGradedAsExpected) {
     std::string csv = "student,question,answer\n";
     for (const char* q : {"velocity", "heading", "p_total", "ke1", "lost"}) {
       const std::string a = q == std::string(kCases[i].question) ? Slipped(i, s) : Right(q, s);
-      csv += id + "," + q + "," + pipeline::hw::CsvField(a) + "\n";
+      csv += id + "," + q + "," + core::CsvField(a) + "\n";
     }
     files.push_back(dir / ("answers/" + id + ".csv"));
     WriteText(files.back(), csv);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 
+#include "core/csv.h"
 #include "pipeline/homework.h"
 #include "tests/e2e/e2e_util.h"
 #include "tests/homework/homework_test_util.h"
@@ -52,6 +53,46 @@ TEST(HomeworkCli, TheReadmeWalkThrough) {
   EXPECT_EQ(grades.at("s004/lost").at("slip"), "sign");
   EXPECT_EQ(grades.at("s006/ke1").at("feedback"), "no answer");
   EXPECT_EQ(grades.at("s006/lost").at("credit"), "1");  // 79.9 kJ
+  r = RunCrashlab("report " + dir / "graded");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+// Answers, ids and names a spreadsheet would run as formulas, and an answer
+// holding a line break: grades.csv, summary.csv and gradebook.csv hold every
+// one as text (a quote mark before = + - @ tab CR, OWASP's rule; plain
+// numbers stay numbers), they read back as given, and `crashlab report`
+// reads the folder (it once failed: "grades.csv:6: expected 12 fields, got 3").
+TEST(HomeworkCli, FormulaAndMultiLineAnswersStayText) {
+  testing::ScratchDir dir("hw_formulas");
+  WriteText(dir / "roster.csv", "student,name\n-1-1,=1+1\nx2,\"@SUM(A1)\"\n");
+  auto r = RunCrashlab("homework make datasets/homework/momentum.yaml --roster " +
+                       dir / "roster.csv" + " --out " + dir / "made");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  WriteText(dir / "a.yaml",
+            "student: \"-1-1\"\nanswers:\n  heading: \"12 deg\\nor 13\"\n"
+            "  p_total: \"-1+cmd|' /C calc'!A0\"\n  velocity: \"-2+3\"\n");
+  WriteText(dir / "b.yaml", "student: x2\nanswers:\n  heading: \"=1+1 deg\"\n  lost: -12\n");
+  r = RunCrashlab("homework check " + dir / "made/key.json" + " " + dir / "a.yaml" + " " +
+                  dir / "b.yaml" + " --out " + dir / "graded");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* file : {"grades.csv", "summary.csv", "gradebook.csv"}) {
+    const std::string path = (dir.path() / "graded" / file).string();
+    const std::vector<core::CsvRow> rows = core::ParseCsv(ReadText(path), path);
+    for (const core::CsvRow& row : rows) {
+      for (const std::string& f : row.fields) {
+        const bool formula = !f.empty() && std::string("=+-@\t\r").find(f[0]) != std::string::npos;
+        EXPECT_TRUE(!formula || core::IsPlainNumber(f)) << file << ":" << row.line << ": " << f;
+      }
+    }
+  }
+  const std::string book = ReadText(dir / "graded/gradebook.csv");
+  EXPECT_NE(book.find("'=1+1"), std::string::npos) << book;
+  const auto grades = testing::ReadGrades(dir.path() / "graded/grades.csv");
+  EXPECT_EQ(grades.at("-1-1/heading").at("answer"), "12 deg\nor 13");
+  EXPECT_EQ(grades.at("-1-1/p_total").at("answer"), "-1+cmd|' /C calc'!A0");
+  EXPECT_EQ(grades.at("-1-1/velocity").at("answer"), "-2+3");
+  EXPECT_EQ(grades.at("x2/heading").at("answer"), "=1+1 deg");
+  EXPECT_EQ(grades.at("x2/lost").at("answer"), "-12");  // a number, written as one
   r = RunCrashlab("report " + dir / "graded");
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }

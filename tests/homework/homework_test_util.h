@@ -46,7 +46,7 @@ inline void WriteText(const std::filesystem::path& p, const std::string& text) {
 // grades.csv as rows keyed by "student/question", each a column -> value map.
 inline std::map<std::string, std::map<std::string, std::string>> ReadGrades(
     const std::filesystem::path& p) {
-  const auto rows = pipeline::hw::ParseCsv(ReadText(p), p.string());
+  const auto rows = core::ParseCsv(ReadText(p), p.string(), {.unguard_formulas = true});
   std::map<std::string, std::map<std::string, std::string>> out;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::map<std::string, std::string> r;

@@ -10,6 +10,7 @@
 #include <regex>
 #include <string>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "report/html.h"
 #include "report/report.h"
@@ -225,7 +226,7 @@ TEST(ReportHtml, AnIdentifyPageRanksTheHypothesesWithTheirWeights) {
             std::string::npos);
   EXPECT_NE(html.find("<rect width=\"60.0\""), std::string::npos);  // 0.75 of an 80 px bar
   EXPECT_NE(html.find("<rect width=\"20.0\""), std::string::npos);
-  EXPECT_NE(html.find("supply_scale 1 \xC2\xB1 0.0006"), std::string::npos);
+  EXPECT_NE(html.find("supply_scale 1.00040 \xC2\xB1 0.00060"), std::string::npos);
   EXPECT_NE(html.find("not fitted: no light"), std::string::npos);
   EXPECT_NE(html.find("Tied (explain the track equally): love, explorer."), std::string::npos);
   EXPECT_NE(html.find("red: a &lt;warning&gt;"), std::string::npos);
@@ -296,6 +297,26 @@ TEST(ReportHtml, BadFilesAreNamedByFileLineAndField) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.file(), "tracks.csv");
     EXPECT_EQ(e.field(), "x_m");
+  }
+}
+
+// grades.csv as homework check writes it (core/csv.h): an answer with a line
+// break and guarded formulas reads back whole, as given. (A line-by-line
+// reader once failed on it: "grades.csv:6: expected 12 fields, got 3".)
+TEST(CsvTable, ReadsWhatTheOneWriterWrites) {
+  const std::vector<std::string> header = {"student", "question", "answer", "key"};
+  const std::vector<std::string> row = {"-1-1", "v", "12 deg\nor 13", "-43.9 deg"};
+  const std::string text = core::CsvLine(header) + core::CsvLine(row) + core::CsvLine(row);
+  const CsvTable t = CsvTable::Parse(text, "grades.csv");
+  ASSERT_EQ(t.Rows(), 2u);
+  EXPECT_EQ(t.Text(0, t.RequireColumn("student")), "-1-1");
+  EXPECT_EQ(t.Text(1, t.RequireColumn("answer")), "12 deg\nor 13");
+  EXPECT_EQ(t.Text(1, t.RequireColumn("key")), "-43.9 deg");
+  try {
+    CsvTable::Parse(text + "a,b\n", "grades.csv");
+    ADD_FAILURE() << "a short row was accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grades.csv:6"), std::string::npos) << e.what();
   }
 }
 
