@@ -22,8 +22,6 @@ namespace {
 constexpr double kMaxPositionM = 1000.0;
 constexpr double kMaxHeadingDeg = 3600.0;
 
-constexpr double kDegToRad = kRadPerDeg;
-
 struct NamedController {
   const char* name;
   ControllerKind kind;
@@ -205,7 +203,8 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
     spec.start.x_m = r.Number("x_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
     spec.start.y_m = r.Number("y_m", std::nullopt, InRange(-kMaxPositionM, kMaxPositionM));
     spec.start.heading_rad =
-        r.Number("heading_deg", std::nullopt, InRange(-kMaxHeadingDeg, kMaxHeadingDeg)) * kDegToRad;
+        r.Number("heading_deg", std::nullopt, InRange(-kMaxHeadingDeg, kMaxHeadingDeg)) *
+        kRadPerDeg;
     if (r.Has("speed_mps") && r.Child("speed_mps").IsScalar() &&
         r.Child("speed_mps").Scalar() == "cruise") {
       spec.start.cruising = true;
@@ -289,11 +288,11 @@ std::string Num(double v) {
 }
 
 // Degrees for a stored angle in radians, chosen so that reading it back
-// (deg * kDegToRad) gives exactly the same radians: the round trip is lossless.
+// (deg * kRadPerDeg) gives exactly the same radians: the round trip is lossless.
 std::string Degrees(double rad) {
-  double deg = rad / kDegToRad;
-  for (int i = 0; i < 8 && deg * kDegToRad != rad; ++i) {
-    deg = std::nextafter(deg, deg * kDegToRad < rad ? HUGE_VAL : -HUGE_VAL);
+  double deg = rad / kRadPerDeg;
+  for (int i = 0; i < 8 && deg * kRadPerDeg != rad; ++i) {
+    deg = std::nextafter(deg, deg * kRadPerDeg < rad ? HUGE_VAL : -HUGE_VAL);
   }
   return Num(deg);
 }

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "core/units.h"
 #include "sim/controller.h"
 #include "sim/drivetrain.h"
 #include "sim/light_sensor.h"
@@ -68,7 +69,7 @@ class RobotDynamics {
     const double coasting = v_.motor.viscous_nm_s_per_rad, driven = sim::DrivenDamping(v_.motor);
     traction_share_[0] = rrk > 0.0 ? rrk / (rrk + coasting) : 0.0;
     traction_share_[1] = rrk > 0.0 ? rrk / (rrk + driven) : 0.0;
-    const double a = v_.sensors.angle_deg * M_PI / 180.0;
+    const double a = core::RadFromDeg(v_.sensors.angle_deg);
     axis_cos_ = std::cos(a);
     axis_sin_ = std::sin(a);
   }

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/units.h"
 #include "estimation/braitenberg_dynamics.h"
 #include "estimation/ceres_setup.h"
 #include "estimation/check.h"
@@ -465,7 +466,7 @@ HypothesisFit Summarise(const Solution& s, const ControllerHypothesis& h, const 
     if (s.covariance.size() == dim * dim && s.covariance[j * dim + j] >= 0.0) {
       sigma = std::sqrt(s.covariance[j * dim + j] * u2);
     }
-    const double unit = j == 2 ? 180.0 / std::numbers::pi : 1.0;
+    const double unit = j == 2 ? core::kDegPerRad : 1.0;
     if (sigma) *sigma *= unit;
     f.values.emplace_back(names[j], MakeEstimate(values[j] * unit, sigma, z));
   }

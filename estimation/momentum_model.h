@@ -18,14 +18,9 @@
 
 namespace crashlab::estimation::internal {
 
-inline constexpr double kPi = std::numbers::pi;
 using core::kDegPerRad;  // core/units.h
-
-// An angle in (-pi, pi].
-inline double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
+using core::kPi;
+using core::WrapAngle;  // into (-pi, pi]
 
 // Where one phase's speed and heading come from: a given value (index into the
 // vector of given quantities `g`) or an unknown (index into the parameters `x`).

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "estimation/check.h"
 #include "estimation/impact_json.h"
 
@@ -22,8 +23,7 @@ namespace {
 
 using core::InputError;
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDegPerRad = 180.0 / kPi;
+using core::kDegPerRad;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0, double d = 0.0,
@@ -31,11 +31,6 @@ std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
   char buf[512];
   std::snprintf(buf, sizeof buf, fmt, a, b, c, d, e);
   return buf;
-}
-
-double WrapPi(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
 }
 
 }  // namespace
@@ -59,19 +54,6 @@ void ReconstructionOptions::Check() const {
 }
 
 namespace {
-
-// Position of a track at time t by linear interpolation (t inside its span).
-std::array<double, 2> Interpolate(const VehicleTrack& track, double t) {
-  const auto& p = track.points;
-  const auto it = std::lower_bound(p.begin(), p.end(), t,
-                                   [](const TrackPoint& a, double time) { return a.t_s < time; });
-  if (it == p.begin()) return {p.front().x_m, p.front().y_m};
-  if (it == p.end()) return {p.back().x_m, p.back().y_m};
-  const TrackPoint& b = *it;
-  const TrackPoint& a = *(it - 1);
-  const double w = (t - a.t_s) / (b.t_s - a.t_s);
-  return {a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m)};
-}
 
 std::vector<TrackPoint> Window(const VehicleTrack& track, double from_s, double to_s,
                                bool include_from, bool include_to) {
@@ -167,30 +149,19 @@ struct Contact {
 Contact FirstPossibleContact(const VehicleTrack& a, const VehicleTrack& b,
                              const std::vector<const core::VehicleSpec*>& spec) {
   Contact contact;
-  contact.distance_m = 0.5 * (std::hypot(spec[0]->length_m, spec[0]->width_m) +
-                              std::hypot(spec[1]->length_m, spec[1]->width_m));
-  const double t_lo = std::max(a.points.front().t_s, b.points.front().t_s);
-  contact.t_hi = std::min(a.points.back().t_s, b.points.back().t_s);
-  double t_contact = kNaN, closest = std::numeric_limits<double>::infinity(), t_closest = 0.0;
-  for (const auto& p : a.points) {
-    if (p.t_s < t_lo || p.t_s > contact.t_hi) continue;
-    const auto q = Interpolate(b, p.t_s);
-    const double d = std::hypot(q[0] - p.x_m, q[1] - p.y_m);
-    if (d < closest) {
-      closest = d;
-      t_closest = p.t_s;
-    }
-    if (d <= contact.distance_m && std::isnan(t_contact)) t_contact = p.t_s;
-  }
-  if (std::isnan(t_contact)) {
-    contact.never = std::isfinite(closest)
+  // No margin: the impact is searched around this time.
+  contact.distance_m = core::ContactReachM(*spec[0], *spec[1], 0.0);
+  const core::TrackApproach approach = core::ApproachOf(a, b, contact.distance_m);
+  contact.t_hi = approach.span_end_s;
+  contact.t_s = approach.first_within_s.value_or(kNaN);
+  if (!approach.first_within_s) {
+    contact.never = approach.closest_m < 1e299
                         ? Format(
                               "the vehicles never come within contact distance: closest %.3f m "
                               "at t = %.3f s, contact needs <= %.3f m (sum of half-diagonals)",
-                              closest, t_closest, contact.distance_m)
+                              approach.closest_m, approach.closest_t_s, contact.distance_m)
                         : "the two vehicles are never tracked at the same time";
   }
-  contact.t_s = t_contact;
   return contact;
 }
 
@@ -377,7 +348,7 @@ VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleS
   bool from_column = false;
   for (std::size_t k = track.points.size(); k-- > 0;) {
     if (track.points[k].t_s < t_impact && !std::isnan(track.heading_rad[k])) {
-      v.heading_at_impact_rad = WrapPi(track.heading_rad[k]);
+      v.heading_at_impact_rad = core::WrapAngle(track.heading_rad[k]);
       from_column = true;
       break;
     }
@@ -421,7 +392,7 @@ bool StayTogether(const VehicleTrack& a, const VehicleTrack& b, double from_s, d
   int rows = 0, together = 0;
   for (const auto& p : a.points) {
     if (p.t_s < from_s || p.t_s > to_s) continue;
-    const auto other = Interpolate(b, p.t_s);
+    const auto other = core::PositionAt(b, p.t_s);
     ++rows;
     if (std::hypot(other[0] - p.x_m, other[1] - p.y_m) <= contact_m) ++together;
   }
@@ -579,8 +550,8 @@ void EstimateImpact(const TracksFile& tracks, const std::vector<const core::Vehi
   const double jbx = mb * (v[6] - v[2]), jby = mb * (v[7] - v[3]);
   impact.momentum_residual_ns = std::hypot(jax + jbx, jay + jby);
   impact.momentum_residual_relative = impact.momentum_residual_ns / std::max(q[4], 1e-300);
-  impact.pdof_rad = {WrapPi(std::atan2(-jay, -jax) - ra.heading_at_impact_rad),
-                     WrapPi(std::atan2(-jby, -jbx) - rb.heading_at_impact_rad)};
+  impact.pdof_rad = {core::WrapAngle(std::atan2(-jay, -jax) - ra.heading_at_impact_rad),
+                     core::WrapAngle(std::atan2(-jby, -jbx) - rb.heading_at_impact_rad)};
   impact.momentum_before_ns = {ma * v[0] + mb * v[2], ma * v[1] + mb * v[3]};
   impact.momentum_after_ns = {ma * v[4] + mb * v[6], ma * v[5] + mb * v[7]};
   impact.momentum_change_relative = estimate(q[5], sigma[5]);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/units.h"
 
 namespace crashlab::estimation::internal {
 
@@ -102,7 +103,7 @@ std::vector<ParameterLayout::Secant> ParameterLayout::Secants(const ParameterBlo
   for (std::size_t v = 0; v < vehicles_; ++v) {
     columns.push_back({v, kX, 5e-4, -1e300, 1e300});
     columns.push_back({v, kY, 5e-4, -1e300, 1e300});
-    columns.push_back({v, kHeading, 0.1 * M_PI / 180.0, -1e300, 1e300});
+    columns.push_back({v, kHeading, core::RadFromDeg(0.1), -1e300, 1e300});
     columns.push_back({v, kDrive, std::max(1e-3, 0.01 * std::abs(at[v][kDrive])), -1e300, 1e300});
   }
   for (SceneScalar s : scalars_) columns.push_back({BlockOf(s), 0, 0.05, Lower(s), Upper(s)});

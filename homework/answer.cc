@@ -6,12 +6,11 @@
 #include <string>
 
 #include "core/input_file.h"
+#include "core/units.h"
 #include "homework/grading.h"
 
 namespace crashlab::homework {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct UnitEntry {
   const char* text;
@@ -30,10 +29,10 @@ const UnitEntry kUnits[] = {
     {"cm/s", "cm/s", Dimension::kSpeed, 0.01},
     {"mm/s", "mm/s", Dimension::kSpeed, 0.001},
     {"km/h", "km/h", Dimension::kSpeed, 1.0 / 3.6},
-    {"deg", "deg", Dimension::kAngle, kPi / 180.0},
-    {"degrees", "deg", Dimension::kAngle, kPi / 180.0},
-    {"degree", "deg", Dimension::kAngle, kPi / 180.0},
-    {"\xC2\xB0", "deg", Dimension::kAngle, kPi / 180.0},  // the degree sign
+    {"deg", "deg", Dimension::kAngle, core::kRadPerDeg},
+    {"degrees", "deg", Dimension::kAngle, core::kRadPerDeg},
+    {"degree", "deg", Dimension::kAngle, core::kRadPerDeg},
+    {"\xC2\xB0", "deg", Dimension::kAngle, core::kRadPerDeg},  // the degree sign
     {"rad", "rad", Dimension::kAngle, 1.0},
     {"radians", "rad", Dimension::kAngle, 1.0},
     {"J", "J", Dimension::kEnergy, 1.0},

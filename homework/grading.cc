@@ -7,19 +7,14 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/units.h"
 
 namespace crashlab::homework {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
-
-double WrapAngle(double a) {  // to (-pi, pi]
-  a = std::fmod(a, 2.0 * kPi);
-  if (a <= -kPi) a += 2.0 * kPi;
-  if (a > kPi) a -= 2.0 * kPi;
-  return a;
-}
+using core::kPi;
+using core::kRadPerDeg;
+using core::WrapAngle;
 
 double Difference(Dimension d, double a, double b) {
   return d == Dimension::kAngle ? std::abs(WrapAngle(a - b)) : std::abs(a - b);

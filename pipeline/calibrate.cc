@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/output_dir.h"
+#include "core/units.h"
 #include "video/trk.h"
 
 namespace crashlab::pipeline {
@@ -119,7 +120,7 @@ CalibrateOutput Calibrate(const CalibrateOptions& a) {
       camera.width_px = w;
       camera.height_px = h;
       const double fov = a.fov_deg.value_or(65.0);
-      camera.fx_px = camera.fy_px = 0.5 * w / std::tan(0.5 * fov * M_PI / 180.0);
+      camera.fx_px = camera.fy_px = 0.5 * w / std::tan(0.5 * core::RadFromDeg(fov));
       camera.cx_px = 0.5 * (w - 1);
       camera.cy_px = 0.5 * (h - 1);
       camera.distortion.clear();

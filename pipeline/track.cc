@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
+#include "core/units.h"
 #include "video/camera.h"
 #include "video/trk.h"
 #include "video/trk_export.h"
@@ -272,7 +273,7 @@ std::string Provenance(const TrackOptions& options, const video::ClipSource& cli
   j["calibration"] = shown(!options.camera.empty() ? options.camera
                            : !options.trk.empty()  ? options.trk
                                                    : options.video);
-  j["floor_axes_angle_deg"] = axes_angle_rad * 180.0 / M_PI;
+  j["floor_axes_angle_deg"] = core::DegFromRad(axes_angle_rad);
   j["vehicles"] = output.names;
   j["notes"] = output.notes;
   return j.dump(2) + "\n";
@@ -411,7 +412,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
       return video::Point2{s.x * q.x - video::kTrackerPixelOffsetPx,
                            s.y * q.y - video::kTrackerPixelOffsetPx};
     };
-    const double angle_deg = trk->CoordsAt(0).angle_rad * 180.0 / M_PI;
+    const double angle_deg = core::DegFromRad(trk->CoordsAt(0).angle_rad);
     if (std::fabs(angle_deg) > 0.05) {
       char note[300];
       std::snprintf(note, sizeof note,

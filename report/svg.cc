@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/units.h"
+
 namespace crashlab::report {
 namespace {
 
@@ -277,7 +279,7 @@ std::string SvgPlot::Items(const Frame& f) const {
       }
       case Kind::kEllipse: {
         const double cx = f.X(it.points[0].first), cy = f.Y(it.points[0].second);
-        const double deg = -it.c * 180.0 / M_PI;
+        const double deg = -core::DegFromRad(it.c);
         s += "<ellipse cx=\"" + Px(cx) + "\" cy=\"" + Px(cy) + "\" rx=\"" + Px(it.a * f.ScaleX()) +
              "\" ry=\"" + Px(it.b * f.ScaleY()) + "\" transform=\"rotate(" + Px(deg) + " " +
              Px(cx) + " " + Px(cy) + ")\"" + stroke + ">" + title + "</ellipse>\n";

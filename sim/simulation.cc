@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/units.h"
 #include "sim/contact_episodes.h"
 #include "sim/controller.h"
 #include "sim/drivetrain.h"
@@ -205,8 +206,8 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
     const core::VehicleSpec& spec = sc.vehicles[i];
     Vehicle& v = vehicles_[i];
     v.spec = &spec;
-    v.sensor_axis_cos = std::cos(spec.sensors.angle_deg * M_PI / 180.0);
-    v.sensor_axis_sin = std::sin(spec.sensors.angle_deg * M_PI / 180.0);
+    v.sensor_axis_cos = std::cos(core::RadFromDeg(spec.sensors.angle_deg));
+    v.sensor_axis_sin = std::sin(core::RadFromDeg(spec.sensors.angle_deg));
     v.shape = std::make_unique<btBoxShape>(
         btVector3(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m));
     v.shape->setMargin(kChassisMarginM);

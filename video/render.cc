@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "core/units.h"
 
 namespace crashlab::video {
 namespace {
@@ -119,7 +120,7 @@ void DrawFloorTag(const core::FloorTagSpec& tag, const Camera& camera, cv::Mat* 
   const cv::Mat tex = TagTexture(tag.id);  // 8 cells across
   const double texel_per_cell = tex.cols / 8.0;
   const double cell = tag.side_m / 6.0;
-  const double h = tag.heading_deg * M_PI / 180.0;
+  const double h = core::RadFromDeg(tag.heading_deg);
   const double ux = std::cos(h), uy = std::sin(h);  // the tag's up
   const double rx = uy, ry = -ux;                   // its right
   // The paper's image bounds, from points along its edges (a distorting
@@ -421,11 +422,11 @@ Camera CameraForScene(const core::CameraSpec& spec, const std::vector<core::Vehi
   Camera cam;
   cam.width_px = spec.width_px;
   cam.height_px = spec.height_px;
-  cam.fx_px = cam.fy_px = 0.5 * spec.width_px / std::tan(0.5 * spec.fov_deg * M_PI / 180.0);
+  cam.fx_px = cam.fy_px = 0.5 * spec.width_px / std::tan(0.5 * core::RadFromDeg(spec.fov_deg));
   cam.cx_px = 0.5 * (spec.width_px - 1);
   cam.cy_px = 0.5 * (spec.height_px - 1);
   cam.distortion = spec.distortion;
-  const double tilt = spec.tilt_deg * M_PI / 180.0;
+  const double tilt = core::RadFromDeg(spec.tilt_deg);
   auto place = [&](double height) {
     // Centre south of the look-at point; optical axis through it.
     const cv::Vec3d c(look_x, look_y - height * std::tan(tilt), height);
@@ -618,7 +619,7 @@ std::string TruthCsv(const std::vector<std::string>& names, const std::vector<Tr
   for (const auto& s : truth) {
     const int len = std::snprintf(line, sizeof(line), "%.6f,%d,%s,%.7f,%.7f,%.6f,%.4f,%.4f\n",
                                   s.t_s, s.frame, names.at(s.vehicle).c_str(), s.x_m, s.y_m,
-                                  s.heading_rad * 180.0 / M_PI, s.u_px, s.v_px);
+                                  core::DegFromRad(s.heading_rad), s.u_px, s.v_px);
     out.append(line, len);
   }
   return out;

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/units.h"
 
 namespace crashlab::video {
 namespace {
@@ -518,7 +519,7 @@ void ReadCoords(const Reader& r, Node root, TrkProject& p) {
     c.line = r.Line(entry);
     c.xorigin_px = r.Number(fd, "xorigin", field + ".xorigin");
     c.yorigin_px = r.Number(fd, "yorigin", field + ".yorigin");
-    c.angle_rad = r.Number(fd, "angle", field + ".angle") * M_PI / 180.0;
+    c.angle_rad = core::RadFromDeg(r.Number(fd, "angle", field + ".angle"));
     c.xscale_px_per_unit = r.Number(fd, "xscale", field + ".xscale");
     c.yscale_px_per_unit = r.Number(fd, "yscale", field + ".yscale");
     if (!(c.xscale_px_per_unit > 0.0))
