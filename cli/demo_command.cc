@@ -8,20 +8,22 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "core/estimate.h"
 #include "core/units.h"
 #include "pipeline/demo.h"
 
 namespace crashlab::cli {
 namespace {
 
+// An estimate in a column of the table: "0.4323 +- 0.0013" (core/estimate.h).
 std::string PlusMinus(const estimation::Estimate& e, double scale, int decimals) {
+  return core::FormatEstimate(e, scale, decimals, /*ascii=*/true);
+}
+
+// A number without a sigma in a column of the table.
+std::string Fixed(double value, int decimals) {
   char text[64];
-  if (e.sigma) {
-    std::snprintf(text, sizeof(text), "%.*f +- %.*f", decimals, e.value * scale, decimals,
-                  *e.sigma * scale);
-  } else {
-    std::snprintf(text, sizeof(text), "%.*f", decimals, e.value * scale);
-  }
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
   return text;
 }
 
@@ -77,8 +79,7 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
       std::printf("%-26s %12.*f %22s %22s\n", what.c_str(), decimals, truth, fit.c_str(),
                   loop.c_str());
     };
-    row("impact time [s]", e.t_s, 3, PlusMinus({im.t_s, {}, im.t_s, im.t_s}, 1.0, 3),
-        pulse ? PlusMinus({pulse->t_s, {}, 0, 0}, 1.0, 3) : "-");
+    row("impact time [s]", e.t_s, 3, Fixed(im.t_s, 3), pulse ? Fixed(pulse->t_s, 3) : "-");
     for (int k = 0; k < 2; ++k) {
       const std::string& name = output.scenario.vehicles[e.vehicles[k]].name;
       int fit_k = -1, loop_k = -1;
@@ -90,7 +91,7 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
           fit_k >= 0 ? PlusMinus(im.delta_v_mps[fit_k], 1.0, 4) + " w" : "-",
           loop_k >= 0 ? PlusMinus(pulse->delta_v_mps[loop_k], 1.0, 4) : "-");
       row(name + " PDOF [deg]", e.pdof_rad[k] * core::kDegPerRad, 1,
-          fit_k >= 0 ? PlusMinus({im.pdof_rad[fit_k], {}, 0, 0}, core::kDegPerRad, 1) + " w" : "-",
+          fit_k >= 0 ? Fixed(core::DegFromRad(im.pdof_rad[fit_k]), 1) + " w" : "-",
           loop_k >= 0 ? PlusMinus(pulse->pdof_rad[loop_k], core::kDegPerRad, 1) : "-");
     }
     row("impulse [N s]", e.impulse_ns, 4, PlusMinus(im.impulse_ns, 1.0, 4) + " w",

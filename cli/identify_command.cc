@@ -14,48 +14,8 @@
 namespace crashlab::cli {
 namespace {
 
-// A parameter as a student reads it: value +- sigma.
-std::string Value(const std::string& name, const estimation::Estimate& e) {
-  char text[96];
-  if (e.sigma) {
-    std::snprintf(text, sizeof text, "%s %.4g +- %.2g", name.c_str(), e.value, *e.sigma);
-  } else {
-    std::snprintf(text, sizeof text, "%s %.4g", name.c_str(), e.value);
-  }
-  return text;
-}
-
 void PrintIdentification(const estimation::Identification& id) {
-  std::printf("%s: %d points, %.2f to %.2f s; noise %.2f mm\n", id.vehicle.c_str(), id.points,
-              id.t0_s, id.t1_s, 1e3 * id.noise_sigma_m);
-  std::printf("  %-12s %7s %10s %9s\n", "controller", "weight", "BIC", "rms [mm]");
-  for (const estimation::HypothesisFit& f : id.ranking) {
-    if (!f.fitted) {
-      std::printf("  %-12s not fitted: %s\n", f.hypothesis.label.c_str(),
-                  f.not_fitted_reason.c_str());
-      continue;
-    }
-    std::printf("  %-12s %7.3f %10.1f %9.3f%s\n", f.hypothesis.label.c_str(), f.weight, f.bic,
-                1e3 * f.rms_residual_m, f.hypothesis.student ? "   (your hypothesis)" : "");
-  }
-  const estimation::HypothesisFit& best = id.best();
-  std::printf("  best: %s (weight %.3f)", best.hypothesis.label.c_str(), best.weight);
-  for (std::size_t j = 3; j < best.values.size(); ++j) {
-    std::printf("%s%s", j == 3 ? ": " : ", ",
-                Value(best.values[j].first, best.values[j].second).c_str());
-  }
-  std::printf("\n");
-  for (const estimation::HypothesisFit& f : id.ranking) {
-    if (f.hypothesis.student) {
-      std::printf(
-          "  your hypothesis %s: weight %.3f, rms residual %.3f mm, fails most at t = "
-          "%.2f s near (%.3f, %.3f) m (%.2f mm off)\n",
-          f.hypothesis.label.c_str(), f.weight, 1e3 * f.rms_residual_m, f.worst_t_s, f.worst_x_m,
-          f.worst_y_m, 1e3 * f.worst_residual_m);
-    }
-  }
-  if (id.student_against_custom) std::printf("  %s\n", id.student_against_custom->verdict.c_str());
-  if (id.against_custom) std::printf("  %s\n", id.against_custom->verdict.c_str());
+  std::fputs(id.BriefReport().c_str(), stdout);
   for (const std::string& w : id.warnings) {
     std::fprintf(stderr, "warning (%s): %s\n", id.vehicle.c_str(), w.c_str());
   }

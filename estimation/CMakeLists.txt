@@ -1,6 +1,7 @@
 # Estimation: momentum problems, motion-model fits, impact analysis. Ceres stays
 # in the .cc files (no Ceres type in a public header).
 add_library(crashlab_estimation
+  brief_report.cc
   ceres_setup.cc
   check.cc
   contact_point.cc

@@ -117,6 +117,12 @@ struct Identification {
   double command_gap_pwm = 1e300;
   std::vector<std::string> warnings;
   const HypothesisFit& best() const { return ranking.front(); }
+
+  // What a person reads on the terminal ("\n"-terminated lines): the
+  // ranking (weight, BIC, residual), the best hypothesis' fitted values with
+  // their sigmas, the student's hypothesis, the tests' verdicts. Not the
+  // warnings.
+  std::string BriefReport() const;
 };
 
 // Identifies the program of `world`'s vehicle named track.name from `track`

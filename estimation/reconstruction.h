@@ -121,6 +121,13 @@ struct Reconstruction {
   std::optional<ImpactEstimate> impact;
   std::string no_impact_reason;
   std::vector<std::string> warnings;
+
+  // What a person reads on the terminal, one line or more each ending in
+  // "\n": each vehicle's speeds and headings with their sigmas, the impact
+  // (delta-v, PDOF, momentum and energy, impulse, restitution, the verdict)
+  // or, without one, the motion fits. Not the warnings (the caller prints
+  // them where warnings go). Estimates as core::FormatEstimate writes them.
+  std::string BriefReport() const;
 };
 
 // Reconstructs the collision. `world`: the scenario the vehicles come from,

@@ -146,6 +146,11 @@ struct SimFitResult {
   std::vector<double> start_rms_m;  // final RMS residual of each start
   std::string termination;          // Ceres' report for the best start
   std::vector<std::string> warnings;
+
+  // What a person reads on the terminal ("\n"-terminated lines): the
+  // simulations run, the residual, each vehicle's start, the restitution and
+  // floor friction with their intervals. Not the warnings.
+  std::string BriefReport() const;
 };
 
 // Fits `scenario`'s vehicle starts (and optionally friction and restitution)

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/tracks.h"
+#include "core/units.h"
 #include "estimation/ceres_setup.h"
 #include "estimation/sim_fit_stages.h"
 #include "sim/simulation.h"
@@ -42,20 +44,14 @@ SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& obser
 }
 
 double SimulationFit::FirstPossibleContact() const {
-  // The tracks' centres closer than the vehicles' half-diagonals (and 2 cm).
+  // The tracks' centres closer than the vehicles' half-diagonals and 2 cm.
   double t_contact = t1_;
   const std::vector<core::VehicleSpec>& vehicles = scenario_.vehicles;
   for (std::size_t a = 0; a < vehicles.size(); ++a) {
     for (std::size_t b = a + 1; b < vehicles.size(); ++b) {
-      const double reach = 0.5 * std::hypot(vehicles[a].length_m, vehicles[a].width_m) +
-                           0.5 * std::hypot(vehicles[b].length_m, vehicles[b].width_m) + 0.02;
-      for (const TrackPoint& p : track_of_[a]->points) {
-        for (const TrackPoint& q : track_of_[b]->points) {
-          if (std::abs(p.t_s - q.t_s) < 1e-6 && std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) < reach) {
-            t_contact = std::min(t_contact, p.t_s);
-          }
-        }
-      }
+      const double reach = core::ContactReachM(vehicles[a], vehicles[b], core::kContactMarginM);
+      const core::TrackApproach approach = core::ApproachOf(*track_of_[a], *track_of_[b], reach);
+      if (approach.first_within_s) t_contact = std::min(t_contact, *approach.first_within_s);
     }
   }
   return t_contact;
@@ -173,7 +169,7 @@ void SimulationFit::SolveFromStarts() {
         VehicleStart s = layout_.Start(params, v);
         s.x_m += 0.005 * rng_.Normal();
         s.y_m += 0.005 * rng_.Normal();
-        s.heading_rad += 2.0 * M_PI / 180.0 * rng_.Normal();
+        s.heading_rad += core::RadFromDeg(2.0) * rng_.Normal();
         s.drive *= 1.0 + 0.05 * rng_.Normal();
         layout_.SetStart(&params, v, s);
       }

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
+#include "core/tracks.h"
 
 namespace crashlab::pipeline {
 namespace {
@@ -46,24 +47,21 @@ std::vector<estimation::ControllerHypothesis> Hypotheses(const std::string& path
 std::vector<core::VehicleTrack> BeforeContact(const core::TracksFile& tracks,
                                               const core::Scenario& scenario,
                                               std::vector<std::string>* notes) {
-  auto half_diagonal = [&](const std::string& name) {
+  auto spec = [&](const std::string& name) -> const core::VehicleSpec* {
     for (const core::VehicleSpec& v : scenario.vehicles) {
-      if (v.name == name) return 0.5 * std::hypot(v.length_m, v.width_m);
+      if (v.name == name) return &v;
     }
-    return 0.0;
+    return nullptr;
   };
   std::vector<core::VehicleTrack> out = tracks.vehicles;
   double t_contact = 1e300;
   for (std::size_t a = 0; a < out.size(); ++a) {
     for (std::size_t b = a + 1; b < out.size(); ++b) {
-      const double reach = half_diagonal(out[a].name) + half_diagonal(out[b].name) + 0.02;
-      for (const core::TrackPoint& p : out[a].points) {
-        for (const core::TrackPoint& q : out[b].points) {
-          if (std::abs(p.t_s - q.t_s) < 1e-6 && std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) < reach) {
-            t_contact = std::min(t_contact, p.t_s);
-          }
-        }
-      }
+      const core::VehicleSpec *sa = spec(out[a].name), *sb = spec(out[b].name);
+      if (sa == nullptr || sb == nullptr) continue;
+      const double reach = core::ContactReachM(*sa, *sb, core::kContactMarginM);
+      const core::TrackApproach approach = core::ApproachOf(out[a], out[b], reach);
+      if (approach.first_within_s) t_contact = std::min(t_contact, *approach.first_within_s);
     }
   }
   if (t_contact > 1e299) return out;
