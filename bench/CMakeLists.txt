@@ -11,12 +11,23 @@ add_dependencies(startup_bench crashlab crashlab-video)
 # Monte Carlo of the impact's error bars (coverage of the 95 % intervals).
 add_executable(impact_coverage impact_coverage.cc)
 target_link_libraries(impact_coverage PRIVATE crashlab::estimation crashlab::sim Threads::Threads crashlab_build_flags)
-# Its small version in the suite: eight crashes (four passive, four driven),
-# the pooled coverage of their 56 intervals at least 0.7 (measured 0.82; the
-# intervals of one crash miss together, so eight crashes scatter widely). The
+# Its small version in the suite: 60 crashes (30 passive, 30 driven), 420
+# intervals, ~2.6 min on 2 cores. The pooled coverage must lie in a
+# two-sided band, 0.88-0.99: too narrow intervals fail, and so do too wide
+# ones. The intervals of one crash miss together: the misses per crash
+# scatter 2.15 times a binomial's (measured, printed by the run), so the 420
+# count as about 195 independent ones. Binomial at n = 195: an honest
+# estimator (true coverage 0.95) fails 0.06 % of the time (0.94: 0.08 %,
+# 0.93: 0.5 %, 0.97: 1.9 %); sigmas half the truth (Gaussian coverage 0.67;
+# 0.80 even with heavy tails) pass with probability below 2e-3, and three
+# times the truth (coverage 1 - 4e-9; 0.995 with tails) below 3e-13 (0.26
+# at 0.995, which the test-of-the-test runs below rule out: 0 misses of 420).
+# `--sigma-scale 0.5` / `3` (a test of the test: every interval scaled about
+# its value) must make it fail; docs/reconstruction.md has those runs. The
 # window averages it replaced covered 0.77 of Δv and 0.35 of restitutions.
 if(CRASHLAB_BUILD_TESTS)
-  add_test(NAME ImpactCoverageSmall COMMAND impact_coverage --crashes 8 --jobs 2 --min-coverage 0.7)
+  add_test(NAME ImpactCoverageSmall
+           COMMAND impact_coverage --crashes 60 --jobs 2 --min-coverage 0.88 --max-coverage 0.99)
   set_tests_properties(ImpactCoverageSmall PROPERTIES TIMEOUT 600)
 endif()
 # Real footage against Tracker's hand marks (datasets/real): RMSE,

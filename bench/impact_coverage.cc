@@ -9,11 +9,22 @@
 // against the collision pulse of events.json, the restitution, and the
 // start speeds. Honest intervals cover 95 % of the time.
 //
+// Every crash drawn is accounted for: one whose simulation has no collision
+// (the two miss each other) is still fitted, its start speeds' intervals
+// count, and a fit that reports an impact there is a false detection,
+// counted as a miss; one whose collision comes too early or too late to fit
+// either side is counted and printed, not silently dropped.
+//
 // Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]
-//                        [--min-coverage F]
+//                        [--min-coverage F] [--max-coverage F]
+//                        [--sigma-scale S]
 // Deterministic for the same arguments (each crash has its own random
-// stream). --min-coverage: exit 1 when the pooled coverage is below F (the
-// small version in ctest).
+// stream). --min-coverage / --max-coverage: exit 1 when the pooled coverage
+// is outside [min, max] (the small version in ctest: too narrow intervals
+// fail, and so do too wide ones). --sigma-scale S is a test of the test only:
+// every interval's half-widths are multiplied by S about its value before it
+// is checked, as if the estimator's sigmas were S times what it reports (0.5
+// and 3 must make the ctest band fail; docs/reconstruction.md has the runs).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -133,21 +144,39 @@ struct Outcome {
   // covered / tried per quantity: dv (2), pdof (2), restitution, start speed (2)
   int covered[4] = {0, 0, 0, 0};
   int tried[4] = {0, 0, 0, 0};
+  bool false_detection = false;  // an impact fitted where the simulation has none
   double seconds = 0.0;
   std::string line;
 };
 
 const char* kQuantity[4] = {"delta-v", "PDOF", "restitution", "start speed"};
 
-bool Covers(const Estimate& e, double truth) { return truth >= e.lower && truth <= e.upper; }
+// The test of the test (--sigma-scale): the estimator's half-widths times
+// this, about its value.
+double g_sigma_scale = 1.0;
 
-std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
+bool Covers(const Estimate& e, double truth) {
+  const double lower = e.value - g_sigma_scale * (e.value - e.lower);
+  const double upper = e.value + g_sigma_scale * (e.upper - e.value);
+  return truth >= lower && truth <= upper;
+}
+
+// What became of a crash drawn: fitted against its collision, fitted
+// without one (the simulation has none), or not fitted (its collision too
+// early or too late in the clip to fit either side).
+enum class Kind { kCollision, kNoCollision, kTooEarlyOrLate };
+
+std::optional<Outcome> RunCrash(std::uint64_t seed, int index, Kind* kind) {
   Crash crash = MakeCrash(seed, index);
   const crashlab::sim::SimResult truth = crashlab::sim::Simulate(crash.scenario);
-  if (truth.collisions.empty()) return std::nullopt;  // a miss: not a crash to test
-  const auto& event = truth.collisions.front();
-  // Too early or too late to fit either side.
-  if (event.t_s < 0.3 || event.t_s > crash.scenario.duration_s - 0.4) return std::nullopt;
+  *kind = truth.collisions.empty() ? Kind::kNoCollision : Kind::kCollision;
+  if (!truth.collisions.empty()) {
+    const auto& event = truth.collisions.front();
+    if (event.t_s < 0.3 || event.t_s > crash.scenario.duration_s - 0.4) {
+      *kind = Kind::kTooEarlyOrLate;
+      return std::nullopt;
+    }
+  }
 
   Rng noise(seed, RandomStream::kMonteCarlo, 5000 + static_cast<std::uint64_t>(index));
   std::vector<crashlab::core::VehicleTrack> tracks(2);
@@ -176,6 +205,25 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
       crashlab::estimation::FitBySimulation(blind, tracks, crash.scenario.name, options);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char text[512];
+  if (truth.collisions.empty()) {
+    // No collision to compare with: the start speeds still are, and an
+    // impact in the fit is a false detection (one miss).
+    for (int k = 0; k < 2; ++k) {
+      const auto& s0 = truth.trajectory[static_cast<std::size_t>(k)];
+      out.tried[3]++;
+      out.covered[3] += Covers(fit.vehicles[static_cast<std::size_t>(k)].speed_mps,
+                               std::hypot(s0.vx_mps, s0.vy_mps));
+    }
+    out.false_detection = fit.impact.has_value();
+    out.fitted = !out.false_detection;
+    std::snprintf(text, sizeof text, "%3d %-55s no collision in the simulation; the fit %s, %.1f s",
+                  index, crash.description.c_str(),
+                  out.false_detection ? "REPORTS AN IMPACT (false detection)" : "reports none",
+                  out.seconds);
+    out.line = text;
+    return out;
+  }
+  const auto& event = truth.collisions.front();
   if (!fit.impact) {
     std::snprintf(text, sizeof text,
                   "%3d %-55s no impact in the fitted simulation (true at %.3f s)", index,
@@ -223,7 +271,7 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index) {
 int main(int argc, char** argv) {
   int crashes = 200, first = 0, jobs = 2;
   std::uint64_t seed = 1;
-  double min_coverage = -1.0;
+  double min_coverage = -1.0, max_coverage = 2.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--crashes")
@@ -236,22 +284,33 @@ int main(int argc, char** argv) {
       jobs = std::max(1, std::atoi(argv[i + 1]));
     else if (flag == "--min-coverage")
       min_coverage = std::atof(argv[i + 1]);
+    else if (flag == "--max-coverage")
+      max_coverage = std::atof(argv[i + 1]);
+    else if (flag == "--sigma-scale")
+      g_sigma_scale = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "impact_coverage: unknown flag %s\n", flag.c_str());
       return 2;
     }
   }
+  if (!(g_sigma_scale > 0.0)) {
+    std::fprintf(stderr, "impact_coverage: --sigma-scale must be positive\n");
+    return 2;
+  }
   std::vector<std::optional<Outcome>> outcomes(static_cast<std::size_t>(crashes));
+  std::vector<Kind> kinds(static_cast<std::size_t>(crashes), Kind::kCollision);
   std::atomic<int> next{0};
   std::mutex print;
   auto worker = [&] {
     for (int i; (i = next++) < crashes;) {
-      outcomes[static_cast<std::size_t>(i)] = RunCrash(seed, first + i);
+      const auto u = static_cast<std::size_t>(i);
+      outcomes[u] = RunCrash(seed, first + i, &kinds[u]);
       std::lock_guard<std::mutex> lock(print);
-      if (outcomes[static_cast<std::size_t>(i)]) {
-        std::fprintf(stderr, "%s\n", outcomes[static_cast<std::size_t>(i)]->line.c_str());
+      if (outcomes[u]) {
+        std::fprintf(stderr, "%s\n", outcomes[u]->line.c_str());
       } else {
-        std::fprintf(stderr, "%3d no collision within the clip: skipped\n", first + i);
+        std::fprintf(stderr, "%3d collision too early or too late in the clip to fit: not fitted\n",
+                     first + i);
       }
     }
   };
@@ -260,20 +319,39 @@ int main(int argc, char** argv) {
   for (auto& t : threads) t.join();
 
   int covered[2][4] = {}, tried[2][4] = {}, runs[2] = {}, no_impact[2] = {};
+  int no_collision = 0, false_detections = 0, not_fitted = 0;
   double seconds[2] = {};
-  for (const auto& o : outcomes) {
+  // Misses per crash (of its intervals): their scatter against a binomial's
+  // says how strongly one crash's intervals miss together.
+  std::vector<std::pair<int, int>> per_crash;  // {misses, intervals}
+  for (std::size_t u = 0; u < outcomes.size(); ++u) {
+    const auto& o = outcomes[u];
+    if (kinds[u] == Kind::kTooEarlyOrLate) ++not_fitted;
     if (!o) continue;
     const int kind = o->driven ? 1 : 0;
-    ++runs[kind];
-    no_impact[kind] += o->fitted ? 0 : 1;
+    if (kinds[u] == Kind::kNoCollision) {
+      ++no_collision;
+      false_detections += o->false_detection ? 1 : 0;
+    } else {
+      ++runs[kind];
+      no_impact[kind] += o->fitted ? 0 : 1;
+    }
     seconds[kind] += o->seconds;
+    int misses = o->false_detection ? 1 : 0, intervals = misses;
     for (int q = 0; q < 4; ++q) {
       covered[kind][q] += o->covered[q];
       tried[kind][q] += o->tried[q];
+      misses += o->tried[q] - o->covered[q];
+      intervals += o->tried[q];
     }
+    per_crash.push_back({misses, intervals});
   }
-  std::printf("\nCoverage of the 95 %% intervals (target 0.92-0.97), seed %llu, crashes %d-%d:\n",
-              static_cast<unsigned long long>(seed), first, first + crashes - 1);
+  std::printf("\nCoverage of the 95 %% intervals (target 0.92-0.97), seed %llu, crashes %d-%d%s:\n",
+              static_cast<unsigned long long>(seed), first, first + crashes - 1,
+              g_sigma_scale != 1.0 ? " (TEST OF THE TEST: sigmas scaled)" : "");
+  if (g_sigma_scale != 1.0) {
+    std::printf("every interval's half-widths scaled by %.3g (--sigma-scale)\n", g_sigma_scale);
+  }
   std::printf("| quantity | passive | driven |\n|---|---|---|\n");
   int pooled_covered = 0, pooled_tried = 0;
   for (int q = 0; q < 4; ++q) {
@@ -284,15 +362,41 @@ int main(int argc, char** argv) {
     pooled_covered += covered[0][q] + covered[1][q];
     pooled_tried += tried[0][q] + tried[1][q];
   }
+  // A false detection is a wrong answer: one miss.
+  pooled_tried += false_detections;
   for (int kind = 0; kind < 2; ++kind) {
     std::printf("%s: %d crashes fitted (%d without an impact in the fit), %.1f s per fit\n",
                 kind ? "driven" : "passive", runs[kind], no_impact[kind],
                 runs[kind] ? seconds[kind] / runs[kind] : 0.0);
   }
+  std::printf(
+      "no collision in the simulation: %d crashes (start speeds counted; %d false detections, "
+      "each a miss); collision too early or too late to fit: %d crashes, not fitted\n",
+      no_collision, false_detections, not_fitted);
+  // The design effect: the variance of misses per crash over the binomial's
+  // at the pooled miss rate (1: independent intervals; m, a crash's m
+  // intervals missing all together).
   const double pooled = pooled_tried ? double(pooled_covered) / pooled_tried : 0.0;
+  double var = 0.0, binomial = 0.0;
+  for (const auto& [misses, intervals] : per_crash) {
+    var += std::pow(misses - (1.0 - pooled) * intervals, 2);
+    binomial += intervals * pooled * (1.0 - pooled);
+  }
+  if (binomial > 0.0) {
+    std::printf(
+        "misses per crash scatter %.2f times a binomial's: about %.0f independent intervals of "
+        "%d\n",
+        var / binomial, pooled_tried / std::max(1.0, var / binomial), pooled_tried);
+  }
   std::printf("pooled coverage %.3f (%d/%d)\n", pooled, pooled_covered, pooled_tried);
   if (min_coverage >= 0.0 && !(pooled >= min_coverage)) {
-    std::printf("FAIL: pooled coverage %.3f below %.3f\n", pooled, min_coverage);
+    std::printf("FAIL: pooled coverage %.3f below %.3f: intervals too narrow\n", pooled,
+                min_coverage);
+    return 1;
+  }
+  if (!(pooled <= max_coverage)) {
+    std::printf("FAIL: pooled coverage %.3f above %.3f: intervals too wide\n", pooled,
+                max_coverage);
     return 1;
   }
   return 0;
