@@ -20,8 +20,9 @@ target_link_libraries(impact_coverage PRIVATE crashlab::estimation crashlab::sim
 # estimator (true coverage 0.95) fails 0.06 % of the time (0.94: 0.08 %,
 # 0.93: 0.5 %, 0.97: 1.9 %); sigmas half the truth (Gaussian coverage 0.67;
 # 0.80 even with heavy tails) pass with probability below 2e-3, and three
-# times the truth (coverage 1 - 4e-9; 0.995 with tails) below 3e-13 (0.26
-# at 0.995, which the test-of-the-test runs below rule out: 0 misses of 420).
+# times the truth (coverage 1 - 4e-9 for Gaussian errors) needs 5 misses of
+# 420 to pass: at the rate its run shows (1 of 420, a PDOF's heavy tail)
+# that happens with probability 0.4 % (5 % were it 2 of 420).
 # `--sigma-scale 0.5` / `3` (a test of the test: every interval scaled about
 # its value) must make it fail; docs/reconstruction.md has those runs. The
 # window averages it replaced covered 0.77 of Δv and 0.35 of restitutions.
