@@ -4,7 +4,10 @@
 // for a phone of unknown optics), `reconstruct` with that camera. The floor's
 // pose against the renderer's camera within 5 mm and 0.5 deg, the tracks
 // against the renderer's truth within 2 mm (the accuracies docs/tracking.md
-// promises for tags), and `report` writes the page.
+// promises for tags), the start speeds within 1 % and the Δv of the impact
+// within max(3 %, 2 sigma) of the simulator's (calibration error included:
+// the one rendered reconstruction that does not map the footage with the
+// camera that rendered it), and `report` writes the page.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -102,6 +106,58 @@ TEST(Classroom, FilmingGuideCommandsRun) {
               1e3 * worst);
   EXPECT_LT(rmse_mm, 2.0);
   EXPECT_TRUE(fs::exists(rec / "motion.csv"));
+
+  // The reconstruction through the camera calibrated from the footage (not
+  // the renderer's, as in RenderedReconstruction), against the simulator's
+  // truth: the same scenario simulated (the render's own simulation, same
+  // seed, same physics), its first rows and its collision pulse.
+  const fs::path sim = dir / "sim";
+  ASSERT_EQ(RunCrashlab("simulate " + scenario + " -q --out " + sim.string()).exit_code, 0);
+  const auto events = nlohmann::json::parse(ReadFile(sim / "events.json"));
+  ASSERT_FALSE(events["collisions"].empty());
+  const auto& truth_pulse = events["collisions"][0];
+  const auto j = nlohmann::json::parse(ReadFile(rec / "reconstruction.json"));
+  std::map<std::string, double> start_speed;
+  {
+    std::istringstream rows(ReadFile(sim / "trajectory.csv"));
+    std::getline(rows, line);  // t_s,vehicle,x_m,y_m,heading_deg,vx_mps,vy_mps,...
+    for (int i = 0; i < 2 && std::getline(rows, line); ++i) {
+      std::vector<std::string> f;
+      std::stringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+      start_speed[f[1]] = std::hypot(std::stod(f[5]), std::stod(f[6]));
+    }
+  }
+  for (const auto& [name, speed] : start_speed) {
+    const auto& initial = j["vehicles"][name]["initial"];
+    const double fitted = initial["speed_mps"], sigma = initial["sigma"]["speed_mps"];
+    const double err = std::abs(fitted - speed) / speed;
+    std::printf(
+        "classroom %s: start speed %.4f +- %.4f m/s through the calibrated camera (true "
+        "%.4f, %.2f %%, %.1f sigma)\n",
+        name.c_str(), fitted, sigma, speed, 100 * err, err * speed / sigma);
+    // A calibration error scales and shears the floor: its pose within 5 mm
+    // and 0.5 deg (above) over the 1.9 m to the floor, with the focal length
+    // fitted, is a scale error of a few tenths of a per cent, on top of the
+    // 0.2 % RenderedReconstruction allows the tracking from the true camera;
+    // no sigma here holds it (the fit sees the tracks, not the calibration),
+    // so the limit is the 1 % of issue #4, not the sigma.
+    EXPECT_LT(err, 0.01) << name;
+  }
+  // The impact, by simulation in the loop (reconstruct's default with a whole
+  // scenario) against the simulator's pulse: Δv within max(3 %, 2 sigma), as
+  // RenderedReconstruction asserts from the true camera; 3 % because the
+  // calibration's scale error enters every speed alike (well under 1 %,
+  // above) and the pulse's own roughness a little more.
+  const auto& impact = j["impact"];
+  ASSERT_EQ(impact["method"].get<std::string>(), "simulation in the loop") << rc.output;
+  for (const auto& [name, speed] : start_speed) {
+    const double dv = impact["delta_v_mps"][name], dv_true = truth_pulse["delta_v_mps"][name];
+    const double sigma = impact["sigma"]["delta_v_mps"][name];
+    std::printf("classroom %s: delta-v %.4f +- %.4f m/s (simulator's pulse %.4f, %.1f %%)\n",
+                name.c_str(), dv, sigma, dv_true, 100 * std::abs(dv - dv_true) / dv_true);
+    EXPECT_LT(std::abs(dv - dv_true), std::max(0.03 * dv_true, 2.0 * sigma)) << name;
+  }
 
   // The guide's last command: the page a teacher looks at (checked in a
   // browser by ReportCli.*).
