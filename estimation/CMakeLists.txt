@@ -23,6 +23,7 @@ add_library(crashlab_estimation
   sim_fit_residual.cc
   sim_fit_solve.cc
   sim_fit_uncertainty.cc
+  verdict.cc
 )
 add_library(crashlab::estimation ALIAS crashlab_estimation)
 target_compile_features(crashlab_estimation PUBLIC cxx_std_20)

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "estimation/check.h"
 #include "estimation/impact_json.h"
+#include "estimation/verdict.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -430,53 +431,24 @@ bool StayTogether(const VehicleTrack& a, const VehicleTrack& b, double from_s, d
 
 // The impact quantities from the four velocities at the impact time (the
 // fits of rec->vehicles), with their sigmas; the warnings go to rec.
-// `value` (a fraction) as a percentage with as many decimals as its sigma
-// supports (two significant digits of sigma), at least none.
-std::string Percent(const Estimate& e) {
-  const double sigma = e.sigma.value_or(0.0) * 100.0;
-  const int decimals =
-      sigma > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 3) : 1;
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f %%", decimals, 100.0 * e.value);
-  return text;
-}
-
-std::string Rounded(const Estimate& e) {
-  const double sigma = e.sigma.value_or(0.0);
-  const int decimals =
-      sigma > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 4) : 3;
-  char text[64];
-  std::snprintf(text, sizeof(text), "%.*f", decimals, e.value);
-  return text;
-}
-
-// The sentence a student reads first. Momentum is "conserved" when its
-// change is within twice its sigma (or 2 %); otherwise something else pushed.
-std::string Verdict(const ImpactEstimate& im) {
-  std::string s;
-  const Estimate& dp = im.momentum_change_relative;
-  const double dp_sigma = dp.sigma.value_or(0.0);
-  if (dp.value <= std::max(2.0 * dp_sigma, 0.02)) {
-    Estimate bound = dp;
-    bound.value = std::max(dp.value + 2.0 * dp_sigma, 0.001);
-    s = "momentum conserved within " + Percent(bound);
-  } else {
-    s = "momentum changed by " + Percent(dp) +
-        ", more than the tracks' noise explains: a force other than the collision (motors, "
-        "floor, a wall) acted across the fit windows";
-  }
-  if (im.restitution_of_window) {
+// The sentence a student reads first, by the rules of estimation/verdict.h:
+// momentum conserved, not conserved, or this clip cannot tell; then elastic,
+// inelastic or cannot tell, and the restitution (or that the clip does not
+// determine it), each with its numbers. Sets the one-word verdicts too.
+std::string Verdict(ImpactEstimate* im) {
+  im->momentum_verdict = MomentumVerdictName(JudgeMomentum(im->momentum_change_relative));
+  im->energy_verdict = EnergyVerdictName(EnergyVerdict::kCannotTell);
+  const std::string s = MomentumSentence(im->momentum_change_relative);
+  if (im->restitution_of_window) {
     return s +
            "; the vehicles kept together after contact (pushing or sliding along each "
-           "other): the after-speeds are the pair's, not the rebound";
+           "other): the after-speeds are the pair's, not the rebound, so this clip cannot tell "
+           "elastic from inelastic";
   }
-  if (!std::isfinite(im.restitution.value)) return s + "; restitution undefined";
-  const double e = im.restitution.value;
-  const char* kind = e > 0.9   ? "nearly elastic"
-                     : e < 0.1 ? "nearly perfectly inelastic"
-                               : "inelastic";
-  return s + "; " + kind + ", e = " + Rounded(im.restitution) + ", " +
-         Percent(im.energy_lost_relative) + " of the kinetic energy lost";
+  if (!std::isfinite(im->restitution.value)) return s + "; restitution undefined";
+  im->energy_verdict = EnergyVerdictName(JudgeEnergy(im->energy_lost_relative));
+  return s + "; " + EnergySentence(im->energy_lost_relative) + "; " +
+         RestitutionSentence(im->restitution);
 }
 
 void EstimateImpact(const TracksFile& tracks, const std::vector<const core::VehicleSpec*>& spec,
@@ -588,7 +560,7 @@ void EstimateImpact(const TracksFile& tracks, const std::vector<const core::Vehi
       0.5 * ma * (v[0] * v[0] + v[1] * v[1]) + 0.5 * mb * (v[2] * v[2] + v[3] * v[3]);
   impact.kinetic_after_j = impact.kinetic_before_j - q[3];
   impact.energy_lost_relative = estimate(q[6], sigma[6]);
-  impact.verdict = Verdict(impact);
+  impact.verdict = Verdict(&impact);
   // The contact point's restitution, where both vehicles' headings give
   // their angular velocities either side.
   {

@@ -103,6 +103,10 @@ struct ImpactEstimate {
   // elastic or not, or why the after-speeds are not a rebound), rounded to
   // what the sigmas support.
   std::string verdict;
+  // Its one-word answers (estimation/verdict.h): "conserved", "not
+  // conserved" or "cannot tell"; "elastic", "inelastic", "gained" or
+  // "cannot tell".
+  std::string momentum_verdict, energy_verdict;
   std::string detection;  // how the impact time was found
   // At the contact point, rotation included, where the tracks have headings
   // (a frictionless contact: the normal along the impulse; contact_point.h).

@@ -180,6 +180,8 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   ji["kinetic_energy_after_J"] = im.kinetic_after_j;
   ji["energy_lost_relative"] = Number(im.energy_lost_relative.value);
   ji["verdict"] = im.verdict;
+  ji["verdict_momentum"] = im.momentum_verdict;
+  ji["verdict_energy"] = im.energy_verdict;
   ji["sigma"] = {{"delta_v_mps", dv_sigma},
                  {"restitution", Value(im.restitution.sigma)},
                  {"energy_lost_J", Value(im.energy_lost_j.sigma)},
@@ -214,6 +216,8 @@ std::string ReconstructionJson(const Reconstruction& rec) {
     Json pulse = CollisionPulseToJson(*im.pulse);
     pulse["window_average"] = ji;
     pulse["verdict"] = im.verdict;
+    pulse["verdict_momentum"] = im.momentum_verdict;
+    pulse["verdict_energy"] = im.energy_verdict;
     j["impact"] = pulse;
   } else {
     j["impact"] = ji;
