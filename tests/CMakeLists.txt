@@ -26,7 +26,7 @@ crashlab_add_test(sim_tests
 crashlab_add_test(e2e_tests
   SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc e2e/robustness_cli_test.cc
           e2e/identify_cli_test.cc
-  LIBS crashlab::core)
+  LIBS crashlab::core crashlab::video crashlab::estimation)
 add_dependencies(e2e_tests crashlab)
 
 # Every malformed and hostile input of scripts/hostile_inputs.sh (the quick
@@ -66,7 +66,7 @@ crashlab_add_test(estimation_tests
   SOURCES estimation/momentum_test.cc estimation/momentum_cli_test.cc
     estimation/momentum_answer_test.cc
           estimation/motion_fit_test.cc estimation/reconstruction_test.cc
-          estimation/fit_cli_test.cc
+          estimation/fit_cli_test.cc estimation/verdict_test.cc
   LIBS crashlab::estimation Ceres::ceres)
 add_dependencies(estimation_tests crashlab)
 

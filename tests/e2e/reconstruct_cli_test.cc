@@ -4,12 +4,19 @@
 // may span 0.3 s (the default, 0.15 s, suits robots that keep pushing).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "e2e_util.h"
+#include "estimation/motion_fit.h"
+#include "video/trk.h"
 
 namespace crashlab::e2e {
 namespace {
@@ -76,6 +83,103 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   EXPECT_LT(imbalance, 0.05);
   EXPECT_GT(restitution, 0.3);  // air pucks bounce
   EXPECT_LT(restitution, 1.05);
+}
+
+// The frame -> time of the tracks crashlab wrote (tracks.csv: t_s, frame, ...).
+std::map<int, double> FrameTimes(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) header.push_back(cell);
+  }
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t t_col = column("t_s"), frame_col = column("frame");
+  std::map<int, double> times;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f.size() > std::max(t_col, frame_col)) times[std::stoi(f[frame_col])] = std::stod(f[t_col]);
+  }
+  return times;
+}
+
+// Speed of a straight-line fit and its 1-sigma (the velocity covariance
+// through the speed's Jacobian).
+std::pair<double, double> LineSpeed(const estimation::MotionFit& f) {
+  const double vx = f.state[2], vy = f.state[3], v = std::hypot(vx, vy);
+  const double var = (vx * vx * f.covariance[2 * 6 + 2] + 2 * vx * vy * f.covariance[2 * 6 + 3] +
+                      vy * vy * f.covariance[3 * 6 + 3]) /
+                     (v * v);
+  return {v, std::sqrt(std::max(0.0, var))};
+}
+
+// Each puck's speed before and after the impact against straight-line fits
+// to Tracker's hand marks either side of it (the marks of the project
+// crashlab took its calibration from, so the two share the calibration and
+// differ only in where the puck was found). Within 5 % or twice the fits'
+// combined sigma, whichever is larger: 5 % because the marks were clicked by
+// eye on a 10 cm puck about 40 px across, a pixel or two off the centre in
+// every frame, and a 0.15-0.5 s window at 30 fps turns that into a few
+// per cent of its speed; twice the combined sigma because a 1-sigma limit
+// would fail a correct fit a third of the time (2: one time in 20 per
+// comparison, over four comparisons, where the 5 % does not already
+// decide). The pucks glide freely after the impact, so the fit after it
+// spans 0.3 s, as above.
+TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
+  const fs::path out = TempDir("pucks_marks");
+  const RunResult r = ReconstructPucks("--post-window-s 0.3", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  const double t_impact = j["impact"]["t_s"];
+  const std::map<int, double> times = FrameTimes(ReadFile(out / "tracks.csv"));
+  video::TrkOptions unit;
+  unit.length_unit = "cm";
+  const video::TrkProject project = video::LoadTrk((kReal / "PucksCollide.trk").string(), unit);
+  for (const char* name : {"blue", "red"}) {
+    const video::TrkTrack* marks = project.FindTrack(std::string(name) + " puck");
+    ASSERT_NE(marks, nullptr) << name;
+    const auto& v = j["vehicles"][name];
+    for (const char* window : {"pre_impact", "post_impact"}) {
+      const bool before = std::string(window) == "pre_impact";
+      // Every hand mark on its side of the impact: the project marks every
+      // 4th frame (Tracker's step size), 4 marks a side, over about the
+      // reconstruction's windows (0.5 s before, 0.3 s after); the pucks
+      // glide on air between, at speeds constant to well under 1 %.
+      std::vector<core::TrackPoint> marked;
+      for (const video::TrkPoint& m : marks->points) {
+        const auto t = times.find(m.frame);
+        if (t == times.end()) continue;
+        const double dt = t->second - t_impact;
+        if (before ? dt >= 0.0 : dt <= 0.0) continue;
+        const video::Point2 f = project.FloorFromImage(m.frame, {m.x_px, m.y_px});
+        core::TrackPoint p;
+        p.t_s = t->second;
+        p.x_m = f.x;
+        p.y_m = f.y;
+        marked.push_back(p);
+      }
+      ASSERT_GE(marked.size(), 4u) << name << " " << window;
+      const auto fit = estimation::FitMotion(marked, std::string("hand marks of ") + name);
+      const auto [marks_speed, marks_sigma] = LineSpeed(fit.constant_velocity);
+      const double speed = v[window]["speed_mps"];
+      const double sigma = v[window]["sigma"]["speed_mps"];
+      const double combined = std::hypot(sigma, marks_sigma);
+      const double limit = std::max(0.05 * marks_speed, 2.0 * combined);
+      std::printf(
+          "%s puck %s: tracks %.4f +- %.4f m/s, hand marks' line %.4f +- %.4f m/s (%zu marks): "
+          "%.1f %% apart, %.1f combined sigma, limit %.4f m/s\n",
+          name, before ? "before" : "after", speed, sigma, marks_speed, marks_sigma, marked.size(),
+          100 * std::abs(speed - marks_speed) / marks_speed,
+          std::abs(speed - marks_speed) / combined, limit);
+      EXPECT_LT(std::abs(speed - marks_speed), limit) << name << " " << window;
+    }
+  }
 }
 
 // Simulation in the loop needs a whole scenario; reconstruct says so before

@@ -19,8 +19,13 @@
 //     fps, where red's motor catches blue again within 20 ms, nor in
 //     love-lamp, 0.614 [0, 0.876] (0.299; 0.133), where both robots steer
 //     into each other: all three "weakly determined", their profiles flat.
-//     Asserted: the interval covers the truth, and a determined value lies
-//     within 0.1 of it; the printed numbers say how close each came.
+//     Asserted: the 95 % interval covers the truth; a value the fit calls
+//     determined lies within 0.05 of the truth (the accuracy it then claims:
+//     the grade a teacher marks against) and within 3 of its own sigmas; a
+//     value it calls weakly determined claims no such accuracy (its 95 %
+//     interval is wider than +-0.05), and its value is not asserted, since
+//     the footage does not hold it (the profile shows that; the printed
+//     numbers say how close each came).
 // Under AddressSanitizer (several times slower) only the T-bone at 30 fps runs, unless
 // CRASHLAB_RENDERED_ALL=1.
 #include <gtest/gtest.h>
@@ -112,17 +117,27 @@ void CheckRestitution(const std::string& label, const std::string& name,
   EXPECT_LE(sf.restitution->value, 1.0);
   EXPECT_LE(e.lower, e.value);
   EXPECT_GE(e.upper, e.value);
-  // The error bar is honest: the truth lies within the 95 % interval, and
-  // the value within max(0.05, 2 x its Cramer-Rao bound) of it, whether the
-  // fit calls it weakly determined or not. A bound over 0.025 (the 0.05 a
-  // teacher grades against out of any method's reach) must be flagged.
+  // The error bar is honest: the truth lies within the 95 % interval,
+  // whether the fit calls the value weakly determined or not.
   const double bound = *sf.restitution_sigma_bound;
   const double width_sigma = 0.5 * (e.upper - e.lower) / 1.959964;
   std::printf("%s: restitution interval's sigma %.3f = %.2f x the Cramer-Rao bound %.3f\n",
               label.c_str(), width_sigma, width_sigma / bound, bound);
   EXPECT_TRUE(covered) << name;
-  EXPECT_LT(e_err, std::max(0.05, 2.0 * bound)) << name;
-  EXPECT_EQ(weak, bound > 0.025) << name << ": flagged weakly determined exactly when it is";
+  // The flag is checked against what it promises, not against the bound it
+  // is computed from. Not flagged: the fit claims the 0.05 a teacher grades
+  // against, so it must meet it, and its error must be within 3 of its own
+  // sigmas (a 3-sigma miss happens 0.3 % of the time). Flagged: the value
+  // is not asserted (the footage does not hold it: the profile is flat
+  // over more than the 0.05), but the interval must not claim the accuracy
+  // the flag disowns: wider than +-0.05 at 95 %.
+  if (!weak) {
+    EXPECT_LT(e_err, 0.05) << name << ": determined, so within the 0.05 it claims";
+    EXPECT_LT(e_err, 3.0 * width_sigma) << name << ": within 3 of its sigmas";
+  } else {
+    EXPECT_GT(0.5 * (e.upper - e.lower), 0.05)
+        << name << ": flagged weakly determined, yet an interval as narrow as a determined one";
+  }
   // A profile over a rough, non-quadratic cost is wider than the local
   // bound (measured 1.0-2.4 x), but not without limit.
   EXPECT_LE(width_sigma, 3.0 * bound) << name << ": an interval wider than the information allows";

@@ -2,9 +2,12 @@
 // the simulator's own impact report (events.json).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -71,12 +74,61 @@ TEST(FitCli, ReconstructsTheSimulatedTBone) {
     const std::string why = rec["vehicles"][name]["model_selection"]["pre_impact"];
     EXPECT_NE(why.find("(Braitenberg, 4)"), std::string::npos) << why;
   }
-  // The positions see the whole contact episode (the vehicles keep pushing),
-  // so only a broad agreement of delta-v with the impulsive phase is expected.
-  EXPECT_GT(impact["delta_v_mps"]["red"].get<double>(),
-            0.5 * truth["delta_v_mps"]["red"].get<double>());
-  EXPECT_LT(impact["delta_v_mps"]["red"].get<double>(),
-            2.0 * truth["delta_v_mps"]["red"].get<double>());
+  // Delta-v over the fit windows. The post-impact window (0.15 s) sees the
+  // collision pulse and then the motors pushing the pair on, which undo
+  // part of the pulse's change as the window goes on. So the window's Δv
+  // (a line, or the parabola BIC may pick, run back to the impact) lies
+  // between the simulator's own change over the window (the mean velocity
+  // of trajectory.csv's noise-free positions across it, minus the velocity
+  // just before) and the pulse's Δv, which the pushing has not yet eroded:
+  // asserted with 5 % either side for the fit's extrapolation (measured:
+  // red 0.187 between 0.131 and 0.2375, blue 0.166 against 0.169 and 0.2375).
+  std::map<std::string, std::vector<std::array<double, 3>>> rows;  // t, x, y
+  {
+    std::istringstream in(ReadFile(sim / "trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::istringstream fields(line);
+      for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+      rows[f[1]].push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3])});
+    }
+  }
+  const double t_impact = impact["t_s"].get<double>();
+  for (const char* name : {"red", "blue"}) {
+    const auto& track = rows[name];
+    std::array<double, 3> first{}, last{};
+    bool have = false;
+    for (const auto& r : track) {
+      if (r[0] <= t_impact || r[0] > t_impact + 0.15 + 1e-9) continue;
+      if (!have) first = r;
+      last = r;
+      have = true;
+    }
+    ASSERT_TRUE(have) << name;
+    const double vx = (last[1] - first[1]) / (last[0] - first[0]);
+    const double vy = (last[2] - first[2]) / (last[0] - first[0]);
+    const auto& before = truth["before"][name];
+    const double window_dv =
+        std::hypot(vx - before["vx_mps"].get<double>(), vy - before["vy_mps"].get<double>());
+    const double dv = impact["delta_v_mps"][name].get<double>();
+    std::printf(
+        "%s: delta-v over the windows %.4f m/s; the simulator's over the same window %.4f, "
+        "its pulse's %.4f\n",
+        name, dv, window_dv, truth["delta_v_mps"][name].get<double>());
+    const double pulse_dv = truth["delta_v_mps"][name].get<double>();
+    EXPECT_GT(dv, 0.95 * std::min(window_dv, pulse_dv)) << name;
+    EXPECT_LT(dv, 1.05 * std::max(window_dv, pulse_dv)) << name;
+  }
+  // Restitution of the window: the simulator has the pair in contact
+  // through the whole post-impact window (contact_end_s), so their centres
+  // close at about 0 after it: a restitution near 0, within 0.05 (the
+  // accuracy a teacher grades against) or 3 of its sigmas.
+  ASSERT_GT(truth["contact_end_s"].get<double>(), t_impact + 0.15);
+  const double e = impact["restitution"].get<double>();
+  const double e_sigma = impact["sigma"]["restitution"].get<double>();
+  EXPECT_LT(std::abs(e), std::max(0.05, 3.0 * e_sigma)) << e << " +- " << e_sigma;
 }
 
 TEST(FitCli, BadInputExitsTwoAndWritesNothing) {
