@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/units.h"
+#include "estimation/verdict.h"
 
 namespace crashlab::cli {
 namespace {
@@ -23,6 +24,16 @@ std::string PlusMinus(const estimation::Estimate& e, double scale = 1.0) {
     std::snprintf(text, sizeof(text), "%.4g", e.value * scale);
   }
   return text;
+}
+
+// "restitution 0.56 +- 0.05", or, where its 95 % interval spans most of
+// [0, 1], "restitution not determined by this clip: anything from a to b
+// fits" (estimation/verdict.h).
+std::string Restitution(const estimation::Estimate& e) {
+  if (!std::isfinite(e.value) || estimation::RestitutionDetermined(e)) {
+    return "restitution " + PlusMinus(e);
+  }
+  return estimation::RestitutionSentence(e);
 }
 
 std::string Heading(const estimation::MotionState& s) {
@@ -69,8 +80,8 @@ void PrintImpact(const estimation::Reconstruction& rec) {
               im.momentum_after_ns[1], PlusMinus(im.momentum_change_relative, 100.0).c_str());
   std::printf("  kinetic energy before %.4f J, after %.4f J: %s %% lost\n", im.kinetic_before_j,
               im.kinetic_after_j, PlusMinus(im.energy_lost_relative, 100.0).c_str());
-  std::printf("  impulse %s N s, restitution %s%s\n", PlusMinus(im.impulse_ns).c_str(),
-              PlusMinus(im.restitution).c_str(),
+  std::printf("  impulse %s N s, %s%s\n", PlusMinus(im.impulse_ns).c_str(),
+              Restitution(im.restitution).c_str(),
               im.restitution_of_window ? " (of the post-impact window, not a rebound)" : "");
   if (im.contact_point) {
     const estimation::ContactPointImpact& cp = *im.contact_point;
@@ -91,8 +102,8 @@ void PrintImpact(const estimation::Reconstruction& rec) {
                 p.vehicles[k].c_str(), PlusMinus(p.delta_v_mps[k]).c_str(),
                 PlusMinus(p.pdof_rad[k], core::kDegPerRad).c_str(), p.other_impulse_ns[k]);
   }
-  std::printf("  impulse %s N s, restitution %s (%s), energy lost %s J\n",
-              PlusMinus(p.impulse_ns).c_str(), PlusMinus(p.restitution).c_str(),
+  std::printf("  impulse %s N s, %s (%s), energy lost %s J\n", PlusMinus(p.impulse_ns).c_str(),
+              Restitution(p.restitution).c_str(),
               p.restitution_fitted ? "fitted" : "the scenario's, assumed",
               PlusMinus(p.energy_lost_j).c_str());
 }
@@ -133,6 +144,7 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
                 (std::filesystem::path(out) / s).string().c_str());
   }
   const estimation::Reconstruction& rec = output.reconstruction;
+  for (const std::string& m : output.masses) std::printf("mass: %s\n", m.c_str());
   if (!rec.impact) PrintMotion(rec);
   if (rec.impact) PrintImpact(rec);
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -25,6 +25,10 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o, bool with_io) {
   cmd->add_option("--trk", o.trk,
                   "Tracker project (.trk) whose calibration maps pixels to the floor");
   cmd->add_option(
+      "--trk-mass-unit", o.trk_mass_unit,
+      "Mass unit (g or kg) of the Tracker project's masses, to use them for vehicles whose file "
+      "gives no mass_kg (without it they are not used: they have no unit)");
+  cmd->add_option(
       "--trk-unit", o.trk_unit,
       "Length unit of the .trk's coordinates when the file names none (m, cm, mm, in, ft, ...)");
   if (with_io) {

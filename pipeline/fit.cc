@@ -1,9 +1,14 @@
 #include "pipeline/fit.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace crashlab::pipeline {
 namespace {
@@ -95,6 +100,23 @@ const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicle
   return *vehicles.scenario;
 }
 
+std::vector<bool> MassesGiven(const core::VehiclesFile& file) {
+  std::vector<bool> given(file.vehicles.size(), false);
+  if (file.path.empty() || !std::filesystem::is_regular_file(file.path)) return given;
+  const YAML::Node root = YAML::Load(core::ReadInputFile(file.path, "vehicles file"));
+  const YAML::Node list = root["vehicles"];
+  if (!list.IsSequence()) return given;
+  for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
+    for (const YAML::Node& entry : list) {
+      if (entry.IsMap() && entry["name"] &&
+          entry["name"].as<std::string>() == file.vehicles[k].name) {
+        given[k] = static_cast<bool>(entry["mass_kg"]);
+      }
+    }
+  }
+  return given;
+}
+
 FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
                     const FitOptions& options, core::OutputDir& out, const Progress& progress) {
   options.Check();
@@ -115,6 +137,14 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
     if (output.reconstruction.impact && output.simulation->impact) {
       output.reconstruction.impact->pulse = output.simulation->impact;
     }
+  }
+  const std::vector<bool> given = MassesGiven(vehicles);
+  for (std::size_t k = 0; k < vehicles.vehicles.size(); ++k) {
+    char text[160];
+    std::snprintf(text, sizeof text, "%s %.4g kg (%s)", vehicles.vehicles[k].name.c_str(),
+                  vehicles.vehicles[k].mass_kg,
+                  given[k] ? "the vehicles file" : "the default: the vehicles file gives none");
+    output.masses.push_back(text);
   }
   out.Write("reconstruction.json", estimation::ReconstructionJson(output.reconstruction));
   out.Write("motion.csv", estimation::MotionCsv(output.reconstruction, tracks, options.kinematic));

@@ -48,7 +48,15 @@ struct FitOutput {
   std::string simulation_skipped;
   // A previous run's simulation_fit.json removed (not of these tracks).
   std::vector<std::string> removed_stale;
+  // Which mass each vehicle was given, and from where ("red 0.05 kg (the
+  // vehicles file)").
+  std::vector<std::string> masses;
 };
+
+// Whether each vehicle of `file` (in its order) has its mass_kg in the file;
+// core::VehicleSpec keeps the value only, the default where none is given.
+// False for a file not on disk (parsed from text).
+std::vector<bool> MassesGiven(const core::VehiclesFile& file);
 
 // Reconstructs the collision in `tracks` with the vehicles (masses, sizes)
 // of `vehicles`, and with simulation in the loop the scenario there;

@@ -1,8 +1,53 @@
 #include "pipeline/reconstruct.h"
 
+#include <cstdio>
+
 #include "core/error.h"
 
 namespace crashlab::pipeline {
+namespace {
+
+// The vehicles' masses: the vehicles file's where it gives one; else, with
+// --trk-mass-unit, the Tracker project's track of the vehicle's name; else
+// the default. A project's masses have no unit unless it names one (the
+// tethered clip's are 1.0 and 1.35), so they are never taken as kg
+// silently. `masses` says which was used, and from where.
+core::VehiclesFile WithProjectMasses(const core::VehiclesFile& file, const TrackOutput& tracked,
+                                     const std::string& mass_unit,
+                                     std::vector<std::string>* masses) {
+  core::VehiclesFile used = file;
+  const std::vector<bool> given = MassesGiven(file);
+  for (std::size_t k = 0; k < used.vehicles.size(); ++k) {
+    core::VehicleSpec& v = used.vehicles[k];
+    const std::optional<double> raw =
+        k < tracked.trk_mass.size() ? tracked.trk_mass[k] : std::nullopt;
+    const std::optional<double> kg =
+        k < tracked.trk_mass_kg.size() ? tracked.trk_mass_kg[k] : std::nullopt;
+    char text[320];
+    if (given[k]) {
+      std::snprintf(text, sizeof text, "%s %.4g kg (the vehicles file%s)", v.name.c_str(),
+                    v.mass_kg, raw ? "; it wins over the Tracker project's" : "");
+    } else if (kg) {
+      v.mass_kg = *kg;
+      if (used.scenario) used.scenario->vehicles[k].mass_kg = *kg;
+      std::snprintf(text, sizeof text,
+                    "%s %.4g kg (the Tracker project's %.4g, --trk-mass-unit %s)", v.name.c_str(),
+                    *kg, raw.value_or(*kg), mass_unit.c_str());
+    } else if (raw) {
+      std::snprintf(text, sizeof text,
+                    "%s %.4g kg (the default: the vehicles file gives none; the Tracker project's "
+                    "%.4g has no unit: --trk-mass-unit g|kg uses it)",
+                    v.name.c_str(), v.mass_kg, *raw);
+    } else {
+      std::snprintf(text, sizeof text, "%s %.4g kg (the default: the vehicles file gives none)",
+                    v.name.c_str(), v.mass_kg);
+    }
+    masses->push_back(text);
+  }
+  return used;
+}
+
+}  // namespace
 
 void ReconstructOptions::Check() const {
   track.Check();
@@ -25,7 +70,11 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
         output.tracked.result.summary.truncation + "; the tracks up to the failure are in " +
             (out.out() / "tracks.csv").string() + ", flagged 'truncated'; nothing was fitted");
   }
-  output.fitted = FitTracks(output.tracked.tracks, vehicles, options.fit, out, progress);
+  std::vector<std::string> masses;
+  const core::VehiclesFile used =
+      WithProjectMasses(vehicles, output.tracked, options.track.trk_mass_unit, &masses);
+  output.fitted = FitTracks(output.tracked.tracks, used, options.fit, out, progress);
+  output.fitted.masses = masses;
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
   return output;
 }

@@ -300,6 +300,15 @@ void TrackOptions::Check() const {
         "", 0, "--trk-unit",
         "applies only with a Tracker project (--trk, or a .trk or .trz as the clip)");
   }
+  if (!trk_mass_unit.empty() && trk_mass_unit != "g" && trk_mass_unit != "kg") {
+    throw core::InputError("", 0, "--trk-mass-unit",
+                           "expected g or kg, got '" + trk_mass_unit + "'");
+  }
+  if (!trk_mass_unit.empty() && trk.empty() && !IsTrkPath(video) && !video::IsTrzPath(video)) {
+    throw core::InputError(
+        "", 0, "--trk-mass-unit",
+        "applies only with a Tracker project (--trk, or a .trk or .trz as the clip)");
+  }
   if (mode != "auto" && mode != "color" && mode != "aruco" && mode != "motion" &&
       mode != "appearance") {
     throw core::InputError("", 0, "--mode",
@@ -331,6 +340,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   std::optional<video::TrkProject> trk;
   video::TrkOptions trk_options;
   trk_options.length_unit = options.trk_unit;
+  trk_options.mass_unit = options.trk_mass_unit;
   std::optional<video::TrzBundle> bundle;
   if (video::IsTrzPath(options.video)) {
     bundle = video::OpenTrz(options.video, trk_options);
@@ -358,6 +368,11 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     clip.interval_from = "the .trk's frame interval";
   }
   const video::ClipInfo info = video::ProbeClip(clip);
+  for (const core::VehicleSpec& v : file.vehicles) {
+    const video::TrkTrack* t = trk ? trk->FindTrack(v.name) : nullptr;
+    output.trk_mass.push_back(t ? t->mass : std::nullopt);
+    output.trk_mass_kg.push_back(t && !options.trk_mass_unit.empty() ? t->mass_kg : std::nullopt);
+  }
   if (options.fps > 0.0 && !info.image_sequence) {
     throw core::InputError(clip.Name(), 0, "--fps",
                            "applies to image sequences only: a video's frames carry their own "

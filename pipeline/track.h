@@ -2,6 +2,7 @@
 // floor (tracks.csv, and overlay.mp4 on request).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct TrackOptions {
   std::string trk;       // a Tracker project whose calibration maps pixels to the floor
                          // (a .trz's own project when neither is given)
   std::string trk_unit;  // the .trk's length unit when it names none
+  // A Tracker project's masses have no unit unless it names one: they are
+  // used (for vehicles whose file gives no mass_kg) only with this unit,
+  // "g" or "kg" (--trk-mass-unit); the vehicles file's masses win.
+  std::string trk_mass_unit;
   std::string vehicles;  // scenario or vehicles-only file: names, markers, heights
   // auto (from the vehicles file: ArUco ids, distinct colours, else
   // look-alikes), color, aruco, motion or appearance.
@@ -45,6 +50,10 @@ struct TrackOutput {
   std::string mode;                // the mode used
   std::string mode_reason;         // why (auto mode)
   std::vector<std::string> notes;  // what was adjusted on the way (a resized clip)
+  // Per vehicle (the vehicles file's order): the mass of the project's track
+  // of its name, in the project's own unit (none without a project, a track
+  // or a mass), and in kg where --trk-mass-unit gave the unit.
+  std::vector<std::optional<double>> trk_mass, trk_mass_kg;
 };
 
 // Validates everything, tracks, maps to the floor and stages tracks.csv (and
