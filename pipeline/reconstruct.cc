@@ -34,10 +34,15 @@ core::VehiclesFile WithProjectMasses(const core::VehiclesFile& file, const Track
                     "%s %.4g kg (the Tracker project's %.4g, --trk-mass-unit %s)", v.name.c_str(),
                     *kg, raw.value_or(*kg), mass_unit.c_str());
     } else if (raw) {
+      // A file that names a unit may name Tracker's default, not a choice.
+      const std::string unit = tracked.trk_mass_unit.empty()
+                                   ? "has no unit"
+                                   : "is in '" + tracked.trk_mass_unit +
+                                         "' by its file, Tracker's default whether chosen or not";
       std::snprintf(text, sizeof text,
                     "%s %.4g kg (the default: the vehicles file gives none; the Tracker project's "
-                    "%.4g has no unit: --trk-mass-unit g|kg uses it)",
-                    v.name.c_str(), v.mass_kg, *raw);
+                    "%.4g %s: --trk-mass-unit g|kg uses it)",
+                    v.name.c_str(), v.mass_kg, *raw, unit.c_str());
     } else {
       std::snprintf(text, sizeof text, "%s %.4g kg (the default: the vehicles file gives none)",
                     v.name.c_str(), v.mass_kg);

@@ -368,6 +368,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
     clip.interval_from = "the .trk's frame interval";
   }
   const video::ClipInfo info = video::ProbeClip(clip);
+  if (trk) output.trk_mass_unit = trk->mass_unit;
   for (const core::VehicleSpec& v : file.vehicles) {
     const video::TrkTrack* t = trk ? trk->FindTrack(v.name) : nullptr;
     output.trk_mass.push_back(t ? t->mass : std::nullopt);

@@ -21,9 +21,10 @@ struct TrackOptions {
   std::string trk;       // a Tracker project whose calibration maps pixels to the floor
                          // (a .trz's own project when neither is given)
   std::string trk_unit;  // the .trk's length unit when it names none
-  // A Tracker project's masses have no unit unless it names one: they are
-  // used (for vehicles whose file gives no mass_kg) only with this unit,
-  // "g" or "kg" (--trk-mass-unit); the vehicles file's masses win.
+  // A Tracker project's masses have no unit, or Tracker's default one: they
+  // are used (for vehicles whose file gives no mass_kg) only with this unit,
+  // "g" or "kg" (--trk-mass-unit; it must agree with a unit the file
+  // names); the vehicles file's masses win.
   std::string trk_mass_unit;
   std::string vehicles;  // scenario or vehicles-only file: names, markers, heights
   // auto (from the vehicles file: ArUco ids, distinct colours, else
@@ -54,6 +55,7 @@ struct TrackOutput {
   // of its name, in the project's own unit (none without a project, a track
   // or a mass), and in kg where --trk-mass-unit gave the unit.
   std::vector<std::optional<double>> trk_mass, trk_mass_kg;
+  std::string trk_mass_unit;  // the unit the project's file names (Tracker writes kg by default)
 };
 
 // Validates everything, tracks, maps to the floor and stages tracks.csv (and

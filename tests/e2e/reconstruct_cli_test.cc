@@ -196,3 +196,56 @@ TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
 
 }  // namespace
 }  // namespace crashlab::e2e
+
+namespace crashlab::e2e {
+namespace {
+
+// A Tracker project's masses are never taken as kg silently (the tethered
+// bundle's are 1.35 and 1.0; its file says kg, which Tracker writes by
+// default). Without mass_kg in the vehicles file and without
+// --trk-mass-unit the default is used and the summary says the project's
+// are not; with --trk-mass-unit kg they are used; a unit that contradicts
+// the file's is bad input; a vehicles file's mass_kg wins over them.
+TEST(ReconstructCli, TrackerProjectMassesNeedAUnit) {
+  const fs::path dir = TempDir("tethered_masses");
+  WriteFile(dir / "vehicles.yaml",
+            "vehicles:\n"
+            "  - {name: mass A, length_m: 0.19, width_m: 0.19, height_m: 0.03, marker: {color: "
+            "green}}\n"
+            "  - {name: mass B, mass_kg: 2.0, length_m: 0.19, width_m: 0.19, height_m: 0.03, "
+            "marker: {color: green}}\n");
+  const std::string clip =
+      fs::absolute("datasets/real/collision_tethered/collision_tethered.trz").string();
+  const std::string vehicles = " --vehicles " + (dir / "vehicles.yaml").string();
+  const RunResult plain =
+      RunCrashlab("reconstruct " + clip + vehicles + " --out " + (dir / "plain").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("mass: mass A 0.6 kg (the default: the vehicles file gives none; "
+                              "the Tracker project's 1.35 is in 'kg' by its file"),
+            std::string::npos)
+      << plain.output;
+  EXPECT_NE(plain.output.find("mass: mass B 2 kg (the vehicles file; it wins"), std::string::npos)
+      << plain.output;
+  const RunResult kg = RunCrashlab("reconstruct " + clip + vehicles + " --trk-mass-unit kg --out " +
+                                   (dir / "kg").string());
+  ASSERT_EQ(kg.exit_code, 0) << kg.output;
+  EXPECT_NE(kg.output.find("mass: mass A 1.35 kg (the Tracker project's 1.35, --trk-mass-unit kg)"),
+            std::string::npos)
+      << kg.output;
+  const RunResult grams = RunCrashlab("reconstruct " + clip + vehicles +
+                                      " --trk-mass-unit g --out " + (dir / "grams").string());
+  EXPECT_EQ(grams.exit_code, 2) << grams.output;
+  EXPECT_NE(grams.output.find("the file says 'kg' but 'g' was given (--trk-mass-unit)"),
+            std::string::npos)
+      << grams.output;
+  const auto j = nlohmann::json::parse(ReadFile(dir / "kg" / "reconstruction.json"));
+  EXPECT_DOUBLE_EQ(j["vehicles"]["mass A"]["mass_kg"].get<double>(), 1.35);
+  EXPECT_DOUBLE_EQ(j["vehicles"]["mass B"]["mass_kg"].get<double>(), 2.0);
+  const RunResult bad = RunCrashlab("reconstruct " + clip + vehicles +
+                                    " --trk-mass-unit lb --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--trk-mass-unit"), std::string::npos) << bad.output;
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
