@@ -12,9 +12,9 @@ add_dependencies(startup_bench crashlab crashlab-video)
 add_executable(impact_coverage impact_coverage.cc)
 target_link_libraries(impact_coverage PRIVATE crashlab::estimation crashlab::sim Threads::Threads crashlab_build_flags)
 # Its small version in the suite: 60 crashes (30 passive, 30 driven), 420
-# intervals, ~2.6 min on 2 cores. The pooled coverage must lie in a
-# two-sided band, 0.88-0.99: too narrow intervals fail, and so do too wide
-# ones. The intervals of one crash miss together: the misses per crash
+# intervals, 2.6 min on 2 cores (3.7 under ctest on a shared machine). The
+# pooled coverage must lie in a two-sided band, 0.88-0.99: too narrow
+# intervals fail, and so do too wide ones. The intervals of one crash miss together: the misses per crash
 # scatter 2.15 times a binomial's (measured, printed by the run), so the 420
 # count as about 195 independent ones. Binomial at n = 195: an honest
 # estimator (true coverage 0.95) fails 0.06 % of the time (0.94: 0.08 %,
