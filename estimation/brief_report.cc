@@ -12,6 +12,7 @@
 #include "estimation/identify.h"
 #include "estimation/reconstruction.h"
 #include "estimation/sim_fit.h"
+#include "estimation/verdict.h"
 
 namespace crashlab::estimation {
 namespace {
@@ -57,6 +58,14 @@ std::string MotionReport(const Reconstruction& rec) {
   return s;
 }
 
+// "restitution 0.56 +- 0.05", or, where its 95 % interval spans most of
+// [0, 1], "restitution not determined by this clip: anything from a to b
+// fits" (estimation/verdict.h).
+std::string Restitution(const Estimate& e) {
+  if (!std::isfinite(e.value) || RestitutionDetermined(e)) return "restitution " + PlusMinus(e);
+  return RestitutionSentence(e);
+}
+
 std::string PulseReport(const CollisionPulseEstimate& p) {
   std::string s = Format(
       "impact as the fitted simulation has it (its collision pulse: the contact impulse alone, "
@@ -67,8 +76,8 @@ std::string PulseReport(const CollisionPulseEstimate& p) {
                 p.vehicles[k].c_str(), PlusMinus(p.delta_v_mps[k]).c_str(),
                 PlusMinus(p.pdof_rad[k], core::kDegPerRad).c_str(), p.other_impulse_ns[k]);
   }
-  s += Format("  impulse %s N s, restitution %s (%s), energy lost %s J\n",
-              PlusMinus(p.impulse_ns).c_str(), PlusMinus(p.restitution).c_str(),
+  s += Format("  impulse %s N s, %s (%s), energy lost %s J\n",
+              PlusMinus(p.impulse_ns).c_str(), Restitution(p.restitution).c_str(),
               p.restitution_fitted ? "fitted" : "the scenario's, assumed",
               PlusMinus(p.energy_lost_j).c_str());
   return s;
@@ -91,8 +100,8 @@ std::string ImpactReport(const Reconstruction& rec) {
               im.momentum_after_ns[1], PlusMinus(im.momentum_change_relative, 100.0).c_str());
   s += Format("  kinetic energy before %.4f J, after %.4f J: %s %% lost\n", im.kinetic_before_j,
               im.kinetic_after_j, PlusMinus(im.energy_lost_relative, 100.0).c_str());
-  s += Format("  impulse %s N s, restitution %s%s\n", PlusMinus(im.impulse_ns).c_str(),
-              PlusMinus(im.restitution).c_str(),
+  s += Format("  impulse %s N s, %s%s\n", PlusMinus(im.impulse_ns).c_str(),
+              Restitution(im.restitution).c_str(),
               im.restitution_of_window ? " (of the post-impact window, not a rebound)" : "");
   if (im.contact_point) {
     const ContactPointImpact& cp = *im.contact_point;

@@ -142,6 +142,8 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   ji["kinetic_energy_after_J"] = im.kinetic_after_j;
   ji["energy_lost_relative"] = core::EstimateJson(im.energy_lost_relative);
   ji["verdict"] = im.verdict;
+  ji["verdict_momentum"] = im.momentum_verdict;
+  ji["verdict_energy"] = im.energy_verdict;
   ji["detection"] = im.detection;
   if (!im.contact_point) {
     ji["contact_point"] = nullptr;
@@ -167,6 +169,8 @@ std::string ReconstructionJson(const Reconstruction& rec) {
     Json pulse = CollisionPulseToJson(*im.pulse);
     pulse["window_average"] = ji;
     pulse["verdict"] = im.verdict;
+    pulse["verdict_momentum"] = im.momentum_verdict;
+    pulse["verdict_energy"] = im.energy_verdict;
     j["impact"] = pulse;
   } else {
     j["impact"] = ji;
