@@ -27,8 +27,7 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
                 (std::filesystem::path(out) / s).string().c_str());
   }
   const estimation::Reconstruction& rec = output.reconstruction;
-  for (const std::string& m : output.masses) std::printf("mass: %s
-", m.c_str());
+  for (const std::string& m : output.masses) std::printf("mass: %s\n", m.c_str());
   std::fputs(rec.BriefReport().c_str(), stdout);
   for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("wrote %s (and motion.csv, for a spreadsheet)\n",
