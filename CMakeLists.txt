@@ -43,6 +43,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 # pugixml reads Tracker (.trk) projects (video/trk.cc).
 find_package(pugixml REQUIRED)
+find_package(JPEG REQUIRED)  # video/image_check.cc: damaged JPEG frames
 # libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
 # presentation timestamps (video/container_time.h).
 pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)

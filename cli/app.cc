@@ -1,4 +1,6 @@
 // What both executables share: the command table and the error handling.
+#include <pthread.h>
+
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -100,9 +102,21 @@ CLI::Validator FiniteRange(double lo, double hi) {
       "NUMBER in " + range);
 }
 
-void PrepareProcess() {
-  core::InstallInterruptCleanup();
+void BlockInterrupts() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A file-size limit (ulimit -f) makes write() fail, reported as a full
+  // disk, instead of killing the process; ignored survives execv too.
   std::signal(SIGXFSZ, SIG_IGN);
+}
+
+void PrepareProcess() {
+  BlockInterrupts();
+  core::InstallInterruptCleanup();
 }
 
 void DescribeApp(CLI::App& app) {

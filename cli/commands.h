@@ -43,6 +43,11 @@ void DescribeApp(CLI::App& app);
 // makes writes fail (EFBIG), like a full disk, instead of killing the process.
 void PrepareProcess();
 
+// The first half of PrepareProcess, for `crashlab` before it hands a command
+// on by execv: SIGINT, SIGTERM and SIGHUP blocked (they wait, pending, for
+// the cleanup thread the next executable starts) and SIGXFSZ ignored.
+void BlockInterrupts();
+
 void AddSimulateCommand(CLI::App& app);
 void AddMomentumCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);

@@ -33,14 +33,15 @@ void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options) {
   const bool by_default = s.enabled;
   CLI::Option* sim = nullptr;
   if (by_default) {
-    cmd->add_flag_callback(
+    CLI::Option* skip = cmd->add_flag_callback(
         "--no-simulation-fit", [&s] { s.enabled = false; },
         "Skip simulation in the loop (run by default when --vehicles is a whole scenario and the "
         "tracks collide: a few seconds; it writes simulation_fit.json)");
     cmd->add_flag_callback(
-        "--simulation-fit", [&s] { s.when_possible = false; },
-        "Require simulation in the loop: fail (exit 2) where it cannot run instead of skipping "
-        "it");
+           "--simulation-fit", [&s] { s.when_possible = false; },
+           "Require simulation in the loop: fail (exit 2) where it cannot run instead of "
+           "skipping it")
+        ->excludes(skip);
     cmd->add_flag_callback(
         "--no-fit-restitution", [&s] { s.fit_restitution = false; },
         "Simulation fit: hold the restitution at the scenario's instead of fitting it");

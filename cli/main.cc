@@ -39,6 +39,11 @@ int RunInExecutable(const char* executable, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace crashlab::cli;
+  // First thing: an interrupt from now on waits for the cleanup thread
+  // (core/interrupt.h), here or in the executable this one becomes (a
+  // blocked signal stays blocked, and pending, across execv), instead of
+  // killing the process while crashlab-video loads its libraries.
+  BlockInterrupts();
   if (argc > 1) {
     const CommandInfo* command = FindCommand(argv[1]);
     if (command && std::string(command->executable) != "crashlab") {

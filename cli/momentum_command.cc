@@ -20,7 +20,17 @@ void AddMomentumCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--answer", a->options.answer,
                   "Grade a student's answer: \"car2: 12.0 m/s at 53 deg\" (a body, optionally "
-                  "'before'/'after'; m/s, cm/s, km/h; deg or rad) or \"energy lost: 880 J\"");
+                  "'before'/'after'; m/s, cm/s, km/h; deg or rad) or \"energy lost: 880 J\"")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // An empty answer is a slip (an unset shell variable), not "no answer".
+            return text.find_first_not_of(" \t") == std::string::npos
+                       ? std::string(
+                             "empty; expected an answer such as \"car2: 12.0 m/s at 53 "
+                             "deg\"")
+                       : std::string();
+          },
+          "TEXT"));
   cmd->add_option("--rtol", a->rtol_percent,
                   "Tolerance of a graded speed or energy [%] (widened to 2 sigma where the "
                   "problem gives sigmas)")

@@ -1,5 +1,6 @@
 // crashlab track CLIP --camera|--trk ... --vehicles FILE --out DIR, and the
 // track options that `reconstruct` shares.
+#include <cstdio>
 #include <memory>
 
 #include "cli/commands.h"
@@ -67,6 +68,9 @@ void AddTrackCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = AddSubcommand(app, "track");
   AddTrackOptions(cmd, a->options);
+  cmd->add_flag("--keep-truncated", a->options.keep_truncated,
+                "A clip cut short or damaged part-way: keep the tracks up to the failure "
+                "(flagged 'truncated'), exit 0 with a warning (otherwise exit 2, nothing written)");
   cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
   cmd->callback([a] {
     pipeline::TrackOutput output;
@@ -76,6 +80,12 @@ void AddTrackCommand(CLI::App& app) {
     }
     PrintTrack(output, a->options.video, a->options.out, a->options.overlay, a->options.trk_out,
                a->quiet);
+    if (output.result.summary.truncated) {
+      std::fprintf(stderr,
+                   "crashlab: warning: %s: %s; the tracks up to it are kept, flagged "
+                   "'truncated'\n",
+                   a->options.video.c_str(), output.result.summary.truncation.c_str());
+    }
   });
 }
 

@@ -58,7 +58,7 @@ int FirstLineNotText(std::string_view text) {
   return 0;
 }
 
-std::string ReadInputFile(const std::string& path, const std::string& what, std::size_t max_bytes) {
+void RequireRegularFile(const std::string& path, const std::string& what) {
   if (path.empty()) throw InputError(path, 0, "", "no " + what + " given (empty path)");
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
@@ -68,13 +68,25 @@ std::string ReadInputFile(const std::string& path, const std::string& what, std:
   if (std::filesystem::is_directory(status)) {
     throw InputError(path, 0, "", "is a directory; expected a " + what);
   }
+  if (!std::filesystem::is_regular_file(status)) {
+    const char* kind = std::filesystem::is_fifo(status)     ? "a pipe (FIFO)"
+                       : std::filesystem::is_socket(status) ? "a socket"
+                                                            : "a device";
+    throw InputError(path, 0, "",
+                     std::string("is ") + kind + ", not a regular file; expected a " + what +
+                         " (not read: it may never end)");
+  }
+}
+
+std::string ReadInputFile(const std::string& path, const std::string& what, std::size_t max_bytes) {
+  RequireRegularFile(path, what);
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
   if (!file) {
     throw InputError(path, 0, "", "cannot open " + what + ": " + std::strerror(errno));
   }
-  // Read in chunks up to one byte past the cap: a device (/dev/zero) or a
-  // pipe has no size to ask for in advance.
+  // Read in chunks up to one byte past the cap: the file may grow while it
+  // is read (a /proc file has no size to ask for in advance).
   std::string text;
   char buffer[1 << 16];
   while (text.size() <= max_bytes) {

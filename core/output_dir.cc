@@ -1,6 +1,7 @@
 #include "core/output_dir.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -46,6 +47,25 @@ std::string NotAPlainFile(const fs::path& path) {
   if (fs::is_fifo(s)) return "a pipe";
   if (fs::is_socket(s)) return "a socket";
   return "not a regular file";
+}
+
+// Why this process cannot put a file named `target` into the folder `dir`
+// (not writable for it, or `target` another user's in a shared folder with
+// the sticky bit, such as /tmp, where only its owner may replace it), else
+// empty. Checked for every file before any moves, so that a commit into a
+// shared folder does not stop half-way.
+std::string CannotReplace(const fs::path& dir, const fs::path& target) {
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    return std::string("the folder is not writable: ") + std::strerror(errno);
+  }
+  struct stat d {};
+  struct stat t {};
+  if (::stat(dir.c_str(), &d) != 0 || ::lstat(target.c_str(), &t) != 0) return {};
+  const uid_t me = ::geteuid();
+  if ((d.st_mode & S_ISVTX) != 0 && me != 0 && t.st_uid != me && d.st_uid != me) {
+    return "another user's, in a shared (sticky) folder: only its owner may replace it";
+  }
+  return {};
 }
 
 // Writes `contents` to a new file at `path`. Not fsync'd: the outputs are
@@ -186,6 +206,9 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
     }
     // Check every target first, so that nothing moves unless everything can.
     for (const fs::path& f : files) {
+      if (const std::string why = CannotReplace(out_, out_ / f); !why.empty()) {
+        throw InputError((out_ / f).string(), 0, "", "cannot write: " + why + " (nothing written)");
+      }
       const bool folder = fs::is_directory(staging_ / f, ec);
       const std::string what = NotAPlainFile(out_ / f);
       if (folder && (what.empty() || what == "a directory")) continue;  // a subfolder of outputs
@@ -194,6 +217,20 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
                          "is " + what + "; an output never replaces one (nothing written)");
       }
     }
+    // Files moved so far, and whether a previous one was exchanged out to the
+    // staging folder: a move that fails after all puts them back.
+    std::vector<std::pair<fs::path, bool>> moved;
+    auto roll_back = [&] {
+      for (auto it = moved.rbegin(); it != moved.rend(); ++it) {
+        std::error_code ignored;
+        if (it->second) {
+          ::renameat2(AT_FDCWD, (staging_ / it->first).c_str(), AT_FDCWD,
+                      (out_ / it->first).c_str(), RENAME_EXCHANGE);
+        } else {
+          fs::rename(out_ / it->first, staging_ / it->first, ignored);
+        }
+      }
+    };
     for (const fs::path& f : files) {
       // A subfolder of outputs (the demo's render/) replaces the previous run's whole.
       if (fs::is_directory(staging_ / f, ec) && fs::is_directory(out_ / f, ec)) {
@@ -201,10 +238,14 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
       } else if (fs::is_directory(staging_ / f, ec) && fs::exists(out_ / f, ec)) {
         fs::remove(out_ / f, ec);
       }
+      const bool had_previous = fs::is_regular_file(out_ / f, ec);
       MoveIntoPlace(staging_ / f, out_ / f, ec);
       if (ec) {
-        throw InputError((out_ / f).string(), 0, "", "cannot move into place: " + ec.message());
+        roll_back();
+        throw InputError((out_ / f).string(), 0, "",
+                         "cannot move into place: " + ec.message() + " (nothing written)");
       }
+      moved.emplace_back(f, had_previous && fs::exists(staging_ / f, ec));
     }
     for (const std::string& s : stale) {
       if (std::find(files.begin(), files.end(), fs::path(s)) != files.end()) continue;
@@ -215,6 +256,16 @@ std::vector<std::string> OutputDir::Commit(const std::vector<std::string>& stale
     ReleaseTemporaryPath(staging_.string());
   });
   return removed;
+}
+
+std::string SafeFileName(std::string_view name) {
+  std::string safe;
+  for (const char c : name.substr(0, 64)) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '-' || c == '_' || (c == '.' && !safe.empty());
+    safe += plain ? c : '_';
+  }
+  return safe.empty() ? "_" : safe;
 }
 
 void WriteOutputFile(const fs::path& path, std::string_view contents, const std::string& flag) {

@@ -62,4 +62,12 @@ void CheckOutputFile(const std::filesystem::path& path, const std::string& flag 
 void WriteOutputFile(const std::filesystem::path& path, std::string_view contents,
                      const std::string& flag = "--out");
 
+// `name` (a vehicle's, a student's, a track's) made safe to be one file name
+// inside an output folder: every byte but ASCII letters, digits, '-', '_'
+// and '.' becomes '_', a leading '.' too (no "..", no hidden file, no '/'),
+// at most 64 bytes; "_" for an empty name. Every place a name becomes a file
+// name goes through here. Two names may map to one file name: callers that
+// write one file per name check for that.
+std::string SafeFileName(std::string_view name);
+
 }  // namespace crashlab::core

@@ -17,6 +17,10 @@
 namespace crashlab::core {
 namespace {
 
+// The largest custom controller gain [PWM per ADC count] and bias [PWM].
+constexpr double kMaxCustomGain = 255.0;
+constexpr double kMaxCustomBias = 300000.0;
+
 // Where positions may lie on the floor, and how far a start heading may be
 // unwrapped (docs/scenario.md).
 constexpr double kMaxPositionM = 1000.0;
@@ -142,6 +146,19 @@ ControllerSpec ParseController(MapReader& v) {
     } catch (const YAML::Exception&) {
       v.Fail("gains", "gains and bias must be numbers");
     }
+    // A gain past a full PWM range per ADC count, or a bias past what any
+    // reading could balance, is no robot's program (and NaN none at all).
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        if (!(std::abs(c.gains[i][j]) <= kMaxCustomGain)) {
+          v.Fail("gains",
+                 "expected finite gains in [-255, 255] PWM per count, got " + g[i][j].Scalar());
+        }
+      }
+      if (!(std::abs(c.bias[i]) <= kMaxCustomBias)) {
+        v.Fail("bias", "expected a finite bias in [-300000, 300000] PWM, got " + b[i].Scalar());
+      }
+    }
   } else {
     if (v.Has("gains")) v.Fail("gains", "gains apply only to controller: custom");
     if (v.Has("bias")) v.Fail("bias", "bias applies only to controller: custom");
@@ -173,7 +190,11 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
     if (ch == ',' || ch == '"' || ch == '\n' || ch == '\r') {
       v.Fail("name", "must not contain commas, quotes or line breaks (it is a CSV field)");
     }
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      v.Fail("name", "must not contain control characters (NUL, ESC, tabs: it is printed)");
+    }
   }
+  if (spec.name.size() > 64) v.Fail("name", "expected at most 64 bytes");
   spec.mass_kg = v.Number("mass_kg", spec.mass_kg, InRange(1e-3, 1e3));
   spec.length_m = v.Number("length_m", spec.length_m, InRange(1e-3, 10.0));
   spec.width_m = v.Number("width_m", spec.width_m, InRange(1e-3, 10.0));
@@ -520,6 +541,11 @@ ControllerHypothesisFile ParseControllerHypothesis(const std::string& text,
   h.controller = ParseController(r);
   h.name = r.String("name", std::string(ControllerName(h.controller.kind)));
   if (h.name.empty() || h.name.size() > 64) r.Fail("name", "expected 1-64 characters");
+  for (const char ch : h.name) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      r.Fail("name", "must not contain control characters (NUL, ESC, tabs: it is printed)");
+    }
+  }
   r.Finish();
   return h;
 }

@@ -20,11 +20,18 @@ namespace {
 // copying it, so a few lines can name billions of nodes.
 constexpr long kMaxYamlNodes = 1000000;
 
+// The deepest nesting read; yaml-cpp and libyaml recurse or grow a stack per
+// level, so a million unclosed '[' is refused before either parser sees it.
+constexpr int kMaxYamlDepth = 64;
+
 // Throws for a map that holds a key twice (yaml-cpp keeps both and reads the
 // first: a silent surprise). Nesting and size are bounded, so the walk is too.
 void RejectDuplicateKeys(const YAML::Node& node, const std::string& source, int depth,
                          long& nodes) {
-  if (depth > 64) throw InputError(source, NodeLine(node), "", "nested deeper than 64 levels");
+  if (depth > kMaxYamlDepth) {
+    throw InputError(source, NodeLine(node), "",
+                     "nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
+  }
   if (++nodes > kMaxYamlNodes) {
     throw InputError(source, NodeLine(node), "",
                      "more than a million values (aliases repeating aliases?)");
@@ -123,7 +130,9 @@ void RejectParserHangs(const std::string& text, const std::string& source) {
     if (!seen_content && flow_depth == 0 && (c == '&' || c == '!') && token_start) {
       fail("an anchor or tag on the top level (expected a map of fields)");
     }
-    if (c == '[' || c == '{') ++flow_depth;
+    if ((c == '[' || c == '{') && ++flow_depth > kMaxYamlDepth) {
+      fail("[lists] or {maps} nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
+    }
     if ((c == ']' || c == '}') && flow_depth > 0) --flow_depth;
     if (c == ',' && flow_depth == 0 &&
         (line_blank || last == ']' || last == '}' || last == '"' || last == '\'')) {

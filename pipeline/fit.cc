@@ -52,6 +52,11 @@ std::string SimulationFitObstacle(const core::TracksFile& tracks,
     return "a vehicles-only file (it needs a whole scenario: the motors, lights and floor)";
   }
   if (!reconstruction.impact) return "no collision in the tracks";
+  try {
+    CheckTrackRowsForSimulation(tracks, "simulation in the loop");
+  } catch (const core::InputError& e) {
+    return e.message();
+  }
   const std::vector<core::VehicleSpec>& simulated = vehicles.scenario->vehicles;
   if (tracks.vehicles.size() != simulated.size()) {
     return "the scenario has " + std::to_string(simulated.size()) + " vehicles, the tracks " +
@@ -95,11 +100,26 @@ const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicle
   return *vehicles.scenario;
 }
 
+void CheckTrackRowsForSimulation(const core::TracksFile& tracks, const std::string& what) {
+  std::size_t rows = 0;
+  for (const core::VehicleTrack& t : tracks.vehicles) rows += t.points.size();
+  if (rows > kMaxSimulatedTrackRows) {
+    throw core::InputError(tracks.source, 0, "",
+                           std::to_string(rows) + " track rows: " + what + " takes at most " +
+                               std::to_string(kMaxSimulatedTrackRows) +
+                               " (every simulation is compared with every row); keep every "
+                               "n-th row, or the seconds around the crash");
+  }
+}
+
 FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& vehicles,
                     const FitOptions& options, core::OutputDir& out, const Progress& progress) {
   options.Check();
   const SimulationFitOptions& sim = options.simulation;
   if (sim.enabled && !sim.when_possible) ScenarioForSimulationFit(vehicles);
+  if (sim.enabled && !sim.when_possible) {
+    CheckTrackRowsForSimulation(tracks, "simulation in the loop");
+  }
   // Everything is read and computed before anything is written. A whole
   // scenario also gives the Braitenberg model its lights and floor.
   const core::Scenario* world = vehicles.scenario ? &*vehicles.scenario : nullptr;

@@ -68,4 +68,15 @@ FitOutput Fit(const std::string& tracks_path, const std::string& vehicles_path,
 // core::InputError saying that a whole scenario is needed otherwise.
 const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles);
 
+// The most track rows (all vehicles) simulation in the loop and `identify`
+// fit: each of their thousands of simulations is compared with every row,
+// so more would run for many minutes (ten minutes of a 60 fps clip of two
+// robots is 72000 rows).
+inline constexpr std::size_t kMaxSimulatedTrackRows = 100000;
+
+// Throws core::InputError naming the tracks file when it holds more than
+// kMaxSimulatedTrackRows rows; `what` names the work ("simulation in the
+// loop").
+void CheckTrackRowsForSimulation(const core::TracksFile& tracks, const std::string& what);
+
 }  // namespace crashlab::pipeline

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "core/error.h"
 #include "core/input_file.h"
@@ -67,6 +68,33 @@ std::string MotionText(const estimation::MomentumMotion& m) {
   const std::string speed =
       m.speed_mps ? Fmt(*m.speed_mps) + " m/s" : std::string("a speed to be found");
   return speed + " on heading " + heading;
+}
+
+// Throws InputError naming the vary entry's line when its range leaves what
+// a momentum problem file accepts (docs/momentum.md).
+void CheckMomentumVaryRange(const std::string& source, const hw::Vary& x) {
+  const auto ends_with = [&](const std::string& suffix) {
+    return x.field.size() >= suffix.size() &&
+           x.field.compare(x.field.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+  std::string range;
+  if (ends_with("speed_mps")) {
+    lo = 0.0, hi = estimation::kMaxSpeedMps, range = "0 to 1e4 m/s";
+  } else if (ends_with("mass_kg")) {
+    lo = 0.0, hi = estimation::kMaxMassKg, range = "above 0 and at most 1e6 kg";
+  } else if (ends_with("heading_deg")) {
+    lo = -estimation::kMaxHeadingDeg, hi = estimation::kMaxHeadingDeg, range = "-360 to 360 deg";
+  }
+  const bool mass = ends_with("mass_kg");
+  if (x.min < lo || (mass && x.min <= 0.0)) {
+    throw core::InputError(source, x.line, "min",
+                           "'" + x.field + "' varies outside " + range + " (a problem file's)");
+  }
+  if (x.max > hi) {
+    throw core::InputError(source, x.line, "max",
+                           "'" + x.field + "' varies outside " + range + " (a problem file's)");
+  }
 }
 
 void MakeMomentum(const hw::Spec& spec, Variant& v) {
@@ -268,6 +296,9 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
       throw core::InputError(spec.source, x.line, "field",
                              "'" + x.field + "' is no given value of the " + spec.base);
     }
+    // A momentum problem's values within what its file may hold (a
+    // scenario's variants are read back as files: ParseScenario checks them).
+    if (problem) CheckMomentumVaryRange(spec.source, x);
   }
   core::OutputDir out(options.out);
   Json students = Json::array();

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
+#include "pipeline/fit.h"
 
 namespace crashlab::pipeline {
 namespace {
@@ -128,8 +129,13 @@ IdentifyOutput Identify(const IdentifyOptions& options, const Progress& progress
     t.vehicles = options.scenario;
     t.out = options.out;
     output.tracked = TrackClip(t, world, out, progress);
+    if (output.tracked->result.summary.truncated) {
+      throw core::InputError(options.input, 0, "",
+                             output.tracked->result.summary.truncation + "; nothing written");
+    }
     tracks = output.tracked->tracks;
   }
+  CheckTrackRowsForSimulation(tracks, "identify");
   for (const core::VehicleTrack& t : tracks.vehicles) {
     if (std::none_of(scenario.vehicles.begin(), scenario.vehicles.end(),
                      [&](const core::VehicleSpec& v) { return v.name == t.name; })) {
@@ -169,7 +175,18 @@ std::vector<estimation::ControllerHypothesis> ParseHypothesisList(const std::str
     const std::size_t comma = std::min(list.find(',', start), list.size());
     const std::string item = list.substr(start, comma - start);
     start = comma + 1;
-    if (item.empty()) continue;
+    if (item.empty()) {
+      // "love,,fear", "love," or "": a slip of the keyboard, not a list.
+      throw core::InputError("", 0, flag,
+                             "an empty item in '" + list +
+                                 "': expected hypotheses separated by single commas, "
+                                 "love,fear,none:0");
+    }
+    for (const auto& seen : out) {
+      if (seen.label == item) {
+        throw core::InputError("", 0, flag, "'" + item + "' given twice: each hypothesis once");
+      }
+    }
     estimation::ControllerHypothesis h;
     h.label = item;
     const std::size_t colon = item.find(':');

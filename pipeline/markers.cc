@@ -27,11 +27,20 @@ MarkersOutput Markers(const MarkersOptions& a) {
     const std::vector<core::VehicleSpec> vehicles = core::LoadVehiclesFile(a.vehicles).vehicles;
     for (const auto& v : vehicles) {
       if (v.marker.aruco_id < 0) continue;
-      sheets.emplace_back("vehicle_" + v.name + ".svg",
-                          video::TagSheetSvg(v.marker.aruco_id, a.tag_side_m,
-                                             "vehicle " + v.name +
-                                                 ": on top, centred, arrow to "
-                                                 "the front"));
+      // The name is the user's: it may hold '/' or "..".
+      const std::string file = "vehicle_" + core::SafeFileName(v.name) + ".svg";
+      for (const auto& sheet : sheets) {
+        if (sheet.first == file) {
+          throw core::InputError(a.vehicles, v.source_line, "name",
+                                 "vehicle '" + v.name + "' would print to " + file +
+                                     ", as another vehicle does: give them names that differ "
+                                     "in letters or digits");
+        }
+      }
+      sheets.emplace_back(file, video::TagSheetSvg(v.marker.aruco_id, a.tag_side_m,
+                                                   "vehicle " + v.name +
+                                                       ": on top, centred, arrow to "
+                                                       "the front"));
     }
     if (sheets.empty()) {
       throw core::InputError(a.vehicles, 0, "marker.aruco_id", "no vehicle has an ArUco marker");

@@ -19,11 +19,10 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
   ReconstructOutput output;
   output.tracked = TrackClip(options.track, vehicles, out, progress);
   if (output.tracked.result.summary.truncated) {
-    out.Commit();
-    throw core::InputError(
-        options.track.video, 0, "",
-        output.tracked.result.summary.truncation + "; the tracks up to the failure are in " +
-            (out.out() / "tracks.csv").string() + ", flagged 'truncated'; nothing was fitted");
+    throw core::InputError(options.track.video, 0, "",
+                           output.tracked.result.summary.truncation +
+                               "; nothing written ('crashlab track --keep-truncated' keeps the "
+                               "tracks up to the failure, for 'crashlab fit')");
   }
   output.fitted = FitTracks(output.tracked.tracks, vehicles, options.fit, out, progress);
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});

@@ -138,6 +138,11 @@ std::vector<std::optional<video::Point2>> StartPixels(const TrackOptions& option
                              "'" + entry + "' lies outside the " + std::to_string(info.width_px) +
                                  "x" + std::to_string(info.height_px) + " frame");
     }
+    if (start[static_cast<std::size_t>(k)]) {
+      throw core::InputError(
+          "", 0, "--init",
+          "'" + entry.substr(0, colon) + "' is placed twice: one --init NAME:u,v a vehicle");
+    }
     start[static_cast<std::size_t>(k)] = video::Point2{u, v};
   }
   if (!trk) {
@@ -461,13 +466,15 @@ TrackOutput Track(const TrackOptions& options, const Progress& progress) {
   const core::VehiclesFile vehicles = core::LoadVehiclesFile(options.vehicles);
   core::OutputDir out(options.out);
   TrackOutput output = TrackClip(options, vehicles, out, progress);
-  out.Commit();
   const video::TrackSummary& summary = output.result.summary;
-  if (summary.truncated) {
+  if (summary.truncated && !options.keep_truncated) {
+    // Nothing half-written: the tracks of part of a clip only on request.
     throw core::InputError(options.video, 0, "",
-                           summary.truncation + "; the tracks up to the failure are in " +
-                               (out.out() / "tracks.csv").string() + ", flagged 'truncated'");
+                           summary.truncation +
+                               "; nothing written (--keep-truncated keeps the tracks up to the "
+                               "failure, flagged 'truncated')");
   }
+  out.Commit();
   return output;
 }
 

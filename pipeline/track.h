@@ -32,6 +32,10 @@ struct TrackOptions {
   std::string out;       // output folder
   bool overlay = false;  // also write overlay.mp4
   bool trk_out = false;  // also write tracks.trk: the Tracker project with the tracks added
+  // `track` only: a clip cut short or damaged part-way keeps the tracks up to
+  // the failure (flagged 'truncated') and exits 0 with a warning; without it
+  // such a clip fails (exit 2) and nothing is written.
+  bool keep_truncated = false;
   // Throws core::InputError naming the flag for a missing or contradictory value.
   void Check() const;
 };
@@ -48,13 +52,13 @@ struct TrackOutput {
 };
 
 // Validates everything, tracks, maps to the floor and stages tracks.csv (and
-// overlay.mp4) in `out`. Throws core::InputError for bad input, and for a
-// truncated video after staging the tracks up to the failure.
+// overlay.mp4) in `out`. Throws core::InputError for bad input; a truncated
+// video's tracks are staged with the summary saying so (the caller decides).
 TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& vehicles,
                       core::OutputDir& out, const Progress& progress);
 
-// TrackClip into options.out, committed; a truncated video's tracks are
-// committed, then its InputError is thrown.
+// TrackClip into options.out, committed. A truncated video throws
+// core::InputError and writes nothing, unless options.keep_truncated.
 TrackOutput Track(const TrackOptions& options, const Progress& progress);
 
 }  // namespace crashlab::pipeline

@@ -19,6 +19,19 @@ JsonNode JsonNode::Parse(const std::string& text, const std::string& file) {
     const std::size_t upto = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + upto, '\n'));
     throw core::InputError(file, line, "", std::string("not valid JSON: ") + e.what());
+  } catch (const Json::exception& e) {
+    // A number past a double's range (1e999): "number overflow parsing
+    // '1e999'"; its line is where that text first stands.
+    const std::string what = e.what();
+    const std::size_t open = what.find('\''), close = what.rfind('\'');
+    int line = 0;
+    if (open != std::string::npos && close > open + 1) {
+      const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string::npos) {
+        line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+      }
+    }
+    throw core::InputError(file, line, "", "not valid JSON for crashlab: " + what);
   }
   if (!root->is_object()) {
     throw core::InputError(file, 0, "", "expected a JSON object at the top level");

@@ -391,6 +391,153 @@ expect 0 "" homework check "$FIX/hw/key.json" class.zip laughs.trk u16.csv huge.
 [ -e "$WORK/slip.csv" ] || [ -e "$D/../slip.csv" ] && fail "a zip entry was written outside"
 [ "$(grep -c -e slip.csv -e laughs.trk -e u16.csv -e huge.csv -e junk.yaml "$D/out/errors.csv" 2>/dev/null)" = 5 ] || fail "errors.csv does not name every bad file"
 
+# Issue #22, item 5: names that become file names, full disks, partial
+# outputs, hangs, accepted nonsense, internal errors, early interrupts.
+tags_vehicles() {  # $1: a vehicle's name
+  printf 'vehicles:\n  - {name: "%s", mass_kg: 0.5, marker: {aruco_id: 3}}\n' "$1" >"$D/v.yaml"
+}
+escaped() {  # any file named *escaped* outside an out/ folder
+  find "$WORK" -name '*escaped*' ! -path '*/out/*' -print 2>/dev/null | head -n 1
+}
+for name in "/../../escaped" "x/../../../escaped2"; do
+  begin "markers: vehicle named '$name'"; mkdir -p "$D/a/b/c"; D=$D/a/b/c; tags_vehicles "$name"
+  expect 0 "" markers --vehicles v.yaml --out out
+  [ -z "$(escaped)" ] || fail "wrote $(escaped) outside --out"
+  ls "$D/out" | grep -q '^vehicle_.*escaped.*\.svg$' || fail "no sheet in --out"
+done
+begin "markers: two names, one file name"; printf 'vehicles:\n  - {name: "a/b", mass_kg: 0.5, marker: {aruco_id: 3}}\n  - {name: "a_b", mass_kg: 0.5, marker: {aruco_id: 4}}\n' >"$D/v.yaml"; expect 2 "v.yaml" markers --vehicles v.yaml --out out
+begin "scenario: a NUL in a name"; tbone_with s.yaml 's/name: red/name: "r\\0ed"/'; expect 2 "name" simulate s.yaml --out out
+begin "scenario: an ESC in a name"; tbone_with s.yaml 's/name: red/name: "r\\e[31med"/'; expect 2 "name" simulate s.yaml --out out
+for gain in .nan 1e300; do
+  begin "scenario: custom gains $gain"; tbone_with s.yaml "s/    controller: love/    controller: custom\n    gains: [[$gain, 0], [0, 1]]\n    bias: [0, 0]/"; expect 2 "gains" simulate s.yaml --out out
+  begin "identify: custom hypothesis gains $gain"; lamp_tracks robot; printf 'controller: custom\ngains: [[%s, 0], [0, 1]]\nbias: [0, 0]\n' "$gain" >"$D/h.yaml"; expect 2 "h.yaml" identify t.csv --scenario "$LAMP" --hypothesis h.yaml --out out
+done
+begin "experiment: love,love"; expect 2 "--hypotheses" experiment --scenario "$LAMP" --hypotheses love,love --out out
+begin "experiment: love,,fear"; expect 2 "--hypotheses" experiment --scenario "$LAMP" --hypotheses love,,fear --out out
+begin "track: --init twice for one vehicle"; tbone_with s.yaml 's/color: blue/color: red/'; expect 2 "--init" track "$FOOTAGE" --camera "$CAM" --vehicles s.yaml --init red:5,5 --init red:6,6 --out out
+begin "reconstruct: --simulation-fit --no-simulation-fit"; expect 2 "simulation-fit" reconstruct "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --simulation-fit --no-simulation-fit --out out
+begin "momentum: --answer ''"; expect 2 "--answer" momentum "$FIX/momentum.yaml" --answer ''
+begin "homework make: a speed varied to 1e6 m/s"; sed -e "s|momentum: intersection.yaml|momentum: $ROOT/datasets/homework/intersection.yaml|" -e 's/field: car1.before.speed_mps, min: 6.0, max: 12.0, step: 0.1/field: car1.before.speed_mps, min: 6.0, max: 1e6, step: 1000/' "$HWSPEC" >"$D/s.yaml"; expect 2 "max" homework make s.yaml --roster "$FIX/roster.csv" --out out
+begin "report: 1e999 in reconstruction.json"; mkdir -p "$D/rep"; printf '{"vehicles": [],\n "x": 1e999}\n' >"$D/rep/reconstruction.json"; expect 2 "reconstruction.json:2" report rep
+begin "calibrate: a PNG declaring 100000x100000"; python3 - "$D/big.png" <<'PY'
+import struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 2, 0, 0, 0))
+png += chunk(b"IDAT", zlib.compress(b"\0" * 1000)) + chunk(b"IEND", b"")
+open(sys.argv[1], "wb").write(png)
+PY
+expect 2 "big.png" calibrate --points "$FIX/points.csv" --image big.png --out cam.yaml
+begin "calibrate: views of a PNG declaring 100000x100000"; cp "$WORK/case$((tried - 1))/big.png" "$D/"; expect 2 "big.png" calibrate --checkerboard 9x6:0.02 --views big.png --out cam.yaml
+begin "scenario: a million unclosed ["; head -c 1000000 /dev/zero | tr '\0' '[' >"$D/s.yaml"; expect 2 "nested deeper" simulate s.yaml --out out
+
+# Inputs that are FIFOs with no writer: refused before they are opened.
+fifo_case() {  # fifo_case NAME FILE ARGS...
+  begin "$1: a FIFO"; mkfifo "$D/$2"; shift 2; expect 2 "FIFO" "$@"
+}
+fifo_case "scenario" s.yaml simulate s.yaml --out out
+fifo_case "roster" r.csv homework make "$HWSPEC" --roster r.csv --out out
+fifo_case "homework key" k.json homework check k.json --out out
+fifo_case "clip" v.mp4 track v.mp4 --camera "$CAM" --vehicles "$TBONE" --out out
+fifo_case "image in a sequence" img000.png track img000.png --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+fifo_case "calibrate --image" i.png calibrate --points "$FIX/points.csv" --image i.png --out cam.yaml
+fifo_case "tracks" t.csv fit t.csv --vehicles "$TBONE" --out out
+begin "homework check: an answers FIFO"; mkfifo "$D/a.csv"; expect 0 "" homework check "$FIX/hw/key.json" a.csv --out out
+grep -q 'a.csv' "$D/out/errors.csv" 2>/dev/null || fail "errors.csv does not name the FIFO"
+
+# Many rows: refused at once, naming the file.
+begin "fit --simulation-fit: 10^6 rows"; awk 'BEGIN{print "t_s,vehicle,x_m,y_m"; for(i=0;i<500000;i++){printf "%.4f,red,%.6f,0\n%.4f,blue,1,%.6f\n", i*1e-4, i*1e-6, i*1e-4, i*1e-6}}' >"$D/t.csv"; expect 2 "t.csv" fit t.csv --vehicles "$TBONE" --simulation-fit --out out
+begin "identify: 10^6 rows"; awk 'BEGIN{print "t_s,vehicle,x_m,y_m"; for(i=0;i<1000000;i++) printf "%.4f,robot,%.6f,0\n", i*1e-4, i*1e-6}' >"$D/t.csv"; expect 2 "t.csv" identify t.csv --scenario "$LAMP" --out out
+
+# Damaged clips: refused (or tracked with a word), never half an output.
+keep_previous() { mkdir -p "$D/out"; echo previous >"$D/out/tracks.csv"; }
+frames_of() {  # frames_of DIR EXT N: N frames of the footage as images
+  mkdir -p "$D/$1"; ffmpeg -loglevel error -y -i "$FOOTAGE" -frames:v "$3" "$D/$1/f%03d.$2"
+}
+begin "track: a clip with flipped bytes"; keep_previous; python3 - "$FOOTAGE" "$D/v.mp4" <<'PY'
+import sys
+b = bytearray(open(sys.argv[1], "rb").read())
+for i in range(len(b) // 3, len(b) // 3 + 4000): b[i] ^= 0xff
+open(sys.argv[2], "wb").write(b)
+PY
+expect_track() {  # runs track; exit 0 with every output, or 2 with the previous one kept
+  local before; before=$(fingerprint "$D/out")
+  (cd "$D" && timeout -k 5 "$TIMEOUT_S" "$BIN" track "$@" --camera "$CAM" --vehicles "$TBONE" --out out >"$D/.stdout" 2>"$D/.stderr" </dev/null)
+  local rc=$?
+  if [ "$rc" -eq 0 ]; then
+    [ -s "$D/out/tracks.json" ] && ! grep -qx previous "$D/out/tracks.csv" || fail "exit 0 without a whole output"
+    classify 0 0 "" "$before"
+  else
+    classify "$rc" 2 "" "$before"
+  fi
+}
+expect_track v.mp4
+begin "track: a zero-byte image in a sequence"; keep_previous; frames_of seq png 6; : >"$D/seq/f003.png"; expect 2 "f003.png" track seq/f%03d.png --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: an image of another size in a sequence"; keep_previous; frames_of seq png 6; ffmpeg -loglevel error -y -i "$D/seq/f003.png" -vf scale=320:180 "$D/x.png"; mv "$D/x.png" "$D/seq/f003.png"; expect 2 "f003.png" track seq/f%03d.png --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+corrupt_jpeg() {  # corrupt_jpeg FILE: 600 bytes of its scan overwritten
+  python3 - "$1" <<'PY'
+import random, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+random.seed(5)
+start = len(b) // 2
+for i in range(start, min(len(b) - 2, start + 600)): b[i] = random.randrange(256)
+open(sys.argv[1], "wb").write(b)
+PY
+}
+begin "track: a corrupted JPEG mid-sequence"; keep_previous; frames_of seq jpg 6; corrupt_jpeg "$D/seq/f003.jpg"; expect 2 "f003.jpg: frame 2" track seq/f%03d.jpg --fps 30 --camera "$CAM" --vehicles "$TBONE" --out out
+begin "track: a corrupted JPEG inside a .trz"; keep_previous; python3 - "$ROOT/datasets/real/collision_tethered/collision_tethered.trz" "$D/b.trz" <<'PY'
+import random, sys, zipfile
+random.seed(5)
+with zipfile.ZipFile(sys.argv[1]) as src, zipfile.ZipFile(sys.argv[2], "w") as dst:
+    for info in src.infolist():
+        data = bytearray(src.read(info))
+        if info.filename.endswith("tethered05.jpg"):
+            start = len(data) // 2
+            for i in range(start, start + 600): data[i] = random.randrange(256)
+        dst.writestr(info, bytes(data))
+PY
+expect 2 "tethered05.jpg" track b.trz --vehicles "$ROOT/datasets/vehicles/tethered-pucks.yaml" --out out
+
+# Outputs into a shared folder (sticky, world-writable, another user's file
+# in it): refused before anything moves. Needs root to stage as two users.
+if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
+  shared_case() {  # shared_case NAME FILE ARGS...: ARGS run as nobody into $D/shared
+    begin "$1: into a shared folder"; chmod 755 "$WORK"; chmod 1777 "$D"; mkdir -p "$D/shared"; chmod 1777 "$D/shared"
+    echo "root's" >"$D/shared/$2"; local file=$2; shift 2
+    local before shared; before=$(fingerprint "$D/out"); shared=$(fingerprint "$D/shared")
+    (cd "$D" && timeout -k 5 "$TIMEOUT_S" setpriv --reuid=nobody --regid=nogroup --clear-groups "$BIN" "$@" --out shared >"$D/.stdout" 2>"$D/.stderr" </dev/null)
+    local rc=$?
+    [ "$(fingerprint "$D/shared")" = "$shared" ] || fail "wrote into the shared folder, then failed"
+    classify "$rc" 2 "$file" "$before"
+  }
+  chmod -R a+rX "$FIX"
+  shared_case simulate trajectory.csv simulate "$TBONE"
+  shared_case fit motion.csv fit "$TRAJ" --vehicles "$TBONE"
+  shared_case track tracks.json track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE"
+  shared_case "homework make" key.json homework make "$HWSPEC" --roster "$FIX/roster.csv"
+fi
+
+# An interrupt in the first milliseconds, while the executable still loads.
+begin "render: SIGINT after 50 ms"
+# (env: a background job of a script ignores SIGINT; crashlab is started as
+# from a terminal, with SIGINT's default action.)
+(cd "$D" && exec env --default-signal=INT "$BIN" render "$TBONE" --out out >"$D/.stdout" 2>"$D/.stderr" </dev/null) &
+pid=$!; sleep 0.05; kill -INT "$pid" 2>/dev/null; rc=0; wait "$pid" || rc=$?
+if [ "$rc" -ne 130 ] || ! grep -q 'interrupted' "$D/.stderr"; then
+  crash=$((crash + 1)); fail "exit $rc without the cleanup's word (killed before its handler)"
+elif [ -n "$(leftovers)" ] || [ -e "$D/out" ]; then
+  partial=$((partial + 1)); fail "left behind after an early SIGINT"
+else
+  clean=$((clean + 1))
+fi
+
+# A file-size limit of 30 kB stands in for a full disk (SIGXFSZ ignored, so
+# write() fails): the overlay video cannot be written whole.
+begin "track --overlay: disk full (ulimit -f)"; keep_previous
+before=$(fingerprint "$D/out")
+(cd "$D" && ulimit -f 30 && timeout -k 5 "$TIMEOUT_S" "$BIN" track "$FOOTAGE" --camera "$CAM" --vehicles "$TBONE" --overlay --out out >"$D/.stdout" 2>"$D/.stderr" </dev/null)
+classify "$?" 2 "overlay.mp4" "$before"
+
 if [ "$QUICK" -eq 0 ]; then
   # A file-size limit stands in for a full disk: the footage cannot be written whole.
   begin "render: disk full (ulimit -f)"

@@ -13,6 +13,7 @@ packages=(
   libavformat-dev libavcodec-dev libavutil-dev   # video/: the container's frame timestamps
   libyaml-cpp-dev libyaml-dev nlohmann-json3-dev libcli11-dev
   libpugixml-dev libzip-dev   # video/: Tracker projects (.trk) and bundles (.trz)
+  libjpeg-dev   # video/: damaged JPEG frames
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
 )

@@ -14,6 +14,7 @@ add_library(crashlab_video
   # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
   tracker.cc
   clip.cc
+  image_check.cc
   zip_archive.cc
   frame_reader.cc
   search_windows.cc
@@ -33,5 +34,5 @@ target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video
   PUBLIC crashlab::core
   PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT PkgConfig::LIBZIP opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
-          pugixml::pugixml
+          pugixml::pugixml JPEG::JPEG
           crashlab_build_flags)

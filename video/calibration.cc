@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "video/clip.h"
 
 namespace crashlab::video {
 namespace {
@@ -123,8 +124,28 @@ void Reproject(const Camera& camera, const std::vector<cv::Point3d>& world,
   s->max_px = worst;
 }
 
+// An image file decoded, or empty when it is none: a FIFO or a device is
+// refused before it is opened (it would block or never end), a PNG or JPEG
+// declaring an absurd size before it is decoded (OpenCV would fail an
+// assertion or allocate gigabytes).
+cv::Mat ReadStill(const std::string& path) {
+  core::RequireRegularFile(path, "image or video");
+  std::string header(256 << 10, '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(header.data(), static_cast<std::streamsize>(header.size()));
+    header.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  }
+  CheckImageHeader(header, path);
+  try {
+    return cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(path, 0, "", "cannot decode the image: " + e.msg);
+  }
+}
+
 cv::Mat FirstFrame(const std::string& path) {
-  cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  cv::Mat img = ReadStill(path);
   if (!img.empty()) return img;
   cv::VideoCapture cap(path, cv::CAP_FFMPEG);
   if (cap.isOpened()) cap.read(img);
@@ -377,7 +398,7 @@ CalibrationResult CalibrateIntrinsics(const std::vector<std::string>& paths,
   };
   int views = 0;
   for (const std::string& path : paths) {
-    cv::Mat still = cv::imread(path, cv::IMREAD_COLOR);
+    cv::Mat still = ReadStill(path);
     if (!still.empty()) {
       ++views;
       use_view(still, path);

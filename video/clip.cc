@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "video/container_time.h"
 #include "video/tracker_internal.h"
 #include "video/zip_archive.h"
@@ -181,7 +182,7 @@ std::vector<std::string> SequenceFiles(const std::string& path) {
     throw core::InputError(path, 0, "", "no image matches the pattern (numbers 0-9 tried first)");
   }
   if (!fs::exists(path, ec)) throw NoSuchFile(path);
-  if (!FileExists(path)) throw core::InputError(path, 0, "", "not a regular file");
+  core::RequireRegularFile(path, "image");  // a FIFO, a device: refused before any open
   const std::optional<Numbered> n = SplitNumber(path);
   if (!n) return {path};
   return FollowSequence(*n, FileExists);
@@ -197,7 +198,7 @@ bool IsImageSequence(const ClipSource& source) {
 cv::VideoCapture OpenVideo(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw NoSuchFile(path);
-  if (!fs::is_regular_file(path, ec)) throw core::InputError(path, 0, "", "not a regular file");
+  core::RequireRegularFile(path, "video");  // a FIFO would block FFmpeg's open forever
   cv::VideoCapture cap;
   try {
     cap.open(path, cv::CAP_FFMPEG);
@@ -292,7 +293,23 @@ class ImageClip final : public Clip {
 
   bool Read(Decoded& out) override {
     if (next_ >= names_.size()) return false;
-    if (!Load(next_, out)) return false;
+    if (!Load(next_, out)) {
+      // An image of the sequence that does not decode (empty, damaged):
+      // named, not a quiet end of the clip.
+      throw core::InputError(
+          source_.archive.empty() ? names_[next_] : source_.archive + ":" + names_[next_], 0, "",
+          "frame " + std::to_string(next_) +
+              " of the sequence: cannot decode the image (empty "
+              "or damaged)");
+    }
+    if (out.bgr.cols != info_.width_px || out.bgr.rows != info_.height_px) {
+      throw core::InputError(
+          source_.archive.empty() ? names_[next_] : source_.archive + ":" + names_[next_], 0, "",
+          "frame " + std::to_string(next_) + " of the sequence is " + std::to_string(out.bgr.cols) +
+              "x" + std::to_string(out.bgr.rows) + " pixels, its first " +
+              std::to_string(info_.width_px) + "x" + std::to_string(info_.height_px) +
+              ": one sequence is of one image size");
+    }
     ++next_;
     return true;
   }
@@ -312,6 +329,15 @@ class ImageClip final : public Clip {
                                "larger than " + std::to_string(kMaxImageBytes) + " bytes");
       }
       bytes.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    const std::string name =
+        source_.archive.empty() ? names_[k] : source_.archive + ":" + names_[k];
+    try {
+      CheckImageHeader(std::string_view(bytes).substr(0, 256 << 10), name);
+      CheckJpegIntact(bytes, name);
+    } catch (const core::InputError& e) {
+      throw core::InputError(e.file(), 0, "",
+                             "frame " + std::to_string(k) + " of the sequence: " + e.message());
     }
     try {
       const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data());

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace crashlab::video {
@@ -48,6 +49,21 @@ struct ClipInfo {
 // The most images a sequence may have, and the largest image file read.
 inline constexpr int kMaxSequenceImages = 100000;
 inline constexpr long kMaxImageBytes = 64L << 20;  // 64 MiB
+
+// The most pixels an image may hold (a 12000 x 8000 photo holds 96 M).
+inline constexpr long long kMaxImagePixels = 100'000'000;
+
+// Throws core::InputError naming `name` when `header` (an image file's first
+// bytes: 256 KiB hold any JPEG's frame header) is a PNG or JPEG whose
+// header declares an empty image, a side over 30000 px or more than
+// kMaxImagePixels pixels: refused before a decoder allocates for it. Other
+// formats and headers it cannot read pass (the decoder judges them).
+void CheckImageHeader(std::string_view header, const std::string& name);
+
+// Throws core::InputError naming `name` when `bytes` are a JPEG that libjpeg
+// decodes only with a warning or an error (corrupt or truncated data, whose
+// rest a decoder fills with grey); other bytes pass. (video/image_check.cc)
+void CheckJpegIntact(std::string_view bytes, const std::string& name);
 
 // Opens the clip and reads its first frame's size. Throws core::InputError
 // naming the file (and field) for: a missing path, a pattern or folder that

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "video/clip.h"
 #include "video/tracker_internal.h"
 
 namespace crashlab::video {
@@ -92,6 +93,22 @@ Overlay::~Overlay() {
 void Overlay::Commit() {
   if (path_.empty()) return;
   writer_.release();
+  // A full disk truncates the container silently: read it back.
+  int written = -1;
+  std::string why;
+  try {
+    written = ProbeClip(tmp_).frames;
+  } catch (const core::InputError& e) {
+    why = ": " + e.message();
+  }
+  if (!why.empty() || (written >= 0 && written != frames_)) {
+    throw core::InputError(path_, 0, "",
+                           "the overlay video was written incompletely (disk full?)" +
+                               (why.empty() ? " (" + std::to_string(written) + " of " +
+                                                  std::to_string(frames_) + " frames)"
+                                            : why) +
+                               "; nothing written");
+  }
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec)

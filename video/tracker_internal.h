@@ -294,14 +294,19 @@ class Overlay {
   Overlay& operator=(const Overlay&) = delete;
 
   bool enabled() const { return !path_.empty(); }
-  void Write(const cv::Mat& frame) { writer_.write(frame); }
-  // Throws core::InputError naming the path when the file cannot be moved
-  // into place.
+  void Write(const cv::Mat& frame) {
+    writer_.write(frame);
+    ++frames_;
+  }
+  // Throws core::InputError naming the path when the video was written
+  // incompletely (FFmpeg says nothing of a full disk: it is read back) or
+  // cannot be moved into place.
   void Commit();
 
  private:
   std::string path_, tmp_;
   cv::VideoWriter writer_;
+  int frames_ = 0;
 };
 
 // One frame's rows drawn on `frame`: a found vehicle's region (or tag) and

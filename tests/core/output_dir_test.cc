@@ -3,6 +3,7 @@
 #include "core/output_dir.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -120,7 +121,38 @@ TEST(InputFile, RefusesDirectoriesMissingFilesAndEndlessDevices) {
     ADD_FAILURE() << "/dev/zero read whole";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/dev/zero");
-    EXPECT_NE(e.message().find("larger than"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("a device"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InputFile, RefusesAFifoWithoutOpeningIt) {
+  const fs::path dir = FreshDir("fifo");
+  const std::string fifo = (dir / "s.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // No writer: an open would block forever.
+  try {
+    ReadInputFile(fifo, "scenario file");
+    ADD_FAILURE() << "a FIFO read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), fifo);
+    EXPECT_NE(e.message().find("FIFO"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(RequireRegularFile(fifo, "clip"), InputError);
+  EXPECT_THROW(RequireRegularFile("/dev/null", "clip"), InputError);
+}
+
+TEST(SafeFileName, KeepsNamesInsideTheFolder) {
+  EXPECT_EQ(SafeFileName("red"), "red");
+  EXPECT_EQ(SafeFileName("/../../escaped"), "_.._.._escaped");
+  EXPECT_EQ(SafeFileName("x/../../../escaped2"), "x_.._.._.._escaped2");
+  EXPECT_EQ(SafeFileName(".."), "_.");
+  EXPECT_EQ(SafeFileName(""), "_");
+  EXPECT_EQ(SafeFileName(std::string("a\0b\x1b", 4)), "a_b_");
+  EXPECT_EQ(SafeFileName(std::string(300, 'a')).size(), 64u);
+  for (const char* name : {"/../../escaped", "..", "a/b", "\xc3\xa9"}) {
+    const std::string safe = SafeFileName(name);
+    EXPECT_EQ(safe.find('/'), std::string::npos);
+    EXPECT_NE(safe[0], '.');
   }
 }
 

@@ -164,19 +164,25 @@ TEST(TrackCliTest, ProjectAsTheClip) {
 }
 
 // A copy of the clip cut to 25 kB of its 38.8 kB (the index is at the front,
-// so the first half still decodes): the frames up to the cut are tracked and
-// kept, the cut is flagged in the file, and the exit code says it failed.
-TEST(TrackCliTest, TruncatedVideoKeepsTracksAndFails) {
+// so the first half still decodes): the run fails and writes nothing; with
+// --keep-truncated the frames up to the cut are tracked and kept, the cut
+// flagged in the file, and a warning says so.
+TEST(TrackCliTest, TruncatedVideoFailsOrKeepsTracksOnRequest) {
   const auto dir = TempDir("track");
   WriteFile(dir / "pucks.yaml", kPucksVehicles);
   const std::string bytes = ReadFile(kPucksVideo);
   ASSERT_EQ(bytes.size(), 38811u);
   WriteFile(dir / "cut.mp4", bytes.substr(0, 25000));
-  const auto r = RunCrashlab("track " + (dir / "cut.mp4").string() + " --trk " + Abs(kPucksTrk) +
-                             " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
-                             " --out " + (dir / "out").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("cut short or damaged"), std::string::npos) << r.output;
+  const std::string args = "track " + (dir / "cut.mp4").string() + " --trk " + Abs(kPucksTrk) +
+                           " --trk-unit cm --vehicles " + (dir / "pucks.yaml").string() +
+                           " --out " + (dir / "out").string();
+  const auto failed = RunCrashlab(args);
+  EXPECT_EQ(failed.exit_code, 2) << failed.output;
+  EXPECT_NE(failed.output.find("cut short or damaged"), std::string::npos) << failed.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out")) << failed.output;
+  const auto r = RunCrashlab(args + " --keep-truncated");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
   const std::string csv = ReadFile(dir / "out" / "tracks.csv");
   EXPECT_EQ(CountLinesWith(csv, ",truncated\n"), 2) << csv;
   EXPECT_GE(CountLinesWith(csv, ",ok\n"), 20) << csv;
