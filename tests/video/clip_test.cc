@@ -365,5 +365,37 @@ TEST(TrkOutTest, TracksReadBackBesideTheHandMarks) {
   EXPECT_EQ(PropertyNames(text, theirs), PropertyNames(text, ours));
 }
 
+// A header declaring an absurd size is refused before decoding; a JPEG
+// whose scan is damaged is refused, its intact original passes.
+TEST(ImageCheck, HeadersAndDamagedJpegs) {
+  cv::Mat image(120, 160, CV_8UC3, cv::Scalar(40, 90, 200));
+  cv::circle(image, {80, 60}, 30, cv::Scalar(250, 250, 250), -1);
+  std::vector<unsigned char> png, jpeg;
+  cv::imencode(".png", image, png);
+  cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+  const std::string png_bytes(png.begin(), png.end()), jpeg_bytes(jpeg.begin(), jpeg.end());
+  EXPECT_NO_THROW(CheckImageHeader(png_bytes, "a.png"));
+  EXPECT_NO_THROW(CheckImageHeader(jpeg_bytes, "a.jpg"));
+  EXPECT_NO_THROW(CheckJpegIntact(jpeg_bytes, "a.jpg"));
+  EXPECT_NO_THROW(CheckJpegIntact(png_bytes, "a.png"));  // not a JPEG: the decoder judges
+  std::string huge = png_bytes;
+  for (const int at : {16, 20}) {  // IHDR width and height: 100000 (0x000186a0)
+    huge[at] = 0, huge[at + 1] = 0x01, huge[at + 2] = static_cast<char>(0x86),
+    huge[at + 3] = static_cast<char>(0xa0);
+  }
+  try {
+    CheckImageHeader(huge, "huge.png");
+    ADD_FAILURE() << "a 100000 x 100000 header passed";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.file(), "huge.png");
+    EXPECT_NE(e.message().find("100000 x 100000"), std::string::npos) << e.what();
+  }
+  std::string cut = jpeg_bytes.substr(0, jpeg_bytes.size() / 2);
+  EXPECT_THROW(CheckJpegIntact(cut, "cut.jpg"), core::InputError);
+  std::string damaged = jpeg_bytes;
+  for (std::size_t i = damaged.size() / 2; i < damaged.size() / 2 + 200; ++i) damaged[i] = '\xff';
+  EXPECT_THROW(CheckJpegIntact(damaged, "damaged.jpg"), core::InputError);
+}
+
 }  // namespace
 }  // namespace crashlab::video
