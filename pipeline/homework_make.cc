@@ -311,7 +311,9 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
     if (spec.base == "momentum") MakeMomentum(spec, v);
     if (spec.base == "scenario") MakeScenario(spec, *scenario, v);
     if (spec.base == "clip") MakeClip(spec, *marks, project, video_bytes, v);
-    const std::string dir = "packs/" + st.id + "/";
+    // The roster's id is checked to be a plain name (LoadRoster); through the
+    // one helper all the same, as every name that becomes a file name.
+    const std::string dir = "packs/" + core::SafeFileName(st.id) + "/";
     out.Write(dir + "index.md", Page(spec, v));
     out.Write(dir + "given.json", v.given.dump(2) + "\n");
     std::string template_csv = "student,question,answer\n";

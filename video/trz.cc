@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/output_dir.h"
 #include "video/zip_archive.h"
 
 namespace crashlab::video {
@@ -34,9 +35,12 @@ bool IsImagePath(const std::string& name) {
 std::shared_ptr<const std::string> Extract(const ZipArchive& zip, long index,
                                            const std::string& entry) {
   static std::atomic<int> counter{0};
-  const fs::path file = fs::temp_directory_path() /
-                        ("crashlab-trz-" + std::to_string(::getpid()) + "-" +
-                         std::to_string(counter++) + fs::path(entry).extension().string());
+  // The entry's extension (FFmpeg may go by it), made safe: it is the user's.
+  const std::string ext = fs::path(entry).extension().string();
+  const fs::path file =
+      fs::temp_directory_path() /
+      ("crashlab-trz-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
+       (ext.size() > 1 ? "." + core::SafeFileName(ext.substr(1)) : std::string()));
   core::RegisterTemporaryPath(file.string());
   auto holder =
       std::shared_ptr<const std::string>(new std::string(file.string()), [](const std::string* p) {
