@@ -627,13 +627,15 @@ TrackOutput Track(const TrackOptions& options, const Progress& progress) {
   const core::VehiclesFile vehicles = core::LoadVehiclesFile(options.vehicles);
   core::OutputDir out(options.out);
   TrackOutput output = TrackClip(options, vehicles, out, progress);
-  out.Commit();
   const video::TrackSummary& summary = output.result.summary;
-  if (summary.truncated) {
+  if (summary.truncated && !options.keep_truncated) {
+    // Nothing half-written: the tracks of part of a clip only on request.
     throw core::InputError(options.video, 0, "",
-                           summary.truncation + "; the tracks up to the failure are in " +
-                               (out.out() / "tracks.csv").string() + ", flagged 'truncated'");
+                           summary.truncation +
+                               "; nothing written (--keep-truncated keeps the tracks up to the "
+                               "failure, flagged 'truncated')");
   }
+  out.Commit();
   return output;
 }
 
