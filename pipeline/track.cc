@@ -255,9 +255,10 @@ void EdgeOnly(TrackOutput& output) {
       if (d.quality == video::TrackQuality::kBorder) ++border;
     }
     if (found > 0 && 2 * border > found) {
-      output.warnings.push_back("vehicle '" + output.names[k] + "' was found cut by the "
-                                "picture's edge in " + std::to_string(border) + " of the " +
-                                std::to_string(found) +
+      output.warnings.push_back("vehicle '" + output.names[k] +
+                                "' was found cut by the "
+                                "picture's edge in " +
+                                std::to_string(border) + " of the " + std::to_string(found) +
                                 " frames it was found in: it may be something else at the edge; "
                                 "check its description (--overlay)");
     }
@@ -307,6 +308,37 @@ void MarkerSizes(const core::VehiclesFile& file, const std::optional<video::Came
                     file.vehicles[k].name.c_str(), median, across.size(), 100.0 * median / size_px,
                     size_px, file.vehicles[k].marker.color.c_str());
       output.warnings.push_back(buf);
+    }
+  }
+}
+
+// The overlay's floor frame (a floor point to its pixel) through the camera
+// or the Tracker project; a note where the project's axes are turned.
+void FloorOfTheOverlay(const std::optional<video::Camera>& camera,
+                       const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
+                       video::TrackerOptions& tracker, std::vector<std::string>& notes) {
+  if (camera) {
+    const video::Camera c = *camera;
+    tracker.image_from_floor = [c](video::Point2 f) -> std::optional<video::Point2> {
+      return video::ImageFromFloor(c, f);
+    };
+  } else {
+    const video::TrkProject p = *trk;
+    const video::Point2 s = p.ScaleToVideo(info.width_px, info.height_px);
+    tracker.image_from_floor = [p, s](video::Point2 f) -> std::optional<video::Point2> {
+      const video::Point2 q = p.ImageFromFloor(0, f);
+      return video::Point2{s.x * q.x - video::kTrackerPixelOffsetPx,
+                           s.y * q.y - video::kTrackerPixelOffsetPx};
+    };
+    const double angle_deg = core::DegFromRad(trk->CoordsAt(0).angle_rad);
+    if (std::fabs(angle_deg) > 0.05) {
+      char note[300];
+      std::snprintf(note, sizeof note,
+                    "the floor frame is the Tracker project's, its x axis turned %.1f deg "
+                    "counter-clockwise from the image's: every position and heading is in that "
+                    "frame",
+                    angle_deg);
+      notes.push_back(note);
     }
   }
 }
@@ -558,30 +590,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                            "writes the tracks into a Tracker project: give --trk or a .trz");
   }
   if (options.overlay) tracker.overlay_path = out.Path("overlay.mp4").string();
-  if (camera) {
-    const video::Camera c = *camera;
-    tracker.image_from_floor = [c](video::Point2 f) -> std::optional<video::Point2> {
-      return video::ImageFromFloor(c, f);
-    };
-  } else {
-    const video::TrkProject p = *trk;
-    const video::Point2 s = p.ScaleToVideo(info.width_px, info.height_px);
-    tracker.image_from_floor = [p, s](video::Point2 f) -> std::optional<video::Point2> {
-      const video::Point2 q = p.ImageFromFloor(0, f);
-      return video::Point2{s.x * q.x - video::kTrackerPixelOffsetPx,
-                           s.y * q.y - video::kTrackerPixelOffsetPx};
-    };
-    const double angle_deg = core::DegFromRad(trk->CoordsAt(0).angle_rad);
-    if (std::fabs(angle_deg) > 0.05) {
-      char note[300];
-      std::snprintf(note, sizeof note,
-                    "the floor frame is the Tracker project's, its x axis turned %.1f deg "
-                    "counter-clockwise from the image's: every position and heading is in that "
-                    "frame",
-                    angle_deg);
-      output.notes.push_back(note);
-    }
-  }
+  FloorOfTheOverlay(camera, trk, info, tracker, output.notes);
   tracker.Check();
 
   output.result = video::TrackVideo(clip, loaded.vehicles, tracker, [&](int d, int t) {
