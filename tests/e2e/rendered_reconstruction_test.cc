@@ -64,6 +64,16 @@ struct Footage {
   double fps;
 };
 
+// The footages instantiated: all, or under sanitizers the T-bone at 30 fps
+// only (so nothing is registered only to be skipped).
+std::vector<Footage> Footages() {
+  if (!RunAll()) return {Footage{"t-bone", 30}};
+  return {Footage{"head-on", 30},      Footage{"t-bone", 30},     Footage{"rear-end", 30},
+          Footage{"glancing", 30},     Footage{"love-lamp", 30},  Footage{"dark-crossing", 30},
+          Footage{"rear-end", 120},    Footage{"off-centre", 30}, Footage{"rear-end-at-speed", 30},
+          Footage{"parked-target", 30}};
+}
+
 void PrintTo(const Footage& f, std::ostream* os) { *os << f.scenario << " at " << f.fps << " fps"; }
 
 // The restitution by simulation in the loop against the simulator's, and
@@ -191,9 +201,6 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   const std::string name = GetParam().scenario;
   const std::string label =
       name + " at " + std::to_string(static_cast<int>(GetParam().fps)) + " fps";
-  if (!RunAll() && (name != "t-bone" || GetParam().fps != 30.0)) {
-    GTEST_SKIP() << "sanitizer build: the T-bone at 30 fps only";
-  }
   core::Scenario sc = core::LoadScenario("datasets/scenarios/" + name + ".yaml");
   for (std::size_t v = 0; v < sc.vehicles.size(); ++v) {
     sc.vehicles[v].marker = {static_cast<int>(v) + 1, ""};
@@ -286,13 +293,7 @@ TEST_P(RenderedReconstruction, RecoversStartsImpactAndRestitution) {
   CheckImpactTable(label, name, sf, impact, sc);
 }
 
-INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction,
-                         ::testing::Values(Footage{"head-on", 30}, Footage{"t-bone", 30},
-                                           Footage{"rear-end", 30}, Footage{"glancing", 30},
-                                           Footage{"love-lamp", 30}, Footage{"dark-crossing", 30},
-                                           Footage{"rear-end", 120}, Footage{"off-centre", 30},
-                                           Footage{"rear-end-at-speed", 30},
-                                           Footage{"parked-target", 30}),
+INSTANTIATE_TEST_SUITE_P(Bundled, RenderedReconstruction, ::testing::ValuesIn(Footages()),
                          [](const auto& param_info) {
                            std::string n = param_info.param.scenario;
                            for (char& c : n) c = c == '-' ? '_' : c;
