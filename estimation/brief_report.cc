@@ -76,8 +76,8 @@ std::string PulseReport(const CollisionPulseEstimate& p) {
                 p.vehicles[k].c_str(), PlusMinus(p.delta_v_mps[k]).c_str(),
                 PlusMinus(p.pdof_rad[k], core::kDegPerRad).c_str(), p.other_impulse_ns[k]);
   }
-  s += Format("  impulse %s N s, %s (%s), energy lost %s J\n",
-              PlusMinus(p.impulse_ns).c_str(), Restitution(p.restitution).c_str(),
+  s += Format("  impulse %s N s, %s (%s), energy lost %s J\n", PlusMinus(p.impulse_ns).c_str(),
+              Restitution(p.restitution).c_str(),
               p.restitution_fitted ? "fitted" : "the scenario's, assumed",
               PlusMinus(p.energy_lost_j).c_str());
   return s;

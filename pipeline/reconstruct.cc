@@ -78,8 +78,8 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
   const core::VehiclesFile used =
       WithProjectMasses(vehicles, output.tracked, options.track.trk_mass_unit, &masses);
   // What the tracker doubted is part of the answer's warnings too.
-  output.fitted = FitTracks(output.tracked.tracks, used, options.fit, out, progress,
-                            output.tracked.warnings);
+  output.fitted =
+      FitTracks(output.tracked.tracks, used, options.fit, out, progress, output.tracked.warnings);
   output.fitted.masses = masses;
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
   return output;
