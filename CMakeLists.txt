@@ -47,7 +47,7 @@ find_package(JPEG REQUIRED)  # video/image_check.cc: damaged JPEG frames
 # libavformat (FFmpeg, already under OpenCV's videoio) reads the container's
 # presentation timestamps (video/container_time.h).
 pkg_check_modules(LIBAVFORMAT REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
-# libzip opens Tracker bundles (.trz, zip archives; video/zip_archive.cc).
+# libzip opens zip archives (core/zip_archive.cc): Tracker bundles (.trz), a class's zipped submissions.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(Threads REQUIRED)
 if(CRASHLAB_BUILD_TESTS)

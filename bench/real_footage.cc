@@ -47,11 +47,11 @@
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "core/scenario.h"
+#include "core/zip_archive.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/track.h"
 #include "video/trk.h"
 #include "video/trz.h"
-#include "video/zip_archive.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -379,7 +379,7 @@ std::vector<cv::Mat> Frames(const std::string& path) {
   std::vector<cv::Mat> frames;
   if (crashlab::video::IsTrzPath(path)) {
     const crashlab::video::TrzBundle b = crashlab::video::OpenTrz(path);
-    const crashlab::video::ZipArchive zip(path);
+    const crashlab::core::ZipArchive zip(path);
     std::vector<std::string> names;
     for (const std::string& n : zip.Names()) {
       if (n.rfind(b.clip.path.substr(0, b.clip.path.size() - 6), 0) == 0) names.push_back(n);

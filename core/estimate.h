@@ -21,6 +21,9 @@ struct Estimate {
   Estimate Scaled(double scale) const;
 };
 
+// z of a two-sided 95 % interval of a normal distribution.
+inline constexpr double kZ95 = 1.959963984540054;
+
 // `value` with its `sigma` and the symmetric interval value +- z sigma (z from
 // estimation's TwoSidedZ, 1.96 for 95 %); without a sigma the interval is the
 // value itself.

@@ -12,7 +12,7 @@ namespace {
 using internal::kDegPerRad;
 // The two-sided 95 % point of the normal distribution: the linearised
 // sigmas' interval.
-constexpr double kZ95 = 1.959963984540054;
+using core::kZ95;
 
 nlohmann::ordered_json VelocityJson(const MomentumVelocity& v) {
   nlohmann::ordered_json j;

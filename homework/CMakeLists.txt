@@ -1,10 +1,15 @@
-# Grading homework answers: reading an answer, units, rules, partial credit
-# and the slip that explains a wrong answer. Core only (no OpenCV, no Ceres),
-# so `momentum --answer` and `homework check` share it.
+# The homework domain: reading an answer, units, rules, partial credit and
+# the slip that explains a wrong answer; the spec and the roster; the key's
+# questions and values; a class's submissions (CSV, YAML, JSON, .trk, zips).
+# Core only (no OpenCV, no Ceres), so `momentum --answer` and `homework
+# check` share it; the stages that make and check a homework are pipeline/'s.
 add_library(crashlab_homework
   answer.cc
   grading.cc
+  key.cc
   outcome.cc
+  spec.cc
+  submissions.cc
 )
 add_library(crashlab::homework ALIAS crashlab_homework)
 target_compile_features(crashlab_homework PUBLIC cxx_std_20)

@@ -25,11 +25,8 @@ add_library(crashlab_pipeline_video
   calibrate.cc
   demo.cc
   homework_check.cc
-  homework_common.cc
   homework_make.cc
   homework_outcome.cc
-  homework_spec.cc
-  homework_submissions.cc
   identify.cc
   markers.cc
   reconstruct.cc

@@ -4,16 +4,19 @@
 #include <cstdio>
 #include <map>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
+#include "homework/submissions.h"
 #include "pipeline/homework.h"
-#include "pipeline/homework_submissions.h"
+#include "pipeline/homework_internal.h"
+#include "video/trk.h"
 
 namespace crashlab::pipeline {
 namespace {
 
-using hw::Json;
+using homework::Json;
 
 std::string Fmt(double v, int digits = 4) {
   char b[40];
@@ -28,9 +31,9 @@ struct KeyStudent {
 
 struct Key {
   std::string source, homework;
-  std::vector<hw::Question> questions;
+  std::vector<homework::Question> questions;
   std::vector<KeyStudent> students;
-  std::optional<hw::ClipInfo> clip;
+  std::optional<homework::ClipInfo> clip;
 };
 
 Key LoadKey(const std::string& path) {
@@ -53,9 +56,9 @@ Key LoadKey(const std::string& path) {
     const Json& qs = j.at("questions");
     for (std::size_t i = 0; i < qs.size(); ++i) {
       k.questions.push_back(
-          hw::QuestionFromJson(qs[i], path, "questions[" + std::to_string(i) + "]"));
+          homework::QuestionFromJson(qs[i], path, "questions[" + std::to_string(i) + "]"));
     }
-    if (j.contains("clip")) k.clip = hw::ClipFromJson(j.at("clip"), path);
+    if (j.contains("clip")) k.clip = homework::ClipFromJson(j.at("clip"), path);
     const Json& ss = j.at("students");
     for (std::size_t i = 0; i < ss.size(); ++i) {
       const Json& s = ss[i];
@@ -65,9 +68,9 @@ Key LoadKey(const std::string& path) {
       st.name = s.value("name", "");
       st.email = s.value("email", "");
       st.section = s.value("section", "");
-      for (const hw::Question& q : k.questions) {
-        homework::KeyValue v =
-            hw::KeyValueFromJson(s.at("key").at(q.id).at("truth"), path, field + ".key." + q.id);
+      for (const homework::Question& q : k.questions) {
+        homework::KeyValue v = homework::KeyValueFromJson(s.at("key").at(q.id).at("truth"), path,
+                                                          field + ".key." + q.id);
         v.dimension = q.dimension;
         st.values[q.id] = v;
       }
@@ -94,7 +97,7 @@ std::string Si(double v) {
   return text;
 }
 
-Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions& subs) {
+Row GradeOne(const KeyStudent& st, const homework::Question& q, const homework::Submissions& subs) {
   const homework::KeyValue& k = st.values.at(q.id);
   Row r;
   r.student = st.id;
@@ -107,7 +110,7 @@ Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions&
     r.tolerance_si = Si(homework::Tolerance(k, q.rule));
   }
   const auto s = subs.answers.find(st.id);
-  const hw::AnswerEntry* a = nullptr;
+  const homework::AnswerEntry* a = nullptr;
   if (s != subs.answers.end()) {
     const auto e = s->second.find(q.id);
     if (e != s->second.end()) a = &e->second;
@@ -134,7 +137,7 @@ Row GradeOne(const KeyStudent& st, const hw::Question& q, const hw::Submissions&
   return r;
 }
 
-Json QuestionSummary(const hw::Question& q, const std::vector<Row>& rows, std::string& csv) {
+Json QuestionSummary(const homework::Question& q, const std::vector<Row>& rows, std::string& csv) {
   int answered = 0, full = 0, n = 0;
   double sum = 0.0;
   std::map<std::string, int> wrong, slips;
@@ -164,8 +167,8 @@ Json QuestionSummary(const hw::Question& q, const std::vector<Row>& rows, std::s
     return s;
   };
   const double mean = n ? sum / n : 0.0;
-  csv += hw::CsvLine({q.id, std::to_string(n), std::to_string(answered), Fmt(mean),
-                      std::to_string(full), joined(wrong_j, "answer"), joined(slips_j, "slip")});
+  csv += core::CsvLine({q.id, std::to_string(n), std::to_string(answered), Fmt(mean),
+                        std::to_string(full), joined(wrong_j, "answer"), joined(slips_j, "slip")});
   return {{"id", q.id},
           {"text", q.text},
           {"quantity", q.quantity},
@@ -188,49 +191,64 @@ void HomeworkCheckOptions::Check() const {
 HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
   options.Check();
   const Key key = LoadKey(options.key);
-  hw::KeyContext ctx;
+  homework::KeyContext ctx;
   for (const KeyStudent& s : key.students) ctx.students.insert(s.id);
   ctx.questions = key.questions;
-  ctx.clip = key.clip;
-  hw::Submissions subs;
-  for (const std::string& path : options.answers) hw::ReadSubmissionFile(path, ctx, subs);
+  ctx.outcome_of_project = [&key](const std::string& text, const std::string& source) {
+    if (!key.clip) {
+      // The project is read first, so that a hostile one is named for what it is.
+      video::TrkOptions any_unit;
+      any_unit.length_unit = "m";
+      try {
+        video::ParseTrk(text, source, any_unit);
+      } catch (const core::InputError& e) {
+        if (e.field() != "length_unit") throw;
+      }
+      throw core::InputError(
+          source, 0, "", "a Tracker project answers only a clip's homework; this key's is not one");
+    }
+    return hw::OutcomeFromTrk(text, source, *key.clip);
+  };
+  homework::Submissions subs;
+  for (const std::string& path : options.answers) homework::ReadSubmissionFile(path, ctx, subs);
 
   std::vector<Row> rows;
   std::string grades =
       "student,question,answer,key,tolerance,credit,feedback,slip,source,answer_si,key_si,"
       "tolerance_si\n";
   double total_points = 0.0;
-  for (const hw::Question& q : key.questions) total_points += q.points;
+  for (const homework::Question& q : key.questions) total_points += q.points;
   std::string gradebook_header = key.homework + " (" + Fmt(total_points) + ")";
   std::string gradebook =
-      hw::CsvLine({"Student", "ID", "SIS User ID", "SIS Login ID", "Section", gradebook_header});
-  gradebook += hw::CsvLine({"Points Possible", "", "", "", "", Fmt(total_points)});
+      core::CsvLine({"Student", "ID", "SIS User ID", "SIS Login ID", "Section", gradebook_header});
+  gradebook += core::CsvLine({"Points Possible", "", "", "", "", Fmt(total_points)});
   Json per_student = Json::array();
   double score_sum = 0.0;
   for (const KeyStudent& st : key.students) {
     double score = 0.0;
-    for (const hw::Question& q : key.questions) {
+    for (const homework::Question& q : key.questions) {
       Row r = GradeOne(st, q, subs);
       score += r.credit * q.points;
-      grades += hw::CsvLine({r.student, r.question, r.answer, r.key, r.tolerance, Fmt(r.credit),
-                             r.feedback, r.slip, r.source, r.answer_si, r.key_si, r.tolerance_si});
+      grades +=
+          core::CsvLine({r.student, r.question, r.answer, r.key, r.tolerance, Fmt(r.credit),
+                         r.feedback, r.slip, r.source, r.answer_si, r.key_si, r.tolerance_si});
       rows.push_back(r);
     }
     score_sum += score;
-    gradebook += hw::CsvLine(
+    gradebook += core::CsvLine(
         {st.name.empty() ? st.id : st.name, "", st.id, st.email, st.section, Fmt(score, 6)});
     per_student.push_back({{"student", st.id}, {"score", score}, {"points", total_points}});
   }
   std::string summary_csv =
       "question,students,answered,mean_credit,full_credit,common_wrong_answers,slips\n";
   Json questions = Json::array();
-  for (const hw::Question& q : key.questions)
+  for (const homework::Question& q : key.questions)
     questions.push_back(QuestionSummary(q, rows, summary_csv));
   std::string errors = "file,line,field,error\n";
   Json errors_j = Json::array();
   HomeworkCheckOutput o;
-  for (const hw::ErrorRow& e : subs.errors) {
-    errors += hw::CsvLine({e.file, std::to_string(e.line), e.field, e.message});
+  for (const homework::ErrorRow& e : subs.errors) {
+    errors += core::CsvLine({e.file, std::to_string(e.line), e.field, e.message});
     errors_j.push_back(
         {{"file", e.file}, {"line", e.line}, {"field", e.field}, {"error", e.message}});
     o.errors.push_back(e.file + ": " + e.message);

@@ -4,15 +4,17 @@
 #include <filesystem>
 #include <limits>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/output_dir.h"
 #include "core/random.h"
 #include "core/trajectory.h"
 #include "core/units.h"
+#include "homework/spec.h"
 #include "pipeline/homework.h"
+#include "pipeline/homework_internal.h"
 #include "pipeline/homework_momentum.h"
-#include "pipeline/homework_spec.h"
 #include "pipeline/render.h"
 #include "pipeline/simulate.h"
 #include "video/trk.h"
@@ -20,7 +22,7 @@
 namespace crashlab::pipeline {
 namespace {
 
-using hw::Json;
+using homework::Json;
 namespace fs = std::filesystem;
 
 std::string Fmt(double v, int digits = 4) {
@@ -31,10 +33,10 @@ std::string Fmt(double v, int digits = 4) {
 
 // One student's assignment.
 struct Variant {
-  const hw::Student* student = nullptr;
+  const homework::Student* student = nullptr;
   std::vector<std::pair<std::string, double>> values;  // vary field, value
-  hw::Outcome truth;
-  std::optional<hw::Outcome> reconstruction;  // crashlab's, with sigmas
+  homework::Outcome truth;
+  std::optional<homework::Outcome> reconstruction;  // crashlab's, with sigmas
   std::string reconstruction_note;
   Json given;                                              // masses, sizes, scale, ...
   std::string given_md;                                    // the same as a Markdown table
@@ -42,10 +44,65 @@ struct Variant {
   std::optional<core::Scenario> render;                    // footage to render into the pack
 };
 
-std::vector<std::pair<std::string, double>> Draw(const hw::Spec& spec, const std::string& id) {
-  core::Rng rng(hw::VariantSeed(spec.seed, id), core::RandomStream::kHomeworkVariant);
+// The variations applied to a problem or a scenario; false for a field the
+// problem does not have (or that is unknown in it).
+bool ApplyVary(estimation::MomentumProblem& p, const std::string& field, double value) {
+  for (estimation::MomentumBody& b : p.bodies) {
+    if (field.rfind(b.name + ".", 0) != 0) continue;
+    const std::string rest = field.substr(b.name.size() + 1);
+    if (rest == "mass_kg") {
+      b.mass_kg = value;
+      return value > 0.0;
+    }
+    for (auto [prefix, m] : {std::pair{"before.", &b.before}, std::pair{"after.", &b.after}}) {
+      if (rest.rfind(prefix, 0) != 0 || m->kind != estimation::MomentumMotion::Kind::kVelocity)
+        continue;
+      const std::string f = rest.substr(std::string(prefix).size());
+      if (f == "speed_mps" && m->speed_mps && value >= 0.0) {
+        m->speed_mps = value;
+        return true;
+      }
+      if (f == "heading_deg" && m->heading_rad) {
+        m->heading_rad = core::RadFromDeg(value);
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool ApplyVary(core::Scenario& s, const std::string& field, double value) {
+  if (field == "collision.restitution") {
+    s.collision_restitution = value;
+    return true;
+  }
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const std::string l = "lights[" + std::to_string(i) + "].";
+    if (field == l + "x_m") return s.lights[i].x_m = value, true;
+    if (field == l + "y_m") return s.lights[i].y_m = value, true;
+  }
+  for (core::VehicleSpec& v : s.vehicles) {
+    if (field.rfind(v.name + ".", 0) != 0) continue;
+    const std::string f = field.substr(v.name.size() + 1);
+    if (f == "mass_kg") return v.mass_kg = value, true;
+    if (f == "pwm") return v.controller.pwm = static_cast<int>(std::lround(value)), true;
+    if (f == "start.x_m") return v.start.x_m = value, true;
+    if (f == "start.y_m") return v.start.y_m = value, true;
+    if (f == "start.heading_deg") return v.start.heading_rad = core::RadFromDeg(value), true;
+    if (f == "start.speed_mps") {
+      v.start.speed_mps = value;
+      v.start.cruising = false;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::pair<std::string, double>> Draw(const homework::Spec& spec,
+                                                 const std::string& id) {
+  core::Rng rng(homework::VariantSeed(spec.seed, id), core::RandomStream::kHomeworkVariant);
   std::vector<std::pair<std::string, double>> out;
-  for (const hw::Vary& v : spec.vary) {
+  for (const homework::Vary& v : spec.vary) {
     const long steps = v.step > 0.0 ? std::lround(std::floor((v.max - v.min) / v.step + 1e-9)) : 0;
     const long k = std::min(steps, static_cast<long>(rng.Uniform() * (steps + 1)));
     // Rounded to the step's decimals, so that the page shows what was used.
@@ -72,7 +129,7 @@ std::string MotionText(const estimation::MomentumMotion& m) {
 
 // Throws InputError naming the vary entry's line when its range leaves what
 // a momentum problem file accepts (docs/momentum.md).
-void CheckMomentumVaryRange(const std::string& source, const hw::Vary& x) {
+void CheckMomentumVaryRange(const std::string& source, const homework::Vary& x) {
   const auto ends_with = [&](const std::string& suffix) {
     return x.field.size() >= suffix.size() &&
            x.field.compare(x.field.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -97,9 +154,9 @@ void CheckMomentumVaryRange(const std::string& source, const hw::Vary& x) {
   }
 }
 
-void MakeMomentum(const hw::Spec& spec, Variant& v) {
+void MakeMomentum(const homework::Spec& spec, Variant& v) {
   estimation::MomentumProblem p = estimation::LoadMomentumProblem(spec.base_file);
-  for (const auto& [field, value] : v.values) hw::ApplyVary(p, field, value);
+  for (const auto& [field, value] : v.values) ApplyVary(p, field, value);
   const estimation::MomentumSolution s = estimation::SolveMomentum(p);
   v.truth = MomentumOutcome(s);
   Json bodies = Json::array();
@@ -118,11 +175,11 @@ void MakeMomentum(const hw::Spec& spec, Variant& v) {
                 ". Headings are degrees counter-clockwise from +x (east): north is 90 deg.\n";
 }
 
-hw::Outcome OutcomeOfEvent(const core::Scenario& sc, const core::ContactEvent& e) {
-  hw::Outcome o;
+homework::Outcome OutcomeOfEvent(const core::Scenario& sc, const core::ContactEvent& e) {
+  homework::Outcome o;
   for (std::size_t i = 0; i < e.vehicles.size(); ++i) {
     const core::VehicleSpec& vs = sc.vehicles[e.vehicles[i]];
-    hw::BodyOutcome b;
+    homework::BodyOutcome b;
     b.name = vs.name;
     b.mass_kg = vs.mass_kg;
     b.vx_before = e.before[i].vx_mps;
@@ -133,15 +190,15 @@ hw::Outcome OutcomeOfEvent(const core::Scenario& sc, const core::ContactEvent& e
     b.controller = core::ControllerName(vs.controller.kind);
     o.bodies.push_back(b);
   }
-  o.impulse_ns = hw::Valued{e.impulse_ns, std::nullopt};
-  o.restitution = hw::Valued{e.restitution, std::nullopt};
-  o.energy_lost_j = hw::Valued{e.energy_lost_j, std::nullopt};
+  o.impulse_ns = homework::Valued{e.impulse_ns, std::nullopt};
+  o.restitution = homework::Valued{e.restitution, std::nullopt};
+  o.energy_lost_j = homework::Valued{e.energy_lost_j, std::nullopt};
   return o;
 }
 
-void MakeScenario(const hw::Spec& spec, const core::Scenario& base, Variant& v) {
+void MakeScenario(const homework::Spec& spec, const core::Scenario& base, Variant& v) {
   core::Scenario sc = base;
-  for (const auto& [field, value] : v.values) hw::ApplyVary(sc, field, value);
+  for (const auto& [field, value] : v.values) ApplyVary(sc, field, value);
   // Through the file format again, so that the variant is checked as a file is.
   const std::string label = spec.source + " (variant of " + v.student->id + ")";
   sc = core::ParseScenario(core::ScenarioToYaml(sc), label);
@@ -180,8 +237,8 @@ void MakeScenario(const hw::Spec& spec, const core::Scenario& base, Variant& v) 
       "time t_s. Headings are degrees counter-clockwise from +x.\n";
 }
 
-void MakeClip(const hw::Spec& spec, const hw::Outcome& marks, const video::TrkProject& p,
-              const std::string& video_bytes, Variant& v) {
+void MakeClip(const homework::Spec& spec, const homework::Outcome& marks,
+              const video::TrkProject& p, const std::string& video_bytes, Variant& v) {
   v.truth = marks;
   v.reconstruction = marks;
   const std::string clip = "clip" + fs::path(spec.clip_video).extension().string();
@@ -203,12 +260,12 @@ void MakeClip(const hw::Spec& spec, const hw::Outcome& marks, const video::TrkPr
                 "crashlab fits your marks.\n";
 }
 
-std::string Page(const hw::Spec& spec, const Variant& v) {
+std::string Page(const homework::Spec& spec, const Variant& v) {
   std::string s = "# " + spec.title + "\n\nStudent: **" + v.student->id + "**" +
                   (v.student->name.empty() ? "" : " (" + v.student->name + ")") +
                   "\n\n## Given\n\n" + v.given_md + "\n## Questions\n\n";
   for (std::size_t i = 0; i < spec.questions.size(); ++i) {
-    const hw::Question& q = spec.questions[i];
+    const homework::Question& q = spec.questions[i];
     s += std::to_string(i + 1) + ". `" + q.id + "`: " + q.text;
     if (q.dimension != homework::Dimension::kText)
       s += " [" + (q.unit.empty() ? "-" : q.unit) + "]";
@@ -220,31 +277,34 @@ std::string Page(const hw::Spec& spec, const Variant& v) {
   return s;
 }
 
-Json KeyOf(const hw::Spec& spec, const Variant& v, std::string& csv) {
+Json KeyOf(const homework::Spec& spec, const Variant& v, std::string& csv) {
   Json answers = Json::object(), key = Json::object();
-  for (const hw::Question& q : spec.questions) {
+  for (const homework::Question& q : spec.questions) {
     std::string why;
-    const std::optional<homework::KeyValue> truth = hw::Evaluate(v.truth, q, &why);
+    const std::optional<homework::KeyValue> truth = homework::Evaluate(v.truth, q, &why);
     if (!truth)
       throw core::InputError(spec.source, q.line, "quantity", why + " (" + v.student->id + ")");
     homework::KeyValue k = *truth;
     Json entry;
     if (v.reconstruction) {
-      if (const auto rec = hw::Evaluate(*v.reconstruction, q, &why)) {
+      if (const auto rec = homework::Evaluate(*v.reconstruction, q, &why)) {
         k.sigma_si = rec->sigma_si;
         k.heading_sigma_rad = rec->heading_sigma_rad;
         if (rec->dimension != homework::Dimension::kText) {
-          entry["reconstruction"] = {{"value_si", rec->value_si},
-                                     {"sigma_si", rec->sigma_si ? Json(*rec->sigma_si) : Json()}};
+          const homework::Json both = homework::KeyValueJson(*rec);
+          entry["reconstruction"] = {{"unit", both.at("unit")},
+                                     {"value", both.at("value")},
+                                     {"sigma", both.at("sigma")},
+                                     {"interval_95", both.at("interval_95")}};
         }
       }
     }
-    entry["truth"] = hw::KeyValueJson(k);
+    entry["truth"] = homework::KeyValueJson(k);
     key[q.id] = entry;
     answers[q.id] = homework::KeyAnswerText(k);
-    csv += hw::CsvLine({v.student->id, q.id, homework::KeyAnswerText(k),
-                        q.dimension == homework::Dimension::kText ? k.text : Fmt(k.value_si, 10),
-                        k.sigma_si ? Fmt(*k.sigma_si, 4) : ""});
+    csv += core::CsvLine({v.student->id, q.id, homework::KeyAnswerText(k),
+                          q.dimension == homework::Dimension::kText ? k.text : Fmt(k.value_si, 10),
+                          k.sigma_si ? Fmt(*k.sigma_si, 4) : ""});
   }
   Json variant = Json::object();
   for (const auto& [f, value] : v.values) variant[f] = value;
@@ -269,15 +329,15 @@ void HomeworkMakeOptions::Check() const {
 
 HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progress& progress) {
   options.Check();
-  const hw::Spec spec = hw::LoadSpec(options.spec);
-  const std::vector<hw::Student> roster = hw::LoadRoster(options.roster);
+  const homework::Spec spec = homework::LoadSpec(options.spec);
+  const std::vector<homework::Student> roster = homework::LoadRoster(options.roster);
   // What every student shares: the base read once.
   std::optional<estimation::MomentumProblem> problem;
   std::optional<core::Scenario> scenario;
-  std::optional<hw::Outcome> marks;
+  std::optional<homework::Outcome> marks;
   video::TrkProject project;
   std::string video_bytes;
-  hw::ClipInfo clip = spec.clip;
+  homework::ClipInfo clip = spec.clip;
   if (spec.base == "momentum") problem = estimation::LoadMomentumProblem(spec.base_file);
   if (spec.base == "scenario") scenario = core::LoadScenario(spec.base_file);
   if (spec.base == "clip") {
@@ -289,9 +349,9 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
     project = video::ParseTrk(trk, spec.clip_trk, o);
     video_bytes = core::ReadInputFile(spec.clip_video, "clip");
   }
-  for (const hw::Vary& x : spec.vary) {
-    const bool ok = problem ? hw::ApplyVary(*problem, x.field, x.min)
-                            : hw::ApplyVary(*scenario, x.field, x.min);
+  for (const homework::Vary& x : spec.vary) {
+    const bool ok =
+        problem ? ApplyVary(*problem, x.field, x.min) : ApplyVary(*scenario, x.field, x.min);
     if (!ok) {
       throw core::InputError(spec.source, x.line, "field",
                              "'" + x.field + "' is no given value of the " + spec.base);
@@ -304,7 +364,7 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
   Json students = Json::array();
   std::string key_csv = "student,question,answer,value_si,sigma_si\n";
   int done = 0;
-  for (const hw::Student& st : roster) {
+  for (const homework::Student& st : roster) {
     Variant v;
     v.student = &st;
     v.values = Draw(spec, st.id);
@@ -317,7 +377,8 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
     out.Write(dir + "index.md", Page(spec, v));
     out.Write(dir + "given.json", v.given.dump(2) + "\n");
     std::string template_csv = "student,question,answer\n";
-    for (const hw::Question& q : spec.questions) template_csv += hw::CsvLine({st.id, q.id, ""});
+    for (const homework::Question& q : spec.questions)
+      template_csv += core::CsvLine({st.id, q.id, ""});
     out.Write(dir + "answers.csv", template_csv);
     for (const auto& [name, bytes] : v.files) out.Write(dir + name, bytes);
     if (v.render) {
@@ -330,10 +391,10 @@ HomeworkMakeOutput HomeworkMake(const HomeworkMakeOptions& options, const Progre
     if (progress) progress("homework make", ++done, static_cast<int>(roster.size()));
   }
   Json questions = Json::array();
-  for (const hw::Question& q : spec.questions) questions.push_back(hw::QuestionJson(q));
+  for (const homework::Question& q : spec.questions) questions.push_back(homework::QuestionJson(q));
   Json key = {{"crashlab_homework_key", 1}, {"homework", spec.name}, {"title", spec.title},
               {"base", spec.base},          {"seed", spec.seed},     {"questions", questions}};
-  if (spec.base == "clip") key["clip"] = hw::ClipJson(clip);
+  if (spec.base == "clip") key["clip"] = homework::ClipJson(clip);
   key["students"] = students;
   out.Write("key.json", key.dump(2) + "\n");
   out.Write("key.csv", key_csv);

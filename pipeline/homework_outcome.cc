@@ -7,6 +7,11 @@
 #include "video/trk.h"
 
 namespace crashlab::pipeline::hw {
+
+using homework::BodyOutcome;
+using homework::ClipInfo;
+using homework::Outcome;
+using homework::Valued;
 namespace {
 
 // Each track fitted before and after `t_s` (no contact found in it).
@@ -119,58 +124,6 @@ Outcome OutcomeFromTrk(const std::string& text, const std::string& source, const
       estimation::Reconstruct(tracks, clip.vehicles, source + " (vehicles of the key)", options);
   if (!r.impact && clip.impact_t_s) return SplitAt(tracks, clip, *clip.impact_t_s, source);
   return OutcomeFromReconstruction(r, source);
-}
-
-Json ClipJson(const ClipInfo& clip) {
-  Json j;
-  j["trk_unit"] = clip.trk_unit;
-  if (clip.impact_t_s) j["impact_t_s"] = *clip.impact_t_s;
-  Json tracks = Json::array();
-  for (const auto& [v, t] : clip.tracks) tracks.push_back({{"vehicle", v}, {"track", t}});
-  j["tracks"] = tracks;
-  Json vehicles = Json::array();
-  for (const core::VehicleSpec& v : clip.vehicles) {
-    vehicles.push_back({{"name", v.name},
-                        {"mass_kg", v.mass_kg},
-                        {"length_m", v.length_m},
-                        {"width_m", v.width_m},
-                        {"height_m", v.height_m}});
-  }
-  j["vehicles"] = vehicles;
-  return j;
-}
-
-ClipInfo ClipFromJson(const Json& j, const std::string& source) {
-  ClipInfo c;
-  try {
-    c.trk_unit = j.at("trk_unit").get<std::string>();
-    if (j.contains("impact_t_s")) c.impact_t_s = j.at("impact_t_s").get<double>();
-    for (const Json& t : j.at("tracks")) {
-      c.tracks.emplace_back(t.at("vehicle").get<std::string>(), t.at("track").get<std::string>());
-    }
-    for (const Json& v : j.at("vehicles")) {
-      core::VehicleSpec s;
-      s.name = v.at("name").get<std::string>();
-      s.mass_kg = v.at("mass_kg").get<double>();
-      s.length_m = v.at("length_m").get<double>();
-      s.width_m = v.at("width_m").get<double>();
-      s.height_m = v.at("height_m").get<double>();
-      c.vehicles.push_back(s);
-    }
-  } catch (const Json::exception& e) {
-    throw core::InputError(source, 0, "clip", std::string("not a key's clip block: ") + e.what());
-  }
-  return c;
-}
-
-std::uint64_t VariantSeed(std::uint64_t spec_seed, const std::string& student) {
-  std::uint64_t h = 14695981039346656037ull;
-  const std::string text = std::to_string(spec_seed) + ":" + student;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 }  // namespace crashlab::pipeline::hw

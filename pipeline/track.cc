@@ -87,22 +87,9 @@ std::pair<std::string, std::string> ChooseMode(const std::vector<core::VehicleSp
           "looks"};
 }
 
-// A vehicle's size in the image: its larger side through the calibration,
-// at the image's centre [px].
-double SizeInImage(const core::VehicleSpec& v, const std::optional<video::Camera>& camera,
-                   const std::optional<video::TrkProject>& trk, const video::ClipInfo& info) {
-  const double side = std::max(v.length_m, v.width_m);
-  const video::Point2 centre{0.5 * info.width_px, 0.5 * info.height_px};
-  if (camera) {
-    const std::optional<video::Point2> c = video::FloorFromImage(*camera, centre);
-    if (!c) return 0.0;
-    const video::Point2 e = video::ImageFromFloor(*camera, {c->x + side, c->y});
-    return std::hypot(e.x - centre.x, e.y - centre.y);
-  }
-  const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
-  const video::Point2 c = trk->FloorFromImage(0, centre);
-  const video::Point2 e = trk->ImageFromFloor(0, {c.x + side, c.y});
-  return std::hypot(scale.x * (e.x - centre.x), scale.y * (e.y - centre.y));
+// A vehicle's size in the image: its larger side at the image's centre [px].
+double SizeInImage(const core::VehicleSpec& v, const video::FloorMapping& floor) {
+  return floor.SizeInImage(std::max(v.length_m, v.width_m));
 }
 
 // Appearance mode's start pixels and frames, in the vehicles' order: --init
@@ -273,8 +260,7 @@ constexpr double kTinyMarkerShareRound = 0.5;
 constexpr double kTinyMarkerShare = 0.15;
 // ... and over this share, larger than the vehicle.
 constexpr double kLargeMarkerShare = 1.35;
-void MarkerSizes(const core::VehiclesFile& file, const std::optional<video::Camera>& camera,
-                 const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
+void MarkerSizes(const core::VehiclesFile& file, const video::FloorMapping& floor,
                  TrackOutput& output) {
   for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
     std::vector<double> across;
@@ -283,7 +269,7 @@ void MarkerSizes(const core::VehiclesFile& file, const std::optional<video::Came
         across.push_back(2.0 * std::sqrt(d.area_px2 / M_PI));
       }
     }
-    const double size_px = SizeInImage(file.vehicles[k], camera, trk, info);
+    const double size_px = SizeInImage(file.vehicles[k], floor);
     if (across.empty() || !(size_px > 0.0)) continue;
     std::nth_element(across.begin(), across.begin() + across.size() / 2, across.end());
     const double median = across[across.size() / 2];
@@ -312,35 +298,21 @@ void MarkerSizes(const core::VehiclesFile& file, const std::optional<video::Came
   }
 }
 
-// The overlay's floor frame (a floor point to its pixel) through the camera
-// or the Tracker project; a note where the project's axes are turned.
-void FloorOfTheOverlay(const std::optional<video::Camera>& camera,
-                       const std::optional<video::TrkProject>& trk, const video::ClipInfo& info,
-                       video::TrackerOptions& tracker, std::vector<std::string>& notes) {
-  if (camera) {
-    const video::Camera c = *camera;
-    tracker.image_from_floor = [c](video::Point2 f) -> std::optional<video::Point2> {
-      return video::ImageFromFloor(c, f);
-    };
-  } else {
-    const video::TrkProject p = *trk;
-    const video::Point2 s = p.ScaleToVideo(info.width_px, info.height_px);
-    tracker.image_from_floor = [p, s](video::Point2 f) -> std::optional<video::Point2> {
-      const video::Point2 q = p.ImageFromFloor(0, f);
-      return video::Point2{s.x * q.x - video::kTrackerPixelOffsetPx,
-                           s.y * q.y - video::kTrackerPixelOffsetPx};
-    };
-    const double angle_deg = core::DegFromRad(trk->CoordsAt(0).angle_rad);
-    if (std::fabs(angle_deg) > 0.05) {
-      char note[300];
-      std::snprintf(note, sizeof note,
-                    "the floor frame is the Tracker project's, its x axis turned %.1f deg "
-                    "counter-clockwise from the image's: every position and heading is in that "
-                    "frame",
-                    angle_deg);
-      notes.push_back(note);
-    }
+// How the clip's pixels lie on the floor: the camera, or else the Tracker
+// project; a camera for images of another size is refused.
+video::FloorMapping FloorOfTheClip(const TrackOptions& options,
+                                   const std::optional<video::Camera>& camera,
+                                   const std::optional<video::TrkProject>& trk,
+                                   const video::ClipInfo& info) {
+  if (!camera) return video::FloorMapping(*trk, info.width_px, info.height_px);
+  if (camera->width_px != info.width_px || camera->height_px != info.height_px) {
+    throw core::InputError(options.camera, 0, "image_width",
+                           "the camera is for " + std::to_string(camera->width_px) + "x" +
+                               std::to_string(camera->height_px) + " images but the video is " +
+                               std::to_string(info.width_px) + "x" +
+                               std::to_string(info.height_px));
   }
+  return video::FloorMapping(*camera);
 }
 
 struct LoadedVehicles {
@@ -554,30 +526,12 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                            "times");
   }
   const std::string trk_name = !options.trk.empty() ? options.trk : options.video;
-  if (trk) {
-    const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
-    if (scale.x != 1.0 || scale.y != 1.0) {
-      char note[400];
-      std::snprintf(note, sizeof note,
-                    "%s was calibrated and marked on %.0fx%.0f frames, the video is %dx%d: its "
-                    "coordinates are scaled to the video (x %.4f, y %.4f), as for a resized clip "
-                    "(a cropped one needs a new calibration)",
-                    trk_name.c_str(), trk->width_px, trk->height_px, info.width_px, info.height_px,
-                    scale.x, scale.y);
-      output.notes.push_back(note);
-    }
-  }
-  if (camera && (camera->width_px != info.width_px || camera->height_px != info.height_px)) {
-    throw core::InputError(options.camera, 0, "image_width",
-                           "the camera is for " + std::to_string(camera->width_px) + "x" +
-                               std::to_string(camera->height_px) + " images but the video is " +
-                               std::to_string(info.width_px) + "x" +
-                               std::to_string(info.height_px));
-  }
+  const video::FloorMapping floor = FloorOfTheClip(options, camera, trk, info);
+  for (const std::string& note : floor.Notes(trk_name)) output.notes.push_back(note);
   if (tracker.mode == video::TrackMode::kAppearance) {
     StartPixels(options, file.vehicles, trk, info, tracker, output.notes);
     for (std::size_t k = 0; k < loaded.vehicles.size(); ++k) {
-      loaded.vehicles[k].size_px = SizeInImage(file.vehicles[k], camera, trk, info);
+      loaded.vehicles[k].size_px = SizeInImage(file.vehicles[k], floor);
       const core::VehicleSpec& v = file.vehicles[k];
       loaded.vehicles[k].aspect = std::min(v.length_m, v.width_m) / std::max(v.length_m, v.width_m);
     }
@@ -590,29 +544,24 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                            "writes the tracks into a Tracker project: give --trk or a .trz");
   }
   if (options.overlay) tracker.overlay_path = out.Path("overlay.mp4").string();
-  FloorOfTheOverlay(camera, trk, info, tracker, output.notes);
+  tracker.image_from_floor = [floor](video::Point2 f) { return floor.ImageFromFloor(f); };
   tracker.Check();
 
   output.result = video::TrackVideo(clip, loaded.vehicles, tracker, [&](int d, int t) {
     if (progress) progress("tracking", d, t);
   });
-  if (camera) {
-    video::MapTracksToFloor(*camera, tracker.min_speed_for_heading_mps, output.result,
-                            MarkerPlanes(loaded, tracker.mode));
-  } else {
-    video::MapTracksToFloor(*trk, tracker.min_speed_for_heading_mps, output.result);
-  }
+  video::MapTracksToFloor(floor, tracker.min_speed_for_heading_mps, output.result,
+                          MarkerPlanes(loaded, tracker.mode));
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
   EdgeOnly(output);
   if (tracker.mode == video::TrackMode::kAppearance) {
     MeasuredSizes(file.vehicles, loaded.vehicles, output);
   } else if (tracker.mode == video::TrackMode::kColor) {
-    MarkerSizes(file, camera, trk, info, output);
+    MarkerSizes(file, floor, output);
   }
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);
-  out.Write("tracks.json", Provenance(options, clip, info, output,
-                                      camera ? 0.0 : trk->CoordsAt(0).angle_rad, out));
+  out.Write("tracks.json", Provenance(options, clip, info, output, floor.AxesAngleRad(), out));
   if (options.trk_out) {
     // The project as written, with the tracks added; a plain project's copy
     // names the video by its absolute path (it is written elsewhere), a

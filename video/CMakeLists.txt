@@ -15,7 +15,6 @@ add_library(crashlab_video
   tracker.cc
   clip.cc
   image_check.cc
-  zip_archive.cc
   frame_reader.cc
   search_windows.cc
   marker_color.cc
@@ -33,6 +32,6 @@ add_library(crashlab::video ALIAS crashlab_video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video
   PUBLIC crashlab::core
-  PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT PkgConfig::LIBZIP opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
+  PRIVATE Threads::Threads PkgConfig::LIBAVFORMAT opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d opencv_video opencv_aruco
           pugixml::pugixml JPEG::JPEG
           crashlab_build_flags)

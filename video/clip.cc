@@ -15,9 +15,9 @@
 
 #include "core/error.h"
 #include "core/input_file.h"
+#include "core/zip_archive.h"
 #include "video/container_time.h"
 #include "video/tracker_internal.h"
-#include "video/zip_archive.h"
 
 namespace crashlab::video {
 namespace fs = std::filesystem;
@@ -261,7 +261,8 @@ class ImageClip final : public Clip {
     if (source.archive.empty()) {
       names_ = SequenceFiles(source.path);
     } else {
-      zip_ = std::make_unique<ZipArchive>(source.archive);
+      zip_ = std::make_unique<core::ZipArchive>(source.archive,
+                                                "Tracker bundle (.trz, a zip archive)");
       const auto exists = [this](const std::string& name) { return zip_->Find(name).has_value(); };
       if (!exists(source.path)) {
         throw core::InputError(source.Name(), 0, "", "the bundle holds no such image");
@@ -351,7 +352,7 @@ class ImageClip final : public Clip {
   }
 
   ClipSource source_;
-  std::unique_ptr<ZipArchive> zip_;
+  std::unique_ptr<core::ZipArchive> zip_;
   std::vector<std::string> names_;
   std::size_t next_ = 0;
 };

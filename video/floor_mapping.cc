@@ -1,12 +1,17 @@
-// Pixels to floor metres (MapTracksToFloor): through a camera, onto the plane
-// of each vehicle's marker, or through a Tracker calibration; then headings.
+// Pixels to floor metres (video/floor_mapping.h): a camera or a Tracker
+// calibration behind one type; then headings.
+#include "video/floor_mapping.h"
+
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "video/tracker.h"
 #include "video/tracker_internal.h"
 #include "video/trk.h"
@@ -72,8 +77,118 @@ void MapPoints(
 
 }  // namespace
 
-void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result,
-                      const std::vector<double>& plane_heights_m) {
+// ---------------------------------------------------------------- the two
+class FloorMapping::Impl {
+ public:
+  virtual ~Impl() = default;
+  virtual std::optional<Point2> PlaneFromImage(int frame, Point2 px, double height_m) const = 0;
+  virtual std::optional<Point2> ImageFromFloor(Point2 floor_m) const = 0;
+  virtual double AxesAngleRad() const = 0;
+  virtual std::vector<std::string> Notes(const std::string& source) const = 0;
+};
+
+namespace {
+
+class CameraMapping final : public FloorMapping::Impl {
+ public:
+  explicit CameraMapping(const Camera& camera) : camera_(camera) {}
+  std::optional<Point2> PlaneFromImage(int, Point2 px, double height_m) const override {
+    return video::PlaneFromImage(camera_, px, height_m);
+  }
+  std::optional<Point2> ImageFromFloor(Point2 floor_m) const override {
+    return video::ImageFromFloor(camera_, floor_m);
+  }
+  double AxesAngleRad() const override { return 0.0; }
+  std::vector<std::string> Notes(const std::string&) const override { return {}; }
+
+ private:
+  Camera camera_;
+};
+
+class TrkMapping final : public FloorMapping::Impl {
+ public:
+  TrkMapping(const TrkProject& project, int width_px, int height_px)
+      : project_(project),
+        width_px_(width_px),
+        height_px_(height_px),
+        scale_(project.ScaleToVideo(width_px, height_px)) {}
+  std::optional<Point2> PlaneFromImage(int frame, Point2 px, double) const override {
+    return project_.FloorFromImage(frame, {(px.x + kTrackerPixelOffsetPx) / scale_.x,
+                                           (px.y + kTrackerPixelOffsetPx) / scale_.y});
+  }
+  std::optional<Point2> ImageFromFloor(Point2 floor_m) const override {
+    const Point2 q = project_.ImageFromFloor(0, floor_m);
+    return Point2{scale_.x * q.x - kTrackerPixelOffsetPx, scale_.y * q.y - kTrackerPixelOffsetPx};
+  }
+  double AxesAngleRad() const override { return project_.CoordsAt(0).angle_rad; }
+  std::vector<std::string> Notes(const std::string& source) const override {
+    std::vector<std::string> notes;
+    if (scale_.x != 1.0 || scale_.y != 1.0) {
+      char note[400];
+      std::snprintf(note, sizeof note,
+                    "%s was calibrated and marked on %.0fx%.0f frames, the video is %dx%d: its "
+                    "coordinates are scaled to the video (x %.4f, y %.4f), as for a resized clip "
+                    "(a cropped one needs a new calibration)",
+                    source.c_str(), project_.width_px, project_.height_px, width_px_, height_px_,
+                    scale_.x, scale_.y);
+      notes.push_back(note);
+    }
+    const double angle_deg = core::DegFromRad(AxesAngleRad());
+    if (std::fabs(angle_deg) > 0.05) {
+      char note[300];
+      std::snprintf(note, sizeof note,
+                    "the floor frame is the Tracker project's, its x axis turned %.1f deg "
+                    "counter-clockwise from the image's: every position and heading is in that "
+                    "frame",
+                    angle_deg);
+      notes.push_back(note);
+    }
+    return notes;
+  }
+
+ private:
+  TrkProject project_;
+  int width_px_, height_px_;
+  Point2 scale_;
+};
+
+}  // namespace
+
+FloorMapping::FloorMapping(const Camera& camera)
+    : impl_(std::make_shared<CameraMapping>(camera)),
+      width_px_(camera.width_px),
+      height_px_(camera.height_px) {}
+
+FloorMapping::FloorMapping(const TrkProject& project, int video_width_px, int video_height_px)
+    : impl_(std::make_shared<TrkMapping>(project, video_width_px, video_height_px)),
+      width_px_(video_width_px),
+      height_px_(video_height_px) {}
+
+std::optional<Point2> FloorMapping::PlaneFromImage(int frame, Point2 image_px,
+                                                   double height_m) const {
+  return impl_->PlaneFromImage(frame, image_px, height_m);
+}
+
+std::optional<Point2> FloorMapping::ImageFromFloor(Point2 floor_m) const {
+  return impl_->ImageFromFloor(floor_m);
+}
+
+double FloorMapping::SizeInImage(double side_m) const {
+  const Point2 centre{0.5 * width_px_, 0.5 * height_px_};
+  const std::optional<Point2> c = PlaneFromImage(0, centre);
+  if (!c) return 0.0;
+  const std::optional<Point2> e = ImageFromFloor({c->x + side_m, c->y});
+  return e ? std::hypot(e->x - centre.x, e->y - centre.y) : 0.0;
+}
+
+double FloorMapping::AxesAngleRad() const { return impl_->AxesAngleRad(); }
+
+std::vector<std::string> FloorMapping::Notes(const std::string& source) const {
+  return impl_->Notes(source);
+}
+
+void MapTracksToFloor(const FloorMapping& mapping, double min_speed_for_heading_mps,
+                      TrackResult& result, const std::vector<double>& plane_heights_m) {
   for (const Detection& p : result.points) {
     CRASHLAB_CHECK(plane_heights_m.empty() ||
                        (p.vehicle >= 0 && p.vehicle < static_cast<int>(plane_heights_m.size())),
@@ -82,18 +197,7 @@ void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, Tr
   MapPoints(
       [&](const Detection& p, Point2 px) {
         const double z = plane_heights_m.empty() ? 0.0 : plane_heights_m[p.vehicle];
-        return PlaneFromImage(camera, px, z);
-      },
-      min_speed_for_heading_mps, result);
-}
-
-void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
-                      TrackResult& result) {
-  const Point2 scale = project.ScaleToVideo(result.summary.width_px, result.summary.height_px);
-  MapPoints(
-      [&](const Detection& p, Point2 px) -> std::optional<Point2> {
-        return project.FloorFromImage(p.frame, {(px.x + kTrackerPixelOffsetPx) / scale.x,
-                                                (px.y + kTrackerPixelOffsetPx) / scale.y});
+        return mapping.PlaneFromImage(p.frame, px, z);
       },
       min_speed_for_heading_mps, result);
 }

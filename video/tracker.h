@@ -4,8 +4,8 @@
 // gaps reported, never filled.
 //
 // Pixel tracking (TrackVideo) is separate from geometry (MapTracksToFloor):
-// first image positions, then floor metres through a Camera (on the plane of
-// each vehicle's marker) or a Tracker calibration. Time is the container's
+// first image positions, then floor metres through a FloorMapping (a camera, on
+// the plane of each vehicle's marker, or a Tracker calibration). Time is the container's
 // presentation timestamp of each frame (read with libavformat; OpenCV's
 // CAP_PROP_POS_MSEC where it agrees), never frame index over a nominal rate.
 //
@@ -63,6 +63,7 @@
 
 #include "video/camera.h"
 #include "video/clip.h"
+#include "video/floor_mapping.h"
 #include "video/geometry.h"
 
 namespace crashlab::video {
@@ -255,21 +256,7 @@ TrackResult TrackVideo(const ClipSource& clip, const std::vector<VehicleToTrack>
                        const TrackerOptions& options,
                        const std::function<void(int, int)>& progress = {});
 
-// Floor positions through a camera (or a Tracker calibration, frame by frame),
-// then heading: a tag's axis where the row has corners (ArUco), else the
-// direction of travel (central differences over the neighbouring found rows;
-// empty below `min_speed_for_heading_mps`).
-//
-// Through a camera, each vehicle's pixels are mapped to the horizontal plane
-// of its marker, z = plane_heights_m[vehicle] (a vehicle's height_m: the top
-// its marker sits on), so x, y are the marker centre's, straight above the
-// vehicle's centre; empty: the floor, z = 0. From a tilted camera the two
-// differ by centimetres. A Tracker calibration is a 2D similarity of its own
-// plane and is used as it is.
-void MapTracksToFloor(const Camera& camera, double min_speed_for_heading_mps, TrackResult& result,
-                      const std::vector<double>& plane_heights_m = {});
-void MapTracksToFloor(const TrkProject& project, double min_speed_for_heading_mps,
-                      TrackResult& result);
+// Floor positions: MapTracksToFloor (video/floor_mapping.h).
 
 // tracks.csv text: header t_s,frame,vehicle,x_m,y_m,heading_deg,u_px,v_px,quality, one row
 // per (frame, vehicle), vehicle by name; empty fields where there is no value

@@ -12,7 +12,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/output_dir.h"
-#include "video/zip_archive.h"
+#include "core/zip_archive.h"
 
 namespace crashlab::video {
 namespace fs = std::filesystem;
@@ -32,7 +32,7 @@ bool IsImagePath(const std::string& name) {
 
 // A video inside the bundle, copied to a temporary file (FFmpeg reads files);
 // removed when the last holder lets go, or on an interrupt.
-std::shared_ptr<const std::string> Extract(const ZipArchive& zip, long index,
+std::shared_ptr<const std::string> Extract(const core::ZipArchive& zip, long index,
                                            const std::string& entry) {
   static std::atomic<int> counter{0};
   // The entry's extension (FFmpeg may go by it), made safe: it is the user's.
@@ -67,7 +67,7 @@ bool IsTrzPath(const std::string& path) {
 }
 
 TrzBundle OpenTrz(const std::string& path, const TrkOptions& options) {
-  const ZipArchive zip(path);
+  const core::ZipArchive zip(path, "Tracker bundle (.trz, a zip archive)");
   TrzBundle bundle;
   std::vector<std::string> projects;
   for (const std::string& name : zip.Names()) {

@@ -53,7 +53,8 @@ TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
   video::TrackResult result =
       video::TrackVideo(kCartsVideo.string(), {{names[0], {}}, {names[1], {}}}, options);
   ASSERT_EQ(result.summary.width_px, 656);
-  video::MapTracksToFloor(project, options.min_speed_for_heading_mps, result);
+  video::MapTracksToFloor({project, result.summary.width_px, result.summary.height_px},
+                          options.min_speed_for_heading_mps, result);
 
   CartFits carts[2];
   for (int v = 0; v < 2; ++v) {
@@ -130,7 +131,8 @@ TEST(RealCarts, TrackerAndHandMarksAgreeOnWhichCartAccelerates) {
   // every speed along the rail 656 / 642 times as high.
   video::TrkProject unscaled = project;
   unscaled.width_px = unscaled.height_px = 0.0;  // "no size recorded"
-  video::MapTracksToFloor(unscaled, options.min_speed_for_heading_mps, result);
+  video::MapTracksToFloor({unscaled, result.summary.width_px, result.summary.height_px},
+                          options.min_speed_for_heading_mps, result);
   std::vector<estimation::TrackPoint> raw;
   for (const video::Detection& p : result.points) {
     if (p.vehicle == 1 && p.floor_m) raw.push_back({p.t_s, p.floor_m->x, p.floor_m->y});

@@ -17,7 +17,7 @@
 namespace crashlab::homework {
 namespace {
 
-using pipeline::hw::Json;
+using homework::Json;
 using testing::ReadText;
 using testing::ScratchDir;
 using testing::WriteText;
@@ -210,7 +210,7 @@ TEST(HomeworkClass, ThirtySeededStudentsAreGradedAsExpected) {
     const Physics s = Solve(st["variant"]);
     physics.push_back(s);
     // The key is the physics worked here.
-    ASSERT_NEAR(st["key"]["velocity"]["truth"]["value_si"].get<double>(), s.speed, 1e-9 * s.speed);
+    ASSERT_NEAR(st["key"]["velocity"]["truth"]["value"].get<double>(), s.speed, 1e-9 * s.speed);
     std::string csv = "student,question,answer\n";
     for (const char* q : {"velocity", "heading", "p_total", "ke1", "lost"}) {
       const std::string a = q == std::string(kCases[i].question) ? Slipped(i, s) : Right(q, s);

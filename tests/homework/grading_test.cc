@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "homework/key.h"
 #include "homework/outcome.h"
 
 namespace crashlab::homework {
@@ -180,6 +181,40 @@ TEST(HomeworkOutcome, QuantitiesAndTheirSlips) {
   EXPECT_FALSE(Evaluate(o, "c.speed_before", "", &why));
   EXPECT_NE(why.find("'c'"), std::string::npos) << why;
   EXPECT_FALSE(Evaluate(o, "a.speed_sideways", "", &why));
+}
+
+// key.json holds a key value as every estimate (core::EstimateJson): value,
+// sigma and interval_95 in the question's unit, the heading in degrees the
+// same way; it reads back to the SI value within rounding (1e-12 relative).
+TEST(HomeworkKey, KeyValueJsonIsAnEstimateInTheQuestionsUnitAndReadsBack) {
+  KeyValue k;
+  k.dimension = Dimension::kSpeed;
+  k.unit = "cm/s";
+  k.value_si = 0.4321;
+  k.sigma_si = 0.012;
+  k.heading_rad = 0.7;
+  k.heading_sigma_rad = 0.03;
+  k.slips.push_back({"one-body", "one body only", 0.25});
+  const Json j = KeyValueJson(k);
+  EXPECT_EQ(j.at("unit"), "cm/s");
+  EXPECT_NEAR(j.at("value").get<double>(), 43.21, 1e-9);
+  EXPECT_NEAR(j.at("sigma").get<double>(), 1.2, 1e-9);
+  EXPECT_NEAR(j.at("interval_95")[1].get<double>(), 43.21 + 1.959963984540054 * 1.2, 1e-9);
+  EXPECT_NEAR(j.at("heading_deg").at("value").get<double>(), 0.7 * 180.0 / M_PI, 1e-9);
+  EXPECT_NEAR(j.at("slips")[0].at("value").get<double>(), 25.0, 1e-9);
+  EXPECT_FALSE(j.contains("value_si"));
+  const KeyValue back = KeyValueFromJson(Json::parse(j.dump()), "key.json", "key.q");
+  EXPECT_NEAR(back.value_si, k.value_si, 1e-12 * k.value_si);
+  ASSERT_TRUE(back.sigma_si && back.heading_rad && back.heading_sigma_rad);
+  EXPECT_NEAR(*back.sigma_si, 0.012, 1e-14);
+  EXPECT_NEAR(*back.heading_rad, 0.7, 1e-14);
+  EXPECT_NEAR(*back.heading_sigma_rad, 0.03, 1e-14);
+  EXPECT_NEAR(back.slips.at(0).value_si, 0.25, 1e-14);
+  // Without a sigma: null, and none read back.
+  k.sigma_si.reset();
+  EXPECT_TRUE(KeyValueJson(k).at("sigma").is_null());
+  EXPECT_FALSE(KeyValueFromJson(KeyValueJson(k), "key.json", "key.q").sigma_si);
+  EXPECT_THROW(KeyValueFromJson(Json{{"unit", "m/s"}}, "key.json", "key.q"), core::InputError);
 }
 
 }  // namespace

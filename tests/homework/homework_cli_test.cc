@@ -17,7 +17,7 @@ namespace crashlab::homework {
 namespace {
 
 using e2e::RunCrashlab;
-using pipeline::hw::Json;
+using homework::Json;
 using testing::ReadText;
 using testing::WriteText;
 
@@ -147,8 +147,12 @@ TEST(HomeworkScenario, KeyHasTruthAndReconstruction) {
   const Json key = Json::parse(ReadText(dir / "made/key.json"));
   for (const Json& st : key["students"]) {
     const Json& v = st["key"]["v_red"];
-    const double truth = v["truth"]["value_si"], rec = v["reconstruction"]["value_si"];
-    const double sigma = v["truth"]["sigma_si"];
+    const double truth = v["truth"]["value"], rec = v["reconstruction"]["value"];
+    const double sigma = v["truth"]["sigma"];
+    // key.json writes each value as every estimate: in the question's unit.
+    EXPECT_EQ(v["truth"]["unit"], "m/s");
+    EXPECT_EQ(v["reconstruction"]["unit"], "m/s");
+    EXPECT_TRUE(v["truth"]["interval_95"].is_array());
     // The T-bone's red is tracked noise-free from the simulator's trajectory:
     // the fit of the tracks recovers the pre-impact speed within 1 %.
     EXPECT_NEAR(rec, truth, 0.01 * truth) << st["student"];
@@ -176,7 +180,7 @@ TEST(HomeworkScenario, VariantsStagedBySpeedStrikeAtThatSpeed) {
   std::set<double> speeds;
   for (const Json& st : key["students"]) {
     const double asked = st["variant"]["blue.start.speed_mps"];
-    const double at_impact = st["key"]["v_blue"]["truth"]["value_si"];
+    const double at_impact = st["key"]["v_blue"]["truth"]["value"];
     std::printf("%s: blue staged at %.3f m/s, strikes at %.4f m/s (%+.2f %%)\n",
                 st["student"].get<std::string>().c_str(), asked, at_impact,
                 100.0 * (at_impact / asked - 1.0));

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "pipeline/homework_internal.h"
 
 namespace crashlab::homework::testing {

@@ -11,8 +11,9 @@
 
 #include "core/error.h"
 #include "core/random.h"
+#include "homework/submissions.h"
 #include "pipeline/homework.h"
-#include "pipeline/homework_submissions.h"
+#include "pipeline/homework_internal.h"
 #include "tests/homework/homework_test_util.h"
 
 namespace crashlab::homework {
@@ -67,7 +68,7 @@ TEST(HomeworkHostile, BadSubmissionsAreListedAndTheClassIsGraded) {
   for (int i = 0; i < 8; ++i) roster += "s" + std::to_string(i) + "\n";
   WriteText(dir / "roster.csv", roster);
   pipeline::HomeworkMake({"datasets/homework/momentum.yaml", dir / "roster.csv", dir / "made"}, {});
-  const pipeline::hw::Json key = pipeline::hw::Json::parse(ReadText(dir / "made/key.json"));
+  const homework::Json key = homework::Json::parse(ReadText(dir / "made/key.json"));
   auto answers_of = [&](int i) {  // student i's right answers, as CSV
     std::string csv = "student,question,answer\n";
     for (const auto& [q, a] : key["students"][i]["answers"].items())
@@ -130,7 +131,7 @@ TEST(HomeworkHostile, BadSubmissionsAreListedAndTheClassIsGraded) {
 }
 
 TEST(HomeworkHostile, ZipEntryNamesThatLeaveTheFolderAreRefused) {
-  using pipeline::hw::SafeEntryName;
+  using homework::SafeEntryName;
   EXPECT_TRUE(SafeEntryName("answers/s1.csv"));
   for (const char* bad : {"../x.csv", "a/../../x.csv", "/abs.csv", "a\\..\\x.csv", "c:x.csv", ""})
     EXPECT_FALSE(SafeEntryName(bad)) << bad;

@@ -496,7 +496,7 @@ TEST(TrackerRealTest, TimestampsAndHonestGaps) {
 TEST(TrackerRealTest, CentreOfMassMovesUniformlyOnTheFloor) {
   const HandMarks h = LoadHandMarks();
   TrackResult r = TrackVideo(kPucksVideo.string(), Pucks(), TrackerOptions{});
-  MapTracksToFloor(h.project, 0.02, r);
+  MapTracksToFloor({h.project, r.summary.width_px, r.summary.height_px}, 0.02, r);
   std::map<int, std::array<std::optional<Point2>, 2>> by_frame;
   for (const Detection& p : r.points) {
     if (p.quality == TrackQuality::kOk) by_frame[p.frame][p.vehicle] = p.floor_m;

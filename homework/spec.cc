@@ -1,5 +1,5 @@
 // Reading the homework spec and the roster.
-#include "pipeline/homework_spec.h"
+#include "homework/spec.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,9 +8,10 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/units.h"
+#include "core/csv.h"
 #include "core/yaml_reader.h"
 
-namespace crashlab::pipeline::hw {
+namespace crashlab::homework {
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,11 +31,11 @@ std::string Resolve(const std::string& spec, const std::string& path) {
   return (fs::path(spec).parent_path() / p).lexically_normal().string();
 }
 
-homework::GradingRule ReadRule(const YAML::Node& node, const std::string& file,
-                               const std::string& path, const Question& q) {
+GradingRule ReadRule(const YAML::Node& node, const std::string& file, const std::string& path,
+                     const Question& q) {
   core::MapReader r(node, file, path);
-  homework::GradingRule rule;
-  const double f = homework::FindUnit(q.unit) ? homework::FindUnit(q.unit)->si_per_unit : 1.0;
+  GradingRule rule;
+  const double f = FindUnit(q.unit) ? FindUnit(q.unit)->si_per_unit : 1.0;
   if (r.Has("rtol")) rule.rtol = r.Number("rtol", std::nullopt, core::InRange(0.0, 10.0));
   if (r.Has("atol")) rule.atol_si = f * r.Number("atol", std::nullopt, core::InRange(0.0, 1e6));
   if (r.Has("sigfigs")) rule.sigfigs = static_cast<int>(r.Integer("sigfigs", std::nullopt, 1, 15));
@@ -70,13 +71,11 @@ Question ReadQuestion(const YAML::Node& node, const std::string& file, const std
   if (!dim) r.Fail("quantity", why);
   q.dimension = dim->first;
   q.unit = r.String("unit", dim->second);
-  const std::optional<homework::Unit> u = homework::FindUnit(q.unit);
-  const bool angle_ok = q.dimension == homework::Dimension::kAngle && u &&
-                        u->dimension == homework::Dimension::kAngle;
-  if (q.dimension != homework::Dimension::kText &&
-      (!u || (u->dimension != q.dimension && !angle_ok)))
-    r.Fail("unit", std::string("expected a unit of ") + homework::DimensionName(q.dimension) +
-                       " (such as '" + dim->second + "')");
+  const std::optional<Unit> u = FindUnit(q.unit);
+  const bool angle_ok = q.dimension == Dimension::kAngle && u && u->dimension == Dimension::kAngle;
+  if (q.dimension != Dimension::kText && (!u || (u->dimension != q.dimension && !angle_ok)))
+    r.Fail("unit", std::string("expected a unit of ") + DimensionName(q.dimension) + " (such as '" +
+                       dim->second + "')");
   q.points = r.Number("points", 1.0, core::InRange(0.0, 1e4));
   if (!r.Has("rule")) r.Fail("rule", "every question needs a rule (rtol, atol, sigfigs or sigma)");
   q.rule = ReadRule(r.Child("rule"), file, r.FieldPath("rule"), q);
@@ -164,7 +163,7 @@ Spec LoadSpec(const std::string& path) {
 }
 
 std::vector<Student> LoadRoster(const std::string& path) {
-  const std::vector<CsvRow> rows = core::ParseCsv(core::ReadInputFile(path, "roster"), path,
+  const std::vector<core::CsvRow> rows = core::ParseCsv(core::ReadInputFile(path, "roster"), path,
                                                   {.unguard_formulas = true, .max_rows = 10000});
   if (rows.empty()) throw core::InputError(path, 0, "", "empty roster: expected a header row");
   const int id = core::CsvColumn(rows[0], "student");
@@ -174,7 +173,7 @@ std::vector<Student> LoadRoster(const std::string& path) {
   std::vector<Student> out;
   std::set<std::string> seen;
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    const CsvRow& row = rows[i];
+    const core::CsvRow& row = rows[i];
     if (row.fields.size() != rows[0].fields.size()) {
       throw core::InputError(path, row.line, "",
                              "expected " + std::to_string(rows[0].fields.size()) + " fields, got " +
@@ -200,56 +199,4 @@ std::vector<Student> LoadRoster(const std::string& path) {
   return out;
 }
 
-bool ApplyVary(estimation::MomentumProblem& p, const std::string& field, double value) {
-  for (estimation::MomentumBody& b : p.bodies) {
-    if (field.rfind(b.name + ".", 0) != 0) continue;
-    const std::string rest = field.substr(b.name.size() + 1);
-    if (rest == "mass_kg") {
-      b.mass_kg = value;
-      return value > 0.0;
-    }
-    for (auto [prefix, m] : {std::pair{"before.", &b.before}, std::pair{"after.", &b.after}}) {
-      if (rest.rfind(prefix, 0) != 0 || m->kind != estimation::MomentumMotion::Kind::kVelocity)
-        continue;
-      const std::string f = rest.substr(std::string(prefix).size());
-      if (f == "speed_mps" && m->speed_mps && value >= 0.0) {
-        m->speed_mps = value;
-        return true;
-      }
-      if (f == "heading_deg" && m->heading_rad) {
-        m->heading_rad = core::RadFromDeg(value);
-        return true;
-      }
-    }
-  }
-  return false;
-}
-
-bool ApplyVary(core::Scenario& s, const std::string& field, double value) {
-  if (field == "collision.restitution") {
-    s.collision_restitution = value;
-    return true;
-  }
-  for (std::size_t i = 0; i < s.lights.size(); ++i) {
-    const std::string l = "lights[" + std::to_string(i) + "].";
-    if (field == l + "x_m") return s.lights[i].x_m = value, true;
-    if (field == l + "y_m") return s.lights[i].y_m = value, true;
-  }
-  for (core::VehicleSpec& v : s.vehicles) {
-    if (field.rfind(v.name + ".", 0) != 0) continue;
-    const std::string f = field.substr(v.name.size() + 1);
-    if (f == "mass_kg") return v.mass_kg = value, true;
-    if (f == "pwm") return v.controller.pwm = static_cast<int>(std::lround(value)), true;
-    if (f == "start.x_m") return v.start.x_m = value, true;
-    if (f == "start.y_m") return v.start.y_m = value, true;
-    if (f == "start.heading_deg") return v.start.heading_rad = core::RadFromDeg(value), true;
-    if (f == "start.speed_mps") {
-      v.start.speed_mps = value;
-      v.start.cruising = false;
-      return true;
-    }
-  }
-  return false;
-}
-
-}  // namespace crashlab::pipeline::hw
+}  // namespace crashlab::homework

@@ -1,4 +1,4 @@
-#include "video/zip_archive.h"
+#include "core/zip_archive.h"
 
 #include <zip.h>
 
@@ -7,9 +7,9 @@
 
 #include "core/error.h"
 
-namespace crashlab::video {
+namespace crashlab::core {
 
-ZipArchive::ZipArchive(const std::string& path) : path_(path) {
+ZipArchive::ZipArchive(const std::string& path, const std::string& what) : path_(path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw core::InputError(path, 0, "", "no such file");
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -22,7 +22,7 @@ ZipArchive::ZipArchive(const std::string& path) : path_(path) {
     zip_error_init_with_code(&e, error);
     const std::string why = zip_error_strerror(&e);
     zip_error_fini(&e);
-    throw core::InputError(path, 0, "", "not a Tracker bundle (.trz, a zip archive): " + why);
+    throw core::InputError(path, 0, "", "not a " + what + ": " + why);
   }
 }
 
@@ -84,4 +84,4 @@ std::string ZipArchive::Read(long index, std::size_t max_bytes) const {
   return bytes;
 }
 
-}  // namespace crashlab::video
+}  // namespace crashlab::core

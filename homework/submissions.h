@@ -4,14 +4,15 @@
 // used as paths, and each bad file one error row, never an exception.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "pipeline/homework_internal.h"
+#include "homework/key.h"
 
-namespace crashlab::pipeline::hw {
+namespace crashlab::homework {
 
 struct AnswerEntry {
   std::string text;
@@ -29,7 +30,11 @@ struct ErrorRow {
 struct KeyContext {
   std::set<std::string> students;
   std::vector<Question> questions;
-  std::optional<ClipInfo> clip;  // a clip's key: .trk submissions are fitted
+  // A student's Tracker project (its text, `source` naming it) as the
+  // outcome its marks imply, or a core::InputError: where the key is a clip's,
+  // the marks fitted (an estimation stage, so given by the caller); empty: a
+  // .trk answers nothing.
+  std::function<Outcome(const std::string& text, const std::string& source)> outcome_of_project;
 };
 
 struct Submissions {
@@ -51,4 +56,4 @@ void ReadSubmissionFile(const std::string& path, const KeyContext& key, Submissi
 // no backslash or control character, at most 255 bytes.
 bool SafeEntryName(const std::string& name);
 
-}  // namespace crashlab::pipeline::hw
+}  // namespace crashlab::homework

@@ -5,10 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "estimation/momentum.h"
-#include "pipeline/homework_internal.h"
+#include "homework/key.h"
 
-namespace crashlab::pipeline::hw {
+namespace crashlab::homework {
 
 struct Vary {
   std::string field;  // "car1.mass_kg", "red.start.speed_mps", "collision.restitution", ...
@@ -41,9 +40,4 @@ struct Student {
 // Throws core::InputError naming the file, line and column.
 std::vector<Student> LoadRoster(const std::string& path);
 
-// The variations applied to a problem or a scenario; false for a field the
-// problem does not have (or that is unknown in it).
-bool ApplyVary(estimation::MomentumProblem& p, const std::string& field, double value);
-bool ApplyVary(core::Scenario& s, const std::string& field, double value);
-
-}  // namespace crashlab::pipeline::hw
+}  // namespace crashlab::homework

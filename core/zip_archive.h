@@ -1,4 +1,5 @@
-// Reading a zip archive (a Tracker bundle, .trz) with libzip: entry names, and
+// Reading a zip archive (a Tracker bundle, .trz; a class's zipped
+// submissions) with libzip: entry names, and
 // an entry's bytes, size-capped. The archive comes from someone else's
 // machine: every entry is read through libzip's checks (sizes, CRC).
 #pragma once
@@ -11,13 +12,13 @@
 
 struct zip;
 
-namespace crashlab::video {
+namespace crashlab::core {
 
 class ZipArchive {
  public:
   // Opens `path` read-only. Throws core::InputError naming it when it is
-  // missing or not a zip archive.
-  explicit ZipArchive(const std::string& path);
+  // missing or not a zip archive ("not a `what`: ...").
+  explicit ZipArchive(const std::string& path, const std::string& what = "zip archive");
   ~ZipArchive();
   ZipArchive(const ZipArchive&) = delete;
   ZipArchive& operator=(const ZipArchive&) = delete;
@@ -36,4 +37,4 @@ class ZipArchive {
   zip* archive_ = nullptr;
 };
 
-}  // namespace crashlab::video
+}  // namespace crashlab::core

@@ -1,15 +1,15 @@
 // Reading submissions: answer files, Tracker projects and zips of them.
-#include "pipeline/homework_submissions.h"
+#include "homework/submissions.h"
 
 #include <filesystem>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/yaml_reader.h"
-#include "video/trk.h"
-#include "video/zip_archive.h"
+#include "core/zip_archive.h"
 
-namespace crashlab::pipeline::hw {
+namespace crashlab::homework {
 namespace {
 
 namespace fs = std::filesystem;
@@ -73,7 +73,7 @@ void Add(const std::string& source, int line, const std::string& student,
 
 void ReadCsvAnswers(const std::string& text, const std::string& source, const KeyContext& key,
                     Submissions& s) {
-  const std::vector<CsvRow> rows =
+  const std::vector<core::CsvRow> rows =
       core::ParseCsv(text, source, {.unguard_formulas = true, .max_rows = 100000});
   if (rows.empty()) throw core::InputError(source, 0, "", "empty: expected a header row");
   const int st = core::CsvColumn(rows[0], "student"), q = core::CsvColumn(rows[0], "question"),
@@ -83,7 +83,7 @@ void ReadCsvAnswers(const std::string& text, const std::string& source, const Ke
                            "expected the columns student, question, answer in the header");
   }
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    const CsvRow& r = rows[i];
+    const core::CsvRow& r = rows[i];
     const int need = std::max({st, q, a});
     if (static_cast<int>(r.fields.size()) <= need) {
       s.errors.push_back({source, r.line, "", "too few fields"});
@@ -157,25 +157,13 @@ void CheckJsonDepth(const std::string& text, const std::string& source) {
 
 void ReadTrkAnswers(const std::string& text, const std::string& source, const std::string& name,
                     const KeyContext& key, Submissions& s) {
-  if (!key.clip) {
-    // The project is read first, so that a hostile one is named for what it is.
-    video::TrkOptions any_unit;
-    any_unit.length_unit = "m";
-    try {
-      video::ParseTrk(text, source, any_unit);
-    } catch (const core::InputError& e) {
-      if (e.field() != "length_unit") throw;
-    }
-    throw core::InputError(
-        source, 0, "", "a Tracker project answers only a clip's homework; this key's is not one");
-  }
-  const Outcome o = OutcomeFromTrk(text, source, *key.clip);
+  CRASHLAB_CHECK(static_cast<bool>(key.outcome_of_project), "a reader of Tracker projects given");
+  const Outcome o = key.outcome_of_project(text, source);
   const std::string student = fs::path(name).stem().string();
   for (const Question& q : key.questions) {
-    const std::optional<homework::KeyValue> v = Evaluate(o, q, nullptr);
+    const std::optional<KeyValue> v = Evaluate(o, q, nullptr);
     if (!v) continue;  // not what marks tell (a controller)
-    Add(source, 0, student, q.id, Entry(homework::KeyAnswerText(*v), v->sigma_si.value_or(0.0)),
-        key, s);
+    Add(source, 0, student, q.id, Entry(KeyAnswerText(*v), v->sigma_si.value_or(0.0)), key, s);
   }
 }
 
@@ -207,13 +195,13 @@ void ReadBytes(const std::string& name, const std::string& source, const std::st
 }
 
 void ReadZip(const std::string& path, const KeyContext& key, Submissions& s) {
-  std::optional<video::ZipArchive> opened;
+  std::optional<core::ZipArchive> opened;
   try {
     opened.emplace(path);
   } catch (const core::InputError& e) {
     throw core::InputError(path, 0, "", "not a zip archive");
   }
-  const video::ZipArchive& zip = *opened;
+  const core::ZipArchive& zip = *opened;
   const std::vector<std::string> names = zip.Names();
   if (static_cast<int>(names.size()) > kMaxZipEntries) {
     throw core::InputError(path, 0, "", "more than " + std::to_string(kMaxZipEntries) + " entries");
@@ -288,4 +276,4 @@ void ReadSubmissionFile(const std::string& path, const KeyContext& key, Submissi
   }
 }
 
-}  // namespace crashlab::pipeline::hw
+}  // namespace crashlab::homework
