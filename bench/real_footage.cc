@@ -73,6 +73,12 @@ struct Clip {
   // bundle whose images were resized or cropped after marking): they are
   // mapped onto the images by the affine map that fits them best.
   bool marks_in_other_frame = false;
+  // Such marks cannot hold positions to a pixel (docs/tracking.md: a map
+  // fitted on one puck's marks misses the other's by 10 px): the clip is held
+  // to its identities and its completeness only, 0 swaps and every mark of a
+  // whole object tracked (a mark within 25 px, 2.5 times that, of where its
+  // object meets the picture's edge counts as cut); its RMSE is printed.
+  bool identity_only = false;
   // The ways whose limits the exit code holds to ("*": all); the others are
   // printed (docs/tracking.md says why each is not held yet).
   std::vector<std::string> asserted = {"*"};
@@ -96,6 +102,7 @@ const std::vector<Clip> kClips = {
      {},
      false,
      false,
+     false,
      {"as written"}},
     {"collision_tethered",
      "collision_tethered/collision_tethered.trz",
@@ -105,6 +112,7 @@ const std::vector<Clip> kClips = {
      {},
      {"mass B"},
      true,
+     false,
      false,
      {"as written", "wrong colour"}},
     {"elastic_inelastic",
@@ -116,7 +124,8 @@ const std::vector<Clip> kClips = {
      {},
      true,
      true,
-     {}},
+     true,
+     {"as written"}},
 };
 
 // One way of describing a clip's vehicles (see the header).
@@ -238,13 +247,14 @@ struct Score {
   int vehicle = -1;  // the vehicle nearest the track's marks
   double rmse_px = 0.0;
   int compared = 0, merged = 0, swaps = 0, missing = 0;
-  int cut = 0;  // marks of the object cut by the picture's edge (not compared)
+  int cut = 0;   // marks of the object cut by the picture's edge (not compared)
+  int lost = 0;  // marks of a whole object with no row found
 };
 
 // Whether a mark's object, `diameter` px across, is cut by the edge of a
-// `w` x `h` picture.
-bool Cut(const Mark& m, double diameter, int w, int h) {
-  const double r = 0.5 * diameter;
+// `w` x `h` picture, or within `margin_px` of it.
+bool Cut(const Mark& m, double diameter, int w, int h, double margin_px) {
+  const double r = 0.5 * diameter + margin_px;
   return m.u < r || m.v < r || m.u > w - 1 - r || m.v > h - 1 - r;
 }
 
@@ -317,7 +327,8 @@ Affine FitAffine(const std::vector<std::vector<Mark>>& marks, const Rows& rows, 
 // tracked). The track is crashlab's vehicle nearest its marks (median over
 // the marked frames where that vehicle is found: names need not match).
 Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
-                 const std::vector<double>& diameters = {}, int w = 0, int h = 0) {
+                 const std::vector<double>& diameters = {}, int w = 0, int h = 0,
+                 double cut_margin_px = 0.0) {
   Score s;
   double nearest = 1e300;
   for (int k = 0; k < vehicles; ++k) {
@@ -337,7 +348,7 @@ Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
     // An object cut by the picture's edge: a gap or a "border" row within
     // 3 px is right (crashlab does not guess where it is not whole).
     if (s.vehicle >= 0 && static_cast<std::size_t>(s.vehicle) < diameters.size() &&
-        Cut(m, diameters[static_cast<std::size_t>(s.vehicle)], w, h)) {
+        Cut(m, diameters[static_cast<std::size_t>(s.vehicle)], w, h, cut_margin_px)) {
       ++s.cut;
       if (it != rows.end() && it->second->found() &&
           std::hypot(it->second->u_px - m.u, it->second->v_px - m.v) > 3.0) {
@@ -347,6 +358,7 @@ Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
     }
     if (s.vehicle < 0 || it == rows.end() || !it->second->found()) {
       ++s.missing;
+      ++s.lost;
       continue;
     }
     const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
@@ -590,7 +602,10 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
   for (std::size_t ti = 0; ti < tracks.size(); ++ti) {
     const TrkTrack* t = tracks[ti];
     const std::vector<Mark>& marks = all_marks[ti];
-    const Score sc = ScoreTrack(marks, rows, static_cast<int>(out.names.size()), diameters, w, h);
+    // Marks known to +-10 px (identity_only): one within 25 px of where its
+    // object meets the edge may be of a cut object.
+    const Score sc = ScoreTrack(marks, rows, static_cast<int>(out.names.size()), diameters, w, h,
+                                clip.identity_only ? 25.0 : 0.0);
     const int degree = Contains(clip.accelerating, t->name) ? 2 : 1;
     std::vector<Mark> before, after;
     for (const Mark& m : marks) (m.frame <= impact ? before : after).push_back(m);
@@ -605,14 +620,17 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
     }
     const double scatter = phases > 0 ? std::sqrt(scatter_ss / phases) : 0.0;
     const double limit = std::hypot(1.5, scatter);
-    const bool pass = sc.rmse_px <= limit && sc.swaps == 0 && sc.missing == 0 && sc.vehicle >= 0;
+    const bool pass = clip.identity_only ? sc.swaps == 0 && sc.lost == 0 && sc.vehicle >= 0
+                                         : sc.rmse_px <= limit && sc.swaps == 0 &&
+                                               sc.missing == 0 && sc.vehicle >= 0;
     ok = ok && pass;
     std::printf(
         "  %-12s %-8s -> %-6s RMSE %5.2f px (limit %.2f = hypot(1.5, scatter %.2f)), %2d marks, "
-        "%d merged/border, %d cut, %d swaps, %d not tracked  %s\n",
+        "%d merged/border, %d cut, %d swaps, %d not tracked  %s%s\n",
         way.name.c_str(), t->name.c_str(),
         sc.vehicle >= 0 ? out.names[static_cast<std::size_t>(sc.vehicle)].c_str() : "-", sc.rmse_px,
-        limit, scatter, sc.compared, sc.merged, sc.cut, sc.swaps, sc.missing, pass ? "ok" : "FAIL");
+        limit, scatter, sc.compared, sc.merged, sc.cut, sc.swaps, sc.missing, pass ? "ok" : "FAIL",
+        clip.identity_only ? " (held to identity and completeness only)" : "");
   }
   for (const std::string& note : out.notes) {
     if (note.rfind("sizes measured", 0) == 0) std::printf("  %-12s %s\n", "", note.c_str());
