@@ -40,6 +40,7 @@
 
 #include "core/random.h"
 #include "core/scenario.h"
+#include "core/units.h"
 #include "estimation/sim_fit.h"
 #include "sim/simulation.h"
 
@@ -89,12 +90,13 @@ Crash MakeCrash(std::uint64_t seed, int index, int attempt) {
   sc.collision_friction = 0.3;
   sc.floor_friction = c.driven ? 0.8 : 0.0;
   const double heading_b = Uniform(rng, -M_PI, M_PI);
-  const double approach = Uniform(rng, 30.0, 180.0) * M_PI / 180 * (rng.Uniform() < 0.5 ? -1 : 1);
+  const double approach =
+      crashlab::core::RadFromDeg(Uniform(rng, 30.0, 180.0)) * (rng.Uniform() < 0.5 ? -1 : 1);
   const double offset = Uniform(rng, -0.05, 0.05);
   const double headings[2] = {heading_b + approach, heading_b};
   char text[256];
   std::snprintf(text, sizeof text, "%s, approach %.0f deg, offset %.3f m, e %.2f",
-                c.driven ? "driven" : "passive", approach * 180 / M_PI, offset,
+                c.driven ? "driven" : "passive", crashlab::core::DegFromRad(approach), offset,
                 sc.collision_restitution);
   c.description = text;
   for (int k = 0; k < 2; ++k) {
