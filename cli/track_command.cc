@@ -50,10 +50,21 @@ void AddTrackOptions(CLI::App* cmd, pipeline::TrackOptions& o, bool with_io) {
                   "or NAME:u,v@FRAME (in that 0-based frame; it is followed from there on); "
                   "repeat per vehicle; default: found in the first frame where it is whole, by "
                   "its colour (or its difference from the background) and size");
-  cmd->add_flag("--init-from-trk", o.init_from_trk,
-                "Appearance mode: start each vehicle at the first hand mark (in whichever "
-                "frame) of the Tracker project's track of its name (by default only tracks "
-                "marked from frame 0); the vehicles without such a track are found");
+  cmd->add_option_function<std::vector<std::string>>(
+         "--init-from-trk",
+         [&o](const std::vector<std::string>& tracks) {
+           o.init_from_trk = true;
+           for (const std::string& t : tracks) {
+             if (!t.empty()) o.init_from_trk_tracks.push_back(t);  // a bare flag gives ""
+           }
+         },
+         "Appearance mode: start each vehicle at the first hand mark (in whichever frame) of "
+         "the Tracker project's track of its name (by default only tracks marked from frame "
+         "0); or, with VEHICLE=TRACK (repeat per vehicle: --init-from-trk 'A=mass A'), of the "
+         "track named so; the vehicles without such a track are found")
+      ->expected(0, 1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->type_name("[VEHICLE=TRACK]");
   cmd->add_option("--count", o.count,
                   "Motion mode: number of moving objects (default: the vehicles' count)")
       ->check(CLI::Range(1, 6));

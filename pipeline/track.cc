@@ -92,6 +92,101 @@ double SizeInImage(const core::VehicleSpec& v, const video::FloorMapping& floor)
   return floor.SizeInImage(std::max(v.length_m, v.width_m));
 }
 
+// The project's track that starts each vehicle: --init-from-trk's
+// VEHICLE=TRACK pairs, else the track of the vehicle's own name (nullptr:
+// none). Throws core::InputError naming --init-from-trk for a malformed
+// pair, an unknown vehicle, a vehicle given twice, or a track the project
+// lacks (naming the tracks it has).
+std::vector<const video::TrkTrack*> TracksOfVehicles(const TrackOptions& options,
+                                                     const std::vector<core::VehicleSpec>& specs,
+                                                     const video::TrkProject& trk) {
+  std::string marked;
+  for (const video::TrkTrack& t : trk.tracks) {
+    if (!t.points.empty()) marked += (marked.empty() ? "'" : ", '") + t.name + "'";
+  }
+  if (marked.empty()) marked = "none";
+  std::vector<const video::TrkTrack*> tracks(specs.size(), nullptr);
+  if (options.init_from_trk_tracks.empty()) {
+    for (std::size_t k = 0; k < specs.size(); ++k) tracks[k] = trk.FindTrack(specs[k].name);
+    if (options.init_from_trk &&
+        std::none_of(tracks.begin(), tracks.end(),
+                     [](const video::TrkTrack* t) { return t && !t->points.empty(); })) {
+      throw core::InputError(trk.source, 0, "--init-from-trk",
+                             "the project has no marked track named like a vehicle (its marked "
+                             "tracks: " +
+                                 marked +
+                                 "; name the vehicles after them, or map them: "
+                                 "--init-from-trk 'VEHICLE=TRACK')");
+    }
+    return tracks;
+  }
+  for (const std::string& pair : options.init_from_trk_tracks) {
+    const std::size_t eq = pair.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size()) {
+      throw core::InputError("", 0, "--init-from-trk",
+                             "expected VEHICLE=TRACK (a vehicle of the file, a track of the "
+                             "project), got '" +
+                                 pair + "'");
+    }
+    const std::string vehicle = pair.substr(0, eq), track = pair.substr(eq + 1);
+    const auto k = std::find_if(specs.begin(), specs.end(),
+                                [&](const core::VehicleSpec& v) { return v.name == vehicle; }) -
+                   specs.begin();
+    if (k == static_cast<long>(specs.size())) {
+      throw core::InputError("", 0, "--init-from-trk",
+                             "no vehicle named '" + vehicle + "' in the file");
+    }
+    if (tracks[static_cast<std::size_t>(k)]) {
+      throw core::InputError("", 0, "--init-from-trk", "vehicle '" + vehicle + "' is given twice");
+    }
+    const video::TrkTrack* t = trk.FindTrack(track);
+    if (!t || t->points.empty()) {
+      throw core::InputError(trk.source, 0, "--init-from-trk",
+                             "the project has no marked track named '" + track +
+                                 "' (its marked tracks: " + marked + ")");
+    }
+    tracks[static_cast<std::size_t>(k)] = t;
+  }
+  return tracks;
+}
+
+// Appearance mode: the vehicles not started by --init start at the first
+// hand mark of their track (TracksOfVehicles): by default only a track
+// marked from frame 0, with --init-from-trk any; a note says which.
+void StartsFromMarks(const TrackOptions& options, const std::vector<core::VehicleSpec>& specs,
+                     const video::TrkProject& trk, const video::ClipInfo& info,
+                     video::TrackerOptions& tracker, std::vector<std::string>& notes) {
+  const std::vector<const video::TrkTrack*> tracks = TracksOfVehicles(options, specs, trk);
+  const video::Point2 scale = trk.ScaleToVideo(info.width_px, info.height_px);
+  std::string which;
+  int unmatched = 0;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (tracker.start_px[k]) continue;
+    const video::TrkTrack* track = tracks[k];
+    if (!track || track->points.empty()) {
+      ++unmatched;
+      continue;
+    }
+    const video::TrkPoint& p = track->points.front();
+    if (p.frame != 0 && !options.init_from_trk) continue;  // marked from frame 0 only by default
+    tracker.start_px[k] = video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
+                                        scale.y * p.y_px - video::kTrackerPixelOffsetPx};
+    tracker.start_frame[k] = p.frame;
+    which += (which.empty() ? "" : ", ") + specs[k].name +
+             (track->name == specs[k].name ? "" : " ('" + track->name + "')") + " (frame " +
+             std::to_string(p.frame) + ")";
+  }
+  if (which.empty()) return;
+  notes.push_back(
+      "appearance mode: " + which +
+      " started at the first hand mark of its track in the project, as a "
+      "click in Tracker starts its autotracker (that point is followed; every later "
+      "position is tracked)" +
+      (options.init_from_trk && unmatched > 0
+           ? "; no track for " + std::to_string(unmatched) + " vehicle(s), found automatically"
+           : std::string()));
+}
+
 // Appearance mode's start pixels and frames, in the vehicles' order: --init
 // NAME:u,v[@FRAME], then (with --init-from-trk, or by default when the
 // project has tracks of the vehicles' names marked from frame 0) the first
@@ -153,51 +248,7 @@ void StartPixels(const TrackOptions& options, const std::vector<core::VehicleSpe
     }
     return;
   }
-  const video::Point2 scale = trk->ScaleToVideo(info.width_px, info.height_px);
-  int taken = 0;
-  std::vector<std::string> unmatched;
-  for (std::size_t k = 0; k < specs.size(); ++k) {
-    const video::TrkTrack* track = trk->FindTrack(specs[k].name);
-    if (start[k]) continue;
-    if (!track || track->points.empty()) {
-      unmatched.push_back(specs[k].name);
-      continue;
-    }
-    const video::TrkPoint& p = track->points.front();
-    if (p.frame != 0 && !options.init_from_trk) continue;  // marked from frame 0 only by default
-    start[k] = video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
-                             scale.y * p.y_px - video::kTrackerPixelOffsetPx};
-    frame[k] = p.frame;
-    ++taken;
-  }
-  if (options.init_from_trk && taken == 0) {
-    std::string tracks;
-    for (const video::TrkTrack& t : trk->tracks) {
-      if (!t.points.empty()) tracks += (tracks.empty() ? "'" : ", '") + t.name + "'";
-    }
-    throw core::InputError(trk->source, 0, "--init-from-trk",
-                           "the project has no marked track named like a vehicle (its marked "
-                           "tracks: " +
-                               (tracks.empty() ? std::string("none") : tracks) +
-                               "; name the vehicles after them)");
-  }
-  if (taken > 0) {
-    std::string which;
-    for (std::size_t k = 0; k < specs.size(); ++k) {
-      if (start[k] && trk->FindTrack(specs[k].name)) {
-        which += (which.empty() ? "" : ", ") + specs[k].name + " (frame " +
-                 std::to_string(frame[k]) + ")";
-      }
-    }
-    notes.push_back("appearance mode: " + which +
-                    " started at the first hand mark of the project's track of that name, as a "
-                    "click in Tracker starts its autotracker (that point is followed; every later "
-                    "position is tracked)" +
-                    (options.init_from_trk && !unmatched.empty()
-                         ? "; no track named like " + std::to_string(unmatched.size()) +
-                               " vehicle(s), found automatically"
-                         : std::string()));
-  }
+  StartsFromMarks(options, specs, *trk, info, tracker, notes);
 }
 
 // Appearance mode: each vehicle's size as measured in the picture beside

@@ -34,6 +34,9 @@ struct TrackOptions {
   // frame), and/or each vehicle's first hand mark in the Tracker project.
   std::vector<std::string> init;
   bool init_from_trk = false;
+  // With init_from_trk: "VEHICLE=TRACK" pairs, the project's track that
+  // starts each named vehicle; empty: the track of the vehicle's own name.
+  std::vector<std::string> init_from_trk_tracks;
   int count = 0;         // motion mode: objects to follow; 0: as many as vehicles
   std::string out;       // output folder
   bool overlay = false;  // also write overlay.mp4

@@ -275,6 +275,53 @@ TEST(TrackCliTest, InitAtAFrame) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
 }
 
+// Vehicles named the teacher's way start from differently named hand marks
+// by --init-from-trk VEHICLE=TRACK, exactly as vehicles named like the tracks
+// do; a mapping to a track the project lacks, a malformed pair or an unknown
+// vehicle is exit 2 naming the flag, nothing written.
+TEST(TrackCliTest, InitFromTrkMapsOtherNames) {
+  const auto dir = TempDir("track");
+  WriteFile(dir / "named.yaml",
+            "vehicles:\n"
+            "  - {name: mass A, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n"
+            "  - {name: mass B, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
+  WriteFile(dir / "own.yaml",
+            "vehicles:\n"
+            "  - {name: striker, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n"
+            "  - {name: target, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
+  const std::string trz = Abs(kRealDir / "collision_tethered" / "collision_tethered.trz");
+  const auto named = RunCrashlab("track " + trz + " --vehicles " + (dir / "named.yaml").string() +
+                                 " --init-from-trk --out " + (dir / "named").string());
+  ASSERT_EQ(named.exit_code, 0) << named.output;
+  const std::string own_base = "track " + trz + " --vehicles " + (dir / "own.yaml").string();
+  const auto own = RunCrashlab(own_base +
+                               " --init-from-trk 'striker=mass A' --init-from-trk 'target=mass B'"
+                               " --out " +
+                               (dir / "own").string());
+  ASSERT_EQ(own.exit_code, 0) << own.output;
+  EXPECT_NE(own.output.find("striker ('mass A') (frame 0)"), std::string::npos) << own.output;
+  // The same rows, names aside.
+  std::string a = ReadFile(dir / "named" / "tracks.csv"), b = ReadFile(dir / "own" / "tracks.csv");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{",striker,", ",mass A,"},
+                                 std::pair<std::string, std::string>{",target,", ",mass B,"}}) {
+    for (std::size_t at = b.find(from); at != std::string::npos; at = b.find(from, at))
+      b.replace(at, from.size(), to);
+  }
+  EXPECT_EQ(a, b);
+  for (const std::string& bad : {std::string("'striker=mass C'"), std::string("striker"),
+                                 std::string("'nobody=mass A'"), std::string("=mass A")}) {
+    const auto r =
+        RunCrashlab(own_base + " --init-from-trk " + bad + " --out " + (dir / "bad").string());
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--init-from-trk"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  }
+  const auto lacking =
+      RunCrashlab(own_base + " --init-from-trk 'striker=mass C' --out " + (dir / "bad").string());
+  EXPECT_NE(lacking.output.find("its marked tracks: 'mass A', 'mass B'"), std::string::npos)
+      << lacking.output;
+}
+
 // A size stated far from the one in the picture is said, naming the vehicle
 // (the tethered pucks, about 0.19 m, stated as 0.12 m).
 TEST(TrackCliTest, SizeUnlikeTheStatedOneIsWarnedOf) {
