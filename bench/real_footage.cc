@@ -178,6 +178,20 @@ std::vector<std::string> WriteVehicles(const Clip& clip, const Way& way, const f
   return names;
 }
 
+// Whether every vehicle of the clip is round (its sides within 20 %).
+bool RoundVehicles(const Clip& clip) {
+  for (const auto& v : crashlab::core::LoadVehiclesFile(clip.vehicles).vehicles) {
+    if (std::min(v.length_m, v.width_m) < 0.8 * std::max(v.length_m, v.width_m)) return false;
+  }
+  return true;
+}
+
+std::string Format(const char* format, double value) {
+  char buf[100];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
 struct Mark {
   int frame;
   double u, v;  // OpenCV pixels of the tracked video
@@ -249,6 +263,9 @@ struct Score {
   int compared = 0, merged = 0, swaps = 0, missing = 0;
   int cut = 0;   // marks of the object cut by the picture's edge (not compared)
   int lost = 0;  // marks of a whole object with no row found
+  // With a free offset (an object that is not round): the mean of ours -
+  // mark over the compared marks, taken out of rmse_px.
+  double offset_px = 0.0;
 };
 
 // Whether a mark's object, `diameter` px across, is cut by the edge of a
@@ -328,7 +345,7 @@ Affine FitAffine(const std::vector<std::vector<Mark>>& marks, const Rows& rows, 
 // the marked frames where that vehicle is found: names need not match).
 Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
                  const std::vector<double>& diameters = {}, int w = 0, int h = 0,
-                 double cut_margin_px = 0.0) {
+                 double cut_margin_px = 0.0, bool free_offset = false) {
   Score s;
   double nearest = 1e300;
   for (int k = 0; k < vehicles; ++k) {
@@ -342,7 +359,7 @@ Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
     std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
     if (d[d.size() / 2] < nearest) nearest = d[d.size() / 2], s.vehicle = k;
   }
-  double ss = 0.0;
+  double ss = 0.0, su = 0.0, sv = 0.0;
   for (const Mark& m : marks) {
     const auto it = rows.find({s.vehicle, m.frame});
     // An object cut by the picture's edge: a gap or a "border" row within
@@ -379,9 +396,17 @@ Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
       continue;
     }
     ss += d * d;
+    su += it->second->u_px - m.u;
+    sv += it->second->v_px - m.v;
     ++s.compared;
   }
-  s.rmse_px = std::sqrt(ss / std::max(1, s.compared));
+  const double n = std::max(1, s.compared);
+  if (free_offset) {
+    s.offset_px = std::hypot(su / n, sv / n);
+    s.rmse_px = std::sqrt(std::max(0.0, ss / n - s.offset_px * s.offset_px));
+  } else {
+    s.rmse_px = std::sqrt(ss / n);
+  }
   return s;
 }
 
@@ -604,8 +629,11 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
     const std::vector<Mark>& marks = all_marks[ti];
     // Marks known to +-10 px (identity_only): one within 25 px of where its
     // object meets the edge may be of a cut object.
+    // Where on a cart seen from the side a hand marks (a dot, a corner) is
+    // the marker's choice; crashlab follows the region's centroid. So an
+    // object that is not round is held about a constant offset, printed.
     const Score sc = ScoreTrack(marks, rows, static_cast<int>(out.names.size()), diameters, w, h,
-                                clip.identity_only ? 25.0 : 0.0);
+                                clip.identity_only ? 25.0 : 0.0, !RoundVehicles(clip));
     const int degree = Contains(clip.accelerating, t->name) ? 2 : 1;
     std::vector<Mark> before, after;
     for (const Mark& m : marks) (m.frame <= impact ? before : after).push_back(m);
@@ -626,10 +654,12 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
     ok = ok && pass;
     std::printf(
         "  %-12s %-8s -> %-6s RMSE %5.2f px (limit %.2f = hypot(1.5, scatter %.2f)), %2d marks, "
-        "%d merged/border, %d cut, %d swaps, %d not tracked  %s%s\n",
+        "%d merged/border, %d cut, %d swaps, %d not tracked%s  %s%s\n",
         way.name.c_str(), t->name.c_str(),
         sc.vehicle >= 0 ? out.names[static_cast<std::size_t>(sc.vehicle)].c_str() : "-", sc.rmse_px,
-        limit, scatter, sc.compared, sc.merged, sc.cut, sc.swaps, sc.missing, pass ? "ok" : "FAIL",
+        limit, scatter, sc.compared, sc.merged, sc.cut, sc.swaps, sc.missing,
+        RoundVehicles(clip) ? "" : Format(", about an offset of %.1f px", sc.offset_px).c_str(),
+        pass ? "ok" : "FAIL",
         clip.identity_only ? " (held to identity and completeness only)" : "");
   }
   for (const std::string& note : out.notes) {

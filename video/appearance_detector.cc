@@ -373,9 +373,14 @@ void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at
   extent_px_[k] = extent;
   tsize_[k] = tsize;
   // A given start is the point followed, as a click in Tracker is; a found
-  // object's is its centre of symmetry, where it has one (a puck, a cap
-  // seen from above: it is kept there every frame).
-  const cv::Point2d centre = SymmetricCentre(features, at - tl, kSymmetryDiameters * d, range) + tl;
+  // round object's is its centre of symmetry, where it has one (a puck, a cap
+  // seen from above: it is kept there every frame). A found object of another
+  // shape keeps its region's centroid: seen from the side (a cart on a rail)
+  // the strongest symmetry near it may be the rail's, anywhere along it.
+  const cv::Point2d centre =
+      vehicles_[k].round()
+          ? SymmetricCentre(features, at - tl, kSymmetryDiameters * d, range) + tl
+          : at;
   const double asymmetry = Asymmetry(features, centre - tl, kSymmetryDiameters * d);
   recentre_[k] = !given && vehicles_[k].round() && asymmetry < kMaxAsymmetry;
   starts_[k] = given ? at : centre;
