@@ -30,6 +30,8 @@
 //   exit 1 when a clip misses its limit, swaps, or loses a marked frame in
 //   any way, or fewer than N clips were found (the suite runs it with
 //   --min-clips 4 on the bundled clips: ctest -R RealFootage -V).
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -103,7 +105,7 @@ const std::vector<Clip> kClips = {
      false,
      false,
      false,
-     {"as written"}},
+     {"*"}},
     {"collision_tethered",
      "collision_tethered/collision_tethered.trz",
      "",
@@ -114,7 +116,7 @@ const std::vector<Clip> kClips = {
      true,
      false,
      false,
-     {"as written", "wrong colour"}},
+     {"as written", "size x0.85", "wrong colour"}},
     {"elastic_inelastic",
      "collision_elastic_inelastic/collision_elastic_inelastic.trz",
      "",
@@ -190,6 +192,18 @@ std::string Format(const char* format, double value) {
   char buf[100];
   std::snprintf(buf, sizeof buf, format, value);
   return buf;
+}
+
+// This run's own scratch folder (two runs side by side, a suite's and a
+// person's, must not share one).
+const fs::path& Scratch() {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("crashlab_real_footage_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
 }
 
 struct Mark {
@@ -506,7 +520,7 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
   if (!clip.trk.empty()) o.track.trk = (real / clip.trk).string();
   o.track.trk_unit = clip.trk_unit;
   o.track.vehicles = clip.vehicles;
-  o.track.out = (fs::temp_directory_path() / ("crashlab_real_reconstruct_" + clip.name)).string();
+  o.track.out = (Scratch() / ("reconstruct_" + clip.name)).string();
   const crashlab::pipeline::ReconstructOutput out = crashlab::pipeline::Reconstruct(o, {});
   fs::remove_all(o.track.out);
   const auto& rec = out.fitted.reconstruction;
@@ -562,15 +576,14 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
 // warning names a vehicle).
 bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkProject& project,
             bool csrt) {
-  const fs::path vehicles =
-      fs::temp_directory_path() / ("crashlab_real_footage_" + clip.name + "_vehicles.yaml");
+  const fs::path vehicles = Scratch() / (clip.name + "_vehicles.yaml");
   const std::vector<std::string> names = WriteVehicles(clip, way, vehicles);
   crashlab::pipeline::TrackOptions o;
   o.video = (real / clip.video).string();
   if (!clip.trk.empty()) o.trk = (real / clip.trk).string();
   o.trk_unit = clip.trk_unit;
   o.vehicles = vehicles.string();
-  o.out = (fs::temp_directory_path() / ("crashlab_real_footage_" + clip.name)).string();
+  o.out = (Scratch() / clip.name).string();
   fs::remove_all(o.out);
   crashlab::pipeline::TrackOutput out;
   try {
@@ -773,6 +786,8 @@ int main(int argc, char** argv) {
       ok = false;
     }
   }
+  std::error_code ec;
+  fs::remove_all(Scratch(), ec);
   if (found < min_clips) {
     std::printf("only %d of the %d clips found in %s\n", found, min_clips, real.string().c_str());
     return 1;

@@ -1,4 +1,5 @@
 // crashlab reconstruct VIDEO ...: track, then fit, into one output folder.
+#include <cstdio>
 #include <memory>
 
 #include "cli/commands.h"
@@ -18,6 +19,9 @@ void AddReconstructCommand(CLI::App& app) {
   CLI::App* cmd = AddSubcommand(app, "reconstruct");
   AddTrackOptions(cmd, a->options.track);
   cmd->add_flag("--quiet,-q", a->quiet, "Print nothing on success");
+  cmd->add_flag("--no-report{false}", a->options.report,
+                "Do not write the folder's page (report.html; by default it is written, as by "
+                "crashlab report)");
   AddFitOptions(cmd, a->options.fit);
   cmd->callback([a] {
     pipeline::ReconstructOutput output;
@@ -28,6 +32,13 @@ void AddReconstructCommand(CLI::App& app) {
     const pipeline::TrackOptions& t = a->options.track;
     PrintTrack(output.tracked, t.video, t.out, t.overlay, t.trk_out, a->quiet);
     if (!a->quiet) PrintFit(output.fitted, t.out);
+    if (output.report && !a->quiet) {
+      std::printf("page: %s (open it in a browser)\n", output.report->path.c_str());
+    }
+    if (!output.report_error.empty()) {
+      std::fprintf(stderr, "crashlab: warning: the page was not written: %s\n",
+                   output.report_error.c_str());
+    }
   });
 }
 

@@ -81,7 +81,19 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
   output.fitted =
       FitTracks(output.tracked.tracks, used, options.fit, out, progress, output.tracked.warnings);
   output.fitted.masses = masses;
-  output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
+  // A page of a previous run is stale when none is written now.
+  std::vector<std::string> stale = {"simulation_fit.json"};
+  if (!options.report) stale.push_back("report.html");
+  output.fitted.removed_stale = out.Commit(stale);
+  if (options.report) {
+    ReportOptions report;
+    report.folder = options.track.out;
+    try {
+      output.report = Report(report);
+    } catch (const core::InputError& e) {
+      output.report_error = e.what();
+    }
+  }
   return output;
 }
 

@@ -273,6 +273,7 @@ AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicl
       recentre_(vehicles.size(), false),
       starts_(vehicles.size()),
       templates_(vehicles.size()),
+      start_templates_(vehicles.size()),
       score_(vehicles.size(), 0.0),
       weak_frames_(vehicles.size()),
       drift_frames_(vehicles.size()),
@@ -378,9 +379,8 @@ void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at
   // shape keeps its region's centroid: seen from the side (a cart on a rail)
   // the strongest symmetry near it may be the rail's, anywhere along it.
   const cv::Point2d centre =
-      vehicles_[k].round()
-          ? SymmetricCentre(features, at - tl, kSymmetryDiameters * d, range) + tl
-          : at;
+      vehicles_[k].round() ? SymmetricCentre(features, at - tl, kSymmetryDiameters * d, range) + tl
+                           : at;
   const double asymmetry = Asymmetry(features, centre - tl, kSymmetryDiameters * d);
   recentre_[k] = !given && vehicles_[k].round() && asymmetry < kMaxAsymmetry;
   starts_[k] = given ? at : centre;
@@ -388,6 +388,7 @@ void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at
   cv::Mat patch;
   cv::getRectSubPix(features, tsize, cv::Point2f(*starts_[k] - tl), patch, CV_32F);
   templates_[k] = patch;
+  start_templates_[k] = patch.clone();
 }
 
 void AppearanceDetector::StartMissing(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
@@ -593,6 +594,96 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     r.v_px = chosen[k]->y;
     r.area_px2 = 0.25 * M_PI * d * d;
   }
+}
+
+int AppearanceDetector::TrackBack(std::size_t k, const std::vector<cv::Mat>& earlier,
+                                  int first_frame, std::vector<Detection>& points) {
+  const std::size_t n = vehicles_.size();
+  const int start = start_frame_[k];
+  if (start <= first_frame || start_templates_[k].empty()) return 0;
+  const auto row = [&](int frame, std::size_t j) -> Detection& {
+    return points[static_cast<std::size_t>(frame) * n + j];
+  };
+  // Its velocity at the start: to the next found row within 3 frames.
+  const Detection& s0 = row(start, k);
+  cv::Point2d at(s0.u_px, s0.v_px), velocity(0.0, 0.0);
+  double t_at = s0.t_s;
+  for (int f = start + 1; f <= start + 3 && static_cast<std::size_t>(f + 1) * n <= points.size();
+       ++f) {
+    const Detection& r = row(f, k);
+    if (r.found() && r.t_s > t_at) {
+      velocity = (cv::Point2d(r.u_px, r.v_px) - at) / (r.t_s - t_at);
+      break;
+    }
+  }
+  const double d = diameter_px_[k];
+  const cv::Size ts = tsize_[k];
+  const int hw = ts.width / 2, hh = ts.height / 2;
+  int filled = 0;
+  for (int f = start - 1; f >= first_frame; --f) {
+    const cv::Mat& bgr = earlier[static_cast<std::size_t>(f - first_frame)];
+    Detection& r = row(f, k);
+    const double dt = r.t_s - t_at;  // < 0
+    const cv::Point2d predicted = at + velocity * dt;
+    const double reach = 0.4 * d + cv::norm(velocity) * std::fabs(dt);
+    const cv::Rect window(static_cast<int>(std::floor(predicted.x - reach)) - hw,
+                          static_cast<int>(std::floor(predicted.y - reach)) - hh,
+                          static_cast<int>(std::ceil(2 * reach)) + ts.width + 1,
+                          static_cast<int>(std::ceil(2 * reach)) + ts.height + 1);
+    const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    if (inside.width <= hw || inside.height <= hh) break;
+    cv::Mat features, response;
+    cv::copyMakeBorder(FeaturesOf(bgr, inside), features, inside.y - window.y,
+                       window.br().y - inside.br().y, inside.x - window.x,
+                       window.br().x - inside.br().x, cv::BORDER_REPLICATE);
+    cv::matchTemplate(features, start_templates_[k], response, cv::TM_CCOEFF_NORMED);
+    const cv::Point origin(window.x + hw, window.y + hh);
+    // Not where another vehicle is.
+    bool touching = false;
+    for (std::size_t j = 0; j < n; ++j) {
+      const Detection& other = row(f, j);
+      if (j == k || !other.found()) continue;
+      cv::circle(response,
+                 cv::Point(cvRound(other.u_px) - origin.x, cvRound(other.v_px) - origin.y),
+                 static_cast<int>(kExclusionDiameters * diameter_px_[j]), cv::Scalar(-2.0), -1);
+    }
+    double score = 0.0;
+    cv::Point peak;
+    cv::minMaxLoc(response, nullptr, &score, nullptr, &peak);
+    if (score < kMinScore) break;
+    cv::Point2d found = SubPixelPeak(response, peak) + cv::Point2d(origin);
+    // Followed out of the picture only while three quarters of it show: a
+    // match on the padding past the edge is not a measurement.
+    const double margin = 0.25 * d;
+    if (found.x < margin || found.y < margin || found.x > bgr.cols - 1 - margin ||
+        found.y > bgr.rows - 1 - margin) {
+      break;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const Detection& other = row(f, j);
+      touching = touching || (j != k && other.found() &&
+                              cv::norm(cv::Point2d(other.u_px, other.v_px) - found) <
+                                  kTouchDiameters * 0.5 * (diameter_px_[j] + d));
+    }
+    r.quality = touching                                  ? TrackQuality::kMerged
+                : Whole(found, extent_px_[k], bgr.size()) ? TrackQuality::kOk
+                                                          : TrackQuality::kBorder;
+    if (r.quality == TrackQuality::kOk && recentre_[k]) {
+      const int range = std::max(2, static_cast<int>(std::lround(0.1 * d)));
+      const cv::Point2d tl(window.tl());
+      const cv::Point2d centre =
+          SymmetricCentre(features, found - tl, kSymmetryDiameters * d, range) + tl;
+      if (cv::norm(centre - found) < 0.25 * d) found = centre;
+    }
+    r.u_px = found.x;
+    r.v_px = found.y;
+    r.area_px2 = 0.25 * M_PI * d * d;
+    if (dt < 0) velocity = 0.5 * velocity + 0.5 * (at - found) / -dt;
+    at = found;
+    t_at = r.t_s;
+    ++filled;
+  }
+  return filled;
 }
 
 void AppearanceDetector::Finish(TrackSummary& summary) const {

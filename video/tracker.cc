@@ -76,6 +76,11 @@ void CheckVehicles(const std::string& video_path, const std::vector<VehicleToTra
   }
 }
 
+// How far back a vehicle started after the first frame is followed from its
+// start (FrameTracker::TrackBack) [frames]: the frames are decoded again and
+// held, so the number is bounded (60 frames of 1080p: 370 MB).
+constexpr int kMaxBackFrames = 60;
+
 // What is carried from frame to frame: each vehicle's prediction and open
 // gap, and the state of the mode's detector.
 class FrameTracker {
@@ -134,6 +139,48 @@ class FrameTracker {
   }
 
   const std::vector<Predictor>& predictors() const { return predictors_; }
+
+  // Appearance mode, after Finish: each vehicle started after the clip's
+  // first frame followed backward from its start through the frames before
+  // it (at most kMaxBackFrames, decoded again), its gap rows there filled
+  // (AppearanceDetector::TrackBack), its gap and count brought up to date.
+  void TrackBack(const ClipSource& source, TrackResult& result) {
+    if (options_.mode != TrackMode::kAppearance) return;
+    const std::size_t n = vehicles_.size();
+    int latest = 0, earliest = std::numeric_limits<int>::max();
+    for (std::size_t k = 0; k < n; ++k) {
+      const int s = appearance_.StartFrame(k);
+      if (s <= 0) continue;
+      latest = std::max(latest, s);
+      earliest = std::min(earliest, std::max(0, s - kMaxBackFrames));
+    }
+    if (latest == 0 || static_cast<std::size_t>(latest + 1) * n > result.points.size()) return;
+    std::unique_ptr<Clip> clip = OpenClip(source);
+    FrameReader reader(*clip);
+    std::vector<cv::Mat> frames;
+    int f = 0;
+    for (const Decoded* next; f < latest && (next = reader.Next()) != nullptr; ++f) {
+      if (f >= earliest) frames.push_back(next->bgr.clone());
+    }
+    if (f < latest) return;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int s = appearance_.StartFrame(k);
+      if (s <= 0) continue;
+      const int filled = appearance_.TrackBack(k, frames, earliest, result.points);
+      if (filled == 0) continue;
+      summary_.found_frames[k] += filled;
+      for (auto g = summary_.gaps.begin(); g != summary_.gaps.end(); ++g) {
+        if (g->vehicle != static_cast<int>(k) || g->last_frame != s - 1) continue;
+        g->last_frame = s - 1 - filled;
+        if (g->last_frame < g->first_frame) {
+          summary_.gaps.erase(g);
+        } else {
+          g->last_t_s = result.points[static_cast<std::size_t>(g->last_frame) * n + k].t_s;
+        }
+        break;
+      }
+    }
+  }
 
  private:
   // A found vehicle's prediction and running area are updated and its gap
@@ -336,6 +383,7 @@ TrackResult TrackOnce(const ClipSource& source, const std::vector<VehicleToTrack
   }
   summary.frames_read = frame_index;
   tracker.Finish();
+  tracker.TrackBack(source, result);
   std::stable_sort(summary.gaps.begin(), summary.gaps.end(),
                    [](const TrackGap& a, const TrackGap& b) {
                      return a.first_frame < b.first_frame ||

@@ -274,6 +274,19 @@ class AppearanceDetector {
   // failed (size, match score, drift off its centre), into the summary.
   void Finish(TrackSummary& summary) const;
 
+  // Vehicle k's start frame (-1: never started).
+  int StartFrame(std::size_t k) const { return start_frame_[k]; }
+  // Vehicle k, started after the clip's first frame, followed backward from
+  // its start (as Tracker's autotracker goes back from a key frame) by the
+  // template it started with, through `earlier`: the frames just before its
+  // start, latest last, the first of them frame `first_frame`. `points` are
+  // the clip's rows (n a frame, frame by frame); k's rows there are filled
+  // back from its start until its match fails or less than three quarters of
+  // it would show: "border" where it reaches past the picture's edge,
+  // "merged" where it touches another vehicle. Returns how many were filled.
+  int TrackBack(std::size_t k, const std::vector<cv::Mat>& earlier, int first_frame,
+                std::vector<Detection>& points);
+
  private:
   struct Candidate {
     cv::Point2d centre;
@@ -302,8 +315,9 @@ class AppearanceDetector {
   std::vector<cv::Size> tsize_;        // each template's size [px], odd sides
   std::vector<bool> recentre_;         // kept on its centre of symmetry
   std::vector<std::optional<cv::Point2d>> starts_;
-  std::vector<cv::Mat> templates_;  // of the smoothed grey image, CV_32F
-  std::vector<double> score_;       // this frame's match of each
+  std::vector<cv::Mat> templates_;        // of the smoothed grey image, CV_32F
+  std::vector<cv::Mat> start_templates_;  // each as it started (TrackBack)
+  std::vector<double> score_;             // this frame's match of each
   // The checks of each vehicle: frames matched poorly, frames whose template
   // peak had drifted off the object's centre, the largest drift.
   std::vector<std::vector<int>> weak_frames_, drift_frames_;

@@ -38,6 +38,16 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
   const RunResult r = ReconstructPucks("--post-window-s 0.3", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "tracks.csv"));
+  // The folder's page is written beside the outputs, and said (--no-report: none).
+  ASSERT_TRUE(fs::exists(out / "report.html")) << r.output;
+  EXPECT_NE(r.output.find("page: " + (out / "report.html").string()), std::string::npos)
+      << r.output;
+  EXPECT_NE(ReadFile(out / "report.html").find("blue"), std::string::npos);
+  const fs::path bare = TempDir("pucks_no_report");
+  const RunResult no_page = ReconstructPucks("--post-window-s 0.3 --no-report", bare);
+  ASSERT_EQ(no_page.exit_code, 0) << no_page.output;
+  EXPECT_FALSE(fs::exists(bare / "report.html"));
+  EXPECT_EQ(no_page.output.find("page:"), std::string::npos) << no_page.output;
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
   // The pucks fly apart: their restitution is the rebound's, no warning.
   EXPECT_FALSE(j["impact"]["restitution_of_window"].get<bool>());

@@ -238,13 +238,17 @@ TEST(TrackCliTest, PuckCutByTheEdgeStartsWhereItIsWhole) {
   EXPECT_NE(r.output.find("across in the picture, 0.190 m stated"), std::string::npos) << r.output;
   const std::string csv = ReadFile(dir / "out" / "tracks.csv");
   // Frame 0: the whole puck (on the right, started first: "left") found,
-  // the cut one not.
+  // the cut one not: it is started in frame 4, where it is whole, and
+  // followed back from there while three quarters of it show (frames 2-3,
+  // "border" where it reaches past the edge), never onto the padding.
   EXPECT_NE(csv.find("0.000000,0,left,"), std::string::npos);
   EXPECT_NE(csv.find("0.000000,0,right,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
+  EXPECT_NE(csv.find(",1,right,,,,,,,gap"), std::string::npos) << csv.substr(0, 600);
+  EXPECT_EQ(csv.find(",3,right,,"), std::string::npos) << csv.substr(0, 600);
   EXPECT_GE(CountLinesWith(csv, ",border"), 1);
 }
 
-// --init at a frame: the puck is followed from there on; a frame outside the
+// --init at a frame: the puck is followed from there on and back; a frame outside the
 // clip, or a vehicle given twice, is refused naming --init, nothing written.
 TEST(TrackCliTest, InitAtAFrame) {
   const auto dir = TempDir("track");
@@ -258,7 +262,10 @@ TEST(TrackCliTest, InitAtAFrame) {
   const auto ok = RunCrashlab(base + " --init A:150,367@6 --out " + (dir / "ok").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   const std::string csv = ReadFile(dir / "ok" / "tracks.csv");
-  EXPECT_NE(csv.find(",5,A,,,,,,,gap"), std::string::npos);
+  // Followed from its key frame forward and, as Tracker does, backward:
+  // frame 5 has its row; frame 0, where it is cut off, none.
+  EXPECT_EQ(csv.find(",5,A,,"), std::string::npos) << csv.substr(0, 800);
+  EXPECT_NE(csv.find(",0,A,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
   EXPECT_NE(csv.find(",6,A,"), std::string::npos);
   EXPECT_EQ(csv.find(",6,A,,"), std::string::npos);
   for (const std::string& bad :
