@@ -15,6 +15,10 @@ add_library(crashlab_pipeline
   simulate.cc
 )
 add_library(crashlab::pipeline ALIAS crashlab_pipeline)
+# Public headers (installed as include/crashlab/pipeline/); the others are internal.
+target_sources(crashlab_pipeline PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+    fit.h homework_momentum.h momentum.h progress.h simulate.h)
+set_target_properties(crashlab_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_compile_features(crashlab_pipeline PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline
   PUBLIC crashlab::core crashlab::sim crashlab::estimation crashlab::homework
@@ -39,6 +43,11 @@ add_library(crashlab_pipeline_video
   ${CMAKE_CURRENT_BINARY_DIR}/bundled_scenarios.cc
 )
 add_library(crashlab::pipeline_video ALIAS crashlab_pipeline_video)
+# Public headers (installed as include/crashlab/pipeline/); the others are internal.
+target_sources(crashlab_pipeline_video PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
+    bundled_scenarios.h calibrate.h demo.h homework.h identify.h markers.h reconstruct.h
+    render.h report.h track.h)
+set_target_properties(crashlab_pipeline_video PROPERTIES EXPORT_NAME pipeline_video)
 target_compile_features(crashlab_pipeline_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_pipeline_video
   PUBLIC crashlab::pipeline crashlab::video crashlab::report

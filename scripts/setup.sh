@@ -16,6 +16,7 @@ packages=(
   libjpeg-dev   # video/: damaged JPEG frames
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
+  pybind11-dev python3-dev python3-numpy python3-pytest   # python/: the module and its tests
 )
 missing=()
 for p in "${packages[@]}"; do

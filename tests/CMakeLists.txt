@@ -106,6 +106,7 @@ file(GLOB_RECURSE crashlab_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/estimation/*.cc ${PROJECT_SOURCE_DIR}/estimation/*.h
      ${PROJECT_SOURCE_DIR}/pipeline/*.cc ${PROJECT_SOURCE_DIR}/pipeline/*.h
      ${PROJECT_SOURCE_DIR}/cli/*.cc ${PROJECT_SOURCE_DIR}/cli/*.h
+     ${PROJECT_SOURCE_DIR}/python/*.cc ${PROJECT_SOURCE_DIR}/python/*.h
      ${PROJECT_SOURCE_DIR}/fuzz/*.cc ${PROJECT_SOURCE_DIR}/tests/*.cc ${PROJECT_SOURCE_DIR}/tests/*.h
      ${PROJECT_SOURCE_DIR}/bench/*.cc)
 add_test(NAME SourceSizes
@@ -121,3 +122,24 @@ crashlab_add_test(homework_pipeline_tests
           homework/hostile_submissions_test.cc homework/homework_cli_test.cc
   LIBS crashlab::pipeline_video PkgConfig::LIBZIP)
 add_dependencies(homework_pipeline_tests crashlab)
+
+# The install as another project sees it: cmake --install into a prefix of its
+# own, then tests/install/consumer/ configured with find_package(crashlab),
+# built and run on the T-bone, its output checked (tests/install/install_test.cmake).
+add_test(NAME InstallConsumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK=${PROJECT_BINARY_DIR}/tests/install-test
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/datasets/scenarios/t-bone.yaml
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 600)
+
+# The Python module (python/): its pytest suite, the example of docs/python.md
+# included (python/tests/test_docs.py), with PYTHONPATH at the build's module.
+if(CRASHLAB_PYTHON)
+  add_test(NAME PythonTests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider python/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PythonTests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CRASHLAB_BIN=$<TARGET_FILE:crashlab>"
+    TIMEOUT 900)
+endif()
