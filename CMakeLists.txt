@@ -6,7 +6,14 @@ option(CRASHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(CRASHLAB_BUILD_TESTS "Build the test suite" ON)
 option(CRASHLAB_BUILD_BENCH "Build the benchmarks" ON)
 option(CRASHLAB_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; scripts/fuzz.sh)" OFF)
-option(CRASHLAB_PYTHON "Build the crashlab Python module (python/, pybind11)" ON)
+# Not under the sanitizers or libFuzzer by default: an instrumented extension
+# only loads into a Python started with the sanitizer runtime preloaded.
+if(CRASHLAB_SANITIZE OR CRASHLAB_FUZZ)
+  set(crashlab_python_default OFF)
+else()
+  set(crashlab_python_default ON)
+endif()
+option(CRASHLAB_PYTHON "Build the crashlab Python module (python/, pybind11)" ${crashlab_python_default})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -134,6 +141,12 @@ install(TARGETS crashlab_core crashlab_sim crashlab_homework crashlab_report cra
         FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/crashlab)
 install(TARGETS crashlab crashlab-fit crashlab-video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT crashlabTargets NAMESPACE crashlab:: DESTINATION ${CRASHLAB_CMAKE_DIR})
+# A sanitizer build's libraries need the sanitizers' runtime wherever they are
+# linked: the package adds these link options (none in a normal build).
+get_target_property(CRASHLAB_LINK_OPTIONS crashlab_build_flags INTERFACE_LINK_OPTIONS)
+if(NOT CRASHLAB_LINK_OPTIONS)
+  set(CRASHLAB_LINK_OPTIONS "")
+endif()
 configure_package_config_file(cmake/crashlabConfig.cmake.in
   ${PROJECT_BINARY_DIR}/crashlabConfig.cmake INSTALL_DESTINATION ${CRASHLAB_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/crashlabConfigVersion.cmake
