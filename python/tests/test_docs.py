@@ -33,10 +33,10 @@ def test_the_readme_line_runs():
     while "=" in words[0]:  # PYTHONPATH=build/python
         name, value = words.pop(0).split("=", 1)
         env[name] = str(ROOT / value)
-    assert words[0] == "python3"
-    # The interpreter of this suite (Debian's, which has numpy), for whatever `python3` is first
-    # on this machine's PATH.
-    result = subprocess.run([sys.executable] + words[1:], cwd=ROOT, env=env, text=True,
-                            capture_output=True, check=True)
+    assert words[0] == "/usr/bin/python3"  # Debian's, where python3-numpy is
+    if not os.path.exists(words[0]):
+        words[0] = sys.executable  # not Debian: the interpreter of this suite
+    result = subprocess.run(words, cwd=ROOT, env=env, text=True, capture_output=True,
+                            check=True)
     assert re.fullmatch(r"impact at 1\.889 s: delta-v red 0\.238 m/s, blue 0\.238 m/s\n",
                         result.stdout), result.stdout
