@@ -14,7 +14,7 @@ add_library(crashlab_homework
 add_library(crashlab::homework ALIAS crashlab_homework)
 # Public headers (installed as include/crashlab/homework/); the others are internal.
 target_sources(crashlab_homework PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
-    grading.h outcome.h)
+    grading.h key.h outcome.h spec.h submissions.h)
 set_target_properties(crashlab_homework PROPERTIES EXPORT_NAME homework)
 target_compile_features(crashlab_homework PUBLIC cxx_std_20)
 target_link_libraries(crashlab_homework

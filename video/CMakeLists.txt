@@ -31,7 +31,8 @@ add_library(crashlab_video
 add_library(crashlab::video ALIAS crashlab_video)
 # Public headers (installed as include/crashlab/video/); the others are internal.
 target_sources(crashlab_video PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
-    calibration.h camera.h clip.h geometry.h key_frames.h markers.h render.h tracker.h trk.h
+    calibration.h camera.h clip.h floor_mapping.h geometry.h key_frames.h markers.h render.h
+    tracker.h trk.h
     trk_export.h trz.h)
 set_target_properties(crashlab_video PROPERTIES EXPORT_NAME video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)
