@@ -25,6 +25,7 @@ target_link_libraries(crashlab-fit PRIVATE crashlab_cli_common crashlab_build_fl
 target_link_options(crashlab-fit PRIVATE -Wl,--as-needed)
 
 add_library(crashlab_cli_video STATIC
+  batch_command.cc
   calibrate_command.cc
   demo_command.cc
   homework_command.cc

@@ -68,6 +68,14 @@ const CommandInfo kCommands[] = {
      "real clip, with the questions and one key; 'check' a class's answers (CSV, YAML, their own "
      "Tracker .trk, zips) against it: grades, summary, gradebook",
      "crashlab-video"},
+    {"batch",
+     "Many clips reconstructed (track + fit) or scenarios simulated, side by side on every "
+     "core: a sub-folder per input, one batch.csv and one page; a failed input never stops the "
+     "batch, a finished one is not redone; --shard K/N for one machine's part",
+     "crashlab-video"},
+    {"merge",
+     "Join the shard folders of one batch (--shard K/N) into exactly what one machine writes",
+     "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "
      "the recovered initial speeds, headings and impact beside the truth",

@@ -61,5 +61,7 @@ void AddIdentifyCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddHomeworkCommand(CLI::App& app);
+void AddBatchCommand(CLI::App& app);
+void AddMergeCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

@@ -20,5 +20,7 @@ int main(int argc, char** argv) {
   AddExperimentCommand(app);
   AddReportCommand(app);
   AddHomeworkCommand(app);
+  AddBatchCommand(app);
+  AddMergeCommand(app);
   return RunApp(app, argc, argv);
 }

@@ -22,6 +22,11 @@ target_link_libraries(crashlab_pipeline
 
 # The stages on footage.
 add_library(crashlab_pipeline_video
+  batch.cc
+  batch_inputs.cc
+  batch_rows.cc
+  merge.cc
+  shard.cc
   calibrate.cc
   demo.cc
   homework_check.cc

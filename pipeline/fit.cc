@@ -23,6 +23,7 @@ estimation::SimFitOptions SimFitOptionsOf(const SimulationFitOptions& args) {
   options.fit_floor_friction = args.fit_friction;
   options.exposure_s = args.exposure_s;
   options.starts = args.starts;
+  options.jobs = args.jobs;
   return options;
 }
 
@@ -87,6 +88,7 @@ void SimulationFitOptions::Check() const {
     throw core::InputError("", 0, "--exposure-ms", "expected a finite time in [0, 1000] ms");
   }
   if (starts < 1 || starts > 20) throw core::InputError("", 0, "--starts", "expected 1-20");
+  if (jobs < 0 || jobs > 256) throw core::InputError("", 0, "--jobs", "expected 0-256");
 }
 
 void FitOptions::Check() const {

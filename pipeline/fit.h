@@ -29,6 +29,9 @@ struct SimulationFitOptions {
   std::string start_speed = "auto";
   double exposure_s = 0.0;  // the camera's exposure, modelled as motion blur [s]
   int starts = 3;           // Levenberg-Marquardt starts
+  // Threads for its simulations; 0: one per core (a batch, whose inputs run
+  // side by side, gives 1). The result is the same for any number.
+  int jobs = 0;
   // Throws core::InputError naming the flag for a value out of range.
   void Check() const;
 };

@@ -59,13 +59,13 @@ void ReconstructOptions::Check() const {
   fit.Check();
 }
 
-ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress& progress) {
+ReconstructOutput ReconstructInto(const ReconstructOptions& options, core::OutputDir& out,
+                                  const Progress& progress) {
   options.Check();
   const core::VehiclesFile vehicles = core::LoadVehiclesFile(options.track.vehicles);
   // A vehicles-only file fails simulation in the loop: say so before tracking.
   const SimulationFitOptions& sim = options.fit.simulation;
   if (sim.enabled && !sim.when_possible) ScenarioForSimulationFit(vehicles);
-  core::OutputDir out(options.track.out);
   ReconstructOutput output;
   output.tracked = TrackClip(options.track, vehicles, out, progress);
   if (output.tracked.result.summary.truncated) {
@@ -81,6 +81,13 @@ ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress&
   output.fitted =
       FitTracks(output.tracked.tracks, used, options.fit, out, progress, output.tracked.warnings);
   output.fitted.masses = masses;
+  return output;
+}
+
+ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress& progress) {
+  options.Check();
+  core::OutputDir out(options.track.out);
+  ReconstructOutput output = ReconstructInto(options, out, progress);
   output.fitted.removed_stale = out.Commit({"simulation_fit.json"});
   return output;
 }

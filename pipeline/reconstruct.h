@@ -33,4 +33,9 @@ struct ReconstructOutput {
 // written then.
 ReconstructOutput Reconstruct(const ReconstructOptions& options, const Progress& progress);
 
+// The same, staged into `out` (options.track.out unused) and not committed:
+// for a caller that adds files of its own to the set (crashlab batch).
+ReconstructOutput ReconstructInto(const ReconstructOptions& options, core::OutputDir& out,
+                                  const Progress& progress);
+
 }  // namespace crashlab::pipeline

@@ -3,6 +3,7 @@
 # bytes, drawn by video/ (pipeline/report.cc), so the page's writer and its
 # tests build and run without the video stack.
 add_library(crashlab_report
+  batch.cc
   homework.cc
   html.cc
   key_frames.cc

@@ -48,6 +48,8 @@ void TrackPage(const Folder& f, HtmlPage& page) {
   TrackingSection(f, page);
 }
 
+void BatchPage(const Folder& f, HtmlPage& page) { BatchSection(f, page); }
+
 void HomeworkClassPage(const Folder& f, HtmlPage& page) { HomeworkClassSection(f, page); }
 
 void HomeworkKeyPage(const Folder& f, HtmlPage& page) { HomeworkKeySection(f, page); }
@@ -64,6 +66,10 @@ void SimulationPage(const Folder& f, HtmlPage& page) {
 // A new kind is one entry here (its files, its page).
 const std::vector<KindEntry>& Kinds() {
   static const std::vector<KindEntry> kinds = {
+      {{"batch",
+        {"batch.csv", "batch.json"},
+        "many clips or scenarios, one row each (crashlab batch, merge)"},
+       &BatchPage},
       {{"homework check",
         {"summary.json", "grades.csv"},
         "a class's answers graded (crashlab homework check)"},
@@ -181,7 +187,9 @@ const std::vector<std::string>& KnownFiles() {
                                                  "summary.json",
                                                  "grades.csv",
                                                  "key.json",
-                                                 "key.csv"};
+                                                 "key.csv",
+                                                 "batch.csv",
+                                                 "batch.json"};
   return files;
 }
 
@@ -244,7 +252,10 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
   f.simulated = PathsOfFile(c, "trajectory.csv");
   f.truth = PathsOfFile(c, "render/trajectory.csv");
   f.homework_summary = JsonOf(c, "summary.json");
-  for (auto [name, table] : {std::pair{"grades.csv", &f.grades}, {"key.csv", &f.homework_key}}) {
+  f.batch_manifest = JsonOf(c, "batch.json");
+  for (auto [name, table] : {std::pair{"grades.csv", &f.grades},
+                             {"key.csv", &f.homework_key},
+                             {"batch.csv", &f.batch}}) {
     const auto it = c.files.find(name);
     if (it != c.files.end()) *table = CsvTable::Parse(it->second, name);
   }

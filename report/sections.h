@@ -42,6 +42,8 @@ struct Folder {
   std::optional<JsonNode> homework_summary;               // homework check: summary.json
   std::optional<CsvTable> grades;                         // homework check: grades.csv
   std::optional<CsvTable> homework_key;                   // homework make: key.csv
+  std::optional<CsvTable> batch;                          // batch: batch.csv
+  std::optional<JsonNode> batch_manifest;                 // batch: batch.json
   std::vector<std::pair<std::string, double>> masses_kg;  // scenario.resolved.yaml
   std::vector<std::string> names;                         // every vehicle, in the order first seen
 
@@ -79,6 +81,9 @@ void SimulationFitSection(const Folder& f, HtmlPage& page);
 void EventsSection(const Folder& f, HtmlPage& page);
 void IdentifySection(const Folder& f, HtmlPage& page);
 void TrackingSection(const Folder& f, HtmlPage& page);
+
+// batch.cc
+void BatchSection(const Folder& f, HtmlPage& page);
 
 // homework.cc
 void HomeworkClassSection(const Folder& f, HtmlPage& page);
