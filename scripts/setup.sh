@@ -16,6 +16,7 @@ packages=(
   libjpeg-dev   # video/: damaged JPEG frames
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
+  slurmctld slurmd munge slurm-client   # tests/cluster/slurm_test.sh starts a one-node Slurm
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -121,3 +121,17 @@ crashlab_add_test(homework_pipeline_tests
           homework/hostile_submissions_test.cc homework/homework_cli_test.cc
   LIBS crashlab::pipeline_video PkgConfig::LIBZIP)
 add_dependencies(homework_pipeline_tests crashlab)
+
+# crashlab batch and merge, end to end (a few seconds).
+crashlab_add_test(batch_tests
+  SOURCES e2e/batch_cli_test.cc
+  LIBS crashlab::pipeline_video)
+add_dependencies(batch_tests crashlab)
+
+# A real Slurm (tests/cluster/slurm_test.sh): a single-node cluster started on
+# this machine, a 4-task array of `crashlab batch --shard K/4`, the merge
+# byte-compared with the one-machine run. Skipped (77) only where Slurm cannot
+# start (no root, the packages missing: scripts/setup.sh installs them).
+add_test(NAME SlurmCluster
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(SlurmCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
