@@ -57,3 +57,8 @@ if(CRASHLAB_BUILD_TESTS)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(IdentifyRenderedSmall PROPERTIES TIMEOUT 900)
 endif()
+# crashlab batch on 1 job and on 2, whole processes, interleaved: both times,
+# the ratio and whether the outputs are the same bytes (run from the root).
+add_executable(batch_bench batch_bench.cc)
+target_link_libraries(batch_bench PRIVATE crashlab_build_flags)
+add_dependencies(batch_bench crashlab crashlab-video)

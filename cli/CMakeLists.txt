@@ -35,6 +35,7 @@ add_library(crashlab_cli_video STATIC
   reconstruct_command.cc
   render_command.cc
   report_command.cc
+  sweep_command.cc
   track_command.cc
 )
 target_link_libraries(crashlab_cli_video

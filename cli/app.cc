@@ -73,8 +73,13 @@ const CommandInfo kCommands[] = {
      "core: a sub-folder per input, one batch.csv and one page; a failed input never stops the "
      "batch, a finished one is not redone; --shard K/N for one machine's part",
      "crashlab-video"},
+    {"sweep",
+     "Monte Carlo over a scenario's inputs (--vary FIELD=LOW:HIGH ... --draws N --seed S), each "
+     "draw simulated: sweep.csv and a page with the outcome's distributions; --shard K/N",
+     "crashlab-video"},
     {"merge",
-     "Join the shard folders of one batch (--shard K/N) into exactly what one machine writes",
+     "Join the shard folders of one batch or sweep (--shard K/N) into exactly what one machine "
+     "writes",
      "crashlab-video"},
     {"demo",
      "The whole pipeline on a bundled scenario: simulate, render, track, reconstruct; print "

@@ -105,8 +105,15 @@ void AddMergeCommand(CLI::App& app) {
       ->required();
   cmd->callback([o] {
     const pipeline::MergeOutput m = pipeline::Merge(*o);
+    if (m.kind == "sweep") {
+      std::printf("merged %d shard(s) of a sweep: %d draw(s), %d failed\n", m.shards, m.inputs,
+                  m.failed);
+      std::printf("wrote %s/{sweep.csv, sweep.json, report.html}\n", o->out.c_str());
+      return;
+    }
     std::printf(
-        "merged %d shard(s) of a %s batch: %d input(s), %d finished, %d failed, %d file(s)\n",
+        "merged %d shard(s) of a %s batch: %d input(s), %d finished, %d failed, %d "
+        "file(s)\n",
         m.shards, m.kind.c_str(), m.inputs, m.ok, m.failed, m.files);
     std::printf(
         "wrote %s/{batch.csv, batch.json, report.html} and a sub-folder per finished input\n",

@@ -63,5 +63,6 @@ void AddReportCommand(CLI::App& app);
 void AddHomeworkCommand(CLI::App& app);
 void AddBatchCommand(CLI::App& app);
 void AddMergeCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

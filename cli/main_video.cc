@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   AddReportCommand(app);
   AddHomeworkCommand(app);
   AddBatchCommand(app);
+  AddSweepCommand(app);
   AddMergeCommand(app);
   return RunApp(app, argc, argv);
 }

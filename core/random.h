@@ -16,6 +16,7 @@ enum class RandomStream : std::uint64_t {
   kRenderNoise = 2,
   kMonteCarlo = 3,
   kHomeworkVariant = 4,  // homework make: a student's variant
+  kSweep = 5,            // crashlab sweep: a draw's values (index: the draw)
 };
 
 class Rng {

@@ -27,6 +27,7 @@ add_library(crashlab_pipeline_video
   batch_rows.cc
   merge.cc
   shard.cc
+  sweep.cc
   calibrate.cc
   demo.cc
   homework_check.cc

@@ -2,6 +2,7 @@
 // own sub-folder on the thread pool, then the table and the page.
 #include "pipeline/batch.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <mutex>
 #include <new>
@@ -127,9 +128,12 @@ BatchOutput Batch(const BatchOptions& options, const Progress& progress) {
   std::error_code ec;
   fs::create_directories(options.out, ec);
   if (ec) throw core::InputError(options.out, 0, "", "cannot create folder: " + ec.message());
+  // --jobs threads in all: inputs side by side, and an input's own
+  // simulations on the threads left over (all of them for one input alone;
+  // none with --jobs 1). The bytes do not depend on either number.
   const int threads = core::ThreadsFor(options.jobs);
-  // Inputs side by side, one thread each: their own simulations on one.
-  const int inner_jobs = threads > 1 ? 1 : 0;
+  const int inner_jobs =
+      std::max(1, threads / std::max<int>(1, static_cast<int>(output.here.size())));
   output.rows.resize(output.here.size());
   std::vector<char> reused(output.here.size(), 0);
   std::mutex mutex;

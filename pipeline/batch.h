@@ -39,7 +39,9 @@ struct BatchOptions {
   // Simulation in the loop where it can run (a whole scenario as the
   // vehicles, an impact in the tracks), as `crashlab reconstruct` does.
   bool simulation_fit = true;
-  int jobs = 0;       // inputs run side by side; 0: one per core
+  // Threads in all: inputs run side by side, an input's simulation fit on
+  // those left over; 0: one per core.
+  int jobs = 0;
   Shard shard;        // the part of the inputs this run does
   bool redo = false;  // run every input again, finished or not
 

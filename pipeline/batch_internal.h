@@ -34,6 +34,16 @@ BatchRow FailedRow(const BatchInput& input, int exit_code, const std::string& me
 std::string BatchInputJson(const std::string& fingerprint, const BatchRow& row);
 BatchRow ReusableRow(const std::string& folder, const std::string& fingerprint);
 
+// The manifests' formats (batch.json, sweep.json).
+inline constexpr const char* kBatchFormat = "crashlab batch 1";
+inline constexpr const char* kSweepFormat = "crashlab sweep 1";
+
+// A manifest of rows (batch.json, sweep.json: docs/formats.md): `format`,
+// the run, its kind and input, the shard, every input's id, this folder's
+// rows under `columns` (one of which is "status", "ok" or "failed").
+std::string TableJson(const std::string& format, const BatchManifest& manifest,
+                      const std::vector<std::string>& columns, const std::vector<BatchRow>& rows);
+
 // The index of the "status" column ("ok" or "failed") in a row.
 int BatchStatusColumn();
 

@@ -1,5 +1,6 @@
 // The rows of batch.csv and the files that carry them (pipeline/batch.h):
 // batch.csv itself, batch.json, and each finished input's batch_input.json.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -224,22 +225,28 @@ std::string BatchCsv(const std::vector<BatchRow>& rows) {
   return text;
 }
 
-std::string BatchJson(const BatchManifest& m, const std::vector<BatchRow>& rows) {
+std::string TableJson(const std::string& format, const BatchManifest& m,
+                      const std::vector<std::string>& columns, const std::vector<BatchRow>& rows) {
   Json j;
-  j["format"] = "crashlab batch 1";
+  j["format"] = format;
   j["run"] = m.run;
   j["kind"] = m.kind;
   j["input"] = m.input;
   j["shard"] = {{"index", m.shard.index}, {"count", m.shard.count}};
   j["inputs"] = m.ids;
+  const auto status = std::find(columns.begin(), columns.end(), "status") - columns.begin();
   int ok = 0;
-  for (const BatchRow& r : rows) ok += r[kStatus] == "ok";
+  for (const BatchRow& r : rows) ok += r[static_cast<std::size_t>(status)] == "ok";
   j["here"] = rows.size();
   j["ok"] = ok;
   j["failed"] = static_cast<int>(rows.size()) - ok;
-  j["columns"] = BatchColumns();
+  j["columns"] = columns;
   j["rows"] = rows;
   return j.dump(1) + "\n";
+}
+
+std::string BatchJson(const BatchManifest& m, const std::vector<BatchRow>& rows) {
+  return TableJson(kBatchFormat, m, BatchColumns(), rows);
 }
 
 std::string BatchInputJson(const std::string& fingerprint, const BatchRow& row) {

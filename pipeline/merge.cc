@@ -1,6 +1,7 @@
 // crashlab merge (pipeline/merge.h).
 #include "pipeline/merge.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "core/input_file.h"
 #include "core/output_dir.h"
 #include "pipeline/batch_internal.h"
+#include "pipeline/sweep.h"
 
 namespace crashlab::pipeline {
 namespace fs = std::filesystem;
@@ -18,24 +20,30 @@ using Json = nlohmann::ordered_json;
 
 struct ShardFolder {
   std::string folder;
+  bool sweep = false;  // a sweep's (sweep.json), else a batch's (batch.json)
   BatchManifest manifest;
+  std::vector<std::string> columns;
   std::vector<BatchRow> rows;
 };
 
 ShardFolder ReadShard(const std::string& folder) {
-  const fs::path file = fs::path(folder) / "batch.json";
   std::error_code ec;
+  const bool sweep = fs::is_regular_file(fs::path(folder) / "sweep.json", ec);
+  const fs::path file = fs::path(folder) / (sweep ? "sweep.json" : "batch.json");
   if (!fs::is_directory(folder, ec) || !fs::is_regular_file(file, ec)) {
     throw core::InputError(folder, 0, "",
-                           "not a folder of crashlab batch: it holds no batch.json (give the "
-                           "--out folders of 'crashlab batch --shard K/N')");
+                           "not a shard folder: it holds no batch.json or sweep.json (give the "
+                           "--out folders of 'crashlab batch --shard K/N' or 'crashlab sweep "
+                           "--shard K/N')");
   }
   ShardFolder s;
   s.folder = folder;
+  s.sweep = sweep;
+  const std::string format = sweep ? kSweepFormat : kBatchFormat;
   try {
-    const Json j = Json::parse(core::ReadInputFile(file.string(), "batch manifest"));
-    if (j.at("format").get<std::string>() != "crashlab batch 1") {
-      throw core::InputError(file.string(), 0, "format", "expected 'crashlab batch 1'");
+    const Json j = Json::parse(core::ReadInputFile(file.string(), "shard manifest"));
+    if (j.at("format").get<std::string>() != format) {
+      throw core::InputError(file.string(), 0, "format", "expected '" + format + "'");
     }
     BatchManifest& m = s.manifest;
     m.run = j.at("run").get<std::string>();
@@ -44,13 +52,18 @@ ShardFolder ReadShard(const std::string& folder) {
     m.shard.index = j.at("shard").at("index").get<int>();
     m.shard.count = j.at("shard").at("count").get<int>();
     m.ids = j.at("inputs").get<std::vector<std::string>>();
-    if (j.at("columns").get<std::vector<std::string>>() != BatchColumns()) {
+    s.columns = j.at("columns").get<std::vector<std::string>>();
+    if (!sweep && s.columns != BatchColumns()) {
       throw core::InputError(file.string(), 0, "columns",
                              "not the columns of this crashlab's batch.csv");
     }
+    if (s.columns.empty() ||
+        std::find(s.columns.begin(), s.columns.end(), "status") == s.columns.end()) {
+      throw core::InputError(file.string(), 0, "columns", "no 'status' column");
+    }
     s.rows = j.at("rows").get<std::vector<BatchRow>>();
   } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(file.string(), 0, "", std::string("not a batch manifest: ") + e.what());
+    throw core::InputError(file.string(), 0, "", std::string("not a shard manifest: ") + e.what());
   }
   s.manifest.shard.Check(file.string() + " shard");
   return s;
@@ -60,15 +73,18 @@ ShardFolder ReadShard(const std::string& folder) {
 void CheckSameRun(const ShardFolder& first, const ShardFolder& s) {
   const BatchManifest &a = first.manifest, &b = s.manifest;
   std::string differs;
-  if (a.run != b.run || a.ids != b.ids)
+  if (a.run != b.run || a.ids != b.ids || first.columns != s.columns) {
     differs = "inputs or options (fingerprint " + b.run + ", not " + a.run + ")";
+  }
   if (a.shard.count != b.shard.count) {
     differs = "shard count (" + b.shard.Text() + " against " + a.shard.Text() + ")";
   }
+  if (first.sweep != s.sweep) differs = "kind (a sweep and a batch)";
   if (!differs.empty()) {
     throw core::InputError(s.folder, 0, "",
-                           "a shard of another batch than " + first.folder + ": its " + differs +
-                               " differ; merge only the N shards of one run");
+                           std::string("a shard of another run than ") + first.folder +
+                               ": it differs in its " + differs +
+                               "; merge only the N shards of one run");
   }
 }
 
@@ -108,7 +124,7 @@ std::vector<BatchRow> MergedRows(const std::vector<const ShardFolder*>& shards) 
   for (std::size_t i = 0; i < m.ids.size(); ++i) {
     const std::size_t k = i % shards.size();
     const ShardFolder& s = *shards[k];
-    if (next[k] >= s.rows.size() || s.rows[next[k]].size() != BatchColumns().size() ||
+    if (next[k] >= s.rows.size() || s.rows[next[k]].size() != s.columns.size() ||
         s.rows[next[k]][0] != m.ids[i]) {
       throw core::InputError(s.folder, 0, "",
                              "holds no row for its input '" + m.ids[i] +
@@ -116,7 +132,7 @@ std::vector<BatchRow> MergedRows(const std::vector<const ShardFolder*>& shards) 
     }
     const BatchRow& row = s.rows[next[k]++];
     std::error_code ec;
-    if (row[BatchStatusColumn()] == "ok" &&
+    if (!s.sweep && row[BatchStatusColumn()] == "ok" &&
         !fs::is_regular_file(fs::path(s.folder) / m.ids[i] / kBatchInputFile, ec)) {
       throw core::InputError((fs::path(s.folder) / m.ids[i]).string(), 0, "",
                              "missing or incomplete: its row says finished");
@@ -179,19 +195,30 @@ MergeOutput Merge(const MergeOptions& options) {
   const std::vector<const ShardFolder*> ordered = InOrder(shards);
   const std::vector<BatchRow> rows = MergedRows(ordered);
   MergeOutput output;
-  BatchManifest m = shards.front().manifest;
+  const ShardFolder& first = shards.front();
+  BatchManifest m = first.manifest;
   m.shard = Shard{};
   output.kind = m.kind;
   output.shards = static_cast<int>(shards.size());
   output.inputs = static_cast<int>(rows.size());
-  for (const BatchRow& r : rows) (r[BatchStatusColumn()] == "ok" ? output.ok : output.failed)++;
+  const std::size_t status = static_cast<std::size_t>(
+      std::find(first.columns.begin(), first.columns.end(), "status") - first.columns.begin());
+  for (const BatchRow& r : rows) (r[status] == "ok" ? output.ok : output.failed)++;
   core::OutputDir out(options.out);
-  output.files = CopyFolders(ordered, rows, out);
-  const std::string csv = BatchCsv(rows);
-  const std::string json = BatchJson(m, rows);
-  out.Write("batch.csv", csv);
-  out.Write("batch.json", json);
-  out.Write("report.html", BatchPage(csv, json));
+  if (first.sweep) {
+    const std::string csv = SweepCsv(first.columns, rows);
+    const std::string json = TableJson(kSweepFormat, m, first.columns, rows);
+    out.Write("sweep.csv", csv);
+    out.Write("sweep.json", json);
+    out.Write("report.html", SweepPage(csv, json));
+  } else {
+    output.files = CopyFolders(ordered, rows, out);
+    const std::string csv = BatchCsv(rows);
+    const std::string json = BatchJson(m, rows);
+    out.Write("batch.csv", csv);
+    out.Write("batch.json", json);
+    out.Write("report.html", BatchPage(csv, json));
+  }
   out.Commit();
   return output;
 }

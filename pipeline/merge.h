@@ -1,6 +1,7 @@
-// crashlab merge DIR... --out DIR: the shard folders of one batch (--shard
-// K/N on each machine) joined into exactly the bytes one machine writes:
-// every input's sub-folder, batch.csv, batch.json and report.html.
+// crashlab merge DIR... --out DIR: the shard folders of one batch or sweep
+// (--shard K/N on each machine) joined into exactly the bytes one machine
+// writes: a batch's every input's sub-folder, batch.csv, batch.json and
+// report.html; a sweep's sweep.csv, sweep.json and report.html.
 #pragma once
 
 #include <string>
@@ -16,7 +17,7 @@ struct MergeOptions {
 };
 
 struct MergeOutput {
-  std::string kind;  // the batch's (batch.json "kind")
+  std::string kind;  // the batch's (batch.json "kind": reconstruct, simulate, mixed) or "sweep"
   int shards = 0, inputs = 0, ok = 0, failed = 0;
   int files = 0;  // copied from the shards' sub-folders
 };

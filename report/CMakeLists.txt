@@ -10,6 +10,7 @@ add_library(crashlab_report
   plots.cc
   report.cc
   source.cc
+  sweep.cc
   svg.cc
   tables.cc
 )

@@ -50,6 +50,8 @@ void TrackPage(const Folder& f, HtmlPage& page) {
 
 void BatchPage(const Folder& f, HtmlPage& page) { BatchSection(f, page); }
 
+void SweepPage(const Folder& f, HtmlPage& page) { SweepSection(f, page); }
+
 void HomeworkClassPage(const Folder& f, HtmlPage& page) { HomeworkClassSection(f, page); }
 
 void HomeworkKeyPage(const Folder& f, HtmlPage& page) { HomeworkKeySection(f, page); }
@@ -70,6 +72,10 @@ const std::vector<KindEntry>& Kinds() {
         {"batch.csv", "batch.json"},
         "many clips or scenarios, one row each (crashlab batch, merge)"},
        &BatchPage},
+      {{"sweep",
+        {"sweep.csv", "sweep.json"},
+        "a Monte Carlo over a scenario's inputs, one row per draw (crashlab sweep, merge)"},
+       &SweepPage},
       {{"homework check",
         {"summary.json", "grades.csv"},
         "a class's answers graded (crashlab homework check)"},
@@ -189,7 +195,9 @@ const std::vector<std::string>& KnownFiles() {
                                                  "key.json",
                                                  "key.csv",
                                                  "batch.csv",
-                                                 "batch.json"};
+                                                 "batch.json",
+                                                 "sweep.csv",
+                                                 "sweep.json"};
   return files;
 }
 
@@ -253,9 +261,11 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
   f.truth = PathsOfFile(c, "render/trajectory.csv");
   f.homework_summary = JsonOf(c, "summary.json");
   f.batch_manifest = JsonOf(c, "batch.json");
+  f.sweep_manifest = JsonOf(c, "sweep.json");
   for (auto [name, table] : {std::pair{"grades.csv", &f.grades},
                              {"key.csv", &f.homework_key},
-                             {"batch.csv", &f.batch}}) {
+                             {"batch.csv", &f.batch},
+                             {"sweep.csv", &f.sweep}}) {
     const auto it = c.files.find(name);
     if (it != c.files.end()) *table = CsvTable::Parse(it->second, name);
   }

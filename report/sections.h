@@ -44,6 +44,8 @@ struct Folder {
   std::optional<CsvTable> homework_key;                   // homework make: key.csv
   std::optional<CsvTable> batch;                          // batch: batch.csv
   std::optional<JsonNode> batch_manifest;                 // batch: batch.json
+  std::optional<CsvTable> sweep;                          // sweep: sweep.csv
+  std::optional<JsonNode> sweep_manifest;                 // sweep: sweep.json
   std::vector<std::pair<std::string, double>> masses_kg;  // scenario.resolved.yaml
   std::vector<std::string> names;                         // every vehicle, in the order first seen
 
@@ -84,6 +86,9 @@ void TrackingSection(const Folder& f, HtmlPage& page);
 
 // batch.cc
 void BatchSection(const Folder& f, HtmlPage& page);
+
+// sweep.cc
+void SweepSection(const Folder& f, HtmlPage& page);
 
 // homework.cc
 void HomeworkClassSection(const Folder& f, HtmlPage& page);

@@ -5,8 +5,11 @@
 // runs in a few seconds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -163,7 +166,7 @@ TEST(BatchCliTest, BadInputExitsTwoNamingTheFlagOrFolderAndWritesNothing) {
   const RunResult other = RunCrashlab("merge " + (tmp / "a1").string() + " " +
                                       (tmp / "b2").string() + " --out " + (tmp / "m").string());
   EXPECT_EQ(other.exit_code, 2);
-  EXPECT_NE(other.output.find((tmp / "b2").string() + ": a shard of another batch"),
+  EXPECT_NE(other.output.find((tmp / "b2").string() + ": a shard of another run"),
             std::string::npos)
       << other.output;
   const RunResult missing =
@@ -234,6 +237,89 @@ TEST(BatchCliTest, ClipsFromAListWithACorruptOne) {
   EXPECT_EQ(rows["carts"]["impact_from"], "");  // they never collide
   EXPECT_TRUE(fs::exists(tmp / "a" / "pucks" / "reconstruction.json"));
   EXPECT_FALSE(fs::exists(tmp / "a" / "corrupt"));
+}
+
+// The T-bone's restitution, red's start speed and blue's PWM drawn: the same
+// bytes for any --jobs and for 3 shards merged; the restitution the
+// simulator measures follows the drawn one; an unknown field is refused.
+TEST(SweepCliTest, DrawsMergeIntoTheOneMachineBytesAndFollowTheDrawnValues) {
+  const fs::path tmp = TempDir("sweep");
+  const std::string sweep =
+      "sweep datasets/scenarios/t-bone.yaml --vary collision.restitution=0.1:0.6 "
+      "--vary vehicles.red.start.speed_mps=0.3:0.5 --vary vehicles[1].pwm=150:230 --draws 24 "
+      "--seed 5 -q ";
+  ASSERT_EQ(RunCrashlab(sweep + "-j 1 --out " + (tmp / "j1").string()).exit_code, 0);
+  ASSERT_EQ(RunCrashlab(sweep + "-j 2 --out " + (tmp / "j2").string()).exit_code, 0);
+  EXPECT_EQ(Tree(tmp / "j1"), Tree(tmp / "j2"));
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path s = tmp / ("s" + std::to_string(k));
+    ASSERT_EQ(
+        RunCrashlab(sweep + "--shard " + std::to_string(k) + "/3 --out " + s.string()).exit_code,
+        0);
+    shards += s.string() + " ";
+  }
+  const RunResult merged = RunCrashlab("merge " + shards + "--out " + (tmp / "m").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(Tree(tmp / "m"), Tree(tmp / "j1"));
+
+  core::CsvReadOptions read;
+  const auto rows = core::ParseCsv(ReadFile(tmp / "j1" / "sweep.csv"), "sweep.csv", read);
+  ASSERT_EQ(rows.size(), 25u);
+  const auto& h = rows[0].fields;
+  const auto col = [&](const char* n) { return std::find(h.begin(), h.end(), n) - h.begin(); };
+  std::set<std::string> pwms;
+  int collided = 0;
+  std::vector<double> drawn_e, measured_e;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r].fields;
+    EXPECT_EQ(f[col("draw")], std::to_string(r - 1));
+    ASSERT_EQ(f[col("status")], "ok") << f[col("message")];
+    const double drawn = std::stod(f[col("collision.restitution")]);
+    EXPECT_GE(drawn, 0.1);
+    EXPECT_LE(drawn, 0.6);
+    const std::string pwm = f[col("vehicles[1].pwm")];
+    EXPECT_EQ(pwm.find('.'), std::string::npos) << pwm;  // an integer field drawn as one
+    pwms.insert(pwm);
+    // A slow blue robot misses red: no collision, no outcome.
+    if (f[col("collided")] != "yes") {
+      EXPECT_EQ(f[col("delta_v_1_mps")], "");
+      continue;
+    }
+    ++collided;
+    drawn_e.push_back(drawn);
+    measured_e.push_back(std::stod(f[col("restitution")]));
+  }
+  // The restitution measured at the contact point follows the drawn one
+  // (glancing contacts of a slow robot move it by up to 0.2; T-bones by 0.05).
+  ASSERT_GE(collided, 12);
+  double ma = 0, mb = 0, sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < drawn_e.size(); ++i) ma += drawn_e[i], mb += measured_e[i];
+  ma /= drawn_e.size();
+  mb /= drawn_e.size();
+  for (std::size_t i = 0; i < drawn_e.size(); ++i) {
+    sab += (drawn_e[i] - ma) * (measured_e[i] - mb);
+    saa += (drawn_e[i] - ma) * (drawn_e[i] - ma);
+    sbb += (measured_e[i] - mb) * (measured_e[i] - mb);
+  }
+  EXPECT_GT(sab / std::sqrt(saa * sbb), 0.8);
+  EXPECT_GT(pwms.size(), 10u);
+  EXPECT_NE(ReadFile(tmp / "j1" / "report.html").find("against collision.restitution"),
+            std::string::npos);
+
+  const RunResult unknown = RunCrashlab(
+      "sweep datasets/scenarios/t-bone.yaml --vary vehicles.red.start.sped_mps=0.3:0.5 --out " +
+      (tmp / "bad").string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("--vary: unknown field 'vehicles.red.start.sped_mps'"),
+            std::string::npos)
+      << unknown.output;
+  const RunResult range = RunCrashlab(
+      "sweep datasets/scenarios/t-bone.yaml --vary collision.restitution=0.1:1.5 --out " +
+      (tmp / "bad").string());
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_NE(range.output.find("the value 1.5 is refused"), std::string::npos) << range.output;
+  EXPECT_FALSE(fs::exists(tmp / "bad"));
 }
 
 }  // namespace
