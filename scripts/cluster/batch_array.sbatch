@@ -19,7 +19,8 @@ crashlab=$1 input=$2 root=$3
 shift 3
 k=$SLURM_ARRAY_TASK_ID
 n=${SLURM_ARRAY_TASK_COUNT:-$SLURM_ARRAY_TASK_MAX}
-echo "crashlab batch: task $k/$n on $(hostname -s), ${SLURM_CPUS_PER_TASK:-1} core(s)"
-"$crashlab" batch "$input" --out "$root/shard-$k" --shard "$k/$n" \
+command=${CRASHLAB_COMMAND:-batch}
+echo "crashlab batch: task $k/$n on $(hostname -s), ${SLURM_CPUS_PER_TASK:-1} core(s): $command"
+"$crashlab" "$command" "$input" --out "$root/shard-$k" --shard "$k/$n" \
   --jobs "${SLURM_CPUS_PER_TASK:-1}" "$@"
 echo "crashlab batch: task $k/$n done: $root/shard-$k"

@@ -47,13 +47,19 @@ id munge >/dev/null 2>&1 || skip "no 'munge' user (the munge package makes it)"
 tmp=$(mktemp -d /tmp/crashlab-slurm.XXXXXX)
 chmod 755 "$tmp"
 cleanup() {
+  local pids=() pidfile pid
   for pidfile in "$tmp/slurmd.pid" "$tmp/slurmctld.pid" "$tmp/munge/munged.pid"; do
-    [ -s "$pidfile" ] && "${SUDO[@]}" kill "$(cat "$pidfile")" 2>/dev/null
+    pid=$("${SUDO[@]}" cat "$pidfile" 2>/dev/null) && [ -n "$pid" ] && pids+=("$pid")
   done
-  sleep 1
-  for pidfile in "$tmp/slurmd.pid" "$tmp/slurmctld.pid" "$tmp/munge/munged.pid"; do
-    [ -s "$pidfile" ] && "${SUDO[@]}" kill -9 "$(cat "$pidfile")" 2>/dev/null
+  [ ${#pids[@]} -gt 0 ] && "${SUDO[@]}" kill "${pids[@]}" 2>/dev/null
+  # Each of our daemons gone (by its pid alone) before the folder goes.
+  for _ in $(seq 20); do
+    local alive=0
+    for pid in "${pids[@]}"; do "${SUDO[@]}" kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.5
   done
+  for pid in "${pids[@]}"; do "${SUDO[@]}" kill -9 "$pid" 2>/dev/null; done
   [ -n "${KEEP:-}" ] && { log "kept $tmp"; return; }
   "${SUDO[@]}" rm -rf "$tmp"
 }
@@ -129,43 +135,57 @@ done
 [ "$state" = idle ] || { show_logs; skip "the node did not come up (state '$state')"; }
 log "cluster up: $(sinfo -h -o '%P %D node(s) %t %c cpu(s)') (slurmctld port $ctld_port, slurmd $slurmd_port, $(slurmctld -V))"
 
-# The array: one shard per task, as docs/cluster.md submits it.
-cd "$tmp/out"
-start=$(date +%s.%N)
-job=$("${SUDO[@]}" env SLURM_CONF="$SLURM_CONF" sbatch --parsable --array=1-$tasks \
-  --chdir="$tmp/out" "$root_dir/scripts/cluster/batch_array.sbatch" \
-  "$crashlab" "$input" "$tmp/out/shards" "${flags[@]}") || { show_logs; log "FAILED: sbatch"; exit 1; }
-log "array submitted: job $job, $tasks tasks of: crashlab batch $input ${flags[*]} --shard K/$tasks"
-for _ in $(seq 600); do
-  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
-  sleep 0.5
-done
-if [ -n "$(squeue -h -j "$job" 2>/dev/null)" ]; then
-  squeue -j "$job"; show_logs; log "FAILED: the array did not finish in 300 s"; exit 1
-fi
-done_tasks=0
-for k in $(seq $tasks); do
-  out=$tmp/out/slurm-${job}_$k.out
-  if grep -q "task $k/$tasks done" "$out" 2>/dev/null; then
-    done_tasks=$((done_tasks + 1))
-    grep "^crashlab batch: task\|input(s) here" "$out" | sed "s/^/slurm_test:   [task $k] /"
-  else
-    log "task $k did not finish:"; cat "$out" 2>/dev/null; show_logs
+# One array: a shard per task, as docs/cluster.md submits it; then the merge
+# and the byte comparison with the one-machine run. $1: batch or sweep,
+# $2: the input, the rest its flags.
+run_array() {
+  local command=$1 input=$2 dir=$tmp/out/$1
+  shift 2
+  mkdir -p "$dir"
+  cd "$dir" || return 1
+  local start job
+  start=$(date +%s.%N)
+  job=$("${SUDO[@]}" env SLURM_CONF="$SLURM_CONF" CRASHLAB_COMMAND="$command" sbatch --parsable \
+    --array=1-$tasks --chdir="$dir" "$root_dir/scripts/cluster/batch_array.sbatch" \
+    "$crashlab" "$input" "$dir/shards" "$@") || { show_logs; log "FAILED: sbatch"; return 1; }
+  log "array submitted: job $job, $tasks tasks of: crashlab $command $input $* --shard K/$tasks"
+  for _ in $(seq 600); do
+    [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && break
+    sleep 0.5
+  done
+  if [ -n "$(squeue -h -j "$job" 2>/dev/null)" ]; then
+    squeue -j "$job"; show_logs; log "FAILED: the array did not finish in 300 s"; return 1
   fi
-done
-log "$done_tasks of $tasks tasks done in $(python3 -c "print(f'{$(date +%s.%N) - $start:.1f}')") s"
-[ "$done_tasks" -eq $tasks ] || { log "FAILED"; exit 1; }
+  local done_tasks=0 k out
+  for k in $(seq $tasks); do
+    out=$dir/slurm-${job}_$k.out
+    if grep -q "task $k/$tasks done" "$out" 2>/dev/null; then
+      done_tasks=$((done_tasks + 1))
+      grep "^crashlab batch: task\|input(s) here\|draw(s) of" "$out" | sed "s/^/slurm_test:   [task $k] /"
+    else
+      log "task $k did not finish:"; cat "$out" 2>/dev/null; show_logs
+    fi
+  done
+  log "$done_tasks of $tasks tasks done in $(python3 -c "print(f'{$(date +%s.%N) - $start:.1f}')") s"
+  [ "$done_tasks" -eq $tasks ] || { log "FAILED"; return 1; }
+  "$crashlab" merge "$dir"/shards/shard-* --out "$dir/merged" | sed "s/^/slurm_test:   /" ||
+    { log "FAILED: merge"; return 1; }
+  log "merged: $(ls "$dir"/shards | tr '\n' ' ')-> merged"
+  "$crashlab" "$command" "$input" "$@" --out "$dir/one-machine" --quiet ||
+    { log "FAILED: the one-machine $command"; return 1; }
+  if diff -r "$dir/merged" "$dir/one-machine" >/dev/null; then
+    log "identical: the merge of $tasks shards and the one-machine $command," \
+      "$(find "$dir/merged" -type f | wc -l) files byte for byte"
+  else
+    diff -r "$dir/merged" "$dir/one-machine" | head -20
+    log "FAILED: the merge differs from the one-machine run"
+    return 1
+  fi
+}
 
-"$crashlab" merge "$tmp"/out/shards/shard-* --out "$tmp/out/merged" || { log "FAILED: merge"; exit 1; }
-log "merged: $(ls "$tmp"/out/shards | tr '\n' ' ')-> merged"
-"$crashlab" batch "$input" "${flags[@]}" --out "$tmp/out/one-machine" --quiet ||
-  { log "FAILED: the one-machine batch"; exit 1; }
-if diff -r "$tmp/out/merged" "$tmp/out/one-machine" >/dev/null; then
-  files=$(find "$tmp/out/merged" -type f | wc -l)
-  log "identical: the merge of $tasks shards and the one-machine run, $files files byte for byte"
-  log "PASSED"
-else
-  diff -r "$tmp/out/merged" "$tmp/out/one-machine" | head -20
-  log "FAILED: the merge differs from the one-machine run"
-  exit 1
+run_array batch "$input" "${flags[@]}" || exit 1
+if [ "$input" = "$root_dir/datasets/scenarios" ]; then
+  run_array sweep "$root_dir/datasets/scenarios/t-bone.yaml" --draws 40 --seed 3 \
+    --vary collision.restitution=0.1:0.6 --vary vehicles.red.start.speed_mps=0.3:0.5 || exit 1
 fi
+log "PASSED"
