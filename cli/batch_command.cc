@@ -73,8 +73,8 @@ void AddBatchCommand(CLI::App& app) {
   cmd->add_flag("--no-simulation-fit", a->no_simulation_fit,
                 "Skip simulation in the loop (run by default where a whole scenario is given)");
   cmd->add_option("--jobs,-j", o.jobs,
-                  "Inputs run side by side (default 0: one per core); the bytes written are the "
-                  "same for any number");
+                  "Threads in all (default 0: one per core): inputs side by side, one's "
+                  "simulation fit on those left over; the bytes written are the same for any");
   cmd->add_option("--shard", a->shard,
                   "K/N: run only every N-th input, from the K-th (one machine's part; "
                   "'crashlab merge' joins the N folders)");

@@ -69,7 +69,7 @@ void RowsTable(const CsvTable& t, HtmlPage& page) {
          EstimateCell(t, r, "restitution", "restitution_sigma"), TextCell(t, r, "verdict_momentum"),
          TextCell(t, r, "verdict_energy"), warnings});
   }
-  table.source = "source: " + t.file() + " (one row per input)";
+  table.source = t.file() + " (one row per input)";
   page.AddTable(table);
 }
 
@@ -82,6 +82,11 @@ void DeltaVPlot(const CsvTable& t, HtmlPage& page) {
   o.height_px = 320;
   o.include_y = {0.0};
   SvgPlot plot(o);
+  // The axis over every row, so that a failed input keeps its place.
+  Style base;
+  base.color = "#999999";
+  base.width_px = 1.0;
+  plot.Polyline({{0.5, 0.0}, {static_cast<double>(t.Rows()) + 0.5, 0.0}}, base);
   bool any = false;
   const char* colors[] = {"#d62728", "#1f77b4"};
   for (int k = 1; k <= 2; ++k) {
@@ -134,7 +139,7 @@ void BatchSection(const Folder& f, HtmlPage& page) {
   }
   RowsTable(t, page);
   DeltaVPlot(t, page);
-  page.Source("source: " + t.file() + " (delta_v_*_mps, delta_v_*_sigma_mps)");
+  page.Source(t.file() + " (delta_v_*_mps, delta_v_*_sigma_mps)");
 }
 
 }  // namespace crashlab::report

@@ -48,7 +48,7 @@ void SummaryTable(const CsvTable& t, HtmlPage& page) {
                           num(mean), num(sd), num(Quantile(v, 0.025)), num(Quantile(v, 0.5)),
                           num(Quantile(v, 0.975))});
   }
-  table.source = "source: " + t.file() + " (the draws that collided)";
+  table.source = t.file() + " (the draws that collided)";
   page.AddTable(table);
 }
 
@@ -150,7 +150,7 @@ void SweepSection(const Folder& f, HtmlPage& page) {
   SummaryTable(t, page);
   DeltaVHistogram(t, page);
   for (const std::string& v : varied) AgainstInput(t, v, page);
-  page.Source("source: " + t.file() + " (one row per draw)");
+  page.Source(t.file() + " (one row per draw)");
 }
 
 }  // namespace crashlab::report
