@@ -6,13 +6,13 @@
 // Inputs run side by side on a thread pool (core/parallel.h), each a pure
 // function of its files and options: the bytes written are the same for any
 // --jobs (docs/cluster.md names the one known exception: the last digit of
-// a simulation fit's sigma on a busy machine, as with `crashlab reconstruct`). A failed input (bad footage, a fit that cannot run) never stops
-// the batch: its row says why (exit status and message), and its sub-folder
-// is not written. A finished input's sub-folder is committed whole, with
-// batch_input.json (its row and the fingerprint of its options): a batch run
-// again into the same folder reuses it instead of running it again, so an
-// interrupted batch resumes where it stopped. --shard K/N runs every N-th
-// input (pipeline/shard.h); `crashlab merge` joins the shard folders.
+// a simulation fit's sigma on a busy machine, as with `crashlab reconstruct`). A failed input (bad
+// footage, a fit that cannot run) never stops the batch: its row says why (exit status and
+// message), and its sub-folder is not written. A finished input's sub-folder is committed whole,
+// with batch_input.json (its row and the fingerprint of its options): a batch run again into the
+// same folder reuses it instead of running it again, so an interrupted batch resumes where it
+// stopped. --shard K/N runs every N-th input (pipeline/shard.h); `crashlab merge` joins the shard
+// folders.
 #pragma once
 
 #include <string>
