@@ -25,6 +25,7 @@ target_link_libraries(crashlab-fit PRIVATE crashlab_cli_common crashlab_build_fl
 target_link_options(crashlab-fit PRIVATE -Wl,--as-needed)
 
 add_library(crashlab_cli_video STATIC
+  batch_command.cc
   calibrate_command.cc
   demo_command.cc
   homework_command.cc
@@ -34,6 +35,7 @@ add_library(crashlab_cli_video STATIC
   reconstruct_command.cc
   render_command.cc
   report_command.cc
+  sweep_command.cc
   track_command.cc
 )
 target_link_libraries(crashlab_cli_video

@@ -61,5 +61,8 @@ void AddIdentifyCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddHomeworkCommand(CLI::App& app);
+void AddBatchCommand(CLI::App& app);
+void AddMergeCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace crashlab::cli

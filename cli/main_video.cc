@@ -20,5 +20,8 @@ int main(int argc, char** argv) {
   AddExperimentCommand(app);
   AddReportCommand(app);
   AddHomeworkCommand(app);
+  AddBatchCommand(app);
+  AddSweepCommand(app);
+  AddMergeCommand(app);
   return RunApp(app, argc, argv);
 }

@@ -26,6 +26,12 @@ target_link_libraries(crashlab_pipeline
 
 # The stages on footage.
 add_library(crashlab_pipeline_video
+  batch.cc
+  batch_inputs.cc
+  batch_rows.cc
+  merge.cc
+  shard.cc
+  sweep.cc
   calibrate.cc
   demo.cc
   homework_check.cc

@@ -48,6 +48,10 @@ void TrackPage(const Folder& f, HtmlPage& page) {
   TrackingSection(f, page);
 }
 
+void BatchPage(const Folder& f, HtmlPage& page) { BatchSection(f, page); }
+
+void SweepPage(const Folder& f, HtmlPage& page) { SweepSection(f, page); }
+
 void HomeworkClassPage(const Folder& f, HtmlPage& page) { HomeworkClassSection(f, page); }
 
 void HomeworkKeyPage(const Folder& f, HtmlPage& page) { HomeworkKeySection(f, page); }
@@ -64,6 +68,14 @@ void SimulationPage(const Folder& f, HtmlPage& page) {
 // A new kind is one entry here (its files, its page).
 const std::vector<KindEntry>& Kinds() {
   static const std::vector<KindEntry> kinds = {
+      {{"batch",
+        {"batch.csv", "batch.json"},
+        "many clips or scenarios, one row each (crashlab batch, merge)"},
+       &BatchPage},
+      {{"sweep",
+        {"sweep.csv", "sweep.json"},
+        "a Monte Carlo over a scenario's inputs, one row per draw (crashlab sweep, merge)"},
+       &SweepPage},
       {{"homework check",
         {"summary.json", "grades.csv"},
         "a class's answers graded (crashlab homework check)"},
@@ -181,7 +193,11 @@ const std::vector<std::string>& KnownFiles() {
                                                  "summary.json",
                                                  "grades.csv",
                                                  "key.json",
-                                                 "key.csv"};
+                                                 "key.csv",
+                                                 "batch.csv",
+                                                 "batch.json",
+                                                 "sweep.csv",
+                                                 "sweep.json"};
   return files;
 }
 
@@ -244,7 +260,12 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
   f.simulated = PathsOfFile(c, "trajectory.csv");
   f.truth = PathsOfFile(c, "render/trajectory.csv");
   f.homework_summary = JsonOf(c, "summary.json");
-  for (auto [name, table] : {std::pair{"grades.csv", &f.grades}, {"key.csv", &f.homework_key}}) {
+  f.batch_manifest = JsonOf(c, "batch.json");
+  f.sweep_manifest = JsonOf(c, "sweep.json");
+  for (auto [name, table] : {std::pair{"grades.csv", &f.grades},
+                             {"key.csv", &f.homework_key},
+                             {"batch.csv", &f.batch},
+                             {"sweep.csv", &f.sweep}}) {
     const auto it = c.files.find(name);
     if (it != c.files.end()) *table = CsvTable::Parse(it->second, name);
   }

@@ -17,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
   pybind11-dev python3-dev python3-numpy python3-pytest   # python/: the module and its tests
+  slurmctld slurmd munge slurm-client   # tests/cluster/slurm_test.sh starts a one-node Slurm
 )
 missing=()
 for p in "${packages[@]}"; do
