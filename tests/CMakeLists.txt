@@ -123,6 +123,11 @@ crashlab_add_test(homework_pipeline_tests
   LIBS crashlab::pipeline_video PkgConfig::LIBZIP)
 add_dependencies(homework_pipeline_tests crashlab)
 
+# Packaging and the cluster are tested in the plain build only: the
+# sanitizer pass instruments crashlab's own code, which these two only run
+# again (an installed sanitizer build, a Slurm job's environment, add nothing
+# to what they check).
+if(NOT CRASHLAB_SANITIZE)
 # The install as another project sees it: cmake --install into a prefix of its
 # own, then tests/install/consumer/ configured with find_package(crashlab),
 # built and run on the T-bone, its output checked (tests/install/install_test.cmake).
@@ -132,6 +137,7 @@ add_test(NAME InstallConsumer
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/datasets/scenarios/t-bone.yaml
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 600)
+endif()
 
 # The Python module (python/): its pytest suite, the example of docs/python.md
 # included (python/tests/test_docs.py), with PYTHONPATH at the build's module.
@@ -150,6 +156,7 @@ crashlab_add_test(batch_tests
   LIBS crashlab::pipeline_video)
 add_dependencies(batch_tests crashlab)
 
+if(NOT CRASHLAB_SANITIZE)
 # A real Slurm (tests/cluster/slurm_test.sh): a single-node cluster started on
 # this machine, a 4-task array of `crashlab batch --shard K/4`, the merge
 # byte-compared with the one-machine run. Skipped (77) only where Slurm cannot
@@ -157,3 +164,4 @@ add_dependencies(batch_tests crashlab)
 add_test(NAME SlurmCluster
          COMMAND ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(SlurmCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+endif()
