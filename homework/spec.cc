@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <set>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/units.h"
-#include "core/csv.h"
 #include "core/yaml_reader.h"
 
 namespace crashlab::homework {
@@ -163,8 +163,8 @@ Spec LoadSpec(const std::string& path) {
 }
 
 std::vector<Student> LoadRoster(const std::string& path) {
-  const std::vector<core::CsvRow> rows = core::ParseCsv(core::ReadInputFile(path, "roster"), path,
-                                                  {.unguard_formulas = true, .max_rows = 10000});
+  const std::vector<core::CsvRow> rows = core::ParseCsv(
+      core::ReadInputFile(path, "roster"), path, {.unguard_formulas = true, .max_rows = 10000});
   if (rows.empty()) throw core::InputError(path, 0, "", "empty roster: expected a header row");
   const int id = core::CsvColumn(rows[0], "student");
   if (id < 0) throw core::InputError(path, rows[0].line, "student", "expected a 'student' column");
