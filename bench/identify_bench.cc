@@ -65,7 +65,7 @@ RenderedRun RenderTrackIdentify(const Scenario& sc, const fs::path& dir) {
   render.seed = sc.seed;
   crashlab::pipeline::RenderScene(sc, render, "lamp-robot", out, "", {});
   const auto start = std::chrono::steady_clock::now();
-  crashlab::core::VehiclesFile vehicles{"lamp-robot.yaml", sc, sc.vehicles};
+  crashlab::core::VehiclesFile vehicles{"lamp-robot.yaml", sc, sc.vehicles, std::nullopt};
   crashlab::pipeline::TrackOptions track;
   track.video = out.Path("footage.mp4").string();
   track.camera = out.Path("camera.yaml").string();

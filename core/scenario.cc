@@ -179,6 +179,26 @@ MarkerSpec ParseMarker(MapReader& r) {
   return m;
 }
 
+// `body:` of a vehicle. A whole scenario's vehicles are robots; a
+// vehicles-only file's are passive: a puck where diameter_m is given, else a
+// cart, unless `body` says which (or `robot`: tracked, never simulated).
+BodyKind ParseBody(MapReader& v, bool vehicles_only) {
+  const std::string body = v.String("body", std::string());
+  if (!vehicles_only) {
+    if (!body.empty() && body != "robot") {
+      v.Fail("body",
+             "a whole scenario's vehicles are robots: pucks and carts go in a vehicles-only file "
+             "(docs/scenario.md)");
+    }
+    return BodyKind::kRobot;
+  }
+  if (body.empty()) return v.Has("diameter_m") ? BodyKind::kPuck : BodyKind::kCart;
+  for (BodyKind kind : {BodyKind::kRobot, BodyKind::kPuck, BodyKind::kCart}) {
+    if (body == BodyKindName(kind)) return kind;
+  }
+  v.Fail("body", "expected puck, cart or robot, got '" + body + "'");
+}
+
 VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
   VehicleSpec spec;
   spec.source_line = v.Line();
@@ -194,8 +214,19 @@ VehicleSpec ParseVehicle(MapReader& v, bool require_start = true) {
   }
   if (spec.name.size() > 64) v.Fail("name", "expected at most 64 bytes");
   spec.mass_kg = v.Number("mass_kg", spec.mass_kg, InRange(1e-3, 1e3));
-  spec.length_m = v.Number("length_m", spec.length_m, InRange(1e-3, 10.0));
-  spec.width_m = v.Number("width_m", spec.width_m, InRange(1e-3, 10.0));
+  spec.body = ParseBody(v, /*vehicles_only=*/!require_start);
+  if (spec.body == BodyKind::kPuck) {
+    if (!v.Has("diameter_m")) v.Fail("diameter_m", "a puck is a disc: give its diameter_m");
+    for (const char* field : {"length_m", "width_m"}) {
+      if (v.Has(field))
+        v.Fail(field, "a puck is a disc: give its diameter_m, not a length and width");
+    }
+    spec.length_m = spec.width_m = v.Number("diameter_m", std::nullopt, InRange(1e-3, 10.0));
+  } else {
+    if (v.Has("diameter_m")) v.Fail("diameter_m", "only a puck (a disc) has a diameter");
+    spec.length_m = v.Number("length_m", spec.length_m, InRange(1e-3, 10.0));
+    spec.width_m = v.Number("width_m", spec.width_m, InRange(1e-3, 10.0));
+  }
   spec.height_m = v.Number("height_m", spec.height_m, InRange(1e-3, 10.0));
   if (v.Has("marker")) {
     MapReader r(v.Child("marker"), v.file(), v.FieldPath("marker"));
@@ -336,11 +367,23 @@ const char* ControllerName(ControllerKind kind) {
   return "?";
 }
 
+const char* BodyKindName(BodyKind kind) {
+  switch (kind) {
+    case BodyKind::kPuck:
+      return "puck";
+    case BodyKind::kCart:
+      return "cart";
+    case BodyKind::kRobot:
+      break;
+  }
+  return "robot";
+}
+
 bool VehicleSpec::operator==(const VehicleSpec& o) const {
-  return name == o.name && marker == o.marker && mass_kg == o.mass_kg && length_m == o.length_m &&
-         width_m == o.width_m && height_m == o.height_m && controller == o.controller &&
-         motor == o.motor && wheels == o.wheels && caster == o.caster && sensors == o.sensors &&
-         start == o.start;
+  return name == o.name && body == o.body && marker == o.marker && mass_kg == o.mass_kg &&
+         length_m == o.length_m && width_m == o.width_m && height_m == o.height_m &&
+         controller == o.controller && motor == o.motor && wheels == o.wheels &&
+         caster == o.caster && sensors == o.sensors && start == o.start;
 }
 
 // `floor: {friction, tags: [{id, x_m, y_m, side_m, heading_deg}, ...]}`.
@@ -592,6 +635,16 @@ VehiclesFile ParseVehiclesFile(const std::string& text, const std::string& path)
   if (!list.IsDefined() || !list.IsSequence() || list.size() == 0) {
     top.Fail("vehicles", "expected a list of at least one vehicle");
   }
+  if (top.Has("floor")) {
+    MapReader floor(top.Child("floor"), path, "floor");
+    if (floor.Has("friction") && floor.Child("friction").IsScalar() &&
+        floor.Child("friction").Scalar() == "fit") {
+      floor.String("friction");
+    } else if (floor.Has("friction")) {
+      file.floor_friction = floor.Number("friction", std::nullopt, InRange(0.0, 2.0));
+    }
+    floor.Finish();
+  }
   top.Finish();
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -601,6 +654,21 @@ VehiclesFile ParseVehiclesFile(const std::string& text, const std::string& path)
     file.vehicles.push_back(std::move(v));
   }
   return file;
+}
+
+Scenario PassiveScenario(const VehiclesFile& file, double duration_s) {
+  Scenario sc;
+  sc.name = "the passive bodies of " + file.path;
+  sc.duration_s = duration_s;
+  sc.floor_friction = file.floor_friction.value_or(0.0);
+  sc.collision_restitution = 0.5;
+  sc.vehicles = file.vehicles;
+  for (VehicleSpec& v : sc.vehicles) {
+    v.controller = ControllerSpec{};
+    v.controller.kind = ControllerKind::kNone;
+    v.start = StartState{};
+  }
+  return sc;
 }
 
 std::string ScenarioToYaml(const Scenario& sc) {

@@ -117,8 +117,17 @@ struct MarkerSpec {
   bool operator==(const MarkerSpec&) const = default;
 };
 
+// What a vehicle is. A robot is driven by its motors and program; a puck (a
+// disc: length_m = width_m = its diameter) and a cart (a box) are passive:
+// nothing drives them, the floor only slows them (Coulomb friction at the
+// floor's coefficient: 0 on an air table, a cart's rolling resistance on a
+// track). Passive bodies come from vehicles-only files (docs/scenario.md).
+enum class BodyKind { kRobot, kPuck, kCart };
+const char* BodyKindName(BodyKind kind);  // "robot", "puck", "cart"
+
 struct VehicleSpec {
   std::string name;
+  BodyKind body = BodyKind::kRobot;
   MarkerSpec marker;
   double mass_kg = 0.6;
   double length_m = 0.18;
@@ -133,6 +142,7 @@ struct VehicleSpec {
   int source_line = 0;  // line of this vehicle in the scenario file (0: not from a file)
 
   bool operator==(const VehicleSpec& o) const;  // ignores source_line
+  bool passive() const { return body != BodyKind::kRobot; }
 };
 
 struct Light {
@@ -208,11 +218,24 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 // file (the same `vehicles:` list, where `start` may be left out: footage of
 // anything that collides on a plane, pucks or carts, needs names, masses,
 // sizes and markers but no start pose).
+//
+// A vehicles-only file's vehicles are passive bodies: `body: puck` (with
+// `diameter_m`; the default where diameter_m is given) or `body: cart` (a box
+// of length_m x width_m; the default otherwise). Its optional
+// `floor: {friction: F}` fixes the floor's friction coefficient (0: an air
+// table); without it the friction is fitted (`friction: fit`).
 struct VehiclesFile {
   std::string path;
   std::optional<Scenario> scenario;  // a whole scenario: its lights, floor, robots
   std::vector<VehicleSpec> vehicles;
+  std::optional<double> floor_friction;  // vehicles-only: the stated friction; none: fit it
 };
+
+// The scenario that simulates a vehicles-only file's passive bodies over
+// `duration_s` (their starts left for the fit): no lights, walls or drive; the
+// floor's friction as stated (else 0, the fit's starting value), the
+// restitution a neutral 0.5 guess.
+Scenario PassiveScenario(const VehiclesFile& file, double duration_s);
 
 // Reads and parses a vehicles file once. Throws InputError like LoadScenario.
 VehiclesFile LoadVehiclesFile(const std::string& path);

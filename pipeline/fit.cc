@@ -54,8 +54,12 @@ estimation::SimFitResult RunSimulationFit(const core::TracksFile& tracks,
 std::string SimulationFitObstacle(const core::TracksFile& tracks,
                                   const core::VehiclesFile& vehicles,
                                   const estimation::Reconstruction& reconstruction) {
-  if (!vehicles.scenario) {
-    return "a vehicles-only file (it needs a whole scenario: the motors, lights and floor)";
+  for (const core::VehicleSpec& v : vehicles.vehicles) {
+    if (!v.passive() && !vehicles.scenario) {
+      return "'" + v.name +
+             "' is a robot in a vehicles-only file (simulating it needs a whole scenario: its "
+             "motors, program, lights and floor)";
+    }
   }
   if (!reconstruction.impact) return "no collision in the tracks";
   try {
@@ -63,7 +67,7 @@ std::string SimulationFitObstacle(const core::TracksFile& tracks,
   } catch (const core::InputError& e) {
     return e.message();
   }
-  const std::vector<core::VehicleSpec>& simulated = vehicles.scenario->vehicles;
+  const std::vector<core::VehicleSpec>& simulated = vehicles.vehicles;
   if (tracks.vehicles.size() != simulated.size()) {
     return "the scenario has " + std::to_string(simulated.size()) + " vehicles, the tracks " +
            std::to_string(tracks.vehicles.size());
@@ -97,14 +101,18 @@ void FitOptions::Check() const {
   if (simulation.enabled) SimFitOptionsOf(simulation).Check();
 }
 
-const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles) {
-  if (!vehicles.scenario) {
-    throw core::InputError(vehicles.path, 0, "duration_s",
-                           "a vehicles-only file: simulation in the loop needs a whole scenario "
-                           "(the robots' motors, controllers, lights and floor; see "
-                           "docs/scenario.md)");
+core::Scenario ScenarioForSimulationFit(const core::VehiclesFile& vehicles) {
+  if (vehicles.scenario) return *vehicles.scenario;
+  for (const core::VehicleSpec& v : vehicles.vehicles) {
+    if (!v.passive()) {
+      throw core::InputError(vehicles.path, v.source_line, "body",
+                             "'" + v.name +
+                                 "' is a robot: simulation in the loop needs a whole scenario "
+                                 "(the robots' motors, controllers, lights and floor; see "
+                                 "docs/scenario.md), or a puck or cart here");
+    }
   }
-  return *vehicles.scenario;
+  return core::PassiveScenario(vehicles, 1.0);  // the fit sets the duration from the tracks
 }
 
 std::vector<bool> MassesGiven(const core::VehiclesFile& file) {
@@ -157,7 +165,15 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
     output.simulation_skipped = SimulationFitObstacle(tracks, vehicles, output.reconstruction);
   }
   if (sim.enabled && output.simulation_skipped.empty()) {
-    output.simulation = RunSimulationFit(tracks, *world, sim, progress);
+    SimulationFitOptions fitted = sim;
+    if (!vehicles.scenario) {
+      // A vehicles-only file states no restitution, and its floor's friction
+      // only where `floor: {friction: F}` says it.
+      fitted.fit_restitution = true;
+      fitted.fit_friction = fitted.fit_friction || !vehicles.floor_friction;
+    }
+    output.simulation =
+        RunSimulationFit(tracks, ScenarioForSimulationFit(vehicles), fitted, progress);
     // The fitted simulation's collision pulse is the impact of a driven crash.
     if (output.reconstruction.impact && output.simulation->impact) {
       output.reconstruction.impact->pulse = output.simulation->impact;

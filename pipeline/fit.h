@@ -77,9 +77,11 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
 FitOutput Fit(const std::string& tracks_path, const std::string& vehicles_path,
               const FitOptions& options, const std::string& out_path, const Progress& progress);
 
-// The scenario of `vehicles` for simulation in the loop; throws
-// core::InputError saying that a whole scenario is needed otherwise.
-const core::Scenario& ScenarioForSimulationFit(const core::VehiclesFile& vehicles);
+// The scenario of `vehicles` for simulation in the loop: a whole scenario, or
+// a vehicles-only file's passive bodies (core::PassiveScenario); throws
+// core::InputError naming a robot of a vehicles-only file (its drive is not
+// described).
+core::Scenario ScenarioForSimulationFit(const core::VehiclesFile& vehicles);
 
 // The most track rows (all vehicles) simulation in the loop and `identify`
 // fit: each of their thousands of simulations is compared with every row,

@@ -93,7 +93,7 @@ double WrapPi(double a) {
 
 struct Vehicle {
   const core::VehicleSpec* spec = nullptr;
-  std::unique_ptr<btBoxShape> shape;
+  std::unique_ptr<btConvexInternalShape> shape;  // a box, or a puck's cylinder
   std::unique_ptr<btRigidBody> body;
   double inertia_z = 0.0;
   double wheel_normal_n = 0.0;  // per wheel
@@ -133,6 +133,7 @@ class World {
   std::array<double, 2> CruisingWheelSpeeds(const Vehicle& v) const;
   bool Shadowed(const Vehicle& self, const btVector3& p, const core::Light& light) const;
   std::array<double, 3> ApplyFloorForces(Vehicle& v);
+  std::array<double, 3> ApplyPassiveFloorForces(Vehicle& v);
   void ScanContacts(long step);
   void Record(long step, std::vector<core::TrajectorySample>* out);
 
@@ -208,8 +209,12 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
     v.spec = &spec;
     v.sensor_axis_cos = std::cos(core::RadFromDeg(spec.sensors.angle_deg));
     v.sensor_axis_sin = std::sin(core::RadFromDeg(spec.sensors.angle_deg));
-    v.shape = std::make_unique<btBoxShape>(
-        btVector3(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m));
+    const btVector3 half(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m);
+    if (spec.body == core::BodyKind::kPuck) {
+      v.shape = std::make_unique<btCylinderShapeZ>(half);
+    } else {
+      v.shape = std::make_unique<btBoxShape>(half);
+    }
     v.shape->setMargin(kChassisMarginM);
     btVector3 inertia;
     v.shape->calculateLocalInertia(spec.mass_kg, inertia);
@@ -329,11 +334,11 @@ bool World::Shadowed(const Vehicle& self, const btVector3& p, const core::Light&
   const btVector3 to(light.x_m, light.y_m, light.z_m);
   auto blocks = [&](const btCollisionObject& obj) {
     const btTransform& t = obj.getWorldTransform();
-    const btVector3 half =
-        static_cast<const btBoxShape*>(obj.getCollisionShape())->getHalfExtentsWithMargin();
+    btVector3 lo, hi;  // the shape's box in its own frame (a puck's: around its cylinder)
+    obj.getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
     btScalar param = 1.0;
     btVector3 normal;
-    return btRayAabb(t.invXform(p), t.invXform(to), -half, half, param, normal);
+    return btRayAabb(t.invXform(p), t.invXform(to), lo, hi, param, normal);
   };
   for (const Vehicle& other : vehicles_) {
     if (&other != &self && blocks(*other.body)) return true;
@@ -397,8 +402,31 @@ std::array<double, 2> World::CruisingWheelSpeeds(const Vehicle& v) const {
           DitheredWheelSpeed(*v.spec, share_right, sc_.floor_friction)};
 }
 
+// A passive body (docs/simulation.md): Coulomb friction mu m g opposite its
+// velocity, regularised below kSlipRegularisationMps as the tyres' is, and
+// its spin slowed by the same friction spread evenly over its footprint (a
+// disc's torque (2/3) R mu m g; a box is taken as the disc of its area).
+std::array<double, 3> World::ApplyPassiveFloorForces(Vehicle& v) {
+  const core::VehicleSpec& spec = *v.spec;
+  const double friction = sc_.floor_friction * spec.mass_kg * kGravityMps2;
+  const btVector3& lin = v.body->getLinearVelocity();
+  const double k = friction / std::max(std::hypot(lin.x(), lin.y()), kSlipRegularisationMps);
+  const double radius = spec.body == core::BodyKind::kPuck
+                            ? 0.5 * spec.length_m
+                            : std::sqrt(spec.length_m * spec.width_m / M_PI);
+  const double arm = 2.0 / 3.0 * radius;
+  const double omega = v.body->getAngularVelocity().z();
+  const double torque =
+      -friction * arm * omega / std::max(std::abs(omega) * arm, kSlipRegularisationMps);
+  const btVector3 force(-k * lin.x(), -k * lin.y(), 0.0);
+  v.body->applyCentralForce(force);
+  v.body->applyTorque(btVector3(0, 0, torque));
+  return {force.x(), force.y(), torque};
+}
+
 std::array<double, 3> World::ApplyFloorForces(Vehicle& v) {
   const core::VehicleSpec& spec = *v.spec;
+  if (spec.passive()) return ApplyPassiveFloorForces(v);
   const double mu = sc_.floor_friction;
   const btVector3& lin = v.body->getLinearVelocity();
   const double omega = v.body->getAngularVelocity().z();
@@ -573,7 +601,9 @@ SimResult World::Run(const SimOptions& options) {
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
       Vehicle& v = vehicles_[i];
       // step 0's controller pass ran in the constructor (before t = 0).
-      if (step > 0 && step % control_every[i] == 0) ReadSensorsAndControl(v);
+      if (step > 0 && step % control_every[i] == 0 && !v.spec->passive()) {
+        ReadSensorsAndControl(v);
+      }
       velocity_before_step_[i] = VelocityOf(v);
       centre_before_step_[i] = v.body->getCenterOfMassPosition();
       floor_force_[i] = ApplyFloorForces(v);

@@ -21,7 +21,7 @@ crashlab_add_test(core_tests
 
 crashlab_add_test(sim_tests
   SOURCES sim/controller_test.cc sim/drivetrain_test.cc sim/vehicle_test.cc sim/impact_test.cc
-    sim/staging_test.cc
+    sim/passive_test.cc sim/staging_test.cc
   LIBS crashlab::sim)
 
 crashlab_add_test(e2e_tests

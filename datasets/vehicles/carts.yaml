@@ -4,5 +4,5 @@
 # project gives each a placeholder mass of 1 kg; the sizes are read off the
 # footage (about 17 x 8 cm).
 vehicles:
-  - {name: cart 1, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
-  - {name: cart 2, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
+  - {name: cart 1, body: cart, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}
+  - {name: cart 2, body: cart, mass_kg: 1.0, length_m: 0.17, width_m: 0.08, height_m: 0.05}

@@ -7,5 +7,5 @@
 # `crashlab reconstruct` reports what the tracks say of the mass ratio. The
 # diameter, about 19 cm, is read off the footage through the calibration tape.
 vehicles:
-  - {name: mass A, mass_kg: 1.0, length_m: 0.19, width_m: 0.19, height_m: 0.03, marker: {color: green}}
-  - {name: mass B, mass_kg: 1.35, length_m: 0.19, width_m: 0.19, height_m: 0.03, marker: {color: green}}
+  - {name: mass A, mass_kg: 1.0, body: puck, diameter_m: 0.19, height_m: 0.03, marker: {color: green}}
+  - {name: mass B, mass_kg: 1.35, body: puck, diameter_m: 0.19, height_m: 0.03, marker: {color: green}}

@@ -211,3 +211,83 @@ TEST(Vehicles, MarkerRoundTripsAndRejectsBoth) {
 
 }  // namespace
 }  // namespace crashlab::core
+
+namespace crashlab::core {
+namespace {
+
+VehiclesFile VehiclesOf(const std::string& text) { return ParseVehiclesFile(text, "v.yaml"); }
+
+InputError VehiclesErrorOf(const std::string& text) {
+  try {
+    VehiclesOf(text);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+TEST(Vehicles, AVehiclesOnlyFileDescribesPassiveBodies) {
+  const VehiclesFile f = VehiclesOf(
+      "vehicles:\n  - {name: a, diameter_m: 0.19}\n  - {name: b, body: cart, length_m: 0.2}\n"
+      "  - {name: c, body: puck, diameter_m: 0.1}\n  - {name: d, body: robot}\n");
+  ASSERT_EQ(f.vehicles.size(), 4u);
+  EXPECT_EQ(f.vehicles[0].body, BodyKind::kPuck);  // a diameter: a disc
+  EXPECT_EQ(f.vehicles[0].length_m, 0.19);
+  EXPECT_EQ(f.vehicles[0].width_m, 0.19);
+  EXPECT_EQ(f.vehicles[1].body, BodyKind::kCart);
+  EXPECT_EQ(f.vehicles[2].body, BodyKind::kPuck);
+  EXPECT_EQ(f.vehicles[3].body, BodyKind::kRobot);
+  EXPECT_FALSE(f.floor_friction);  // fitted
+  EXPECT_EQ(VehiclesOf("vehicles: [{name: a}]").vehicles[0].body, BodyKind::kCart);
+  EXPECT_EQ(*VehiclesOf("floor: {friction: 0}\nvehicles: [{name: a}]").floor_friction, 0.0);
+  EXPECT_FALSE(VehiclesOf("floor: {friction: fit}\nvehicles: [{name: a}]").floor_friction);
+
+  const Scenario sc = PassiveScenario(f, 2.0);
+  EXPECT_EQ(sc.duration_s, 2.0);
+  EXPECT_EQ(sc.floor_friction, 0.0);
+  EXPECT_TRUE(sc.lights.empty());
+  EXPECT_EQ(sc.vehicles[0].controller.kind, ControllerKind::kNone);
+}
+
+TEST(Vehicles, BadPassiveBodiesNameTheField) {
+  struct Case {
+    const char* text;
+    const char* field;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"vehicles:\n  - {name: a, body: puck}\n", "vehicles[0].diameter_m", "give its diameter_m"},
+      {"vehicles:\n  - {name: a, body: puck, diameter_m: 0.1, length_m: 0.1}\n",
+       "vehicles[0].length_m", "a puck is a disc"},
+      {"vehicles:\n  - {name: a, body: cart, diameter_m: 0.1}\n", "vehicles[0].diameter_m",
+       "only a puck"},
+      {"vehicles:\n  - {name: a, body: boat}\n", "vehicles[0].body",
+       "expected puck, cart or robot"},
+      {"vehicles:\n  - {name: a, diameter_m: -0.1}\n", "vehicles[0].diameter_m", ""},
+      {"floor: {friction: -0.1}\nvehicles: [{name: a}]\n", "floor.friction", ""},
+      {"floor: {friction: fast}\nvehicles: [{name: a}]\n", "floor.friction", ""},
+      {"floor: {tilt: 3}\nvehicles: [{name: a}]\n", "floor.tilt", ""},
+  };
+  for (const Case& c : cases) {
+    const InputError e = VehiclesErrorOf(c.text);
+    EXPECT_EQ(e.field(), c.field) << c.text << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), "v.yaml");
+    EXPECT_GT(e.line(), 0) << c.text;
+  }
+  // A whole scenario's vehicles are robots.
+  const std::string whole =
+      "duration_s: 1\nvehicles:\n  - {name: a, body: puck, start: {x_m: 0, y_m: 0, heading_deg: "
+      "0}}\n";
+  try {
+    ParseScenario(whole, "s.yaml");
+    ADD_FAILURE() << "a puck in a whole scenario was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "vehicles[0].body");
+    EXPECT_NE(std::string(e.what()).find("vehicles-only file"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace crashlab::core

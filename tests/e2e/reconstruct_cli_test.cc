@@ -44,13 +44,23 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
       << r.output;
   EXPECT_NE(ReadFile(out / "report.html").find("blue"), std::string::npos);
   const fs::path bare = TempDir("pucks_no_report");
-  const RunResult no_page = ReconstructPucks("--post-window-s 0.3 --no-report", bare);
+  const RunResult no_page =
+      ReconstructPucks("--post-window-s 0.3 --no-report --no-simulation-fit", bare);
   ASSERT_EQ(no_page.exit_code, 0) << no_page.output;
   EXPECT_FALSE(fs::exists(bare / "report.html"));
   EXPECT_EQ(no_page.output.find("page:"), std::string::npos) << no_page.output;
+  // Simulation in the loop ran on the pucks of a vehicles-only file (discs
+  // on a floor whose friction it fits): an air table's is nearly none, and
+  // the impact is its collision pulse, with sigmas.
+  ASSERT_TRUE(fs::exists(out / "simulation_fit.json")) << r.output;
+  const auto sim = nlohmann::json::parse(ReadFile(out / "simulation_fit.json"));
+  EXPECT_LT(sim["floor_friction"]["value"].get<double>(), 0.01) << sim["floor_friction"];
+  EXPECT_LT(sim["rms_residual_m"].get<double>(), 0.003);
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  EXPECT_EQ(j["impact"]["method"], "simulation in the loop") << j["impact"]["method"];
+  EXPECT_GT(j["impact"]["restitution"]["sigma"].get<double>(), 0.0);
   // The pucks fly apart: their restitution is the rebound's, no warning.
-  EXPECT_FALSE(j["impact"]["restitution_of_window"].get<bool>());
+  EXPECT_FALSE(j["impact"]["window_average"]["restitution_of_window"].get<bool>());
   for (const auto& w : j["warnings"]) {
     EXPECT_EQ(w.get<std::string>().find("not the rebound's"), std::string::npos) << w;
   }
@@ -91,7 +101,7 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
       "momentum (per unit mass) before (%.4f, %.4f), after (%.4f, %.4f) m/s: imbalance "
       "%.1f %% of the total; residual %.1f %% of the impulse; restitution %.3f +- %.3f\n",
       px_before, py_before, px_after, py_after, 100 * imbalance,
-      100 * double(j["impact"]["momentum_residual_relative"]), restitution,
+      100 * double(j["impact"]["window_average"]["momentum_residual_relative"]), restitution,
       double(j["impact"]["restitution"]["sigma"]));
   EXPECT_LT(imbalance, 0.05);
   EXPECT_GT(restitution, 0.3);  // air pucks bounce
@@ -149,7 +159,8 @@ TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
   const RunResult r = ReconstructPucks("--post-window-s 0.3", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
-  const double t_impact = j["impact"]["t_s"];
+  // The kinematic windows' split (the simulation's pulse is its own).
+  const double t_impact = j["impact"]["window_average"]["t_s"];
   const std::map<int, double> times = FrameTimes(ReadFile(out / "tracks.csv"));
   video::TrkOptions unit;
   unit.length_unit = "cm";
@@ -197,11 +208,22 @@ TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
 
 // Simulation in the loop needs a whole scenario; reconstruct says so before
 // tracking, and writes nothing.
-TEST(ReconstructCli, SimulationFitWithAVehiclesOnlyFileFailsBeforeTracking) {
+// Robots in a vehicles-only file: their drive is not described, so
+// simulation in the loop cannot run, and --simulation-fit says so before
+// tracking.
+TEST(ReconstructCli, SimulationFitOfRobotsInAVehiclesOnlyFileFailsBeforeTracking) {
   const fs::path out = TempDir("pucks_simfit");
-  const RunResult r = ReconstructPucks("--simulation-fit", out);
+  WriteFile(out.parent_path() / "robots.yaml",
+            "vehicles:\n  - {name: blue, body: robot, marker: {color: blue}}\n"
+            "  - {name: red, body: robot, marker: {color: red}}\n");
+  const RunResult r = RunCrashlab(
+      "reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() + " --trk " +
+      fs::absolute(kReal / "PucksCollide.trk").string() + " --trk-unit cm --vehicles " +
+      (out.parent_path() / "robots.yaml").string() + " --simulation-fit --out " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
+  EXPECT_NE(r.output.find("robots.yaml:2: body: 'blue' is a robot: simulation in the loop needs "
+                          "a whole scenario"),
+            std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out / "tracks.csv"));
   EXPECT_FALSE(fs::exists(out / "reconstruction.json"));

@@ -242,12 +242,14 @@ TEST(FitCli, SimulationFitNeedsAWholeScenario) {
   const fs::path sim = dir / "sim";
   ASSERT_EQ(
       RunCrashlab("simulate datasets/scenarios/t-bone.yaml -q --out " + sim.string()).exit_code, 0);
-  WriteFile(dir / "vehicles.yaml", "vehicles:\n  - {name: red}\n  - {name: blue}\n");
+  // Robots described by a vehicles-only file: their drive is not in it.
+  WriteFile(dir / "vehicles.yaml",
+            "vehicles:\n  - {name: red, body: robot}\n  - {name: blue, body: robot}\n");
   const RunResult r = RunCrashlab("fit " + (sim / "trajectory.csv").string() + " --vehicles " +
                                   (dir / "vehicles.yaml").string() + " --simulation-fit --out " +
                                   (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("vehicles.yaml: duration_s: a vehicles-only file"), std::string::npos)
+  EXPECT_NE(r.output.find("vehicles.yaml:2: body: 'red' is a robot"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("simulation in the loop needs a whole scenario"), std::string::npos)
       << r.output;
