@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/real_footage_clips.h"
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "core/scenario.h"
@@ -57,92 +58,14 @@
 
 namespace {
 namespace fs = std::filesystem;
+using crashlab::bench::Clip;
+using crashlab::bench::kClips;
+using crashlab::bench::kWays;
+using crashlab::bench::Way;
 using crashlab::video::TrkProject;
 using crashlab::video::TrkTrack;
 
 bool g_verbose = false;
-
-struct Clip {
-  std::string name;
-  std::string video;                      // relative to the real-footage folder
-  std::string trk;                        // "" for a .trz
-  std::string trk_unit;                   // the project's length unit when it names none
-  std::string vehicles;                   // relative to the project root
-  std::vector<std::string> accelerating;  // tracks fitted by a parabola
-  std::vector<std::string> swinging;      // tracks whose after-impact phase is left out
-  bool has_impact = true;
-  // The project's marks lie in another frame than the clip's images (a
-  // bundle whose images were resized or cropped after marking): they are
-  // mapped onto the images by the affine map that fits them best.
-  bool marks_in_other_frame = false;
-  // Such marks cannot hold positions to a pixel (docs/tracking.md: a map
-  // fitted on one puck's marks misses the other's by 10 px): the clip is held
-  // to its identities and its completeness only, 0 swaps and every mark of a
-  // whole object tracked (a mark within 25 px, 2.5 times that, of where its
-  // object meets the picture's edge counts as cut); its RMSE is printed.
-  bool identity_only = false;
-  // The ways whose limits the exit code holds to ("*": all); the others are
-  // printed (docs/tracking.md says why each is not held yet).
-  std::vector<std::string> asserted = {"*"};
-};
-
-const std::vector<Clip> kClips = {
-    {"pucks_collide",
-     "pucks_collide/videos/PucksCollide.mp4",
-     "pucks_collide/PucksCollide.trk",
-     "cm",
-     "datasets/vehicles/pucks.yaml",
-     {},
-     {},
-     true},
-    {"two_carts",
-     "two_carts/videos/two-carts_two-carts.mp4",
-     "two_carts/two-carts_two-carts.trk",
-     "",
-     "datasets/vehicles/carts.yaml",
-     {"cart 1"},
-     {},
-     false,
-     false,
-     false,
-     {"*"}},
-    {"collision_tethered",
-     "collision_tethered/collision_tethered.trz",
-     "",
-     "",
-     "datasets/vehicles/tethered-pucks.yaml",
-     {},
-     {"mass B"},
-     true,
-     false,
-     false,
-     {"as written", "size x0.85", "wrong colour"}},
-    {"elastic_inelastic",
-     "collision_elastic_inelastic/collision_elastic_inelastic.trz",
-     "",
-     "",
-     "datasets/vehicles/elastic-pucks.yaml",
-     {},
-     {},
-     true,
-     true,
-     true,
-     {"as written"}},
-};
-
-// One way of describing a clip's vehicles (see the header).
-struct Way {
-  std::string name;
-  bool rename = false;
-  double size_factor = 1.0;
-  bool wrong_colour = false;
-};
-
-const std::vector<Way> kWays = {{"as written"},
-                                {"renamed", true},
-                                {"size x0.85", true, 0.85},
-                                {"size x1.15", true, 1.15},
-                                {"wrong colour", true, 1.0, true}};
 
 // A named colour 60 degrees of hue from `colour` (an unmarked vehicle: green).
 std::string WrongColour(const std::string& colour) {
@@ -510,10 +433,31 @@ std::pair<double, double> Slope(const std::vector<double>& t, const std::vector<
   return {slope, sigma};
 }
 
+// One row per clip with an impact, printed at the end: the answer of
+// `crashlab reconstruct` with defaults.
+std::vector<std::string> g_answers;
+
+// "+1.7 %" of a against b.
+std::string Percent(double a, double b) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%+.1f %%", 100 * (a / b - 1));
+  return text;
+}
+
+// "0.613 +- 0.031".
+std::string Pm(const crashlab::estimation::Estimate& e, double scale = 1.0) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g +- %.2g", scale * e.value,
+                e.sigma ? scale * *e.sigma : NAN);
+  return text;
+}
+
 // `crashlab reconstruct` with defaults against straight-line fits to the
 // hand marks: each vehicle's speed before and after the impact, the marks
 // of the same phase (before: all marks before the impact; after: those in
-// the post-impact window crashlab used, at least its first 4), side by side.
+// the post-impact window crashlab used, at least its first 4), side by side,
+// for the kinematic windows and for the simulation fitted in the loop (its
+// collision pulse's speeds just before and after).
 void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& project) {
   crashlab::pipeline::ReconstructOptions o;
   o.track.video = (real / clip.video).string();
@@ -528,6 +472,14 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
     std::printf("  reconstruct: no impact (%s)\n", rec.no_impact_reason.c_str());
     return;
   }
+  const auto& sim = out.fitted.simulation;
+  const crashlab::estimation::CollisionPulseEstimate* pulse =
+      sim && sim->impact ? &*sim->impact : nullptr;
+  std::string row = "| " + clip.name + " | " +
+                    (pulse ? "ran"
+                     : sim ? "ran, no collision"
+                           : out.fitted.simulation_skipped) +
+                    " | ";
   const double t_imp = rec.impact->t_s;
   for (const auto& v : rec.vehicles) {
     const TrkTrack* track = nullptr;
@@ -567,8 +519,34 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
         100 * (cb / mb - 1), ca, v.post_impact.speed_mps.sigma.value_or(NAN), ma, ma_sigma,
         100 * (ca / ma - 1),
         swings ? " (swings on its tether after the impact: speed at the impact)" : "");
+    if (pulse == nullptr) continue;
+    for (int k = 0; k < 2; ++k) {
+      if (pulse->vehicles[k] != v.name) continue;
+      const auto& sb = pulse->speed_before_mps[k];
+      const auto& sa = pulse->speed_after_mps[k];
+      std::printf(
+          "  %-10s simulation fit: before %.4f +- %.4f m/s (%s of the marks'), after %.4f +- "
+          "%.4f (%s)\n",
+          "", sb.value, sb.sigma.value_or(NAN), Percent(sb.value, mb).c_str(), sa.value,
+          sa.sigma.value_or(NAN), Percent(sa.value, ma).c_str());
+      row += v.name + " " + Percent(sb.value, mb) + " / " + Percent(sa.value, ma) + "; ";
+    }
   }
   std::printf("  verdict: %s\n", rec.impact->verdict.c_str());
+  if (pulse != nullptr) {
+    row += " | ";
+    for (int k = 0; k < 2; ++k) {
+      row += pulse->vehicles[k] + " " + Pm(pulse->delta_v_mps[k]) + " m/s at " +
+             Pm(pulse->pdof_rad[k], 180 / M_PI) + " deg; ";
+    }
+    row += " | " + Pm(pulse->impulse_ns) + " | " + Pm(pulse->restitution) + " (95 % " +
+           Format("%.2f", pulse->restitution.lower) + "-" +
+           Format("%.2f", pulse->restitution.upper) + ")";
+  } else {
+    row += " | | | ";
+  }
+  row += " | " + rec.impact->momentum_verdict + "; " + rec.impact->energy_verdict + " |";
+  g_answers.push_back(row);
 }
 
 // One clip tracked in one way and scored against its hand marks: a row per
@@ -785,6 +763,14 @@ int main(int argc, char** argv) {
       std::printf("%-20s ERROR %s\n", clip.name.c_str(), e.what());
       ok = false;
     }
+  }
+  if (!g_answers.empty()) {
+    std::printf(
+        "\nreconstruct with defaults, the simulation in the loop's answer (speeds against "
+        "straight-line fits to the hand marks, before / after):\n"
+        "| clip | simulation in the loop | speeds vs marks | delta-v, PDOF | impulse [N s] | "
+        "restitution | verdict |\n|---|---|---|---|---|---|---|\n");
+    for (const std::string& row : g_answers) std::printf("%s\n", row.c_str());
   }
   std::error_code ec;
   fs::remove_all(Scratch(), ec);

@@ -1,5 +1,8 @@
 // crashlab fit TRACKS.csv --vehicles FILE --out DIR, and the fit options
 // that `reconstruct` shares.
+#include <array>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -27,6 +30,21 @@ void AddFitOptions(CLI::App* cmd, pipeline::FitOptions& options) {
                   "Position noise per axis [m]; 0 estimates it from the residuals")
       ->capture_default_str()
       ->check(FiniteRange(0.0, 1.0));
+  cmd->add_option_function<std::string>(
+         "--about",
+         [&o](const std::string& text) {
+           double x = 0.0, y = 0.0;
+           char rest = 0;
+           if (std::sscanf(text.c_str(), "%lf,%lf%c", &x, &y, &rest) != 2 || !std::isfinite(x) ||
+               !std::isfinite(y)) {
+             throw CLI::ValidationError(
+                 "--about", "expected X,Y in metres (e.g. 0.2,-0.1), got '" + text + "'");
+           }
+           o.about_m = std::array<double, 2>{x, y};
+         },
+         "The point the pair's angular momentum is taken about, X,Y in the tracks' floor frame [m] "
+         "(default: their centre of mass at the impact)")
+      ->type_name("X,Y");
   pipeline::SimulationFitOptions& s = options.simulation;
   // `reconstruct` runs simulation in the loop by default (where it can);
   // `fit` when asked.

@@ -68,12 +68,17 @@ std::string Restitution(const Estimate& e) {
 
 std::string PulseReport(const CollisionPulseEstimate& p) {
   std::string s = Format(
-      "impact as the fitted simulation has it (its collision pulse: the contact impulse alone, "
-      "at t=%.3f s):\n",
+      "the answer: the impact as the simulation fitted in the loop has it (its collision pulse, "
+      "the contact impulse alone, at t=%.3f s):\n",
       p.t_s);
   for (int k = 0; k < 2; ++k) {
-    s += Format("  %s: delta-v %s m/s, PDOF %s deg (floor and drive during the pulse %.4f N s)\n",
-                p.vehicles[k].c_str(), PlusMinus(p.delta_v_mps[k]).c_str(),
+    s += Format("  %s: before %s m/s at %s deg; after %s m/s at %s deg\n", p.vehicles[k].c_str(),
+                PlusMinus(p.speed_before_mps[k]).c_str(),
+                PlusMinus(p.heading_before_rad[k], core::kDegPerRad).c_str(),
+                PlusMinus(p.speed_after_mps[k]).c_str(),
+                PlusMinus(p.heading_after_rad[k], core::kDegPerRad).c_str());
+    s += Format("    delta-v %s m/s, PDOF %s deg (floor and drive during the pulse %.4f N s)\n",
+                PlusMinus(p.delta_v_mps[k]).c_str(),
                 PlusMinus(p.pdof_rad[k], core::kDegPerRad).c_str(), p.other_impulse_ns[k]);
   }
   s += Format("  impulse %s N s, %s (%s), energy lost %s J\n", PlusMinus(p.impulse_ns).c_str(),
@@ -85,7 +90,12 @@ std::string PulseReport(const CollisionPulseEstimate& p) {
 
 std::string ImpactReport(const Reconstruction& rec) {
   const ImpactEstimate& im = *rec.impact;
-  std::string s = Format("impact at t=%.3f s\n", im.t_s);
+  // With simulation in the loop, its pulse is the answer and the kinematic
+  // windows the check beside it (docs/reconstruction.md).
+  std::string s = im.pulse ? PulseReport(*im.pulse) : "";
+  s += Format(im.pulse ? "the check beside it, the kinematic windows: impact at t=%.3f s\n"
+                       : "impact at t=%.3f s\n",
+              im.t_s);
   for (std::size_t i = 0; i < rec.vehicles.size(); ++i) {
     const auto& v = rec.vehicles[i];
     s += Format("  %s (%s): before %s m/s at %s; after %s m/s at %s\n", v.name.c_str(),
@@ -98,6 +108,11 @@ std::string ImpactReport(const Reconstruction& rec) {
   s += Format("  momentum before (%.4f, %.4f) N s, after (%.4f, %.4f) N s: change %s %%\n",
               im.momentum_before_ns[0], im.momentum_before_ns[1], im.momentum_after_ns[0],
               im.momentum_after_ns[1], PlusMinus(im.momentum_change_relative, 100.0).c_str());
+  s += Format(
+      "  angular momentum about (%.3f, %.3f) m (%s): before %s, after %s kg m^2/s: "
+      "change %s\n",
+      im.about_m[0], im.about_m[1], im.about.c_str(), PlusMinus(im.angular_momentum_before).c_str(),
+      PlusMinus(im.angular_momentum_after).c_str(), PlusMinus(im.angular_momentum_change).c_str());
   s += Format("  kinetic energy before %.4f J, after %.4f J: %s %% lost\n", im.kinetic_before_j,
               im.kinetic_after_j, PlusMinus(im.energy_lost_relative, 100.0).c_str());
   s += Format("  impulse %s N s, %s%s\n", PlusMinus(im.impulse_ns).c_str(),
@@ -111,7 +126,6 @@ std::string ImpactReport(const Reconstruction& rec) {
         PlusMinus(cp.restitution).c_str(), PlusMinus(cp.energy_lost_j).c_str());
   }
   s += Format("  verdict: %s\n", im.verdict.c_str());
-  if (im.pulse) s += PulseReport(*im.pulse);
   return s;
 }
 
@@ -131,8 +145,11 @@ std::string SimFitResult::BriefReport() const {
       Format("simulation in the loop (%d simulations): rms residual %.3f mm over %d points\n",
              simulations, 1e3 * rms_residual_m, observations);
   for (const auto& v : vehicles) {
-    s += Format("  %s at t=%.3f s: speed %s m/s, heading %s deg\n", v.name.c_str(), t0_s,
-                PlusMinus(v.speed_mps).c_str(), PlusMinus(v.heading_rad, core::kDegPerRad).c_str());
+    s += Format("  %s at t=%.3f s: speed %s m/s, heading %s deg%s\n", v.name.c_str(), t0_s,
+                PlusMinus(v.speed_mps).c_str(), PlusMinus(v.heading_rad, core::kDegPerRad).c_str(),
+                v.first_seen_s - t0_s > 0.07
+                    ? Format(" (extrapolated: first tracked at t=%.3f s)", v.first_seen_s).c_str()
+                    : "");
   }
   if (impact_restitution) {
     s += "  restitution at the impact " + WithInterval(*impact_restitution);
@@ -143,6 +160,18 @@ std::string SimFitResult::BriefReport() const {
     s += "\n";
   }
   if (floor_friction) s += "  floor friction " + WithInterval(*floor_friction) + "\n";
+  // What a vehicles-only file's bodies were simulated as (docs/scenario.md).
+  std::string bodies;
+  for (const core::VehicleSpec& v : fitted.vehicles) {
+    if (v.body == core::BodyKind::kPuck) {
+      bodies += Format("%s%s a puck (a disc %.3f m across)", bodies.empty() ? "" : ", ",
+                       v.name.c_str(), v.length_m);
+    } else if (v.body == core::BodyKind::kCart) {
+      bodies += Format("%s%s a cart (a box %.3f x %.3f m)", bodies.empty() ? "" : ", ",
+                       v.name.c_str(), v.length_m, v.width_m);
+    }
+  }
+  if (!bodies.empty()) s += "  simulated as free bodies: " + bodies + "\n";
   return s;
 }
 

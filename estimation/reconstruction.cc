@@ -52,6 +52,11 @@ void ReconstructionOptions::Check() const {
   internal::CheckField(exclude_s >= 0.0, "exclude_s", exclude_s, "a time >= 0 s");
   internal::CheckField(search_before_s >= 0.0, "search_before_s", search_before_s, "a time >= 0 s");
   internal::CheckField(min_points >= 3, "min_points", min_points, "at least 3");
+  if (about_m) {
+    for (double c : *about_m) {
+      internal::CheckField(std::isfinite(c), "about_m", c, "a finite point (x, y) in metres");
+    }
+  }
 }
 
 namespace {
@@ -422,6 +427,77 @@ std::string Verdict(ImpactEstimate* im) {
          RestitutionSentence(im->restitution);
 }
 
+// The point --about names must lie on the floor the tracks cover: their
+// bounding box grown by half its size each way (a tether's post, a corner of
+// the table), not a mistyped unit.
+void CheckAboutPoint(const TracksFile& tracks, const std::array<double, 2>& about) {
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const VehicleTrack& t : tracks.vehicles) {
+    for (const TrackPoint& p : t.points) {
+      lo[0] = std::min(lo[0], p.x_m), hi[0] = std::max(hi[0], p.x_m);
+      lo[1] = std::min(lo[1], p.y_m), hi[1] = std::max(hi[1], p.y_m);
+    }
+  }
+  const double pad = 0.5 * std::max({hi[0] - lo[0], hi[1] - lo[1], 0.1});
+  if (!(about[0] >= lo[0] - pad && about[0] <= hi[0] + pad && about[1] >= lo[1] - pad &&
+        about[1] <= hi[1] + pad)) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "(%.3f, %.3f) m is off the floor the tracks cover (x %.3f to %.3f m, y %.3f to "
+                  "%.3f m, with half their extent around them): give the point in the tracks' "
+                  "floor frame, in metres",
+                  about[0], about[1], lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad);
+    throw InputError(tracks.source, 0, "--about", text);
+  }
+}
+
+// The pair's angular momentum about a point, before and after the impact,
+// with sigmas from the velocities' covariance (the positions' millimetre
+// errors are left out: at a lever arm of 10 cm they add about 1 % of what a
+// 1 cm/s velocity error does).
+void EstimateAngularMomentum(const ReconstructionOptions& options, Reconstruction* rec) {
+  ImpactEstimate& im = *rec->impact;
+  const VehicleReconstruction* v[2] = {&rec->vehicles[0], &rec->vehicles[1]};
+  const double mass = v[0]->mass_kg + v[1]->mass_kg;
+  if (options.about_m) {
+    im.about_m = *options.about_m;
+    im.about = "--about";
+  } else {
+    for (int axis = 0; axis < 2; ++axis) {
+      double sum = 0.0;
+      for (const auto* r : v) {
+        sum += r->mass_kg * (axis == 0 ? r->pre_impact.x_m.value : r->pre_impact.y_m.value);
+      }
+      im.about_m[axis] = sum / mass;
+    }
+    im.about = "the centre of mass at the impact";
+  }
+  const double z = TwoSidedZ(options.fit.confidence);
+  auto of = [&](bool after) {
+    double value = 0.0, variance = 0.0;
+    bool have = true;
+    for (const auto* r : v) {
+      const MotionState& s = after ? r->post_impact : r->pre_impact;
+      const double rx = s.x_m.value - im.about_m[0], ry = s.y_m.value - im.about_m[1];
+      // m (rx vy - ry vx): its gradient in (vx, vy) is m (-ry, rx).
+      value += r->mass_kg * (rx * s.vy_mps.value - ry * s.vx_mps.value);
+      const double gx = -r->mass_kg * ry, gy = r->mass_kg * rx;
+      const auto& c = s.velocity_covariance;
+      variance += gx * gx * c[0] + 2 * gx * gy * c[1] + gy * gy * c[3];
+      have = have && s.vx_mps.sigma.has_value();
+    }
+    return std::pair{value, have ? std::optional<double>(std::sqrt(variance)) : std::nullopt};
+  };
+  const auto [before, sb] = of(false);
+  const auto [after, sa] = of(true);
+  im.angular_momentum_before = MakeEstimate(before, sb, z);
+  im.angular_momentum_after = MakeEstimate(after, sa, z);
+  // The four fits use disjoint points: before and after are independent.
+  im.angular_momentum_change = MakeEstimate(
+      after - before,
+      sb && sa ? std::optional<double>(std::hypot(*sb, *sa)) : std::optional<double>(), z);
+}
+
 void EstimateImpact(const TracksFile& tracks, const std::vector<const core::VehicleSpec*>& spec,
                     const Contact& contact, const ReconstructionOptions& options,
                     Reconstruction* rec) {
@@ -578,6 +654,7 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   options.Check();
   const std::vector<const core::VehicleSpec*> spec =
       MatchVehicles(tracks, vehicles, vehicles_source, options);
+  if (options.about_m) CheckAboutPoint(tracks, *options.about_m);
   Reconstruction rec;
   // 1. The first possible contact, 2. the impact near it.
   Contact contact;
@@ -612,6 +689,7 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
                                       tracks.source, &rec.warnings));
   }
   EstimateImpact(tracks, spec, contact, windows, &rec);
+  EstimateAngularMomentum(windows, &rec);
   return rec;
 }
 

@@ -39,6 +39,10 @@ struct ReconstructionOptions {
   double search_after_s = 1.0;    // contact to this long after it [s]
   double detect_window_s = 0.1;   // straight-line fits either side of a candidate impact [s]
   int min_points = 4;             // per fit window [-], at least 3
+  // The point the angular momentum is taken about (`--about x,y`) [m]; none:
+  // the pair's centre of mass at the impact. It must lie on the floor the
+  // tracks cover (Reconstruct throws naming "--about" otherwise).
+  std::optional<std::array<double, 2>> about_m;
 
   // Throws core::InputError naming the field ("pre_window_s", or under
   // "fit." those of MotionFitOptions) for a value out of range or not finite.
@@ -70,6 +74,10 @@ struct CollisionPulseEstimate {
   std::array<std::string, 2> vehicles;  // names, in the order of the arrays below
   std::array<Estimate, 2> delta_v_mps;  // |contact impulse| / mass
   std::array<Estimate, 2> pdof_rad;     // vehicle frame, as events.json
+  // Each vehicle's speed and direction of travel (from +x) just before the
+  // pulse and just after it (before + the pulse's change).
+  std::array<Estimate, 2> speed_before_mps, speed_after_mps;
+  std::array<Estimate, 2> heading_before_rad, heading_after_rad;
   Estimate impulse_ns;
   Estimate restitution;                      // at the contact point, rotation included
   Estimate energy_lost_j;                    // translation and rotation
@@ -99,6 +107,12 @@ struct ImpactEstimate {
   Estimate momentum_change_relative;  // |p_after - p_before| / |p_before|
   double kinetic_before_j = 0.0, kinetic_after_j = 0.0;
   Estimate energy_lost_relative;  // energy_lost_j / kinetic_before_j
+  // The pair's (orbital) angular momentum about `about_m`, z component,
+  // counter-clockwise positive [kg m^2/s]: sum of m (r - about) x v, r and v
+  // at the impact from each side's fits; its change after - before.
+  std::array<double, 2> about_m{};
+  std::string about;  // "--about" or "the centre of mass at the impact"
+  Estimate angular_momentum_before, angular_momentum_after, angular_momentum_change;
   // One plain sentence of what the numbers say (momentum conserved or not,
   // elastic or not, or why the after-speeds are not a rebound), rounded to
   // what the sigmas support.

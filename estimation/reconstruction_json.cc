@@ -63,13 +63,19 @@ Json CollisionPulseToJson(const CollisionPulseEstimate& p) {
       "the collision pulse of the simulation fitted to the tracks: the contact impulse alone "
       "(events.json's definition), not the drive and floor forces during it (other_impulse_Ns) "
       "nor the pushing afterwards";
-  Json dv, pdof, other;
+  Json dv, pdof, other, before, after;
   for (int k = 0; k < 2; ++k) {
     const std::string& n = p.vehicles[k];
     dv[n] = core::EstimateJson(p.delta_v_mps[k]);
     pdof[n] = core::EstimateJson(p.pdof_rad[k], kDegPerRad);
     other[n] = p.other_impulse_ns[k];
+    before[n] = {{"speed_mps", core::EstimateJson(p.speed_before_mps[k])},
+                 {"heading_deg", core::EstimateJson(p.heading_before_rad[k], kDegPerRad)}};
+    after[n] = {{"speed_mps", core::EstimateJson(p.speed_after_mps[k])},
+                {"heading_deg", core::EstimateJson(p.heading_after_rad[k], kDegPerRad)}};
   }
+  j["before"] = before;
+  j["after"] = after;
   j["delta_v_mps"] = dv;
   j["pdof_deg"] = pdof;
   j["impulse_Ns"] = core::EstimateJson(p.impulse_ns);
@@ -138,6 +144,12 @@ std::string ReconstructionJson(const Reconstruction& rec) {
   ji["momentum_before_Ns"] = {im.momentum_before_ns[0], im.momentum_before_ns[1]};
   ji["momentum_after_Ns"] = {im.momentum_after_ns[0], im.momentum_after_ns[1]};
   ji["momentum_change_relative"] = core::EstimateJson(im.momentum_change_relative);
+  ji["angular_momentum"] = {{"about_m", {im.about_m[0], im.about_m[1]}},
+                            {"about", im.about},
+                            {"unit", "kg m^2/s, counter-clockwise positive"},
+                            {"before", core::EstimateJson(im.angular_momentum_before)},
+                            {"after", core::EstimateJson(im.angular_momentum_after)},
+                            {"change", core::EstimateJson(im.angular_momentum_change)}};
   ji["kinetic_energy_before_J"] = im.kinetic_before_j;
   ji["kinetic_energy_after_J"] = im.kinetic_after_j;
   ji["energy_lost_relative"] = core::EstimateJson(im.energy_lost_relative);

@@ -97,8 +97,13 @@ struct SimFitOptions {
 
 struct SimFitVehicle {
   std::string name;
-  Estimate x_m, y_m, heading_rad, speed_mps;  // at the first observation
+  Estimate x_m, y_m, heading_rad, speed_mps;  // at the first observation (of any vehicle)
   std::optional<Estimate> supply_v;           // kCruising: the fitted motor voltage
+  // Where this vehicle's own track begins [s]. Later than t0_s (it drove
+  // into the picture, or was hidden): its start above is the model's
+  // extrapolation back to t0_s, not something the tracks show, and a warning
+  // says so.
+  double first_seen_s = 0.0;
 };
 
 struct SimFitResult {

@@ -13,8 +13,10 @@ namespace crashlab::estimation::internal {
 namespace {
 
 // The pulse's quantities: dv a, dv b, pdof a, pdof b, impulse, restitution,
-// energy lost.
-constexpr int kQuantities = 7;
+// energy lost; then speed before a, b, speed after a, b, heading before a,
+// b, heading after a, b.
+constexpr int kQuantities = 15;
+constexpr int kSpeedBefore = 7, kSpeedAfter = 9, kHeadingBefore = 11, kHeadingAfter = 13;
 using Quantities = Eigen::Matrix<double, kQuantities, 1>;
 
 std::optional<Quantities> PulseOf(const sim::SimResult& r, const core::ContactEvent& reference) {
@@ -22,15 +24,23 @@ std::optional<Quantities> PulseOf(const sim::SimResult& r, const core::ContactEv
   const core::ContactEvent& c = r.collisions.front();
   if (c.vehicles != reference.vehicles) return std::nullopt;
   Quantities q;
-  q << c.delta_v_mps[0], c.delta_v_mps[1], c.pdof_rad[0], c.pdof_rad[1], c.impulse_ns,
+  q.head<7>() << c.delta_v_mps[0], c.delta_v_mps[1], c.pdof_rad[0], c.pdof_rad[1], c.impulse_ns,
       c.restitution, c.energy_lost_j;
+  for (int k = 0; k < 2; ++k) {
+    q[kSpeedBefore + k] = std::hypot(c.before[k].vx_mps, c.before[k].vy_mps);
+    q[kSpeedAfter + k] = std::hypot(c.after[k].vx_mps, c.after[k].vy_mps);
+    q[kHeadingBefore + k] = std::atan2(c.before[k].vy_mps, c.before[k].vx_mps);
+    q[kHeadingAfter + k] = std::atan2(c.after[k].vy_mps, c.after[k].vx_mps);
+  }
   return q;
 }
 
 // A difference of two pulses, the angles wrapped.
 Quantities Difference(const Quantities& a, const Quantities& b) {
   Quantities d = a - b;
-  for (int i : {2, 3}) d[i] = std::remainder(d[i], 2.0 * M_PI);
+  for (int i : {2, 3, kHeadingBefore, kHeadingBefore + 1, kHeadingAfter, kHeadingAfter + 1}) {
+    d[i] = std::remainder(d[i], 2.0 * M_PI);
+  }
   return d;
 }
 
@@ -163,6 +173,10 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
     pulse.vehicles[k] = scenario_.vehicles[c.vehicles[k]].name;
     pulse.delta_v_mps[k] = estimate(k);
     pulse.pdof_rad[k] = estimate(2 + k);
+    pulse.speed_before_mps[k] = estimate(kSpeedBefore + k);
+    pulse.speed_after_mps[k] = estimate(kSpeedAfter + k);
+    pulse.heading_before_rad[k] = estimate(kHeadingBefore + k);
+    pulse.heading_after_rad[k] = estimate(kHeadingAfter + k);
     pulse.other_impulse_ns[k] = c.other_impulse_ns[k];
   }
   pulse.impulse_ns = estimate(4);

@@ -20,6 +20,7 @@ std::string SimFitJson(const SimFitResult& fit) {
     o["heading_deg"] = est(v.heading_rad, core::kDegPerRad);
     o["speed_mps"] = est(v.speed_mps, 1.0);
     if (v.supply_v) o["supply_v"] = est(*v.supply_v, 1.0);
+    o["first_seen_s"] = v.first_seen_s;
   }
   if (fit.restitution) j["restitution"] = est(*fit.restitution, 1.0);
   if (fit.impact_restitution) j["impact_restitution"] = est(*fit.impact_restitution, 1.0);

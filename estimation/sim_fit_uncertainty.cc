@@ -186,6 +186,7 @@ SimFitVehicle SimulationFit::VehicleEstimate(std::size_t v, const double* cov, d
   const VehicleStart best = layout_.Start(best_, v);
   SimFitVehicle fv;
   fv.name = scenario_.vehicles[v].name;
+  fv.first_seen_s = track_of_[v]->points.front().t_s;
   fv.x_m = MakeEstimate(best.x_m, sigma(ParameterLayout::kX), z_);
   fv.y_m = MakeEstimate(best.y_m, sigma(ParameterLayout::kY), z_);
   fv.heading_rad = MakeEstimate(std::remainder(best.heading_rad, 2 * M_PI),
@@ -327,6 +328,20 @@ void SimulationFit::AssembleResult() {
     double cov[ParameterLayout::kVehicleBlockSize * ParameterLayout::kVehicleBlockSize] = {};
     const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[v], blocks[v], cov);
     result_.vehicles.push_back(VehicleEstimate(v, ok ? cov : nullptr, scale));
+    const SimFitVehicle& fv = result_.vehicles.back();
+    // More than two frames' gap (at 30 fps) between the clip's first
+    // observation and this vehicle's.
+    if (fv.first_seen_s - t0_ > 0.07) {
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "'%s' is first tracked at t=%.3f s, %.3f s after the fit's start: its start "
+                    "(speed %.3f m/s at t=%.3f s) is the model's extrapolation back to before it "
+                    "was seen, not a measurement; its speed where it was first seen is in the "
+                    "fitted simulation",
+                    fv.name.c_str(), fv.first_seen_s, fv.first_seen_s - t0_, fv.speed_mps.value,
+                    t0_);
+      result_.warnings.push_back(text);
+    }
   }
   for (const Profile& profile : profiles_) {
     if (profile.scalar == SceneScalar::kFloorFriction) {
@@ -365,9 +380,18 @@ void SimulationFit::AssembleResult() {
     result_.warnings.push_back("covariance not available: a parameter is not observable");
   }
   if (reduced_chi2 > 4.0) {
-    result_.warnings.push_back("the fit is poor (reduced chi-square " +
-                               std::to_string(reduced_chi2) +
-                               "): the model or the noise level does not match the tracks");
+    const bool passive = std::all_of(scenario_.vehicles.begin(), scenario_.vehicles.end(),
+                                     [](const core::VehicleSpec& v) { return v.passive(); });
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the fit is poor (reduced chi-square %.1f, rms residual %.1f mm): %s",
+                  reduced_chi2, 1e3 * result_.rms_residual_m,
+                  passive ? "free bodies sliding on the floor do not move as these tracks do "
+                            "(something else acts on them: a tether, a hand, a wall, a rail), or "
+                            "the tracks are noisier than they say; its numbers hold only as far as "
+                            "the model does"
+                          : "the model or the noise level does not match the tracks");
+    result_.warnings.push_back(text);
   }
 }
 

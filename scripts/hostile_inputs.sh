@@ -340,7 +340,10 @@ begin "render: --fps nan"; expect 2 "fps" render "$TBONE" --fps nan --out out
 begin "render: --distortion of 3"; expect 2 "--distortion" render "$TBONE" --distortion 0.1,0.2,0.3 --out out
 begin "demo: --out is a file"; echo keep >"$D/out"; expect 2 "--out" demo --out out
 begin "demo: --tilt-deg nan"; expect 2 "--tilt-deg" demo --tilt-deg nan --out out
-begin "reconstruct: vehicles-only file for simulation fit"; expect 2 "pucks.yaml" reconstruct x.mp4 --camera c.yaml --vehicles "$PUCKS" --simulation-fit --out out
+begin "reconstruct: robots in a vehicles-only file for simulation fit"; printf 'vehicles:\n  - {name: a, body: robot}\n' >"$D/robots.yaml"; expect 2 "robots.yaml:2: body" reconstruct x.mp4 --camera c.yaml --vehicles "$D/robots.yaml" --simulation-fit --out out
+begin "reconstruct: a puck with no diameter"; printf 'vehicles:\n  - {name: a, body: puck}\n' >"$D/v.yaml"; expect 2 "diameter_m" reconstruct x.mp4 --camera c.yaml --vehicles "$D/v.yaml" --out out
+begin "reconstruct: a negative floor friction"; printf 'floor: {friction: -0.2}\nvehicles:\n  - {name: a}\n' >"$D/v.yaml"; expect 2 "floor.friction" reconstruct x.mp4 --camera c.yaml --vehicles "$D/v.yaml" --out out
+begin "reconstruct: --about not a point"; expect 2 "--about" reconstruct x.mp4 --camera c.yaml --vehicles "$PUCKS" --about 0.1 --out out
 
 # Identifying the robot's program, and designing the experiment.
 LAMP=$ROOT/datasets/scenarios/lamp-robot.yaml

@@ -114,6 +114,13 @@ core::PlanarVelocity VelocityOf(const Vehicle& v) {
   return {lin.x(), lin.y(), v.body->getAngularVelocity().z()};
 }
 
+// A puck's cylinder, or the box of a robot's chassis or a cart.
+std::unique_ptr<btConvexInternalShape> ShapeOf(const core::VehicleSpec& spec) {
+  const btVector3 half(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m);
+  if (spec.body == core::BodyKind::kPuck) return std::make_unique<btCylinderShapeZ>(half);
+  return std::make_unique<btBoxShape>(half);
+}
+
 double HeadingOf(const btRigidBody& body) {
   const btMatrix3x3& basis = body.getCenterOfMassTransform().getBasis();
   return std::atan2(basis[1][0], basis[0][0]);
@@ -209,12 +216,7 @@ World::World(const core::Scenario& sc) : sc_(sc), dt_(1.0 / sc.physics_rate_hz) 
     v.spec = &spec;
     v.sensor_axis_cos = std::cos(core::RadFromDeg(spec.sensors.angle_deg));
     v.sensor_axis_sin = std::sin(core::RadFromDeg(spec.sensors.angle_deg));
-    const btVector3 half(0.5 * spec.length_m, 0.5 * spec.width_m, 0.5 * spec.height_m);
-    if (spec.body == core::BodyKind::kPuck) {
-      v.shape = std::make_unique<btCylinderShapeZ>(half);
-    } else {
-      v.shape = std::make_unique<btBoxShape>(half);
-    }
+    v.shape = ShapeOf(spec);
     v.shape->setMargin(kChassisMarginM);
     btVector3 inertia;
     v.shape->calculateLocalInertia(spec.mass_kg, inertia);

@@ -73,7 +73,11 @@ def test_reconstruct_is_track_then_fit(tmp_path):
     for name, column in tracked["tracks"].items():
         assert np.array_equal(column, whole["tracks"][name], equal_nan=column.dtype.kind == "f")
     fitted = crashlab.fit(tracked["tracks"], PUCKS["vehicles"])
-    assert fitted["reconstruction"]["impact"] == whole["reconstruction"]["impact"]
+    # reconstruct() also fits the pucks by simulation in the loop: its impact
+    # is the simulation's pulse, the kinematic windows' beside it.
+    impact = whole["reconstruction"]["impact"]
+    assert impact["method"] == "simulation in the loop"
+    assert fitted["reconstruction"]["impact"] == impact["window_average"]
     # Air pucks: nothing but the collision acts, momentum is conserved.
     assert whole["reconstruction"]["impact"]["verdict_momentum"] == "conserved"
 

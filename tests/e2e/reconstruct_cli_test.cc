@@ -284,3 +284,42 @@ TEST(ReconstructCli, TrackerProjectMassesNeedAUnit) {
 
 }  // namespace
 }  // namespace crashlab::e2e
+
+namespace crashlab::e2e {
+namespace {
+
+// The worksheets' angular momentum: about the pair's centre of mass by
+// default, or about a point of the floor (--about), before and after the
+// impact with sigmas. Nothing exerts a torque on two air pucks, so it is
+// conserved about any fixed point within what the clip can measure.
+TEST(ReconstructCli, AngularMomentumAboutAPoint) {
+  const fs::path out = TempDir("pucks_about");
+  for (const std::string about : {"", "--about 0.1,-0.2"}) {
+    const RunResult r = ReconstructPucks("--no-simulation-fit --no-report " + about, out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("angular momentum about ("), std::string::npos) << r.output;
+    const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+    const auto& l = j["impact"]["angular_momentum"];
+    const double before = l["before"]["value"], after = l["after"]["value"];
+    const double sigma = l["change"]["sigma"];
+    std::printf("about %s: L before %.3e, after %.3e kg m^2/s, change %.1e +- %.1e\n",
+                l["about"].get<std::string>().c_str(), before, after, after - before, sigma);
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(std::abs(after - before), 3.0 * sigma) << l;
+    if (!about.empty()) {
+      EXPECT_EQ(l["about_m"][0].get<double>(), 0.1);
+      EXPECT_EQ(l["about"], "--about");
+    }
+  }
+  // A point off the floor (metres mistyped as centimetres) or not a point.
+  for (const std::string bad : {"--about 30,-20", "--about 0.1", "--about 0.1,nan"}) {
+    const fs::path none = TempDir("pucks_about_bad");
+    const RunResult r = ReconstructPucks("--no-simulation-fit --no-report " + bad, none);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("--about"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(none / "reconstruction.json")) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace crashlab::e2e
