@@ -437,10 +437,15 @@ std::pair<double, double> Slope(const std::vector<double>& t, const std::vector<
 // `crashlab reconstruct` with defaults.
 std::vector<std::string> g_answers;
 
-// "+1.7 %" of a against b.
+// "+1.7 %" of a against b; for a body at rest by the marks (under 5 cm/s)
+// the difference itself, "+0.061 m/s".
 std::string Percent(double a, double b) {
   char text[32];
-  std::snprintf(text, sizeof text, "%+.1f %%", 100 * (a / b - 1));
+  if (b < 0.05) {
+    std::snprintf(text, sizeof text, "%+.3f m/s", a - b);
+  } else {
+    std::snprintf(text, sizeof text, "%+.1f %%", 100 * (a / b - 1));
+  }
   return text;
 }
 

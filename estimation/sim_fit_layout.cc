@@ -8,6 +8,21 @@
 
 namespace crashlab::estimation::internal {
 
+ContiguousBlocks::ContiguousBlocks(const ParameterBlocks& blocks) {
+  std::vector<std::size_t> offsets;
+  for (const std::vector<double>& b : blocks) {
+    offsets.push_back(values_.size());
+    values_.insert(values_.end(), b.begin(), b.end());
+  }
+  for (std::size_t offset : offsets) pointers_.push_back(values_.data() + offset);
+}
+
+void ContiguousBlocks::CopyTo(ParameterBlocks* blocks) const {
+  for (std::size_t k = 0; k < blocks->size(); ++k) {
+    std::copy(pointers_[k], pointers_[k] + (*blocks)[k].size(), (*blocks)[k].begin());
+  }
+}
+
 ParameterLayout::ParameterLayout(std::size_t vehicles, bool cruising, bool fit_floor_friction,
                                  bool fit_restitution)
     : vehicles_(vehicles), cruising_(cruising) {

@@ -31,6 +31,23 @@ enum class SceneScalar { kFloorFriction, kRestitution };
 // (ParameterLayout::VehicleIndex), then a block of one per fitted scalar.
 using ParameterBlocks = std::vector<std::vector<double>>;
 
+// Parameter blocks copied into one buffer, in block order, for Ceres. Ceres
+// orders a problem's blocks by their addresses (the solver's default
+// elimination ordering, the covariance's columns), and separately allocated
+// blocks lie wherever the heap puts them: their order, and the last digits
+// of every fitted sigma, varied from run to run.
+class ContiguousBlocks {
+ public:
+  explicit ContiguousBlocks(const ParameterBlocks& blocks);
+  const std::vector<double*>& pointers() const { return pointers_; }
+  // The values back into `blocks` (of the same shape).
+  void CopyTo(ParameterBlocks* blocks) const;
+
+ private:
+  std::vector<double> values_;
+  std::vector<double*> pointers_;
+};
+
 class ParameterLayout {
  public:
   // The order of a vehicle block's values.

@@ -27,8 +27,8 @@ SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& obser
   auto* cost =
       new SimCost(SimResidual(sc, observations, layout_, &simulations_, options_.exposure_s),
                   layout_, options_.relative_step, jobs.value_or(options_.jobs));
-  std::vector<double*> blocks;
-  for (auto& p : *params) blocks.push_back(p.data());
+  ContiguousBlocks contiguous(*params);
+  const std::vector<double*>& blocks = contiguous.pointers();
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, blocks);
   if (held) problem.SetParameterBlockConstant(blocks[layout_.BlockOf(*held)]);
@@ -40,6 +40,7 @@ SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& obser
   if (!options_.line_search) solver.max_num_line_search_step_size_iterations = 0;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  contiguous.CopyTo(params);
   return {summary.final_cost, summary.BriefReport()};
 }
 

@@ -303,8 +303,8 @@ void SimulationFit::AssembleResult() {
   // The problem at the best solution, for the covariance. A secant ten times
   // wider than the solver's: the covariance needs the slope of the cost
   // valley, not of its step-to-step roughness.
-  std::vector<double*> blocks;
-  for (auto& p : best_) blocks.push_back(p.data());
+  const ContiguousBlocks contiguous(best_);
+  const std::vector<double*>& blocks = contiguous.pointers();
   auto* cost = new SimCost(SimResidual(base_, obs_, layout_, &simulations_, options_.exposure_s),
                            layout_, 10.0 * options_.relative_step, options_.jobs);
   ceres::Problem problem;
