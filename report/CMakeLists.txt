@@ -10,6 +10,7 @@ add_library(crashlab_report
   plots.cc
   report.cc
   source.cc
+  summary.cc
   sweep.cc
   svg.cc
   tables.cc

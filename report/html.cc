@@ -41,6 +41,10 @@ void HtmlPage::Subheading(const std::string& text) {
 
 void HtmlPage::Paragraph(const std::string& text) { body_ += "<p>" + EscapeXml(text) + "</p>\n"; }
 
+void HtmlPage::Lead(const std::string& text) {
+  body_ += "<p class=\"lead\">" + EscapeXml(text) + "</p>\n";
+}
+
 void HtmlPage::Source(const std::string& text) {
   body_ += "<p class=\"source\">source: " + EscapeXml(text) + "</p>\n";
 }
@@ -101,6 +105,7 @@ std::string HtmlPage::Render() const {
       "th,td{border:1px solid #ccc;padding:3px 7px;text-align:left}"
       "td.num{text-align:right;font-variant-numeric:tabular-nums}"
       "th{background:#f2f2f2}.source{font-size:11px;color:#666}"
+      "p.lead{font-size:16px;background:#f4f8fc;border-left:4px solid #4a7ab0;padding:8px 12px}"
       "ul.warnings li{color:#8a4b00}figure{margin:8px 0}"
       "figure.frame{display:inline-block;margin-right:12px;vertical-align:top}"
       "figure.frame img{max-width:540px;border:1px solid #999}"

@@ -37,6 +37,7 @@ class HtmlPage {
   void Heading(const std::string& text);     // a section's <h2>
   void Subheading(const std::string& text);  // <h3>
   void Paragraph(const std::string& text);   // escaped
+  void Lead(const std::string& text);        // a paragraph set off: a summary's answer
   void Source(const std::string& text);      // a small "source: ..." note
   void List(const std::vector<std::string>& items, const std::string& css_class = "");
   void AddTable(const Table& table);

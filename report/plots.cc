@@ -374,7 +374,7 @@ void DrawImpact(SvgPlot& plot, const Folder& f, const std::vector<ImpactBody>& b
       const double a = b.heading_rad + core::RadFromDeg(*b.pdof_deg);
       plot.Arrow({cx + 0.09 * std::cos(a), cy + 0.09 * std::sin(a)},
                  {cx + 0.015 * std::cos(a), cy + 0.015 * std::sin(a)},
-                 {"#444444", 1.5, "1 2", 0, "PDOF (direction of force)",
+                 {"#444444", 1.5, "1 2", 0, "direction of the force",
                   b.source_pdof + " = " + FormatNumber(*b.pdof_deg) + " deg"});
     }
   }
@@ -423,7 +423,7 @@ void ImpactSection(const Folder& f, HtmlPage& page) {
   page.Svg(plot.Render());
   page.Source(source + ". Momentum arrows from each centre, 1 N s drawn as " +
               FormatNumber(metres_per_ns, 3) +
-              " m; the PDOF arrows point along the force, at the centre.");
+              " m; the force arrows point along the force, at the centre.");
 }
 
 }  // namespace crashlab::report

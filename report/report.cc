@@ -31,6 +31,7 @@ void IdentifyPage(const Folder& f, HtmlPage& page) {
 }
 
 void ReconstructionPage(const Folder& f, HtmlPage& page) {
+  SummarySection(f, page);
   WarningsSection(f, page);
   ResultsSection(f, page);
   SimulationFitSection(f, page);
@@ -57,6 +58,7 @@ void HomeworkClassPage(const Folder& f, HtmlPage& page) { HomeworkClassSection(f
 void HomeworkKeyPage(const Folder& f, HtmlPage& page) { HomeworkKeySection(f, page); }
 
 void SimulationPage(const Folder& f, HtmlPage& page) {
+  SummarySection(f, page);
   WarningsSection(f, page);
   EventsSection(f, page);
   FloorSection(f, page);

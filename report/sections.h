@@ -71,6 +71,11 @@ JsonNode WindowImpact(const JsonNode& impact);
 // figures, the value to its place; `decimals` >= 0 fixes both instead.
 std::string WithSigma(double value, const JsonNode& sigma, int decimals = -1);
 
+// summary.cc: the question and its answer in a sentence, the bodies' mass,
+// speed, momentum and kinetic energy before and after with their totals, and
+// the momentum diagram; nothing without a collision.
+void SummarySection(const Folder& f, HtmlPage& page);
+
 // plots.cc
 void FloorSection(const Folder& f, HtmlPage& page);
 void SpeedSection(const Folder& f, HtmlPage& page);

@@ -82,8 +82,9 @@ void ImpactRows(Table& t, const JsonNode& im, const std::vector<std::string>& na
   for (const std::string& n : names) {
     if (!im["pdof_deg"].Has(n)) continue;
     const JsonNode e = im["pdof_deg"][n];
-    t.rows.push_back({Text("PDOF of " + n + " [deg] (0 frontal, +90 from the left)"),
-                      e.IsObject() ? Est(e) : Num(e, 3), EstInterval(e)});
+    t.rows.push_back(
+        {Text("direction of the force on " + n + " [deg from its front, + from its left]"),
+         e.IsObject() ? Est(e) : Num(e, 3), EstInterval(e)});
   }
   struct Scalar {
     const char* key;
@@ -249,8 +250,9 @@ void EventsSection(const Folder& f, HtmlPage& page) {
   if (!ev) return;
   page.Heading(f.events ? "Contact events" : "The simulator's truth (render/events.json)");
   Table t;
-  t.header = {"kind",       "t [s]",       "vehicles",       "impulse [N s]", "\xCE\x94v [m/s]",
-              "PDOF [deg]", "restitution", "energy lost [J]"};
+  t.header = {"kind",          "t [s]",           "vehicles",
+              "impulse [N s]", "\xCE\x94v [m/s]", "direction of the force [deg from the front]",
+              "restitution",   "energy lost [J]"};
   for (const char* kind : {"collisions", "wall_contacts"}) {
     if (!ev->Has(kind)) continue;
     const JsonNode list = (*ev)[kind];

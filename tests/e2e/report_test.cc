@@ -199,9 +199,10 @@ TEST_F(ReportCli, ReconstructFolderInChromium) {
   const fs::path png = root / "report.png";
   const Browser b = OpenInChromium(dir / "report.html", png);
   ASSERT_EQ(b.exit_code, 0) << b.log;
-  // Paths, speeds, the impact: three plots; tracks and fits drawn; 95 % ellipses of
-  // every fitted state (2 vehicles x initial, pre, post).
-  EXPECT_EQ(Count(b.dom, "<svg"), 3) << b.dom.substr(0, 2000);
+  // The summary's momentum diagram, paths, speeds, the impact: four plots; tracks
+  // and fits drawn; 95 % ellipses of every fitted state (2 vehicles x initial, pre, post).
+  EXPECT_EQ(Count(b.dom, "<svg"), 4) << b.dom.substr(0, 2000);
+  EXPECT_NE(b.dom.find("<h2>Summary</h2>"), std::string::npos);
   EXPECT_GE(Count(b.dom, "<polyline"), 4);
   EXPECT_GE(Count(b.dom, "<ellipse"), 6);
   EXPECT_GE(Count(b.dom, "class=\"arrow\""), 10);
@@ -231,8 +232,9 @@ TEST_F(ReportCli, DemoFolderInChromium) {
   const fs::path png = root / "report.png";
   const Browser b = OpenInChromium(dir / "report.html", png);
   ASSERT_EQ(b.exit_code, 0) << b.log;
-  EXPECT_EQ(Count(b.dom, "<svg"), 3);   // paths, speeds, the impact
+  EXPECT_EQ(Count(b.dom, "<svg"), 4);   // the summary's momenta, paths, speeds, the impact
   EXPECT_EQ(Count(b.dom, "<img "), 3);  // first, impact, last frame
+  EXPECT_NE(b.dom.find("<h2>Summary</h2>"), std::string::npos);
   EXPECT_GE(Count(b.dom, "<ellipse"), 6);
   EXPECT_NE(b.dom.find("Simulation in the loop"), std::string::npos);
   EXPECT_NE(b.dom.find("simulation_fit.json"), std::string::npos);
@@ -255,8 +257,9 @@ TEST_F(ReportCli, SimulateFolderInChromium) {
   const fs::path png = root / "report.png";
   const Browser b = OpenInChromium(dir / "report.html", png);
   ASSERT_EQ(b.exit_code, 0) << b.log;
-  EXPECT_EQ(Count(b.dom, "<svg"), 3);  // paths, speeds, the impact
+  EXPECT_EQ(Count(b.dom, "<svg"), 4);  // the summary's momenta, paths, speeds, the impact
   EXPECT_GE(Count(b.dom, "<polyline"), 4);
+  EXPECT_NE(b.dom.find("<h2>Summary</h2>"), std::string::npos);
   EXPECT_NE(b.dom.find("Contact events"), std::string::npos);
   EXPECT_NE(b.dom.find("events.json \xE2\x86\x92 collisions[0].impulse_Ns"), std::string::npos);
   const std::vector<std::string> errors = PageErrors(b.log);
