@@ -255,8 +255,13 @@ Column AddingUp(const std::vector<Est>& parts, const Est& total) {
   return c;
 }
 
+// `value` (already rounded) at `places`, its σ at the same place unless
+// that would show it as zero (then at its own two significant figures).
 std::string ShownAt(double value, const Est& e, int places) {
-  return Shown({value, e.sigma}, places);
+  if (!e.sigma || std::abs(*e.sigma) < 0.5 * std::pow(10.0, -places)) {
+    return Shown({value, e.sigma}, places);
+  }
+  return Fixed(value, places) + kPm + Fixed(*e.sigma, places);
 }
 
 // ---- the sentence --------------------------------------------------------
@@ -367,6 +372,23 @@ std::string TotalsText(const Bodies& b) {
          " before, " + Shown(after.p) + " kg m/s at " + Shown(after.direction_deg) + kDeg +
          " after; total kinetic energy " + Shown(before.ke) + " J before, " + Shown(after.ke) +
          " J after";
+}
+
+// The pulse's own energy lost (rotation included) as a share of the
+// kinetic energy before it, σ from both (taken as independent).
+std::string PulseEnergyText(const JsonNode& impact, const Bodies& pulse) {
+  if (!impact.Has("energy_lost_J")) return "";
+  const Est lost = EstOf(impact["energy_lost_J"]);
+  const Est before = TotalsOf(pulse.list, false).ke;
+  if (!std::isfinite(lost.value) || !(before.value > 0)) return "";
+  Est share{100 * lost.value / before.value, std::nullopt};
+  if (lost.sigma && before.sigma) {
+    share.sigma = std::abs(share.value) * std::hypot(*lost.sigma / std::max(lost.value, 1e-300),
+                                                     *before.sigma / before.value);
+  }
+  return " The pulse itself loses " + Shown(lost) +
+         " J (impact.energy_lost_J, rotation included), " + Shown(share) +
+         " % of the kinetic energy before it.";
 }
 
 // ---- the diagram -----------------------------------------------------------
@@ -491,7 +513,7 @@ void ReconstructionSummary(const Folder& f, HtmlPage& page) {
         "(the simulator's contact alone, the motors and the floor left out): the speeds just "
         "before and just after it. The kinematic windows, straight fits of the tracks either "
         "side of the impact, are its check; the verdict above is theirs. The windows give " +
-        TotalsText(windows) + ".");
+        TotalsText(windows) + "." + PulseEnergyText(im, *pulse));
   } else {
     page.Paragraph(
         "The numbers below are the kinematic windows': the fits of the tracks just before and "

@@ -190,12 +190,32 @@ void ExpectTotals(const std::vector<std::vector<std::string>>& rows, const std::
   EXPECT_EQ(sum, Units(ke.value, ke.places)) << side << ": the energies add up as printed";
 }
 
-TEST(Summary, ThePuckClipsNumbersAreThoseOfItsReconstruction) {
-  const FolderContents c = Pucks();
-  const Json rec = Json::parse(c.files.at("reconstruction.json"));
-  const std::string summary = SummaryOf(ReportHtml(c));
-  const std::string text = TextOf(summary);
-  // The verdict words, and the percentages they rest on.
+// The pulse's totals (impact.before, after: speed and heading) computed
+// again: the components m v (cos h, sin h) with σ from the speed's and the
+// heading's, taken as independent.
+Expected PulseTotals(const Json& rec, const char* side) {
+  double px = 0, py = 0, sx2 = 0, sy2 = 0;
+  Expected e;
+  for (const auto& [name, b] : rec["impact"][side].items()) {
+    const double m = rec["vehicles"][name]["mass_kg"];
+    const double v = b["speed_mps"]["value"], sv = b["speed_mps"]["sigma"];
+    const double h = b["heading_deg"]["value"].get<double>() * M_PI / 180;
+    const double sh = b["heading_deg"]["sigma"].get<double>() * M_PI / 180;
+    px += m * v * std::cos(h);
+    py += m * v * std::sin(h);
+    sx2 += m * m * (std::pow(std::cos(h) * sv, 2) + std::pow(v * std::sin(h) * sh, 2));
+    sy2 += m * m * (std::pow(std::sin(h) * sv, 2) + std::pow(v * std::cos(h) * sh, 2));
+    e.ke += 0.5 * m * v * v;
+    e.ke_sigma += std::pow(m * v * sv, 2);
+  }
+  e.ke_sigma = std::sqrt(e.ke_sigma);
+  e.p = std::hypot(px, py);
+  e.p_sigma = std::sqrt(px * px * sx2 + py * py * sy2) / e.p;
+  return e;
+}
+
+// The sentence: the verdict words and the windows' percentages they rest on.
+void ExpectVerdict(const Json& rec, const std::string& text) {
   const Json& window = rec["impact"]["window_average"];
   ASSERT_EQ(rec["impact"]["verdict_momentum"], "conserved");
   ASSERT_EQ(rec["impact"]["verdict_energy"], "inelastic");
@@ -212,12 +232,84 @@ TEST(Summary, ThePuckClipsNumbersAreThoseOfItsReconstruction) {
   ExpectRounded(std::stod(m[2]), PlacesOf(m[2]), 100 * dp["sigma"].get<double>(), 0.5, "its sigma");
   ExpectRounded(std::stod(m[3]), PlacesOf(m[3]), 100 * de["value"].get<double>(), 0.5, "KE lost %");
   ExpectRounded(std::stod(m[4]), PlacesOf(m[4]), 100 * de["sigma"].get<double>(), 0.5, "its sigma");
-  // Without the pulse's before and after, the windows are the answer.
+}
+
+// Plain words, PDOF named once for the forensic reader; the diagram's arrows.
+void ExpectWordsAndDiagram(const std::string& summary, const std::string& text) {
+  EXPECT_NE(summary.find("direction of travel"), std::string::npos);
+  EXPECT_NE(text.find("The direction of the force on each body"), std::string::npos);
+  EXPECT_EQ(std::regex_replace(text, std::regex("PDOF"), "#").size() + 3, text.size());
+  EXPECT_NE(summary.find("Momentum: before and after, tail to head"), std::string::npos);
+  for (const char* arrow : {"blue before: m v", "red before: m v", "total momentum before",
+                            "blue after: m v", "red after: m v", "total momentum after"}) {
+    EXPECT_NE(summary.find(arrow), std::string::npos) << arrow;
+  }
+}
+
+// The real folder as crashlab reconstruct writes it, simulation in the loop:
+// the pulse's before and after are the answer, the windows the check.
+TEST(Summary, ThePuckClipsPulseIsTheAnswerAndItsWindowsTheCheck) {
+  const FolderContents c = Pucks();
+  const Json rec = Json::parse(c.files.at("reconstruction.json"));
+  ASSERT_TRUE(rec["impact"].contains("before"));
+  const std::string summary = SummaryOf(ReportHtml(c));
+  const std::string text = TextOf(summary);
+  ExpectVerdict(rec, text);
+  EXPECT_NE(text.find("the answer below is the fitted simulation's collision pulse"),
+            std::string::npos);
+  const auto rows = RowsOf(summary);
+  ExpectTotals(rows, "before", PulseTotals(rec, "before"), {"blue", "red"});
+  ExpectTotals(rows, "after", PulseTotals(rec, "after"), {"blue", "red"});
+  // A body's speed as the file gives it, rounded to its σ.
+  const Printed speed = Parse(Row(rows, "blue", "before")[3]);
+  const Json& blue = rec["impact"]["before"]["blue"]["speed_mps"];
+  ExpectRounded(speed.value, speed.places, blue["value"], 0.5, "blue's speed before");
+  ExpectRounded(speed.sigma, speed.sigma_places, blue["sigma"], 0.5, "its sigma");
+  // The check: the windows' totals, as the file has them.
+  const Json& window = rec["impact"]["window_average"];
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      text, m,
+      std::regex("The windows give total momentum ([0-9.]+) \xC2\xB1 [0-9.]+ kg m/s at "
+                 "[-0-9.]+ \xC2\xB1 [0-9.]+\xC2\xB0 before, [^;]*; total kinetic energy "
+                 "([0-9.]+) \xC2\xB1 [0-9.]+ J before")))
+      << text;
+  ExpectRounded(std::stod(m[1]), PlacesOf(m[1]),
+                std::hypot(window["momentum_before_Ns"][0].get<double>(),
+                           window["momentum_before_Ns"][1].get<double>()),
+                0.5, "the windows' momentum_before_Ns");
+  ExpectRounded(std::stod(m[2]), PlacesOf(m[2]), window["kinetic_energy_before_J"], 0.5,
+                "the windows' kinetic_energy_before_J");
+  // The angular momentum, where the file has it.
+  const Json& l = window["angular_momentum"];
+  ASSERT_TRUE(std::regex_search(text, m,
+                                std::regex("Angular momentum of the pair about [^:]*: ([-0-9.]+) "
+                                           "\xC2\xB1 ([0-9.]+) kg m\xC2\xB2/s before")))
+      << text;
+  ExpectRounded(std::stod(m[1]), PlacesOf(m[1]), l["before"]["value"], 0.5, "L before");
+  ExpectRounded(std::stod(m[2]), PlacesOf(m[2]), l["before"]["sigma"], 0.5, "its sigma");
+  ExpectWordsAndDiagram(summary, text);
+  ExpectDigitsSupported(text);
+}
+
+// The same folder without the pulse's before and after and without the
+// angular momentum (a reconstruction.json of before they were written, or
+// without simulation in the loop): the windows are the answer.
+TEST(Summary, WithoutThePulsesSpeedsTheWindowsAreTheAnswer) {
+  FolderContents c = Pucks();
+  Json rec = Json::parse(c.files.at("reconstruction.json"));
+  rec["impact"].erase("before");
+  rec["impact"].erase("after");
+  rec["impact"]["window_average"].erase("angular_momentum");
+  c.files["reconstruction.json"] = rec.dump(2);
+  const std::string summary = SummaryOf(ReportHtml(c));
+  const std::string text = TextOf(summary);
+  ExpectVerdict(rec, text);
   EXPECT_NE(text.find("The numbers below are the kinematic windows'"), std::string::npos);
   const auto rows = RowsOf(summary);
   ExpectTotals(rows, "before", WindowTotals(rec, "pre_impact"), {"blue", "red"});
   ExpectTotals(rows, "after", WindowTotals(rec, "post_impact"), {"blue", "red"});
-  // And the windows' own totals agree: the file's momentum vector and energies.
+  const Json& window = rec["impact"]["window_average"];
   const Printed pb = Parse(Row(rows, "total", "before")[5]);
   ExpectRounded(pb.value, pb.places,
                 std::hypot(window["momentum_before_Ns"][0].get<double>(),
@@ -225,74 +317,8 @@ TEST(Summary, ThePuckClipsNumbersAreThoseOfItsReconstruction) {
                 0.5, "momentum_before_Ns");
   const Printed kb = Parse(Row(rows, "total", "before")[6]);
   ExpectRounded(kb.value, kb.places, window["kinetic_energy_before_J"], 0.5, "kinetic before");
-  // Plain words; PDOF named once, for the forensic reader.
-  EXPECT_NE(summary.find("direction of travel"), std::string::npos);
-  EXPECT_NE(text.find("The direction of the force on each body"), std::string::npos);
-  EXPECT_EQ(std::regex_replace(text, std::regex("PDOF"), "#").size() + 3, text.size());
-  // The diagram: two bodies' arrows and the sum on each side.
-  EXPECT_NE(summary.find("Momentum: before and after, tail to head"), std::string::npos);
-  for (const char* arrow : {"blue before: m v", "red before: m v", "total momentum before",
-                            "blue after: m v", "red after: m v", "total momentum after"}) {
-    EXPECT_NE(summary.find(arrow), std::string::npos) << arrow;
-  }
-  ExpectDigitsSupported(text);
-  EXPECT_EQ(text.find("Angular momentum"), std::string::npos);  // the file has none
-}
-
-// reconstruction.json as simulation in the loop writes it now: the pulse's
-// before and after (speed, heading), and the windows' angular momentum.
-TEST(Summary, WithThePulsesBeforeAndAfterThePulseIsTheAnswerAndTheWindowsTheCheck) {
-  FolderContents c = Pucks();
-  Json rec = Json::parse(c.files.at("reconstruction.json"));
-  auto est = [](double v, double s) {
-    return Json{{"value", v}, {"sigma", s}, {"interval_95", {v - 1.96 * s, v + 1.96 * s}}};
-  };
-  const std::vector<std::pair<std::string, std::array<double, 4>>> pulse = {
-      {"blue", {0.6301, 0.0110, -40.15, 0.42}}, {"red", {0.5052, 0.0130, 55.92, 0.71}}};
-  const std::vector<std::pair<std::string, std::array<double, 4>>> after = {
-      {"blue", {0.4790, 0.0150, 27.9, 1.1}}, {"red", {0.3902, 0.0140, -35.2, 1.3}}};
-  for (auto [side, values] : {std::pair{"before", &pulse}, {"after", &after}}) {
-    for (const auto& [n, v] : *values) {
-      rec["impact"][side][n] = {{"speed_mps", est(v[0], v[1])}, {"heading_deg", est(v[2], v[3])}};
-    }
-  }
-  rec["impact"]["window_average"]["angular_momentum"] = {
-      {"about_m", {0.16, 0.0}},
-      {"about", "the centre of mass at the impact"},
-      {"unit", "kg m^2/s"},
-      {"before", est(1.234e-4, 2.1e-6)},
-      {"after", est(1.201e-4, 3.3e-6)},
-      {"change", est(-3.3e-6, 3.9e-6)}};
-  c.files["reconstruction.json"] = rec.dump(2);
-  const std::string summary = SummaryOf(ReportHtml(c));
-  const std::string text = TextOf(summary);
-  EXPECT_NE(text.find("the answer below is the fitted simulation's collision pulse"),
-            std::string::npos);
-  EXPECT_NE(text.find("The windows give total momentum"), std::string::npos);
-  const auto rows = RowsOf(summary);
-  EXPECT_EQ(Row(rows, "blue", "before")[3], "0.630 \xC2\xB1 0.011");
-  EXPECT_EQ(Row(rows, "red", "after")[4], "-35.2 \xC2\xB1 1.3");
-  for (auto [side, values] : {std::pair{"before", &pulse}, {"after", &after}}) {
-    double px = 0, py = 0, sx2 = 0, sy2 = 0;
-    Expected e;
-    for (const auto& [n, v] : *values) {
-      const double m = rec["vehicles"][n]["mass_kg"], h = v[2] * M_PI / 180, sh = v[3] * M_PI / 180;
-      px += m * v[0] * std::cos(h);
-      py += m * v[0] * std::sin(h);
-      sx2 += m * m * (std::pow(std::cos(h) * v[1], 2) + std::pow(v[0] * std::sin(h) * sh, 2));
-      sy2 += m * m * (std::pow(std::sin(h) * v[1], 2) + std::pow(v[0] * std::cos(h) * sh, 2));
-      e.ke += 0.5 * m * v[0] * v[0];
-      e.ke_sigma += std::pow(m * v[0] * v[1], 2);
-    }
-    e.ke_sigma = std::sqrt(e.ke_sigma);
-    e.p = std::hypot(px, py);
-    e.p_sigma = std::sqrt(px * px * sx2 + py * py * sy2) / e.p;
-    ExpectTotals(rows, side, e, {"blue", "red"});
-  }
-  EXPECT_NE(text.find("Angular momentum of the pair about the centre of mass at the impact"),
-            std::string::npos);
-  EXPECT_NE(text.find("0.0001234 \xC2\xB1 0.0000021 kg m\xC2\xB2/s before"), std::string::npos)
-      << text;
+  EXPECT_EQ(text.find("Angular momentum"), std::string::npos);
+  ExpectWordsAndDiagram(summary, text);
   ExpectDigitsSupported(text);
 }
 
