@@ -193,10 +193,10 @@ Totals TotalsOf(const std::vector<Body>& bodies, bool after) {
 // (negative: rounded to tens, hundreds...).
 int Places(const Est& e) {
   if (e.sigma && *e.sigma > 0 && std::isfinite(*e.sigma)) {
-    return 1 - static_cast<int>(std::floor(std::log10(*e.sigma)));
+    return std::clamp(1 - static_cast<int>(std::floor(std::log10(*e.sigma))), -15, 15);
   }
   if (!std::isfinite(e.value) || e.value == 0) return 3;
-  return 2 - static_cast<int>(std::floor(std::log10(std::abs(e.value))));
+  return std::clamp(2 - static_cast<int>(std::floor(std::log10(std::abs(e.value)))), -15, 15);
 }
 
 std::string Fixed(double v, int places) {
@@ -237,6 +237,15 @@ Column AddingUp(const std::vector<Est>& parts, const Est& total) {
     if (e.sigma) c.places = std::min(c.places, Places(e));
   }
   const double unit = std::pow(10.0, -c.places);
+  const auto fits = [&](double v) { return std::isfinite(v) && std::abs(v / unit) < 1e15; };
+  if (!fits(total.value) ||
+      !std::all_of(parts.begin(), parts.end(), [&](const Est& e) { return fits(e.value); })) {
+    // Nothing to add up (a value the file does not give, or beyond any
+    // rounding): as they are.
+    for (const Est& e : parts) c.parts.push_back(e.value);
+    c.total = total.value;
+    return c;
+  }
   const long long want = std::llround(total.value / unit);
   long long have = 0;
   std::vector<std::pair<double, std::size_t>> remainders;
