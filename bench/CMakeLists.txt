@@ -62,3 +62,20 @@ endif()
 add_executable(batch_bench batch_bench.cc)
 target_link_libraries(batch_bench PRIVATE crashlab_build_flags)
 add_dependencies(batch_bench crashlab crashlab-video)
+# Fits without a collision against the Cramer-Rao bound of a straight line
+# (issue #24 item 4): start speed and heading, the models chosen, coverage.
+add_executable(no_collision_crb no_collision_crb.cc)
+target_link_libraries(no_collision_crb PRIVATE crashlab::estimation Eigen3::Eigen crashlab_build_flags)
+if(CRASHLAB_BUILD_TESTS)
+  # Its small version in the suite: 1500 trials (3000 fits, ~3 s). The ratio
+  # (RMS of error / bound) must be at most 1.1 in speed and heading. Seeds
+  # 1-12 give 0.98-1.06 (the highest where one false acceleration gets
+  # through); BIC alone gives ~1.45 and fails.
+  add_test(NAME NoCollisionCramerRaoSmall COMMAND no_collision_crb --trials 1500 --max-ratio 1.1)
+  set_tests_properties(NoCollisionCramerRaoSmall PROPERTIES TIMEOUT 300)
+  # A test of the test: with BIC alone choosing the model it must fail.
+  add_test(NAME NoCollisionCramerRaoSmallFailsBicAlone
+           COMMAND no_collision_crb --trials 1500 --max-ratio 1.1 --acceleration-false-alarm 1)
+  set_tests_properties(NoCollisionCramerRaoSmallFailsBicAlone PROPERTIES TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "FAIL: speed ratio [0-9.]+ above 1.100")
+endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 
 #include "core/error.h"
 #include "estimation/braitenberg_dynamics.h"
@@ -337,6 +338,9 @@ void MotionFitOptions::Check() const {
                        "a level in (0, 1)");
   internal::CheckField(stationary_sigmas >= 0.0, "stationary_sigmas", stationary_sigmas,
                        "a number >= 0");
+  internal::CheckField(acceleration_false_alarm > 0.0 && acceleration_false_alarm <= 1.0,
+                       "acceleration_false_alarm", acceleration_false_alarm,
+                       "a probability in (0, 1]");
   internal::CheckField(max_iterations >= 1, "max_iterations", max_iterations, "at least 1");
   internal::CheckField(extrapolation_warning_s >= 0.0, "extrapolation_warning_s",
                        extrapolation_warning_s, "a time >= 0 s");
@@ -376,6 +380,84 @@ void CheckGoodnessOfFit(int n, bool estimate, MotionFitResult* out) {
   }
   result.selection_reason += "; goodness of fit: " + test.text;
 }
+
+namespace {
+
+// The test of the constant-acceleration fit against the constant-velocity
+// one (nested: 2 more parameters): its p-value, and the sentence. With the
+// noise estimated, the F test (chi2 drop / 2 over chi2 / dof of the richer
+// fit: the noise sigma cancels), else chi2 on 2 degrees of freedom.
+std::pair<double, std::string> AccelerationTest(const MotionFitResult& result, int n,
+                                                bool estimate) {
+  const MotionFit &cv = result.constant_velocity, &ca = result.constant_acceleration;
+  const double drop = std::max(0.0, cv.chi2 - ca.chi2);
+  const int dof = 2 * n - ca.parameters;
+  if (estimate && dof > 0) {
+    if (!(ca.chi2 > 0.0)) return {drop > 0.0 ? 0.0 : 1.0, "F test: exact fit"};
+    const double f = 0.5 * drop / (ca.chi2 / dof);
+    const double p = std::pow(1.0 + 2.0 * f / dof, -0.5 * dof);
+    return {p, Format("F = %.2f on 2 and %.0f degrees of freedom, p = %.2g", f, dof, p)};
+  }
+  const double p = std::exp(-0.5 * drop);
+  return {p, Format("chi2 drop %.2f on 2 degrees of freedom, p = %.2g", drop, p)};
+}
+
+// The model chosen (MotionFitResult::selected) and the reason, with the
+// numbers. BIC rather than AIC: for the nested kinematic models BIC is
+// consistent (it picks the true model with probability -> 1 as points
+// accumulate), while AIC's fixed penalty of 2 per parameter picks a spurious
+// acceleration on ~14% of constant-velocity tracks (P(chi2_2 > 4)). The
+// Braitenberg model is not nested with them; BIC still ranks it by the same
+// evidence (chi2 at the same noise sigma, and its 4 parameters). On a short
+// window BIC's penalty is small (ln 62 per parameter at 31 points: a
+// spurious acceleration on 1.7% of constant-velocity tracks), and a
+// spurious acceleration costs much: the parabola's velocity at the window's
+// edge, where the start and the impact are read, has 15 times the line's
+// variance, and the tracks that pass the test are those whose noise bends
+// most, so the start speed of those is off by ~8 sigma; the start speed's
+// RMSE was 1.5 times the Cramer-Rao bound (bench/no_collision_crb). So the
+// acceleration must also pass a test at options.acceleration_false_alarm.
+void SelectModel(int n, bool estimate, const MotionFitOptions& options, MotionFitResult* out) {
+  MotionFitResult& result = *out;
+  result.selected = MotionModel::kConstantVelocity;
+  std::string numbers = Format("chi2 %.2f (CV, 4 parameters)", result.constant_velocity.chi2);
+  std::string absent, test;
+  for (MotionModel m : {MotionModel::kConstantAcceleration, MotionModel::kBraitenberg}) {
+    const MotionFit& f = result.Fit(m);
+    if (!f.fitted) {
+      absent += std::string("; ") + MotionModelName(m) + " not fitted: " +
+                (f.not_fitted_reason.empty() ? "fewer than 4 points" : f.not_fitted_reason);
+      continue;
+    }
+    numbers += Format(m == MotionModel::kConstantAcceleration ? ", %.2f (CA, %.0f)"
+                                                              : ", %.2f (Braitenberg, %.0f)",
+                      f.chi2, f.parameters);
+    if (m == MotionModel::kConstantAcceleration) {
+      const auto [p, text] = AccelerationTest(result, n, estimate);
+      const bool significant = p < options.acceleration_false_alarm;
+      test = "; acceleration against constant velocity: " + text +
+             Format(significant ? " (below %.2g: a candidate)"
+                                : " (not below %.2g: constant acceleration is not a candidate)",
+                    options.acceleration_false_alarm);
+      if (!significant) continue;
+    }
+    if (f.bic < result.Selected().bic) result.selected = m;
+  }
+  std::string bics = Format("; BIC %.2f (CV)", result.constant_velocity.bic);
+  if (result.constant_acceleration.fitted) {
+    bics += Format(", %.2f (CA)", result.constant_acceleration.bic);
+  }
+  if (result.braitenberg.fitted) bics += Format(", %.2f (Braitenberg)", result.braitenberg.bic);
+  result.selection_reason =
+      std::string(MotionModelName(result.selected)) +
+      ": lowest BIC among the candidates = chi2 + k ln(2N), which claims more than constant "
+      "velocity only when the "
+      "data need it (AIC would pick a spurious acceleration on ~14% of constant-velocity "
+      "tracks), constant acceleration only where its test also rejects constant velocity. " +
+      numbers + Format(", penalty %.2f per parameter", std::log(2.0 * n)) + bics + test + absent;
+}
+
+}  // namespace
 
 MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::string& source,
                           const MotionFitOptions& options, const BraitenbergRobot* robot,
@@ -471,39 +553,7 @@ MotionFitResult FitMotion(const std::vector<TrackPoint>& track, const std::strin
                                                  options.huber_sigmas, options));
   }
 
-  // BIC rather than AIC: for the nested kinematic models BIC is consistent
-  // (it picks the true model with probability -> 1 as points accumulate),
-  // while AIC's fixed penalty of 2 per parameter picks a spurious
-  // acceleration on ~14% of constant-velocity tracks (P(chi2_2 > 4)). A
-  // reconstruction should claim acceleration only when the data demand it.
-  // The Braitenberg model is not nested with them; BIC still ranks it by
-  // the same evidence (chi2 at the same noise sigma, and its 4 parameters).
-  result.selected = MotionModel::kConstantVelocity;
-  std::string numbers = Format("chi2 %.2f (CV, 4 parameters)", result.constant_velocity.chi2);
-  std::string absent;
-  for (MotionModel m : {MotionModel::kConstantAcceleration, MotionModel::kBraitenberg}) {
-    const MotionFit& f = result.Fit(m);
-    if (!f.fitted) {
-      absent += std::string("; ") + MotionModelName(m) + " not fitted: " +
-                (f.not_fitted_reason.empty() ? "fewer than 4 points" : f.not_fitted_reason);
-      continue;
-    }
-    numbers += Format(m == MotionModel::kConstantAcceleration ? ", %.2f (CA, %.0f)"
-                                                              : ", %.2f (Braitenberg, %.0f)",
-                      f.chi2, f.parameters);
-    if (f.bic < result.Selected().bic) result.selected = m;
-  }
-  std::string bics = Format("; BIC %.2f (CV)", result.constant_velocity.bic);
-  if (result.constant_acceleration.fitted) {
-    bics += Format(", %.2f (CA)", result.constant_acceleration.bic);
-  }
-  if (result.braitenberg.fitted) bics += Format(", %.2f (Braitenberg)", result.braitenberg.bic);
-  result.selection_reason =
-      std::string(MotionModelName(result.selected)) +
-      ": lowest BIC = chi2 + k ln(2N), which claims more than constant velocity only when the "
-      "data need it (AIC would pick a spurious acceleration on ~14% of constant-velocity "
-      "tracks). " +
-      numbers + Format(", penalty %.2f per parameter", std::log(2.0 * n)) + bics + absent;
+  SelectModel(n, estimate, options, &result);
   CheckGoodnessOfFit(n, estimate, &result);
   const MotionFit& chosen = result.Selected();
   if (chosen.outliers > 0) {

@@ -67,6 +67,14 @@ struct MotionFitOptions {
   double confidence = 0.95;  // level of the reported intervals [-], in (0, 1)
   // Heading is reported as undefined when speed < stationary_sigmas * sigma(speed) [-].
   double stationary_sigmas = 3.0;
+  // Constant acceleration is chosen only where its test against constant
+  // velocity (chi2 drop on 2 degrees of freedom; the F test where the noise
+  // is estimated) gives a p-value below this [-], in (0, 1], as well as a
+  // lower BIC: the false alarms it lets through on constant-velocity tracks,
+  // each of which puts a start or impact speed, read at its window's edge,
+  // several sigma off. 1: BIC alone. The default's effect on efficiency
+  // (bench/no_collision_crb) and its price in power: docs/reconstruction.md.
+  double acceleration_false_alarm = 1e-4;
   int max_iterations = 50;  // Ceres iterations per solve [-]
   // StateAt warns when extrapolating more than this beyond the window [s].
   double extrapolation_warning_s = 0.0;

@@ -61,6 +61,13 @@ TEST(MotionFit, BadOptionsNameTheirField) {
   o = {};
   o.max_iterations = 0;
   ExpectBadField(o, "max_iterations");
+  for (double p : {double{NAN}, 0.0, -0.1, 1.5}) {
+    o = {};
+    o.acceleration_false_alarm = p;
+    ExpectBadField(o, "acceleration_false_alarm");
+  }
+  o.acceleration_false_alarm = 1.0;  // BIC alone
+  EXPECT_NO_THROW(o.Check());
 }
 
 std::vector<TrackPoint> StraightTrack(int n) {
@@ -266,25 +273,41 @@ TEST(MotionFit, EstimatedNoiseGivesHonestSigmas) {
 TEST(MotionFit, BicPicksConstantAccelerationOnlyWhenTheDataAccelerate) {
   Truth accelerating;
   accelerating.accel_mps2 = 0.1;  // 1/2 a t^2 = 12 mm over the 0.5 s half-window: 6 sigma
-  int ca_on_accelerating = 0, ca_on_constant = 0;
+  int ca_on_accelerating = 0, ca_on_constant = 0, bic_alone_on_constant = 0;
+  MotionFitOptions bic_alone;
+  bic_alone.acceleration_false_alarm = 1.0;
   const int trials = 200;
-  std::string reason;
+  std::string reason, refused;
   for (int trial = 0; trial < trials; ++trial) {
     core::Rng rng(99, core::RandomStream::kMonteCarlo, static_cast<std::uint64_t>(trial));
     const MotionFitResult a = FitMotion(SyntheticTrack(accelerating, 30, 0.002, rng), "acc");
-    const MotionFitResult c = FitMotion(SyntheticTrack(Truth{}, 30, 0.002, rng), "const");
+    const auto constant = SyntheticTrack(Truth{}, 30, 0.002, rng);
+    const MotionFitResult c = FitMotion(constant, "const");
+    const MotionFitResult b = FitMotion(constant, "const", bic_alone);
     ca_on_accelerating += a.selected == MotionModel::kConstantAcceleration;
     ca_on_constant += c.selected == MotionModel::kConstantAcceleration;
+    bic_alone_on_constant += b.selected == MotionModel::kConstantAcceleration;
     if (trial == 0) reason = a.selection_reason;
+    if (b.selected != c.selected && refused.empty()) refused = c.selection_reason;
   }
   std::printf(
-      "model selection (N=30, BIC): CA chosen on %d/%d accelerating tracks, %d/%d "
-      "constant-velocity tracks\n  e.g. %s\n",
-      ca_on_accelerating, trials, ca_on_constant, trials, reason.c_str());
+      "model selection (N=30): CA chosen on %d/%d accelerating tracks, %d/%d "
+      "constant-velocity tracks (BIC alone: %d)\n  e.g. %s\n  refused: %s\n",
+      ca_on_accelerating, trials, ca_on_constant, trials, bic_alone_on_constant, reason.c_str(),
+      refused.c_str());
   EXPECT_GE(ca_on_accelerating, trials * 95 / 100);
-  // Theory for a known sigma: P(chi2_2 > 2 ln 60) = 1.7%.
-  EXPECT_LE(ca_on_constant, trials * 5 / 100);
+  // The acceleration test at p < 1e-4: none of 200 (1 would be a 2 % event).
+  EXPECT_LE(ca_on_constant, 1);
+  // BIC alone, theory for a known sigma: P(chi2_2 > 2 ln 60) = 1.7%.
+  EXPECT_LE(bic_alone_on_constant, trials * 5 / 100);
+  EXPECT_GE(bic_alone_on_constant, ca_on_constant);
   EXPECT_NE(reason.find("BIC"), std::string::npos);
+  EXPECT_NE(reason.find("acceleration against constant velocity: F = "), std::string::npos)
+      << reason;
+  if (!refused.empty()) {
+    EXPECT_NE(refused.find("constant acceleration is not a candidate"), std::string::npos)
+        << refused;
+  }
 }
 
 TEST(MotionFit, ConstantAccelerationRecoversTheStateAtAnyTime) {
