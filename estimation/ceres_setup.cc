@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include "core/error.h"
 
 namespace crashlab::estimation::internal {
 
@@ -29,6 +32,15 @@ ceres::Covariance::Options CovarianceOptions(bool pseudo_inverse) {
 CovarianceOutcome ComputeCovariance(
     const std::vector<std::pair<const double*, const double*>>& blocks, ceres::Problem* problem,
     ceres::Covariance* covariance) {
+  std::vector<ceres::ResidualBlockId> residual_blocks;
+  problem->GetResidualBlocks(&residual_blocks);
+  for (const ceres::ResidualBlockId id : residual_blocks) {
+    std::vector<double*> in_order;  // as the residual block was added
+    problem->GetParameterBlocksForResidualBlock(id, &in_order);
+    CRASHLAB_CHECK(std::is_sorted(in_order.begin(), in_order.end(), std::less<double*>()),
+                   "the covariance's parameter blocks are not at increasing addresses: Ceres "
+                   "would order the Jacobian's columns by where the heap put them");
+  }
   double cost = 0.0;
   ceres::CRSMatrix jacobian;
   const bool evaluated =
@@ -39,6 +51,15 @@ CovarianceOutcome ComputeCovariance(
   if (!evaluated || !finite) return CovarianceOutcome::kNoFiniteJacobian;
   return covariance->Compute(blocks, problem) ? CovarianceOutcome::kComputed
                                               : CovarianceOutcome::kFailed;
+}
+
+ContiguousBlocks::ContiguousBlocks(const std::vector<std::vector<double>>& blocks) {
+  for (const std::vector<double>& b : blocks) values_.insert(values_.end(), b.begin(), b.end());
+  std::size_t offset = 0;
+  for (const std::vector<double>& b : blocks) {
+    pointers_.push_back(values_.data() + offset);
+    offset += b.size();
+  }
 }
 
 MemoizedCostFunction::MemoizedCostFunction(ceres::CostFunction* inner) : inner_(inner) {

@@ -45,9 +45,36 @@ enum class CovarianceOutcome {
 // (its dense SVD of a NaN Jacobian dies on a segmentation fault). Every cost
 // function of `problem` is evaluated once more than Compute alone would: wrap
 // an expensive one in MemoizedCostFunction.
+//
+// Ceres' Covariance puts the Jacobian's columns in the order of the
+// parameter blocks' addresses (it sorts the pointers), and its SVD of the
+// same columns in another order differs in the last bits. So each residual
+// block's parameter blocks, in the order given to AddResidualBlock, must lie
+// at increasing addresses (one buffer, as ContiguousBlocks lays them out, or
+// one array), never in separate heap allocations, whose order depends on the
+// heap's history (which thread allocated them, what was freed before): the
+// same inputs would give other bytes with another --jobs, or on another run.
+// Throws core::InternalError when they do not.
 CovarianceOutcome ComputeCovariance(
     const std::vector<std::pair<const double*, const double*>>& blocks, ceres::Problem* problem,
     ceres::Covariance* covariance);
+
+// Parameter blocks of the given sizes, one after another in one buffer, so
+// that their addresses are in block order (for ComputeCovariance).
+class ContiguousBlocks {
+ public:
+  explicit ContiguousBlocks(const std::vector<std::vector<double>>& blocks);
+
+  // One per block, in order; valid while this object lives (not copied).
+  const std::vector<double*>& pointers() const { return pointers_; }
+
+  ContiguousBlocks(const ContiguousBlocks&) = delete;
+  ContiguousBlocks& operator=(const ContiguousBlocks&) = delete;
+
+ private:
+  std::vector<double> values_;
+  std::vector<double*> pointers_;
+};
 
 // A cost function that remembers its last evaluation with every Jacobian, so
 // that an evaluation at the same parameter values (ComputeCovariance's check,

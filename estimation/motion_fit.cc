@@ -231,7 +231,10 @@ MotionFit Solve(MotionModel model, const std::vector<TrackPoint>& track,
   fit.parameters = ParameterCount(model);
 
   // A rough start (the problem is convex): mean position, end-to-end velocity.
-  double p0[2] = {0.0, 0.0}, v[2], a[2] = {0.0, 0.0};
+  // One array, so that the blocks are at increasing addresses (as
+  // ComputeCovariance needs).
+  double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double *p0 = x, *v = x + 2, *a = x + 4;
   for (const auto& p : track) {
     p0[0] += p.x_m / static_cast<double>(track.size());
     p0[1] += p.y_m / static_cast<double>(track.size());

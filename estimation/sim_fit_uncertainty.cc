@@ -301,9 +301,10 @@ Estimate SimulationFit::ScalarEstimate(const Profile& profile, std::optional<dou
 void SimulationFit::AssembleResult() {
   // The problem at the best solution, for the covariance. A secant ten times
   // wider than the solver's: the covariance needs the slope of the cost
-  // valley, not of its step-to-step roughness.
-  std::vector<double*> blocks;
-  for (auto& p : best_) blocks.push_back(p.data());
+  // valley, not of its step-to-step roughness. The blocks in one buffer:
+  // Ceres orders the covariance's columns by address (ComputeCovariance).
+  const ContiguousBlocks packed(best_);
+  const std::vector<double*>& blocks = packed.pointers();
   auto* cost = new SimCost(SimResidual(base_, obs_, layout_, &simulations_, options_.exposure_s),
                            layout_, 10.0 * options_.relative_step, options_.jobs);
   ceres::Problem problem;

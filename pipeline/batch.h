@@ -5,8 +5,7 @@
 //
 // Inputs run side by side on a thread pool (core/parallel.h), each a pure
 // function of its files and options: the bytes written are the same for any
-// --jobs (docs/cluster.md names the one known exception: the last digit of
-// a simulation fit's sigma on a busy machine, as with `crashlab reconstruct`). A failed input (bad
+// --jobs and on every run (docs/cluster.md, "Determinism"). A failed input (bad
 // footage, a fit that cannot run) never stops the batch: its row says why (exit status and
 // message), and its sub-folder is not written. A finished input's sub-folder is committed whole,
 // with batch_input.json (its row and the fingerprint of its options): a batch run again into the

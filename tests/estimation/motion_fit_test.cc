@@ -8,8 +8,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -119,6 +121,94 @@ TEST(MotionFit, CovarianceOfANonFiniteJacobianIsDeclined) {
   x[0] = 4.0;  // finite there: computed
   EXPECT_EQ(internal::ComputeCovariance({{x, x}}, &problem, &covariance),
             internal::CovarianceOutcome::kComputed);
+}
+
+// A linear residual with a fixed Jacobian (row-major, 9 columns) over three
+// blocks of 4, 4 and 1 values: the simulation fit's shape (two starts and a
+// restitution).
+class FixedJacobianCost : public ceres::CostFunction {
+ public:
+  explicit FixedJacobianCost(std::vector<double> jacobian) : jacobian_(std::move(jacobian)) {
+    set_num_residuals(static_cast<int>(jacobian_.size() / 9));
+    *mutable_parameter_block_sizes() = {4, 4, 1};
+  }
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const int rows = num_residuals();
+    const int start[3] = {0, 4, 8}, size[3] = {4, 4, 1};
+    for (int r = 0; r < rows; ++r) {
+      residuals[r] = 0.0;
+      for (int b = 0; b < 3; ++b) {
+        for (int i = 0; i < size[b]; ++i) {
+          const double j = jacobian_[static_cast<std::size_t>(9 * r + start[b] + i)];
+          residuals[r] += j * p[b][i];
+          if (jacobians != nullptr && jacobians[b] != nullptr) jacobians[b][r * size[b] + i] = j;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::vector<double> jacobian_;
+};
+
+// The covariance of FixedJacobianCost's problem with its blocks at `blocks`,
+// in block order.
+std::vector<double> CovarianceWithBlocksAt(const std::vector<double>& jacobian,
+                                           const std::vector<double*>& blocks, bool checked) {
+  ceres::Problem problem;
+  problem.AddResidualBlock(new FixedJacobianCost(jacobian), nullptr, blocks);
+  ceres::Covariance covariance(internal::CovarianceOptions(/*pseudo_inverse=*/true));
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i; j < blocks.size(); ++j) pairs.emplace_back(blocks[i], blocks[j]);
+  }
+  const bool computed = checked ? internal::ComputeCovariance(pairs, &problem, &covariance) ==
+                                      internal::CovarianceOutcome::kComputed
+                                : covariance.Compute(pairs, &problem);
+  std::vector<double> full(81, 0.0);
+  const std::vector<const double*> in_order(blocks.begin(), blocks.end());
+  EXPECT_TRUE(computed && covariance.GetCovarianceMatrix(in_order, full.data()));
+  return full;
+}
+
+// Ceres' covariance orders the Jacobian's columns by the parameter blocks'
+// addresses, and the SVD of the same columns in another order differs in
+// the last bits. The simulation fit's blocks lived in separate heap
+// allocations, whose order depends on the heap's history (which thread
+// allocated them, what was freed before), so its sigmas differed in the last
+// digit between --jobs values and between runs. ComputeCovariance now takes
+// blocks only at increasing addresses, as ContiguousBlocks lays them out.
+TEST(MotionFit, CovarianceNeedsBlocksAtIncreasingAddresses) {
+  core::Rng rng(26, core::RandomStream::kMonteCarlo);
+  std::vector<double> jacobian(40 * 9);
+  for (std::size_t k = 0; k < jacobian.size(); ++k) {
+    // Nearly collinear columns, badly scaled, as a fit's are.
+    jacobian[k] = (1.0 + 1e-3 * rng.Normal()) * std::pow(10.0, static_cast<double>(k % 9) - 4.0);
+  }
+  const internal::ContiguousBlocks packed({{1, 2, 3, 4}, {5, 6, 7, 8}, {9}});
+  const std::vector<double*>& in_order = packed.pointers();
+  ASSERT_EQ(in_order.size(), 3u);
+  EXPECT_EQ(in_order[1], in_order[0] + 4);
+  EXPECT_EQ(in_order[2], in_order[1] + 4);
+  EXPECT_EQ(in_order[1][3], 8.0);
+  EXPECT_EQ(in_order[2][0], 9.0);
+  const std::vector<double> forward = CovarianceWithBlocksAt(jacobian, in_order, true);
+
+  // The same blocks at decreasing addresses: Ceres alone gives other bytes
+  // (the cause), and ComputeCovariance refuses them.
+  double buffer[9] = {};
+  const std::vector<double*> reversed = {buffer + 5, buffer + 1, buffer};
+  const std::vector<double> other = CovarianceWithBlocksAt(jacobian, reversed, false);
+  EXPECT_NE(0, std::memcmp(forward.data(), other.data(), forward.size() * sizeof(double)));
+  for (std::size_t k = 0; k < forward.size(); ++k) {
+    EXPECT_NEAR(forward[k], other[k], 1e-9 * std::abs(forward[k])) << k;  // the same numbers
+  }
+  ceres::Problem problem;
+  problem.AddResidualBlock(new FixedJacobianCost(jacobian), nullptr, reversed);
+  ceres::Covariance covariance(internal::CovarianceOptions(/*pseudo_inverse=*/true));
+  EXPECT_THROW(internal::ComputeCovariance({{buffer, buffer}}, &problem, &covariance),
+               core::InternalError);
 }
 
 // (a) Autodiff Jacobians against Ceres' numerical differentiation (central).
