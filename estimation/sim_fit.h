@@ -22,6 +22,10 @@
 #include "estimation/motion_fit.h"
 #include "estimation/reconstruction.h"
 
+namespace crashlab::core {
+class SpareThreads;  // core/parallel.h
+}  // namespace crashlab::core
+
 namespace crashlab::estimation {
 
 // What the fit takes the start speed to be.
@@ -83,6 +87,9 @@ struct SimFitOptions {
   // Threads for the simulations (those of one Jacobian, or the profiles'
   // solves); 0: one per core. The result is the same for any number.
   int jobs = 0;
+  // More threads to borrow for them while they are spare (a batch's cores
+  // that its finished inputs have left idle); not owned, may be null.
+  core::SpareThreads* spare_threads = nullptr;
   // Start from the scenario's own start states instead of guessing them from
   // the tracks (for a user who knows roughly how the crash was staged).
   bool guess_from_scenario = false;

@@ -69,8 +69,8 @@ std::vector<double> ResidualsAt(const core::Scenario& settings,
 }
 
 SimCost::SimCost(SimResidual residual, const ParameterLayout& layout, double relative_step,
-                 int jobs)
-    : residual_(std::move(residual)), relative_step_(relative_step), jobs_(jobs) {
+                 int jobs, core::SpareThreads* spare)
+    : residual_(std::move(residual)), relative_step_(relative_step), jobs_(jobs), spare_(spare) {
   set_num_residuals(residual_.NumResiduals());
   std::vector<int32_t>& sizes = *mutable_parameter_block_sizes();
   for (std::size_t v = 0; v < layout.vehicles(); ++v) {
@@ -99,7 +99,7 @@ bool SimCost::Evaluate(double const* const* p, double* residuals, double** jacob
   const std::size_t m = static_cast<std::size_t>(num_residuals());
   std::vector<std::vector<double>> out(probes.size(), std::vector<double>(m));
   std::vector<char> ok(probes.size(), 0);
-  core::ParallelFor(probes.size(), jobs_, [&](std::size_t k) {
+  core::ParallelFor(probes.size(), jobs_, spare_, [&](std::size_t k) {
     const Probe& probe = probes[k];
     std::vector<std::vector<double>> values;
     std::vector<const double*> ptrs;

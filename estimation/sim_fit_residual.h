@@ -7,6 +7,7 @@
 #include <atomic>
 #include <vector>
 
+#include "core/parallel.h"
 #include "core/scenario.h"
 #include "estimation/sim_fit_layout.h"
 
@@ -50,10 +51,12 @@ class SimResidual {
 // for parameter x the step is relative_step * max(|x|, 1) (so a heading of 0
 // or a restitution of 0 is stepped as if it were 1), the simulations of one
 // Jacobian (two per parameter, and the point itself) run on `jobs` threads
-// (core::ThreadsFor). The same numbers for any number of threads.
+// (core::ThreadsFor), and on those it can borrow from `spare` (may be null).
+// The same numbers for any number of threads.
 class SimCost final : public ceres::CostFunction {
  public:
-  SimCost(SimResidual residual, const ParameterLayout& layout, double relative_step, int jobs);
+  SimCost(SimResidual residual, const ParameterLayout& layout, double relative_step, int jobs,
+          core::SpareThreads* spare = nullptr);
   bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override;
   const SimResidual& residual() const { return residual_; }
 
@@ -61,6 +64,7 @@ class SimCost final : public ceres::CostFunction {
   SimResidual residual_;
   double relative_step_;
   int jobs_;
+  core::SpareThreads* spare_;
 };
 
 // One simulation of `params` against `observations`, with `settings`'

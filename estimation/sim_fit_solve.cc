@@ -24,9 +24,11 @@ SimulationFit::Solved SimulationFit::Solve(const std::vector<Observation>& obser
                                            std::optional<int> jobs) {
   core::Scenario sc = base_;
   sc.duration_s = duration_s;
+  // A solve given its own threads (one, inside a loop of solves) borrows none.
   auto* cost =
       new SimCost(SimResidual(sc, observations, layout_, &simulations_, options_.exposure_s),
-                  layout_, options_.relative_step, jobs.value_or(options_.jobs));
+                  layout_, options_.relative_step, jobs.value_or(options_.jobs),
+                  jobs ? nullptr : options_.spare_threads);
   std::vector<double*> blocks;
   for (auto& p : *params) blocks.push_back(p.data());
   ceres::Problem problem;

@@ -75,7 +75,7 @@ void SimulationFit::ProfileScalars() {
     const ParameterBlocks* seeds[] = {&best_, &stage1_};
     std::vector<ParameterBlocks> solved(2 * values.size());
     std::vector<double> costs(solved.size());
-    core::ParallelFor(solved.size(), options_.jobs, [&](std::size_t k) {
+    core::ParallelFor(solved.size(), options_.jobs, options_.spare_threads, [&](std::size_t k) {
       ParameterBlocks params = *seeds[k % 2];
       for (SceneScalar s : layout_.scalars())
         layout_.SetScalar(&params, s, layout_.Scalar(best_, s));
@@ -109,7 +109,7 @@ void SimulationFit::CramerRaoBounds() {
   Eigen::MatrixXd jacobian(2 * static_cast<Eigen::Index>(obs_.size()),
                            static_cast<Eigen::Index>(columns.size()));
   std::vector<char> column_ok(columns.size(), 0);
-  core::ParallelFor(columns.size(), options_.jobs, [&](std::size_t c) {
+  core::ParallelFor(columns.size(), options_.jobs, options_.spare_threads, [&](std::size_t c) {
     const ParameterLayout::Secant& col = columns[c];
     const double x = best_[col.block][col.index];
     const double lo = std::max(col.lower, x - col.step), hi = std::min(col.upper, x + col.step);
@@ -305,8 +305,9 @@ void SimulationFit::AssembleResult() {
   // Ceres orders the covariance's columns by address (ComputeCovariance).
   const ContiguousBlocks packed(best_);
   const std::vector<double*>& blocks = packed.pointers();
-  auto* cost = new SimCost(SimResidual(base_, obs_, layout_, &simulations_, options_.exposure_s),
-                           layout_, 10.0 * options_.relative_step, options_.jobs);
+  auto* cost =
+      new SimCost(SimResidual(base_, obs_, layout_, &simulations_, options_.exposure_s), layout_,
+                  10.0 * options_.relative_step, options_.jobs, options_.spare_threads);
   ceres::Problem problem;
   // Memoized: ComputeCovariance's check of the Jacobian and Ceres' own
   // evaluation share one set of simulations.

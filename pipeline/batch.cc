@@ -30,12 +30,14 @@ std::vector<std::string> PreviousFiles(const fs::path& folder) {
   return files;
 }
 
-BatchRow RunReconstruction(const BatchInput& in, core::OutputDir& out, int inner_jobs) {
+BatchRow RunReconstruction(const BatchInput& in, core::OutputDir& out, int inner_jobs,
+                           core::SpareThreads* spare) {
   ReconstructOptions o;
   o.track = in.track;
   o.track.out = out.out().string();
   o.fit.simulation.enabled = in.simulation_fit;
   o.fit.simulation.jobs = inner_jobs;
+  o.fit.simulation.spare_threads = spare;
   return ReconstructionRow(in, ReconstructInto(o, out, Progress()));
 }
 
@@ -64,7 +66,7 @@ std::string ReplaceAll(std::string text, const std::string& from, const std::str
 // never by --out or the staging folder, so that every shard and every
 // machine writes the same row.
 BatchRow RunInput(const BatchInput& in, const fs::path& out_root, const std::string& fingerprint,
-                  int inner_jobs) {
+                  int inner_jobs, core::SpareThreads* spare) {
   const fs::path folder = out_root / in.id;
   std::string staging;
   const auto failed = [&](int code, const std::string& message) {
@@ -76,7 +78,7 @@ BatchRow RunInput(const BatchInput& in, const fs::path& out_root, const std::str
     core::OutputDir out(folder);
     staging = out.Path("").parent_path().string();
     const BatchRow row =
-        in.simulate ? RunSimulation(in, out) : RunReconstruction(in, out, inner_jobs);
+        in.simulate ? RunSimulation(in, out) : RunReconstruction(in, out, inner_jobs, spare);
     out.Write(kBatchInputFile, BatchInputJson(fingerprint, row));
     out.Commit(PreviousFiles(folder));
     return row;
@@ -130,23 +132,26 @@ BatchOutput Batch(const BatchOptions& options, const Progress& progress) {
   if (ec) throw core::InputError(options.out, 0, "", "cannot create folder: " + ec.message());
   // --jobs threads in all: inputs side by side, and an input's own
   // simulations on the threads left over (all of them for one input alone;
-  // none with --jobs 1). The bytes do not depend on either number.
+  // none with --jobs 1), and on those that have no input left to start (the
+  // last inputs' simulations on the cores the others have finished with).
+  // The bytes do not depend on any of these numbers.
   const int threads = core::ThreadsFor(options.jobs);
   const int inner_jobs =
       std::max(1, threads / std::max<int>(1, static_cast<int>(output.here.size())));
+  core::SpareThreads spare;
   output.rows.resize(output.here.size());
   std::vector<char> reused(output.here.size(), 0);
   std::mutex mutex;
   int done = 0;
   const int total = static_cast<int>(output.here.size());
   if (progress) progress("batch", 0, total);
-  core::ParallelFor(output.here.size(), options.jobs, [&](std::size_t k) {
+  core::ParallelForLending(output.here.size(), options.jobs, spare, [&](std::size_t k) {
     const BatchInput& in = output.inputs[output.here[k]];
     const std::string fingerprint = Fingerprint(CanonicalInput(in));
     BatchRow row;
     if (!options.redo) row = ReusableRow((fs::path(options.out) / in.id).string(), fingerprint);
     reused[k] = !row.empty();
-    if (row.empty()) row = RunInput(in, options.out, fingerprint, inner_jobs);
+    if (row.empty()) row = RunInput(in, options.out, fingerprint, inner_jobs, &spare);
     output.rows[k] = std::move(row);
     std::lock_guard<std::mutex> lock(mutex);
     ++done;

@@ -40,7 +40,8 @@ struct BatchOptions {
   // vehicles, an impact in the tracks), as `crashlab reconstruct` does.
   bool simulation_fit = true;
   // Threads in all: inputs run side by side, an input's simulation fit on
-  // those left over; 0: one per core.
+  // those left over and on those that no input is left for (the last
+  // inputs' on the cores the others have finished with); 0: one per core.
   int jobs = 0;
   Shard shard;        // the part of the inputs this run does
   bool redo = false;  // run every input again, finished or not

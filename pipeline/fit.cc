@@ -24,6 +24,7 @@ estimation::SimFitOptions SimFitOptionsOf(const SimulationFitOptions& args) {
   options.exposure_s = args.exposure_s;
   options.starts = args.starts;
   options.jobs = args.jobs;
+  options.spare_threads = args.spare_threads;
   return options;
 }
 

@@ -32,6 +32,9 @@ struct SimulationFitOptions {
   // Threads for its simulations; 0: one per core (a batch, whose inputs run
   // side by side, gives 1). The result is the same for any number.
   int jobs = 0;
+  // More threads to borrow while they are spare (a batch's, once it has no
+  // input left for them); not owned, may be null.
+  core::SpareThreads* spare_threads = nullptr;
   // Throws core::InputError naming the flag for a value out of range.
   void Check() const;
 };

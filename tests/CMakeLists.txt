@@ -16,7 +16,7 @@ target_compile_features(crashlab_test_main PUBLIC cxx_std_20)
 
 crashlab_add_test(core_tests
   SOURCES core/scenario_test.cc core/random_test.cc core/output_dir_test.cc core/trajectory_test.cc
-          core/csv_test.cc core/estimate_test.cc
+          core/csv_test.cc core/estimate_test.cc core/parallel_test.cc
   LIBS crashlab::core)
 
 crashlab_add_test(sim_tests
