@@ -53,15 +53,6 @@ CovarianceOutcome ComputeCovariance(
                                               : CovarianceOutcome::kFailed;
 }
 
-ContiguousBlocks::ContiguousBlocks(const std::vector<std::vector<double>>& blocks) {
-  for (const std::vector<double>& b : blocks) values_.insert(values_.end(), b.begin(), b.end());
-  std::size_t offset = 0;
-  for (const std::vector<double>& b : blocks) {
-    pointers_.push_back(values_.data() + offset);
-    offset += b.size();
-  }
-}
-
 MemoizedCostFunction::MemoizedCostFunction(ceres::CostFunction* inner) : inner_(inner) {
   set_num_residuals(inner_->num_residuals());
   *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();

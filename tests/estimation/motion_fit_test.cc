@@ -18,6 +18,7 @@
 #include "core/random.h"
 #include "estimation/ceres_setup.h"
 #include "estimation/motion_costs.h"
+#include "estimation/sim_fit_layout.h"
 
 namespace crashlab::estimation {
 namespace {
