@@ -45,6 +45,17 @@ enum class CovarianceOutcome {
 // (its dense SVD of a NaN Jacobian dies on a segmentation fault). Every cost
 // function of `problem` is evaluated once more than Compute alone would: wrap
 // an expensive one in MemoizedCostFunction.
+//
+// Ceres' Covariance puts the Jacobian's columns in the order of the
+// parameter blocks' addresses (it sorts the pointers), and its SVD of the
+// same columns in another order differs in the last bits. So each residual
+// block's parameter blocks, in the order given to AddResidualBlock, must lie
+// at increasing addresses (one buffer, as estimation/sim_fit_layout.h's
+// ContiguousBlocks lays them out, or one array), never in separate heap
+// allocations, whose order depends on the heap's history (which thread
+// allocated them, what was freed before): the same inputs would give other
+// bytes with another --jobs, or on another run. Throws core::InternalError
+// when they do not.
 CovarianceOutcome ComputeCovariance(
     const std::vector<std::pair<const double*, const double*>>& blocks, ceres::Problem* problem,
     ceres::Covariance* covariance);
