@@ -486,6 +486,8 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
                            : out.fitted.simulation_skipped) +
                     " | ";
   const double t_imp = rec.impact->t_s;
+  const bool windows = rec.impact->windows_missing.empty();
+  double marks_ke_before = 0.0, marks_ke_after = 0.0;  // by the marks' speeds
   for (const auto& v : rec.vehicles) {
     const TrkTrack* track = nullptr;
     for (const TrkTrack& t : project.tracks) {
@@ -502,7 +504,7 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
         ta.push_back(t), xa.push_back(f.x), ya.push_back(f.y);
       }
     }
-    while (ta.size() > 4 && ta.back() > v.post_fit.Selected().t_last_s + 1e-9) {
+    while (windows && ta.size() > 4 && ta.back() > v.post_fit.Selected().t_last_s + 1e-9) {
       ta.pop_back(), xa.pop_back(), ya.pop_back();
     }
     // The marks' speed and its sigma (propagated from both slopes').
@@ -515,7 +517,10 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
     };
     const auto [mb, mb_sigma] = speed(tb, xb, yb);
     const auto [ma, ma_sigma] = speed(ta, xa, ya);
-    const double cb = v.pre_impact.speed_mps.value, ca = v.post_impact.speed_mps.value;
+    marks_ke_before += 0.5 * v.mass_kg * mb * mb;
+    marks_ke_after += 0.5 * v.mass_kg * ma * ma;
+    const double cb = windows ? v.pre_impact.speed_mps.value : NAN;
+    const double ca = windows ? v.post_impact.speed_mps.value : NAN;
     const bool swings = Contains(clip.swinging, v.name);
     std::printf(
         "  %-10s before: crashlab %.4f +- %.4f m/s, marks %.4f +- %.4f (%+.1f %%); after: crashlab "
@@ -537,6 +542,8 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
       row += v.name + " " + Percent(sb.value, mb) + " / " + Percent(sa.value, ma) + "; ";
     }
   }
+  std::printf("  kinetic energy by the marks' speeds: %.4f J before, %.4f J after (%.1f %% lost)\n",
+              marks_ke_before, marks_ke_after, 100 * (1 - marks_ke_after / marks_ke_before));
   std::printf("  verdict: %s\n", rec.impact->verdict.c_str());
   if (pulse != nullptr) {
     row += " | ";
@@ -550,7 +557,13 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
   } else {
     row += " | | | ";
   }
-  row += " | " + rec.impact->momentum_verdict + "; " + rec.impact->energy_verdict + " |";
+  row += " | " + rec.impact->momentum_verdict + "; " + rec.impact->energy_verdict;
+  if (pulse != nullptr) {
+    row += " (kinetic energy " + Pm(pulse->kinetic_before_j) + " J before, " +
+           Pm(pulse->kinetic_after_j) + " J after, " + Pm(pulse->kinetic_lost_relative, 100) +
+           " % lost)";
+  }
+  row += " |";
   g_answers.push_back(row);
 }
 

@@ -108,7 +108,11 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
           "  * of the post-impact window, where the robots stay together: not the "
           "rebound's\n");
     }
-    std::printf("  verdict (fit of the tracks): %s\n", im.verdict.c_str());
+    std::printf("  verdict (%s): %s\n",
+                im.pulse ? "kinetic energy and restitution from the simulation in the loop, "
+                           "momentum from the fit of the tracks"
+                         : "fit of the tracks",
+                im.verdict.c_str());
   }
   for (const auto& w : rec.warnings) std::printf("warning (fit): %s\n", w.c_str());
   if (sim_fit) {

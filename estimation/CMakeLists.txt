@@ -18,6 +18,7 @@ add_library(crashlab_estimation
   reconstruction_json.cc
   motion_csv.cc
   sim_fit.cc
+  sim_fit_answer.cc
   sim_fit_impact.cc
   sim_fit_json.cc
   sim_fit_layout.cc

@@ -85,6 +85,9 @@ std::string PulseReport(const CollisionPulseEstimate& p) {
               Restitution(p.restitution).c_str(),
               p.restitution_fitted ? "fitted" : "the scenario's, assumed",
               PlusMinus(p.energy_lost_j).c_str());
+  s += Format("  kinetic energy (m v^2 / 2 of the centres) before %s J, after %s J: %s %% lost\n",
+              PlusMinus(p.kinetic_before_j).c_str(), PlusMinus(p.kinetic_after_j).c_str(),
+              PlusMinus(p.kinetic_lost_relative, 100.0).c_str());
   return s;
 }
 
@@ -96,6 +99,10 @@ std::string ImpactReport(const Reconstruction& rec) {
   s += Format(im.pulse ? "the check beside it, the kinematic windows: impact at t=%.3f s\n"
                        : "impact at t=%.3f s\n",
               im.t_s);
+  if (!im.windows_missing.empty()) {
+    return s + Format("  not fitted: %s\n  verdict: %s\n", im.windows_missing.c_str(),
+                      im.verdict.c_str());
+  }
   for (std::size_t i = 0; i < rec.vehicles.size(); ++i) {
     const auto& v = rec.vehicles[i];
     s += Format("  %s (%s): before %s m/s at %s; after %s m/s at %s\n", v.name.c_str(),
@@ -134,6 +141,17 @@ std::string WithInterval(const Estimate& e) {
   return Format("%.3f, 95 %% [%.3f, %.3f]", e.value, e.lower, e.upper);
 }
 
+// " (extrapolated: first tracked at t=0.133 s, there 0.488 m/s at 12.3 deg)"
+// for a vehicle first tracked after the fit's start, else "".
+std::string FirstSeen(const SimFitVehicle& v, double t0_s) {
+  if (v.first_seen_s - t0_s <= 0.07) return "";
+  if (!v.at_first_seen) return Format(" (extrapolated: first tracked at t=%.3f s)", v.first_seen_s);
+  const core::TrajectorySample& s = *v.at_first_seen;
+  return Format(" (extrapolated: first tracked at t=%.3f s, there %.3f m/s at %.1f deg)",
+                v.first_seen_s, std::hypot(s.vx_mps, s.vy_mps),
+                core::DegFromRad(std::atan2(s.vy_mps, s.vx_mps)));
+}
+
 }  // namespace
 
 std::string Reconstruction::BriefReport() const {
@@ -147,9 +165,7 @@ std::string SimFitResult::BriefReport() const {
   for (const auto& v : vehicles) {
     s += Format("  %s at t=%.3f s: speed %s m/s, heading %s deg%s\n", v.name.c_str(), t0_s,
                 PlusMinus(v.speed_mps).c_str(), PlusMinus(v.heading_rad, core::kDegPerRad).c_str(),
-                v.first_seen_s - t0_s > 0.07
-                    ? Format(" (extrapolated: first tracked at t=%.3f s)", v.first_seen_s).c_str()
-                    : "");
+                FirstSeen(v, t0_s).c_str());
   }
   if (impact_restitution) {
     s += "  restitution at the impact " + WithInterval(*impact_restitution);

@@ -25,26 +25,32 @@ void Field(std::string* row, const Estimate& e, bool value) {
 
 // Between the fit windows: the tracked position, the velocity by central
 // differences of the tracked positions (one-sided at the ends), its sigma
-// from the noise: sigma / (sqrt(2) dt) for a central difference.
+// from the noise: sigma / (sqrt(2) dt) for a central difference; no sigmas
+// where no fit estimated the noise (the kinematic windows not fitted).
 std::string CentralDifference(const std::vector<core::TrackPoint>& points, std::size_t i,
                               double noise_m) {
   const std::size_t a = i > 0 ? i - 1 : i;
   const std::size_t b = i + 1 < points.size() ? i + 1 : i;
+  const auto sigma = [noise_m](double s) {
+    char text[24] = "";
+    if (noise_m > 0.0) std::snprintf(text, sizeof text, "%.6f", s);
+    return std::string(text);
+  };
+  const std::string noise = sigma(noise_m);
   char text[192];
   const double dt = points[b].t_s - points[a].t_s;
   if (a == b || !(dt > 0.0)) {
-    std::snprintf(text, sizeof text, ",%.6f,%.6f,,,,%.6f,%.6f,,,,between windows,none",
-                  points[i].x_m, points[i].y_m, noise_m, noise_m);
+    std::snprintf(text, sizeof text, ",%.6f,%.6f,,,,%s,%s,,,,between windows,none", points[i].x_m,
+                  points[i].y_m, noise.c_str(), noise.c_str());
     return text;
   }
   const double vx = (points[b].x_m - points[a].x_m) / dt;
   const double vy = (points[b].y_m - points[a].y_m) / dt;
-  const double sv = std::sqrt(2.0) * noise_m / dt;
+  const std::string sv = sigma(std::sqrt(2.0) * noise_m / dt);
   std::snprintf(text, sizeof text,
-                ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,between windows,"
-                "central difference",
-                points[i].x_m, points[i].y_m, vx, vy, std::hypot(vx, vy), noise_m, noise_m, sv, sv,
-                sv);
+                ",%.6f,%.6f,%.6f,%.6f,%.6f,%s,%s,%s,%s,%s,between windows,central difference",
+                points[i].x_m, points[i].y_m, vx, vy, std::hypot(vx, vy), noise.c_str(),
+                noise.c_str(), sv.c_str(), sv.c_str(), sv.c_str());
   return text;
 }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -132,7 +133,12 @@ std::vector<const core::VehicleSpec*> MatchVehicles(const TracksFile& tracks,
   if (tracks.vehicles.empty()) {
     throw InputError(source, 0, "vehicle", "no track points: the file has no data rows");
   }
-  const int needed = tracks.vehicles.size() == 2 ? 2 * options.min_points : options.min_points;
+  // Two vehicles: a window either side of the impact each, unless the
+  // windows may be missing (simulation in the loop answers from the whole
+  // tracks).
+  const int needed = tracks.vehicles.size() == 2 && !options.impact_without_windows
+                         ? 2 * options.min_points
+                         : options.min_points;
   for (const VehicleTrack& track : tracks.vehicles) {
     if (static_cast<int>(track.points.size()) < needed) {
       throw InputError(source, track.points.empty() ? 0 : track.points.back().line, "vehicle",
@@ -291,6 +297,48 @@ ReconstructionOptions AdaptWindows(const TracksFile& tracks, double t_impact,
   return adapted;
 }
 
+// The fit windows of one vehicle around the impact at `t_impact`: initial,
+// pre-impact, post-impact.
+struct FitWindow {
+  const char* what;
+  std::vector<TrackPoint> pts;
+  double from, to;
+};
+
+std::array<FitWindow, 3> FitWindows(const VehicleTrack& track, double t_impact,
+                                    const ReconstructionOptions& options) {
+  const double t0 = track.points.front().t_s;
+  const double pre_from = t_impact - options.pre_window_s;
+  const double cut_before = t_impact - options.exclude_s;
+  const double cut_after = t_impact + options.exclude_s;
+  const double post_to = t_impact + options.post_window_s;
+  const double initial_to = std::min(t0 + options.initial_window_s, cut_before);
+  return {
+      FitWindow{"initial", Window(track, t0, initial_to, true, false), t0, initial_to},
+      FitWindow{"pre-impact", Window(track, pre_from, cut_before, true, false), pre_from,
+                cut_before},
+      FitWindow{"post-impact", Window(track, cut_after, post_to, false, true), cut_after, post_to}};
+}
+
+// The error of a fit window of `track` holding fewer than min_points points,
+// naming the vehicle, the window and its line; none when every window holds
+// enough.
+std::optional<InputError> ShortWindow(const VehicleTrack& track, double t_impact,
+                                      const ReconstructionOptions& options,
+                                      const std::string& source) {
+  for (const FitWindow& w : FitWindows(track, t_impact, options)) {
+    if (static_cast<int>(w.pts.size()) < options.min_points) {
+      const int line = w.pts.empty() ? track.points.front().line : w.pts.front().line;
+      return InputError(source, line, "vehicle",
+                        "'" + track.name + "': " + std::to_string(w.pts.size()) +
+                            " points in the " + w.what +
+                            Format(" window [%.3f, %.3f] s", w.from, w.to) + ", need at least " +
+                            std::to_string(options.min_points));
+    }
+  }
+  return std::nullopt;
+}
+
 // One vehicle's fits before and after the impact at `t_impact`, and its
 // initial state; their warnings go to `warnings`.
 VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleSpec& spec,
@@ -303,31 +351,11 @@ VehicleReconstruction FitVehicle(const VehicleTrack& track, const core::VehicleS
   MotionFitOptions state_options = options.fit;
   state_options.extrapolation_warning_s = options.exclude_s + 2.0 * MedianSpacing(track);
   const double t0 = track.points.front().t_s;
-  struct Piece {
-    const char* what;
-    std::vector<TrackPoint> pts;
-    double from, to;
-  };
-  const double pre_from = t_impact - options.pre_window_s;
-  const double cut_before = t_impact - options.exclude_s;
-  const double cut_after = t_impact + options.exclude_s;
-  const double post_to = t_impact + options.post_window_s;
-  const double initial_to = std::min(t0 + options.initial_window_s, cut_before);
-  Piece pieces[3] = {
-      {"initial", Window(track, t0, initial_to, true, false), t0, initial_to},
-      {"pre-impact", Window(track, pre_from, cut_before, true, false), pre_from, cut_before},
-      {"post-impact", Window(track, cut_after, post_to, false, true), cut_after, post_to},
-  };
-  for (const Piece& piece : pieces) {
-    if (static_cast<int>(piece.pts.size()) < options.min_points) {
-      const int line = piece.pts.empty() ? track.points.front().line : piece.pts.front().line;
-      throw InputError(source, line, "vehicle",
-                       "'" + track.name + "': " + std::to_string(piece.pts.size()) +
-                           " points in the " + piece.what +
-                           Format(" window [%.3f, %.3f] s", piece.from, piece.to) +
-                           ", need at least " + std::to_string(options.min_points));
-    }
+  if (const std::optional<InputError> short_window =
+          ShortWindow(track, t_impact, options, source)) {
+    throw *short_window;
   }
+  const std::array<FitWindow, 3> pieces = FitWindows(track, t_impact, options);
   std::optional<BraitenbergRobot> robot;
   if (world != nullptr) robot = BraitenbergRobot{spec, world->lights, world->floor_friction};
   const BraitenbergRobot* driving = robot ? &*robot : nullptr;
@@ -646,7 +674,45 @@ void EstimateImpact(const TracksFile& tracks, const std::vector<const core::Vehi
       "energy_lost_J is translational only: rotation is not fitted from positions");
 }
 
+// The impact found, without the kinematic windows, which cannot be fitted
+// (`why`): each vehicle's name and mass only, and a verdict that says so.
+void WithoutWindows(const std::string& why, const std::vector<const core::VehicleSpec*>& spec,
+                    Reconstruction* rec) {
+  for (const core::VehicleSpec* s : spec) {
+    VehicleReconstruction& v = rec->vehicles.emplace_back();
+    v.name = s->name;
+    v.mass_kg = s->mass_kg;
+    v.heading_at_impact_rad = kNaN;
+  }
+  ImpactEstimate& im = *rec->impact;
+  im.windows_missing = why;
+  im.momentum_verdict = MomentumVerdictName(MomentumVerdict::kCannotTell);
+  im.energy_verdict = EnergyVerdictName(EnergyVerdict::kCannotTell);
+  im.verdict = "the kinematic windows are not fitted (" + why + "), so this clip cannot tell";
+  rec->warnings.push_back("the kinematic windows either side of the impact are not fitted: " + why);
+}
+
 }  // namespace
+
+void AnswerByPulse(const CollisionPulseEstimate& pulse, ImpactEstimate* impact) {
+  impact->pulse = pulse;
+  const std::string momentum =
+      impact->windows_missing.empty()
+          ? MomentumSentence(impact->momentum_change_relative)
+          : "momentum: this clip cannot tell whether it is conserved (the simulated contact "
+            "conserves it by construction, and the kinematic windows that would check it are "
+            "not fitted: " +
+                impact->windows_missing + ")";
+  if (!impact->windows_missing.empty()) {
+    impact->momentum_verdict = MomentumVerdictName(MomentumVerdict::kCannotTell);
+  }
+  impact->energy_verdict = EnergyVerdictName(JudgeEnergy(pulse.kinetic_lost_relative));
+  impact->verdict = momentum + "; " + EnergySentence(pulse.kinetic_lost_relative) +
+                    " (the fitted simulation's pulse: kinetic energy " +
+                    core::FormatEstimate(pulse.kinetic_before_j, 1.0, -1, true) + " J before, " +
+                    core::FormatEstimate(pulse.kinetic_after_j, 1.0, -1, true) + " J after); " +
+                    RestitutionSentence(pulse.restitution);
+}
 
 Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::VehicleSpec>& vehicles,
                            const std::string& vehicles_source, const ReconstructionOptions& options,
@@ -684,6 +750,14 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
       Format(", centres within %.3f m); sum of m |dv| %.4g N s", contact.distance_m, found.score);
   // 3. Fits before and after, and the initial state; 4. the impact quantities.
   const ReconstructionOptions windows = AdaptWindows(tracks, found.t_s, options, &rec.warnings);
+  if (options.impact_without_windows) {
+    for (const VehicleTrack& track : tracks.vehicles) {
+      if (const auto short_window = ShortWindow(track, found.t_s, windows, tracks.source)) {
+        WithoutWindows(short_window->message(), spec, &rec);
+        return rec;
+      }
+    }
+  }
   for (std::size_t i = 0; i < 2; ++i) {
     rec.vehicles.push_back(FitVehicle(tracks.vehicles[i], *spec[i], found.t_s, windows, world,
                                       tracks.source, &rec.warnings));

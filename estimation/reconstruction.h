@@ -39,6 +39,12 @@ struct ReconstructionOptions {
   double search_after_s = 1.0;    // contact to this long after it [s]
   double detect_window_s = 0.1;   // straight-line fits either side of a candidate impact [s]
   int min_points = 4;             // per fit window [-], at least 3
+  // Where a fit window cannot hold min_points points however far it widens
+  // (a puck whole in two frames before the contact): false, Reconstruct
+  // throws; true, it returns the impact it found without the window fits,
+  // ImpactEstimate::windows_missing saying why, for simulation in the loop
+  // to answer from the whole tracks.
+  bool impact_without_windows = false;
   // The point the angular momentum is taken about (`--about x,y`) [m]; none:
   // the pair's centre of mass at the impact. It must lie on the floor the
   // tracks cover (Reconstruct throws naming "--about" otherwise).
@@ -60,6 +66,21 @@ struct VehicleReconstruction {
   MotionState pre_impact;              // at the impact time, from the fit before it
   MotionState post_impact;             // at the impact time, from the fit after it
   double heading_at_impact_rad = 0.0;  // from the heading column, else the direction of travel
+  // With simulation in the loop (AdoptSimulationAnswer, sim_fit.h): the
+  // fitted simulation's states, which are the answer; the states above are
+  // then the kinematic windows' check beside it (reconstruction.json's
+  // window_fit). Positions at the impact are the windows' (the pulse has
+  // none of its own); a start the tracks never saw is the simulation's
+  // where this vehicle is first tracked, without sigmas, and says so.
+  struct Simulated {
+    MotionState initial, pre_impact, post_impact;
+  };
+  std::optional<Simulated> simulated;
+
+  // The answer: the simulation's states where it ran, else the windows'.
+  const MotionState& Initial() const { return simulated ? simulated->initial : initial; }
+  const MotionState& PreImpact() const { return simulated ? simulated->pre_impact : pre_impact; }
+  const MotionState& PostImpact() const { return simulated ? simulated->post_impact : post_impact; }
 };
 
 // The impact as the simulation that explains the tracks has it (crashlab
@@ -79,8 +100,13 @@ struct CollisionPulseEstimate {
   std::array<Estimate, 2> speed_before_mps, speed_after_mps;
   std::array<Estimate, 2> heading_before_rad, heading_after_rad;
   Estimate impulse_ns;
-  Estimate restitution;                      // at the contact point, rotation included
-  Estimate energy_lost_j;                    // translation and rotation
+  Estimate restitution;    // at the contact point, rotation included
+  Estimate energy_lost_j;  // translation and rotation
+  // The pair's translational kinetic energy (sum of m v^2 / 2 of the
+  // centres, as a worksheet computes it from the speeds) just before and
+  // just after the pulse, and the fraction of it lost, with their sigmas
+  // (propagated as every quantity here, correlations included).
+  Estimate kinetic_before_j, kinetic_after_j, kinetic_lost_relative;
   std::array<double, 2> other_impulse_ns{};  // floor and drive over the pulse
   bool restitution_fitted = false;           // false: the scenario's value, assumed
 };
@@ -122,6 +148,11 @@ struct ImpactEstimate {
   // "cannot tell".
   std::string momentum_verdict, energy_verdict;
   std::string detection;  // how the impact time was found
+  // Why the kinematic windows were not fitted (ReconstructionOptions::
+  // impact_without_windows: too few points on a side); empty: they were.
+  // Without them the window quantities above are not set, the vehicles have
+  // no fits, and the verdict says so until a pulse answers (AnswerByPulse).
+  std::string windows_missing;
   // At the contact point, rotation included, where the tracks have headings
   // (a frictionless contact: the normal along the impulse; contact_point.h).
   std::optional<ContactPointImpact> contact_point;
@@ -164,6 +195,14 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
                            const std::string& vehicles_source,
                            const ReconstructionOptions& options = {},
                            const core::Scenario* world = nullptr);
+
+// Makes the fitted simulation's collision pulse the impact's answer: sets
+// impact->pulse, and the verdict (and its one-word answers) from it: the
+// kinetic energy by the pulse's fraction lost (estimation/verdict.h), the
+// restitution by the pulse's; momentum, which the simulated contact
+// conserves by construction, by the kinematic windows, or, where they are
+// missing, "cannot tell" with their reason.
+void AnswerByPulse(const CollisionPulseEstimate& pulse, ImpactEstimate* impact);
 
 // reconstruction.json (docs/reconstruction.md).
 std::string ReconstructionJson(const Reconstruction& reconstruction);

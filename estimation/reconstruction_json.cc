@@ -40,6 +40,23 @@ Json StateJson(const MotionFit& fit, const MotionState& s) {
   return j;
 }
 
+// A state of the fitted simulation (simulation in the loop): no window, no
+// model of its own; its positions at the impact are the windows' where they
+// are fitted, else the simulation's (no sigma).
+Json SimulatedStateJson(const MotionState& s) {
+  Json j;
+  j["model"] = "simulation in the loop";
+  j["t_s"] = s.t_s;
+  j["x_m"] = core::EstimateJson(s.x_m);
+  j["y_m"] = core::EstimateJson(s.y_m);
+  j["speed_mps"] = core::EstimateJson(s.speed_mps);
+  j["heading_deg"] = core::EstimateJson(s.heading_rad, kDegPerRad);
+  j["vx_mps"] = core::EstimateJson(s.vx_mps);
+  j["vy_mps"] = core::EstimateJson(s.vy_mps);
+  if (!s.warnings.empty()) j["notes"] = s.warnings;
+  return j;
+}
+
 // The constant-acceleration fit's acceleration: x, y and along the direction
 // of travel at the window's reference time, each an estimate.
 Json AccelerationJson(const MotionFit& fit, double z) {
@@ -53,72 +70,8 @@ Json AccelerationJson(const MotionFit& fit, double z) {
   return j;
 }
 
-}  // namespace
-
-Json CollisionPulseToJson(const CollisionPulseEstimate& p) {
-  Json j;
-  j["t_s"] = p.t_s;
-  j["method"] = "simulation in the loop";
-  j["includes"] =
-      "the collision pulse of the simulation fitted to the tracks: the contact impulse alone "
-      "(events.json's definition), not the drive and floor forces during it (other_impulse_Ns) "
-      "nor the pushing afterwards";
-  Json dv, pdof, other, before, after;
-  for (int k = 0; k < 2; ++k) {
-    const std::string& n = p.vehicles[k];
-    dv[n] = core::EstimateJson(p.delta_v_mps[k]);
-    pdof[n] = core::EstimateJson(p.pdof_rad[k], kDegPerRad);
-    other[n] = p.other_impulse_ns[k];
-    before[n] = {{"speed_mps", core::EstimateJson(p.speed_before_mps[k])},
-                 {"heading_deg", core::EstimateJson(p.heading_before_rad[k], kDegPerRad)}};
-    after[n] = {{"speed_mps", core::EstimateJson(p.speed_after_mps[k])},
-                {"heading_deg", core::EstimateJson(p.heading_after_rad[k], kDegPerRad)}};
-  }
-  j["before"] = before;
-  j["after"] = after;
-  j["delta_v_mps"] = dv;
-  j["pdof_deg"] = pdof;
-  j["impulse_Ns"] = core::EstimateJson(p.impulse_ns);
-  j["restitution"] = core::EstimateJson(p.restitution);
-  j["restitution_fitted"] = p.restitution_fitted;
-  j["energy_lost_J"] = core::EstimateJson(p.energy_lost_j);
-  j["other_impulse_Ns"] = other;
-  return j;
-}
-
-std::string ReconstructionJson(const Reconstruction& rec) {
-  Json j;
-  Json vehicles = Json::object();
-  for (const auto& v : rec.vehicles) {
-    Json jv;
-    if (!rec.impact) {
-      jv["model"] = MotionModelName(v.initial_fit.selected);
-      jv["mass_kg"] = v.mass_kg;
-      jv["start"] = StateJson(v.initial_fit.Selected(), v.initial);
-      jv["end"] = StateJson(v.initial_fit.Selected(), v.final);
-      jv["acceleration_mps2"] =
-          AccelerationJson(v.initial_fit.constant_acceleration, TwoSidedZ(v.initial.confidence));
-      jv["model_selection"] = v.initial_fit.selection_reason;
-      vehicles[v.name] = jv;
-      continue;
-    }
-    jv["model"] = MotionModelName(v.pre_fit.selected);
-    jv["mass_kg"] = v.mass_kg;
-    jv["initial"] = StateJson(v.initial_fit.Selected(), v.initial);
-    jv["pre_impact"] = StateJson(v.pre_fit.Selected(), v.pre_impact);
-    jv["post_impact"] = StateJson(v.post_fit.Selected(), v.post_impact);
-    jv["model_selection"] = {{"initial", v.initial_fit.selection_reason},
-                             {"pre_impact", v.pre_fit.selection_reason},
-                             {"post_impact", v.post_fit.selection_reason}};
-    vehicles[v.name] = jv;
-  }
-  j["vehicles"] = vehicles;
-  if (!rec.impact) {
-    j["impact"] = nullptr;
-    j["no_impact_reason"] = rec.no_impact_reason;
-    j["warnings"] = rec.warnings;
-    return j.dump(2) + "\n";
-  }
+// The kinematic windows' impact block (docs/reconstruction.md).
+Json WindowImpactJson(const Reconstruction& rec) {
   const ImpactEstimate& im = *rec.impact;
   Json ji;
   ji["t_s"] = im.t_s;
@@ -175,6 +128,108 @@ std::string ReconstructionJson(const Reconstruction& rec) {
         {"restitution", core::EstimateJson(cp.restitution)},
         {"energy_lost_J", core::EstimateJson(cp.energy_lost_j)},
         {"omega_dps", omega}};
+  }
+  return ji;
+}
+
+}  // namespace
+
+Json CollisionPulseToJson(const CollisionPulseEstimate& p) {
+  Json j;
+  j["t_s"] = p.t_s;
+  j["method"] = "simulation in the loop";
+  j["includes"] =
+      "the collision pulse of the simulation fitted to the tracks: the contact impulse alone "
+      "(events.json's definition), not the drive and floor forces during it (other_impulse_Ns) "
+      "nor the pushing afterwards";
+  Json dv, pdof, other, before, after;
+  for (int k = 0; k < 2; ++k) {
+    const std::string& n = p.vehicles[k];
+    dv[n] = core::EstimateJson(p.delta_v_mps[k]);
+    pdof[n] = core::EstimateJson(p.pdof_rad[k], kDegPerRad);
+    other[n] = p.other_impulse_ns[k];
+    before[n] = {{"speed_mps", core::EstimateJson(p.speed_before_mps[k])},
+                 {"heading_deg", core::EstimateJson(p.heading_before_rad[k], kDegPerRad)}};
+    after[n] = {{"speed_mps", core::EstimateJson(p.speed_after_mps[k])},
+                {"heading_deg", core::EstimateJson(p.heading_after_rad[k], kDegPerRad)}};
+  }
+  j["before"] = before;
+  j["after"] = after;
+  j["delta_v_mps"] = dv;
+  j["pdof_deg"] = pdof;
+  j["impulse_Ns"] = core::EstimateJson(p.impulse_ns);
+  j["restitution"] = core::EstimateJson(p.restitution);
+  j["restitution_fitted"] = p.restitution_fitted;
+  j["energy_lost_J"] = core::EstimateJson(p.energy_lost_j);
+  // Translational, m v^2 / 2 of the centres: what a worksheet computes.
+  j["kinetic_energy_before_J"] = core::EstimateJson(p.kinetic_before_j);
+  j["kinetic_energy_after_J"] = core::EstimateJson(p.kinetic_after_j);
+  j["kinetic_energy_lost_relative"] = core::EstimateJson(p.kinetic_lost_relative);
+  j["other_impulse_Ns"] = other;
+  return j;
+}
+
+std::string ReconstructionJson(const Reconstruction& rec) {
+  Json j;
+  Json vehicles = Json::object();
+  for (const auto& v : rec.vehicles) {
+    Json jv;
+    if (!rec.impact) {
+      jv["model"] = MotionModelName(v.initial_fit.selected);
+      jv["mass_kg"] = v.mass_kg;
+      jv["start"] = StateJson(v.initial_fit.Selected(), v.initial);
+      jv["end"] = StateJson(v.initial_fit.Selected(), v.final);
+      jv["acceleration_mps2"] =
+          AccelerationJson(v.initial_fit.constant_acceleration, TwoSidedZ(v.initial.confidence));
+      jv["model_selection"] = v.initial_fit.selection_reason;
+      vehicles[v.name] = jv;
+      continue;
+    }
+    const bool windows = rec.impact->windows_missing.empty();
+    Json window_fit;
+    if (windows) {
+      window_fit["model"] = MotionModelName(v.pre_fit.selected);
+      window_fit["initial"] = StateJson(v.initial_fit.Selected(), v.initial);
+      window_fit["pre_impact"] = StateJson(v.pre_fit.Selected(), v.pre_impact);
+      window_fit["post_impact"] = StateJson(v.post_fit.Selected(), v.post_impact);
+      window_fit["model_selection"] = {{"initial", v.initial_fit.selection_reason},
+                                       {"pre_impact", v.pre_fit.selection_reason},
+                                       {"post_impact", v.post_fit.selection_reason}};
+    } else {
+      window_fit = {{"model", nullptr}, {"not_fitted", rec.impact->windows_missing}};
+    }
+    if (v.simulated) {
+      // The simulation's states are the answer; the windows' the check beside it.
+      jv["model"] = "simulation in the loop";
+      jv["mass_kg"] = v.mass_kg;
+      jv["initial"] = SimulatedStateJson(v.simulated->initial);
+      jv["pre_impact"] = SimulatedStateJson(v.simulated->pre_impact);
+      jv["post_impact"] = SimulatedStateJson(v.simulated->post_impact);
+      window_fit.erase("model");
+      jv["window_fit"] = window_fit;
+    } else {
+      jv = Json{{"model", window_fit["model"]}, {"mass_kg", v.mass_kg}};
+      jv.update(window_fit);
+    }
+    vehicles[v.name] = jv;
+  }
+  j["vehicles"] = vehicles;
+  if (!rec.impact) {
+    j["impact"] = nullptr;
+    j["no_impact_reason"] = rec.no_impact_reason;
+    j["warnings"] = rec.warnings;
+    return j.dump(2) + "\n";
+  }
+  const ImpactEstimate& im = *rec.impact;
+  Json ji = im.windows_missing.empty() ? WindowImpactJson(rec) : Json();
+  if (!im.windows_missing.empty()) {
+    ji["t_s"] = im.t_s;
+    ji["method"] = "kinematic windows";
+    ji["not_fitted"] = im.windows_missing;
+    ji["verdict"] = im.verdict;
+    ji["verdict_momentum"] = im.momentum_verdict;
+    ji["verdict_energy"] = im.energy_verdict;
+    ji["detection"] = im.detection;
   }
   if (im.pulse) {
     // The simulation's pulse is the impact; the windows' numbers stay beside it.

@@ -140,20 +140,35 @@ std::vector<VehicleStart> SimulationFit::GuessStarts() const {
     const std::vector<TrackPoint>& points = track_of_[v]->points;
     std::vector<TrackPoint> window;
     for (const TrackPoint& p : points) {
-      if (p.t_s - points.front().t_s <= options_.initial_window_s) window.push_back(p);
+      if (p.t_s - points.front().t_s <= options_.initial_window_s &&
+          (!options_.guess_before_s || p.t_s < *options_.guess_before_s)) {
+        window.push_back(p);
+      }
     }
-    if (window.size() < 3) window.assign(points.begin(), points.begin() + 3);
-    MotionFitOptions fo;
-    fo.noise_sigma_m = options_.position_sigma_m;
-    const MotionFitResult fit = FitMotion(window, source_, fo);
-    const MotionState s = StateAt(
-        fit.constant_acceleration.fitted ? fit.constant_acceleration : fit.constant_velocity, t0_,
-        fo);
-    VehicleStart start{s.x_m.value, s.y_m.value, std::atan2(s.vy_mps.value, s.vx_mps.value),
-                       s.speed_mps.value};
+    VehicleStart start;
+    bool heading_defined = true;
+    if (window.size() == 2) {
+      // Seen twice before the impact: the line through both points.
+      const double dt = window[1].t_s - window[0].t_s;
+      const double vx = (window[1].x_m - window[0].x_m) / dt;
+      const double vy = (window[1].y_m - window[0].y_m) / dt;
+      start = {window[0].x_m + vx * (t0_ - window[0].t_s),
+               window[0].y_m + vy * (t0_ - window[0].t_s), std::atan2(vy, vx), std::hypot(vx, vy)};
+    } else {
+      if (window.size() < 3) window.assign(points.begin(), points.begin() + 3);
+      MotionFitOptions fo;
+      fo.noise_sigma_m = options_.position_sigma_m;
+      const MotionFitResult fit = FitMotion(window, source_, fo);
+      const MotionState s = StateAt(
+          fit.constant_acceleration.fitted ? fit.constant_acceleration : fit.constant_velocity, t0_,
+          fo);
+      start = {s.x_m.value, s.y_m.value, std::atan2(s.vy_mps.value, s.vx_mps.value),
+               s.speed_mps.value};
+      heading_defined = s.heading_defined;
+    }
     // A vehicle at rest has no direction of travel: keep the scenario's heading.
     const core::StartState& st = scenario_.vehicles[v].start;
-    if (!s.heading_defined) start.heading_rad = st.heading_rad;
+    if (!heading_defined) start.heading_rad = st.heading_rad;
     if (options_.guess_from_scenario) start = {st.x_m, st.y_m, st.heading_rad, st.speed_mps};
     starts.push_back(start);
   }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/scenario.h"
+#include "core/trajectory.h"
 #include "estimation/motion_fit.h"
 #include "estimation/reconstruction.h"
 
@@ -47,6 +48,11 @@ struct SimFitOptions {
   bool fit_restitution = false;     // also fit scenario.collision_restitution
   int starts = 3;                   // the initial guess and starts-1 perturbations of it
   double initial_window_s = 0.3;    // observations used for the initial guess [s]
+  // The impact as the tracks show it (the kinematic reconstruction's), where
+  // known: the initial guess uses only observations before it, so that a
+  // vehicle first seen just before the impact (a puck entering the picture)
+  // is not guessed from a line across its bounce [s].
+  std::optional<double> guess_before_s;
   // Position noise for points without their own sigma [m]: the unit of the
   // cost. Without rows' sigma_m the noise is estimated from the residuals,
   // but never below noise_floor_m: the starts absorb the smooth part of a
@@ -111,6 +117,14 @@ struct SimFitVehicle {
   // extrapolation back to t0_s, not something the tracks show, and a warning
   // says so.
   double first_seen_s = 0.0;
+  // The fitted simulation's state at first_seen_s (values, no sigmas): what
+  // the answer reports as this vehicle's start when it was first tracked
+  // after t0_s. Set only then.
+  std::optional<core::TrajectorySample> at_first_seen;
+  // The fitted simulation's state at its first collision (values, no
+  // sigmas; t_s absolute): the answer's position at the impact where the
+  // kinematic windows, whose position it is otherwise, are not fitted.
+  std::optional<core::TrajectorySample> at_impact;
 };
 
 struct SimFitResult {
@@ -158,6 +172,10 @@ struct SimFitResult {
   std::vector<double> start_rms_m;  // final RMS residual of each start
   std::string termination;          // Ceres' report for the best start
   std::vector<std::string> warnings;
+  // Why the fitted simulation cannot be the answer, though it converged: a
+  // robot's start speed that its motors cannot reach (over three times its
+  // top speed); empty when it can.
+  std::string failure;
 
   // What a person reads on the terminal ("\n"-terminated lines): the
   // simulations run, the residual, each vehicle's start, the restitution and
@@ -174,6 +192,14 @@ struct SimFitResult {
 SimFitResult FitBySimulation(const core::Scenario& scenario,
                              const std::vector<VehicleTrack>& tracks, const std::string& source,
                              const SimFitOptions& options = {});
+
+// Makes the fitted simulation the reconstruction's answer (unless
+// fit.failure says it cannot be): its collision pulse the impact's `pulse`
+// and verdict (AnswerByPulse),
+// and each vehicle's `simulated` states (its start, and its motion just
+// before and after the pulse), the kinematic windows' states staying beside
+// them as the check. Nothing changes without an impact in both.
+void AdoptSimulationAnswer(const SimFitResult& fit, Reconstruction* reconstruction);
 
 // The result as simulation_fit.json (docs/reconstruction.md): degrees for
 // headings, each estimate {value, sigma, interval_95}.

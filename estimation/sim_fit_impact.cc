@@ -14,24 +14,33 @@ namespace {
 
 // The pulse's quantities: dv a, dv b, pdof a, pdof b, impulse, restitution,
 // energy lost; then speed before a, b, speed after a, b, heading before a,
-// b, heading after a, b.
-constexpr int kQuantities = 15;
+// b, heading after a, b; then the pair's translational kinetic energy
+// before, after, and the fraction of it lost.
+constexpr int kQuantities = 18;
 constexpr int kSpeedBefore = 7, kSpeedAfter = 9, kHeadingBefore = 11, kHeadingAfter = 13;
+constexpr int kKineticBefore = 15, kKineticAfter = 16, kKineticLost = 17;
 using Quantities = Eigen::Matrix<double, kQuantities, 1>;
 
-std::optional<Quantities> PulseOf(const sim::SimResult& r, const core::ContactEvent& reference) {
+// `scenario`: the one simulated, for the vehicles' masses.
+std::optional<Quantities> PulseOf(const sim::SimResult& r, const core::ContactEvent& reference,
+                                  const core::Scenario& scenario) {
   if (r.collisions.empty()) return std::nullopt;
   const core::ContactEvent& c = r.collisions.front();
   if (c.vehicles != reference.vehicles) return std::nullopt;
   Quantities q;
   q.head<7>() << c.delta_v_mps[0], c.delta_v_mps[1], c.pdof_rad[0], c.pdof_rad[1], c.impulse_ns,
       c.restitution, c.energy_lost_j;
+  q[kKineticBefore] = q[kKineticAfter] = 0.0;
   for (int k = 0; k < 2; ++k) {
     q[kSpeedBefore + k] = std::hypot(c.before[k].vx_mps, c.before[k].vy_mps);
     q[kSpeedAfter + k] = std::hypot(c.after[k].vx_mps, c.after[k].vy_mps);
     q[kHeadingBefore + k] = std::atan2(c.before[k].vy_mps, c.before[k].vx_mps);
     q[kHeadingAfter + k] = std::atan2(c.after[k].vy_mps, c.after[k].vx_mps);
+    const double m = scenario.vehicles[c.vehicles[k]].mass_kg;
+    q[kKineticBefore] += 0.5 * m * q[kSpeedBefore + k] * q[kSpeedBefore + k];
+    q[kKineticAfter] += 0.5 * m * q[kSpeedAfter + k] * q[kSpeedAfter + k];
   }
+  q[kKineticLost] = 1.0 - q[kKineticAfter] / std::max(q[kKineticBefore], 1e-300);
   return q;
 }
 
@@ -70,7 +79,7 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
     return;
   }
   const core::ContactEvent& c = best.collisions.front();
-  const Quantities q0 = *PulseOf(best, c);
+  const Quantities q0 = *PulseOf(best, c, scenario_);
 
   // d(pulse)/d(parameter) by secants, for every parameter but a fitted
   // restitution.
@@ -90,7 +99,7 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
     for (int sign = 0; sign < 2; ++sign) {
       ParameterBlocks p = at;
       p[s.block][s.index] = sign == 0 ? hi : lo;
-      side[sign] = PulseOf(simulate(p), c);
+      side[sign] = PulseOf(simulate(p), c, scenario_);
     }
     if (!side[0] || !side[1]) {
       derivatives_ok = false;
@@ -140,7 +149,7 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
   if (restitution_fitted && result_.restitution && profile != nullptr) {
     std::vector<std::pair<double, Quantities>> along;  // {restitution, pulse}, by restitution
     for (std::size_t i = 0; i < profile->points.size(); ++i) {
-      const std::optional<Quantities> q = PulseOf(simulate(profile->solutions[i]), c);
+      const std::optional<Quantities> q = PulseOf(simulate(profile->solutions[i]), c, scenario_);
       if (q) along.emplace_back(profile->points[i].first, *q);
     }
     std::sort(along.begin(), along.end(),
@@ -182,6 +191,9 @@ void SimulationFit::ImpactOfFit(const std::vector<double>* covariance, double sc
   pulse.impulse_ns = estimate(4);
   pulse.restitution = estimate(5);
   pulse.energy_lost_j = estimate(6);
+  pulse.kinetic_before_j = estimate(kKineticBefore);
+  pulse.kinetic_after_j = estimate(kKineticAfter);
+  pulse.kinetic_lost_relative = estimate(kKineticLost);
   pulse.restitution_fitted = restitution_fitted;
   if (restitution_fitted && result_.impact_restitution) {
     pulse.restitution = *result_.impact_restitution;  // the profile's interval

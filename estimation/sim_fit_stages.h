@@ -86,6 +86,11 @@ class SimulationFit {
   // ParameterCount() square, in block order; null when not available) times
   // scale^2.
   void ImpactOfFit(const std::vector<double>* covariance, double scale);
+  // Each vehicle's start beside what the tracks and the robot allow: the
+  // fitted simulation's state where a vehicle is first tracked after t0_
+  // (SimFitVehicle::at_first_seen) and at the first collision (at_impact),
+  // and result_.failure for a robot's start speed beyond its motors' reach.
+  void CheckStarts();
   // A vehicle's estimates from its covariance block (nullptr: none).
   SimFitVehicle VehicleEstimate(std::size_t v, const double* cov, double scale);
   // A scalar's estimate and interval from its profile.

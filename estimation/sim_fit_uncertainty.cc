@@ -15,6 +15,7 @@
 #include "core/parallel.h"
 #include "estimation/ceres_setup.h"
 #include "estimation/sim_fit_stages.h"
+#include "sim/drivetrain.h"
 #include "sim/simulation.h"
 
 namespace crashlab::estimation::internal {
@@ -299,6 +300,61 @@ Estimate SimulationFit::ScalarEstimate(const Profile& profile, std::optional<dou
   return e;
 }
 
+void SimulationFit::CheckStarts() {
+  // A push can start a robot faster than its motors drive it, not several
+  // times faster (or backwards that fast).
+  constexpr double kReachable = 3.0;
+  for (std::size_t v = 0; v < result_.vehicles.size(); ++v) {
+    const core::VehicleSpec& spec = scenario_.vehicles[v];
+    const SimFitVehicle& fv = result_.vehicles[v];
+    if (spec.passive() || !result_.failure.empty()) continue;
+    const double top_mps = sim::NoLoadWheelSpeed(spec.motor, 255) * spec.wheels.radius_m;
+    if (std::abs(fv.speed_mps.value) > kReachable * top_mps) {
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "'%s' starts at %.2f m/s in the fitted simulation, %.0f times its top speed "
+                    "(%.2f m/s, its motors at full PWM unloaded): not a start it can have",
+                    fv.name.c_str(), fv.speed_mps.value, std::abs(fv.speed_mps.value) / top_mps,
+                    top_mps);
+      result_.failure = text;
+    }
+  }
+  // One run of the fitted simulation: each vehicle's state where it is first
+  // seen (if late) and at the first collision.
+  core::Scenario probe = result_.fitted;
+  probe.duration_s = base_.duration_s;
+  const sim::SimResult run = sim::Simulate(probe);
+  ++result_.simulations;
+  const double t_hit = run.collisions.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                              : run.collisions.front().t_s;
+  for (std::size_t v = 0; v < result_.vehicles.size(); ++v) {
+    SimFitVehicle& fv = result_.vehicles[v];
+    const bool late = fv.first_seen_s - t0_ > 0.07;
+    for (const core::TrajectorySample& s : run.trajectory) {
+      if (s.vehicle != static_cast<int>(v)) continue;
+      if (late && !fv.at_first_seen && s.t_s + t0_ >= fv.first_seen_s - 1e-9) {
+        fv.at_first_seen = s;
+        fv.at_first_seen->t_s += t0_;
+      }
+      if (!fv.at_impact && s.t_s >= t_hit - 1e-9) {
+        fv.at_impact = s;
+        fv.at_impact->t_s += t0_;
+      }
+    }
+    if (!fv.at_first_seen) continue;
+    char text[480];
+    std::snprintf(text, sizeof text,
+                  "'%s' is first tracked at t=%.3f s, %.3f s after the fit's start: its start "
+                  "there (speed %.3f m/s at t=%.3f s) is the model's extrapolation back to before "
+                  "it was seen, not a measurement; its start is reported where it is first seen, "
+                  "%.3f m/s at t=%.3f s in the fitted simulation (no sigma)",
+                  fv.name.c_str(), fv.first_seen_s, fv.first_seen_s - t0_, fv.speed_mps.value, t0_,
+                  std::hypot(fv.at_first_seen->vx_mps, fv.at_first_seen->vy_mps),
+                  fv.at_first_seen->t_s);
+    result_.warnings.push_back(text);
+  }
+}
+
 void SimulationFit::AssembleResult() {
   // The problem at the best solution, for the covariance. A secant ten times
   // wider than the solver's: the covariance needs the slope of the cost
@@ -330,21 +386,8 @@ void SimulationFit::AssembleResult() {
     double cov[ParameterLayout::kVehicleBlockSize * ParameterLayout::kVehicleBlockSize] = {};
     const bool ok = have_cov && covariance.GetCovarianceBlock(blocks[v], blocks[v], cov);
     result_.vehicles.push_back(VehicleEstimate(v, ok ? cov : nullptr, scale));
-    const SimFitVehicle& fv = result_.vehicles.back();
-    // More than two frames' gap (at 30 fps) between the clip's first
-    // observation and this vehicle's.
-    if (fv.first_seen_s - t0_ > 0.07) {
-      char text[400];
-      std::snprintf(text, sizeof text,
-                    "'%s' is first tracked at t=%.3f s, %.3f s after the fit's start: its start "
-                    "(speed %.3f m/s at t=%.3f s) is the model's extrapolation back to before it "
-                    "was seen, not a measurement; its speed where it was first seen is in the "
-                    "fitted simulation",
-                    fv.name.c_str(), fv.first_seen_s, fv.first_seen_s - t0_, fv.speed_mps.value,
-                    t0_);
-      result_.warnings.push_back(text);
-    }
   }
+  CheckStarts();
   for (const Profile& profile : profiles_) {
     if (profile.scalar == SceneScalar::kFloorFriction) {
       result_.floor_friction = ScalarEstimate(profile, result_.floor_friction_sigma_bound,

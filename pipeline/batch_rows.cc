@@ -134,8 +134,8 @@ BatchRow ReconstructionRow(const BatchInput& input, const ReconstructOutput& out
     const estimation::VehicleReconstruction& v = rec.vehicles[k];
     const int i = static_cast<int>(k);
     row[kVehicle1 + i] = v.name;
-    SetEstimate(row, kSpeedBefore1 + 2 * i, impact ? v.pre_impact.speed_mps : v.initial.speed_mps);
-    SetEstimate(row, kSpeedAfter1 + 2 * i, impact ? v.post_impact.speed_mps : v.final.speed_mps);
+    SetEstimate(row, kSpeedBefore1 + 2 * i, impact ? v.PreImpact().speed_mps : v.initial.speed_mps);
+    SetEstimate(row, kSpeedAfter1 + 2 * i, impact ? v.PostImpact().speed_mps : v.final.speed_mps);
     if (!impact) continue;
     core::Estimate dv = impact->delta_v_mps[k];
     if (impact->pulse) {

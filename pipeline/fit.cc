@@ -23,6 +23,7 @@ estimation::SimFitOptions SimFitOptionsOf(const SimulationFitOptions& args) {
   options.fit_floor_friction = args.fit_friction;
   options.exposure_s = args.exposure_s;
   options.starts = args.starts;
+  options.guess_before_s = args.guess_before_s;
   options.jobs = args.jobs;
   options.spare_threads = args.spare_threads;
   return options;
@@ -158,12 +159,25 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
   // scenario also gives the Braitenberg model its lights and floor.
   const core::Scenario* world = vehicles.scenario ? &*vehicles.scenario : nullptr;
   FitOutput output;
+  // Simulation in the loop fits the whole tracks, so it answers where a
+  // kinematic window is too short to fit (the check then says why).
+  estimation::ReconstructionOptions kinematic = options.kinematic;
+  kinematic.impact_without_windows = sim.enabled;
   output.reconstruction =
-      estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, options.kinematic, world);
+      estimation::Reconstruct(tracks, vehicles.vehicles, vehicles.path, kinematic, world);
   auto& warnings = output.reconstruction.warnings;
   warnings.insert(warnings.begin(), tracking_warnings.begin(), tracking_warnings.end());
   if (sim.enabled && sim.when_possible) {
     output.simulation_skipped = SimulationFitObstacle(tracks, vehicles, output.reconstruction);
+  }
+  const std::string windows_missing =
+      output.reconstruction.impact ? output.reconstruction.impact->windows_missing : "";
+  if (!windows_missing.empty() && !output.simulation_skipped.empty()) {
+    throw core::InputError(tracks.source, 0, "vehicle",
+                           windows_missing +
+                               "; simulation in the loop, which fits the whole tracks, cannot "
+                               "answer instead: " +
+                               output.simulation_skipped);
   }
   if (sim.enabled && output.simulation_skipped.empty()) {
     SimulationFitOptions fitted = sim;
@@ -173,11 +187,22 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
       fitted.fit_restitution = true;
       fitted.fit_friction = fitted.fit_friction || !vehicles.floor_friction;
     }
+    if (output.reconstruction.impact) fitted.guess_before_s = output.reconstruction.impact->t_s;
     output.simulation =
         RunSimulationFit(tracks, ScenarioForSimulationFit(vehicles), fitted, progress);
-    // The fitted simulation's collision pulse is the impact of a driven crash.
-    if (output.reconstruction.impact && output.simulation->impact) {
-      output.reconstruction.impact->pulse = output.simulation->impact;
+    // The fitted simulation is the answer, unless it is one the vehicles
+    // cannot have been.
+    estimation::AdoptSimulationAnswer(*output.simulation, &output.reconstruction);
+    if (!output.simulation->failure.empty()) {
+      if (!windows_missing.empty()) {
+        throw core::InputError(tracks.source, 0, "vehicle",
+                               windows_missing +
+                                   "; and simulation in the loop, which fits the "
+                                   "whole tracks, failed: " +
+                                   output.simulation->failure);
+      }
+      warnings.push_back("the simulation in the loop failed: " + output.simulation->failure +
+                         "; the answer is the kinematic windows'");
     }
   }
   const std::vector<bool> given = MassesGiven(vehicles);

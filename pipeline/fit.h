@@ -29,6 +29,9 @@ struct SimulationFitOptions {
   std::string start_speed = "auto";
   double exposure_s = 0.0;  // the camera's exposure, modelled as motion blur [s]
   int starts = 3;           // Levenberg-Marquardt starts
+  // The impact the kinematic reconstruction found: the initial guess stays
+  // before it (estimation::SimFitOptions). FitTracks sets it.
+  std::optional<double> guess_before_s;
   // Threads for its simulations; 0: one per core (a batch, whose inputs run
   // side by side, gives 1). The result is the same for any number.
   int jobs = 0;

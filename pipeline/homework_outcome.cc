@@ -54,28 +54,37 @@ Outcome OutcomeFromReconstruction(const estimation::Reconstruction& r, const std
                            "no collision found in the tracks (" + r.no_impact_reason + ")");
   }
   Outcome o;
+  // The reconstruction's answer: the fitted simulation's where it ran.
   const estimation::ImpactEstimate& im = *r.impact;
+  const auto& pulse = im.pulse;
   for (std::size_t i = 0; i < r.vehicles.size() && i < 2; ++i) {
     const estimation::VehicleReconstruction& v = r.vehicles[i];
+    const estimation::MotionState& pre = v.PreImpact();
+    const estimation::MotionState& post = v.PostImpact();
     BodyOutcome b;
     b.name = v.name;
     b.mass_kg = v.mass_kg;
-    b.vx_before = v.pre_impact.vx_mps.value;
-    b.vy_before = v.pre_impact.vy_mps.value;
-    b.vx_after = v.post_impact.vx_mps.value;
-    b.vy_after = v.post_impact.vy_mps.value;
-    b.speed_before_sigma = v.pre_impact.speed_mps.sigma;
-    b.heading_before_sigma = v.pre_impact.heading_rad.sigma;
-    b.speed_after_sigma = v.post_impact.speed_mps.sigma;
-    b.heading_after_sigma = v.post_impact.heading_rad.sigma;
-    b.delta_v = im.delta_v_mps[i].value;
-    b.delta_v_sigma = im.delta_v_mps[i].sigma;
+    b.vx_before = pre.vx_mps.value;
+    b.vy_before = pre.vy_mps.value;
+    b.vx_after = post.vx_mps.value;
+    b.vy_after = post.vy_mps.value;
+    b.speed_before_sigma = pre.speed_mps.sigma;
+    b.heading_before_sigma = pre.heading_rad.sigma;
+    b.speed_after_sigma = post.speed_mps.sigma;
+    b.heading_after_sigma = post.heading_rad.sigma;
+    const core::Estimate& dv =
+        pulse ? pulse->delta_v_mps[pulse->vehicles[0] == v.name ? 0 : 1] : im.delta_v_mps[i];
+    b.delta_v = dv.value;
+    b.delta_v_sigma = dv.sigma;
     o.bodies.push_back(b);
   }
-  o.impact_t_s = im.t_s;
-  o.impulse_ns = Valued{im.impulse_ns.value, im.impulse_ns.sigma};
-  o.restitution = Valued{im.restitution.value, im.restitution.sigma};
-  o.energy_lost_j = Valued{im.energy_lost_j.value, im.energy_lost_j.sigma};
+  o.impact_t_s = pulse ? pulse->t_s : im.t_s;
+  const core::Estimate& impulse = pulse ? pulse->impulse_ns : im.impulse_ns;
+  const core::Estimate& restitution = pulse ? pulse->restitution : im.restitution;
+  const core::Estimate& energy_lost = pulse ? pulse->energy_lost_j : im.energy_lost_j;
+  o.impulse_ns = Valued{impulse.value, impulse.sigma};
+  o.restitution = Valued{restitution.value, restitution.sigma};
+  o.energy_lost_j = Valued{energy_lost.value, energy_lost.sigma};
   return o;
 }
 

@@ -209,7 +209,8 @@ void FloorSection(const Folder& f, HtmlPage& page) {
     sources.push_back(
         "reconstruction.json \xE2\x86\x92 vehicles.*.{initial, pre_impact, post_impact | start, "
         "end}: x_m, y_m (value, sigma), xy_correlation, vx_mps, vy_mps");
-    if (f.reconstruction->Has("impact")) {
+    if (f.reconstruction->Has("impact") &&
+        WindowImpact((*f.reconstruction)["impact"]).Has("point_m")) {
       const JsonNode p = WindowImpact((*f.reconstruction)["impact"])["point_m"];
       plot.Marker({p.At(0).Number(), p.At(1).Number()}, 5,
                   {"#000000", 1, "", 0, "impact point", p.Source()});
@@ -296,6 +297,7 @@ std::vector<ImpactBody> ReconstructedBodies(const JsonNode& rec) {
   std::vector<ImpactBody> bodies;
   const JsonNode vehicles = rec["vehicles"], impact = rec["impact"];
   for (const std::string& name : vehicles.Keys()) {
+    if (vehicles[name].Has("not_fitted")) continue;  // no kinematic windows
     const JsonNode v = vehicles[name], pre = v["pre_impact"], post = v["post_impact"];
     const double m = v["mass_kg"].Number();
     ImpactBody b;
@@ -392,6 +394,8 @@ void ImpactSection(const Folder& f, HtmlPage& page) {
   std::optional<JsonNode> point, normal;
   std::string source;
   if (f.reconstruction && f.reconstruction->Has("impact")) {
+    // Without the kinematic windows there are no fitted centres to draw.
+    if (WindowImpact((*f.reconstruction)["impact"]).Has("not_fitted")) return;
     bodies = ReconstructedBodies(*f.reconstruction);
     const JsonNode w = WindowImpact((*f.reconstruction)["impact"]);
     point = w["point_m"];

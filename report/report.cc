@@ -161,8 +161,9 @@ void CheckReconstruction(const JsonNode& rec) {
   rec["warnings"].Size();
   for (const std::string& name : vehicles.Keys()) {
     const JsonNode v = vehicles[name];
-    v["model"].String();
     v["mass_kg"].Number();
+    if (v.Has("not_fitted")) continue;  // the kinematic windows could not be fitted
+    v["model"].String();
     const std::vector<const char*> keys =
         impact ? std::vector<const char*>{"initial", "pre_impact", "post_impact"}
                : std::vector<const char*>{"start", "end"};

@@ -294,8 +294,10 @@ std::string MomentumClause(const std::string& verdict, const JsonNode& change) {
          ", too uncertain to decide";
 }
 
-std::string EnergyClause(const std::string& verdict, const JsonNode& window) {
-  const std::string pct = PercentOf(window["energy_lost_relative"]);
+// `lost`: the fraction of the kinetic energy lost that the verdict judged;
+// `window`: the kinematic windows' impact.
+std::string EnergyClause(const std::string& verdict, const JsonNode& lost, const JsonNode& window) {
+  const std::string pct = PercentOf(lost);
   if (verdict == "elastic") {
     return "the collision is elastic: " + pct + " of the kinetic energy was lost, as good as none";
   }
@@ -502,27 +504,45 @@ void ReconstructionSummary(const Folder& f, HtmlPage& page) {
   const JsonNode rec = *f.reconstruction;
   const JsonNode im = rec["impact"];
   const JsonNode window = WindowImpact(im);
-  const Bodies windows = WindowBodies(rec);
   const std::optional<Bodies> pulse = PulseBodies(rec);
-  const Bodies& answer = pulse ? *pulse : windows;
+  const bool fitted = !window.Has("not_fitted");
+  if (!pulse && !fitted) {
+    page.Heading("Summary");
+    page.Lead("No answer: " + window["verdict"].String() + ".");
+    page.Source(window["verdict"].Source());
+    return;
+  }
+  const Bodies answer = pulse ? *pulse : WindowBodies(rec);
   page.Heading("Summary");
   page.Paragraph("The question: when " + Names(answer) +
                  " collided (t = " + Fixed((pulse ? im : window)["t_s"].Number(), 3) +
                  " s), was momentum conserved, and how much of the kinetic energy was lost?");
   const std::string vm = im.Has("verdict_momentum") ? im["verdict_momentum"].String() : "";
   const std::string ve = im.Has("verdict_energy") ? im["verdict_energy"].String() : "";
-  page.Lead("The answer: " + MomentumClause(vm, window["momentum_change_relative"]) + "; " +
-            EnergyClause(ve, window) + ".");
-  page.Source(im.Source() + ".verdict_momentum, verdict_energy; " + window.Source() +
-              ".momentum_change_relative, energy_lost_relative (the tracks either side of the "
-              "impact)");
+  // The kinetic energy by the pulse where it says (simulation in the loop),
+  // momentum by the windows (the simulated contact conserves it).
+  const bool pulse_energy = pulse && im.Has("kinetic_energy_lost_relative");
+  const JsonNode lost =
+      pulse_energy ? im["kinetic_energy_lost_relative"] : window["energy_lost_relative"];
+  const std::string momentum =
+      fitted ? MomentumClause(vm, window["momentum_change_relative"])
+             : "this clip cannot tell whether momentum is conserved: the kinematic windows that "
+               "would measure it are not fitted (" +
+                   window["not_fitted"].String() + ")";
+  page.Lead("The answer: " + momentum + "; " + EnergyClause(ve, lost, window) + ".");
+  page.Source(im.Source() + ".verdict_momentum, verdict_energy; " + lost.Source() +
+              (fitted ? "; " + window.Source() + ".momentum_change_relative" : std::string()));
   if (pulse) {
     page.Paragraph(
         "With simulation in the loop the answer below is the fitted simulation's collision pulse "
         "(the simulator's contact alone, the motors and the floor left out): the speeds just "
         "before and just after it. The kinematic windows, straight fits of the tracks either "
-        "side of the impact, are its check; the verdict above is theirs. The windows give " +
-        TotalsText(windows) + "." + PulseEnergyText(im, *pulse));
+        "side of the impact, are its check; the verdict above takes the kinetic energy from " +
+        std::string(pulse_energy ? "the pulse" : "them") +
+        " and momentum from them (the simulated contact conserves it by construction). " +
+        (fitted ? "The windows give " + TotalsText(WindowBodies(rec)) + "."
+                : "The windows are not fitted: " + window["not_fitted"].String() + ".") +
+        PulseEnergyText(im, *pulse));
   } else {
     page.Paragraph(
         "The numbers below are the kinematic windows': the fits of the tracks just before and "

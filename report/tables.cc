@@ -53,8 +53,16 @@ Cell WeightCell(const JsonNode& weight) {
   return c;
 }
 
+// The vehicle's states, the answer's and, where the simulation in the loop
+// is the answer, the kinematic windows' beside them (window_fit).
 void StateRows(Table& t, const std::string& name, const JsonNode& v) {
-  for (const auto& [key, s] : FittedStates(v)) {
+  std::vector<std::pair<std::string, JsonNode>> states = FittedStates(v);
+  if (v.Has("window_fit")) {
+    for (const auto& [key, s] : FittedStates(v["window_fit"])) {
+      states.emplace_back(key + " (the windows' check)", s);
+    }
+  }
+  for (const auto& [key, s] : states) {
     std::vector<Cell> row = {Text(name),          Text(key),
                              Num(s["t_s"]),       Text(s["model"].String(), s["model"].Source()),
                              Est(s["speed_mps"]), EstInterval(s["speed_mps"])};
@@ -67,7 +75,7 @@ void StateRows(Table& t, const std::string& name, const JsonNode& v) {
     }
     row.push_back(Est(s["x_m"]));
     row.push_back(Est(s["y_m"]));
-    row.push_back(Num(s["points"]));
+    row.push_back(s.Has("points") ? Num(s["points"]) : Text("all"));
     t.rows.push_back(row);
   }
 }
@@ -95,7 +103,8 @@ void ImpactRows(Table& t, const JsonNode& im, const std::vector<std::string>& na
         Scalar{"energy_lost_J", "energy lost [J]"},
         Scalar{"momentum_change_relative", "momentum change (relative)"},
         Scalar{"kinetic_energy_before_J", "kinetic energy before [J]"},
-        Scalar{"kinetic_energy_after_J", "kinetic energy after [J]"}}) {
+        Scalar{"kinetic_energy_after_J", "kinetic energy after [J]"},
+        Scalar{"kinetic_energy_lost_relative", "kinetic energy lost (relative)"}}) {
     if (!im.Contains(q.key)) continue;
     t.rows.push_back({Text(q.what), Est(im[q.key]), EstInterval(im[q.key])});
   }
@@ -175,13 +184,22 @@ void ResultsSection(const Folder& f, HtmlPage& page) {
   const JsonNode im = rec["impact"];
   page.Subheading("The impact at t = " + FormatNumber(im["t_s"].Number()) + " s (" +
                   im["method"].String() + ")");
+  if (im.Has("not_fitted")) {  // no pulse, and no kinematic windows
+    page.Paragraph("The fit windows are not fitted: " + im["not_fitted"].String() + ".");
+    page.Source(im["not_fitted"].Source());
+    return;
+  }
   page.Paragraph("What the numbers include: " + im["includes"].String());
   Table t;
   t.header = {"quantity", "value \xC2\xB1 1\xCF\x83", "95 % interval"};
   ImpactRows(t, im, names);
   t.source = im.Source() + " (hover over a cell for its field)";
   page.AddTable(t);
-  if (im.Has("window_average")) {
+  if (im.Has("window_average") && im["window_average"].Has("not_fitted")) {
+    const JsonNode w = im["window_average"]["not_fitted"];
+    page.Paragraph("The fit windows (kinematic windows) are not fitted: " + w.String() + ".");
+    page.Source(w.Source());
+  } else if (im.Has("window_average")) {
     const JsonNode w = im["window_average"];
     page.Subheading("The same impact over the fit windows (" + w["method"].String() + ")");
     Table tw;

@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "core/tracks.h"
 #include "core/units.h"
 #include "e2e_util.h"
 #include "estimation/motion_fit.h"
 #include "video/trk.h"
+#include "video/trz.h"
 
 namespace crashlab::e2e {
 namespace {
@@ -77,8 +79,14 @@ TEST(ReconstructCli, RealPucksBalanceMomentum) {
     std::printf(
         "%s puck: before %.4f +- %.4f m/s at %.1f deg, after %.4f +- %.4f m/s at %.1f deg\n", name,
         before, sb, core::DegFromRad(hb), after, sa, core::DegFromRad(ha));
+    // One answer: the vehicle's states are the simulation's pulse, the
+    // kinematic windows' beside them.
+    EXPECT_EQ(v["pre_impact"]["model"], "simulation in the loop");
+    EXPECT_EQ(v["post_impact"]["model"], "simulation in the loop");
+    EXPECT_DOUBLE_EQ(before, j["impact"]["before"][name]["speed_mps"]["value"].get<double>());
+    EXPECT_DOUBLE_EQ(after, j["impact"]["after"][name]["speed_mps"]["value"].get<double>());
     // Pucks from a vehicles-only file: no Braitenberg model, and the reason says so.
-    const std::string why = v["model_selection"]["pre_impact"];
+    const std::string why = v["window_fit"]["model_selection"]["pre_impact"];
     EXPECT_NE(why.find("braitenberg not fitted: the vehicles file is not a whole scenario"),
               std::string::npos)
         << why;
@@ -204,6 +212,120 @@ TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
       EXPECT_LT(std::abs(speed - marks_speed), limit) << name << " " << window;
     }
   }
+}
+
+// The worksheet of datasets/real/collision_elastic_inelastic asks "is the
+// collision elastic or inelastic?". At 15 fps one puck is whole in two
+// frames before the contact, too few for a kinematic window, so the fit of
+// the whole tracks by simulation in the loop answers, and the windows say
+// why they are missing. The reference is straight-line fits to Tracker's
+// hand marks either side of the impact, each of crashlab's pucks matched to
+// the marked track nearest it (the file names the pucks by its own order,
+// not Tracker's; with its masses, 1.35 kg on the left puck, the marks
+// conserve momentum, with Tracker's names they would not). The marks sit
+// off the pucks' centres (5 to 9 cm on the right puck, on its edge), so
+// their speeds are 7-9 % above the centres': each speed must agree within
+// twice the combined sigma, and the kinetic energy lost within twice the
+// answer's sigma. The marks lose 56 %; the answer's 95 % interval reaches
+// down to the 5 % tolerance on this clip (the fit is poor, 16 points), so
+// its verdict is "cannot tell" or "inelastic", never "elastic".
+TEST(ReconstructCli, RealElasticOrInelasticAnsweredBySimulation) {
+  const fs::path out = TempDir("elastic_inelastic");
+  const fs::path trz =
+      fs::absolute("datasets/real/collision_elastic_inelastic/collision_elastic_inelastic.trz");
+  const RunResult r =
+      RunCrashlab("reconstruct " + trz.string() +
+                  " --vehicles datasets/vehicles/elastic-pucks.yaml --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("kinetic energy (m v^2 / 2 of the centres) before"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("not fitted: "), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
+  const auto& im = j["impact"];
+  ASSERT_EQ(im["method"], "simulation in the loop") << im;
+  const std::string why = im["window_average"]["not_fitted"];
+  EXPECT_NE(why.find("need at least 4"), std::string::npos) << why;
+  const std::string verdict = im["verdict_energy"];
+  EXPECT_TRUE(verdict == "elastic" || verdict == "inelastic" || verdict == "cannot tell")
+      << verdict;
+  for (const char* ke : {"kinetic_energy_before_J", "kinetic_energy_after_J"}) {
+    EXPECT_GT(im[ke]["value"].get<double>(), 0.0) << ke;
+    ASSERT_TRUE(im[ke]["sigma"].is_number()) << im[ke];
+    EXPECT_GT(im[ke]["sigma"].get<double>(), 0.0) << ke;
+  }
+  const std::string sentence = im["verdict"];
+  EXPECT_NE(sentence.find("J before"), std::string::npos) << sentence;
+
+  // The hand marks' straight lines either side of the pulse; each of
+  // crashlab's pucks is matched to the marked track nearest its position at
+  // the impact.
+  const double t_impact = im["t_s"];
+  const video::TrkProject project = video::OpenTrz(trz.string()).project;
+  const core::TracksFile tracked = core::LoadTracksCsv((out / "tracks.csv").string());
+  double ke_before = 0.0, ke_after = 0.0;
+  for (const std::string name : {"mass A", "mass B"}) {
+    const auto& at = im["before"][name];
+    ASSERT_TRUE(at.is_object()) << name;
+    const core::TrackPoint* near_impact = nullptr;
+    const auto track = std::find_if(tracked.vehicles.begin(), tracked.vehicles.end(),
+                                    [&](const core::VehicleTrack& t) { return t.name == name; });
+    ASSERT_NE(track, tracked.vehicles.end()) << name;
+    for (const core::TrackPoint& p : track->points) {
+      if (near_impact == nullptr ||
+          std::abs(p.t_s - t_impact) < std::abs(near_impact->t_s - t_impact)) {
+        near_impact = &p;
+      }
+    }
+    ASSERT_NE(near_impact, nullptr) << name;
+    const video::TrkTrack* marks = nullptr;
+    double nearest = 1e300;
+    for (const video::TrkTrack& t : project.tracks) {
+      for (const video::TrkPoint& m : t.points) {
+        const double time = project.start_time_s + m.frame * project.delta_t_s;
+        if (std::abs(time - near_impact->t_s) > 1e-6) continue;
+        const video::Point2 f = project.FloorFromImage(m.frame, {m.x_px, m.y_px});
+        const double d = std::hypot(f.x - near_impact->x_m, f.y - near_impact->y_m);
+        if (d < nearest) nearest = d, marks = &t;
+      }
+    }
+    ASSERT_NE(marks, nullptr) << name;
+    std::printf("%s: the marks of '%s', %.3f m away at t=%.3f s\n", name.c_str(),
+                marks->name.c_str(), nearest, near_impact->t_s);
+    std::vector<core::TrackPoint> side[2];
+    for (const video::TrkPoint& m : marks->points) {
+      const double t = project.start_time_s + m.frame * project.delta_t_s;
+      const video::Point2 f = project.FloorFromImage(m.frame, {m.x_px, m.y_px});
+      core::TrackPoint p;
+      p.t_s = t;
+      p.x_m = f.x;
+      p.y_m = f.y;
+      side[t < t_impact ? 0 : 1].push_back(p);
+    }
+    const double mass = j["vehicles"][name]["mass_kg"];
+    for (int after = 0; after < 2; ++after) {
+      ASSERT_GE(side[after].size(), 4u) << name;
+      const auto fit = estimation::FitMotion(side[after], "hand marks of " + marks->name);
+      const auto [marks_speed, marks_sigma] = LineSpeed(fit.constant_velocity);
+      const auto& e = im[after ? "after" : "before"][name]["speed_mps"];
+      const double speed = e["value"], sigma = e["sigma"];
+      const double limit = 2.0 * std::hypot(sigma, marks_sigma);
+      std::printf(
+          "%s %s: simulation in the loop %.4f +- %.4f m/s, hand marks' line %.4f +- %.4f m/s "
+          "(%zu marks): %+.1f %%, limit %.4f m/s\n",
+          name.c_str(), after ? "after" : "before", speed, sigma, marks_speed, marks_sigma,
+          side[after].size(), 100 * (speed / marks_speed - 1), limit);
+      EXPECT_LT(std::abs(speed - marks_speed), limit) << name;
+      (after ? ke_after : ke_before) += 0.5 * mass * marks_speed * marks_speed;
+    }
+  }
+  const double marks_lost = 1.0 - ke_after / ke_before;
+  const auto& lost = im["kinetic_energy_lost_relative"];
+  std::printf("kinetic energy: marks %.4f J before, %.4f J after (%.1f %% lost); answer %s\n",
+              ke_before, ke_after, 100 * marks_lost, sentence.c_str());
+  EXPECT_GT(marks_lost, 0.3);  // what the hand marks say
+  EXPECT_LT(std::abs(lost["value"].get<double>() - marks_lost), 2.0 * lost["sigma"].get<double>())
+      << lost;
+  EXPECT_NE(verdict, "elastic");
 }
 
 // Simulation in the loop needs a whole scenario; reconstruct says so before
