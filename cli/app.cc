@@ -29,8 +29,8 @@ const CommandInfo kCommands[] = {
      "Tracker project's calibration",
      "crashlab-video"},
     {"markers",
-     "Printable sheets (SVG, true size): the vehicles' ArUco tags, floor tags at known "
-     "positions, a ChArUco calibration board",
+     "Printable sheets (SVG, true size, A4 or Letter): the vehicles' ArUco tags, floor tags at "
+     "known positions, a ChArUco calibration board",
      "crashlab-video"},
     {"track",
      "Track the vehicles in footage; write tracks.csv (floor metres) and, with --overlay, "

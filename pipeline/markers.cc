@@ -21,40 +21,40 @@ MarkersOutput Markers(const MarkersOptions& a) {
   if (!std::isfinite(a.tag_side_m) || a.tag_side_m <= 0.0 || a.tag_side_m > 2.0) {
     throw core::InputError("", 0, "--tag-side-m", "expected a side of (0, 2] m");
   }
+  const video::Paper paper = video::PaperNamed(a.paper);
   // Everything is read and drawn before anything is written.
   std::vector<std::pair<std::string, std::string>> sheets;  // file name, SVG
-  if (!a.vehicles.empty()) {
-    const std::vector<core::VehicleSpec> vehicles = core::LoadVehiclesFile(a.vehicles).vehicles;
-    for (const auto& v : vehicles) {
-      if (v.marker.aruco_id < 0) continue;
-      // The name is the user's: it may hold '/' or "..".
-      const std::string file = "vehicle_" + core::SafeFileName(v.name) + ".svg";
-      for (const auto& sheet : sheets) {
-        if (sheet.first == file) {
-          throw core::InputError(a.vehicles, v.source_line, "name",
-                                 "vehicle '" + v.name + "' would print to " + file +
-                                     ", as another vehicle does: give them names that differ "
-                                     "in letters or digits");
-        }
-      }
-      sheets.emplace_back(file, video::TagSheetSvg(v.marker.aruco_id, a.tag_side_m,
-                                                   "vehicle " + v.name +
-                                                       ": on top, centred, arrow to "
-                                                       "the front"));
+  const auto add_pages = [&](const std::string& stem, const std::vector<std::string>& pages) {
+    for (std::size_t i = 0; i < pages.size(); ++i) {
+      sheets.emplace_back(stem + "_" + std::to_string(i + 1) + ".svg", pages[i]);
     }
-    if (sheets.empty()) {
+  };
+  if (!a.vehicles.empty()) {
+    std::vector<video::TagToPrint> tags;
+    for (const auto& v : core::LoadVehiclesFile(a.vehicles).vehicles) {
+      if (v.marker.aruco_id < 0) continue;
+      tags.push_back({v.marker.aruco_id,
+                      a.tag_side_m,
+                      {"vehicle " + v.name, "on top, centred, arrow to the front"},
+                      "",
+                      0,
+                      "--tag-side-m"});
+    }
+    if (tags.empty()) {
       throw core::InputError(a.vehicles, 0, "marker.aruco_id", "no vehicle has an ArUco marker");
     }
+    add_pages("vehicle_tags", video::TagSheetsSvg(tags, paper));
   }
   if (!a.floor_tags.empty()) {
+    std::vector<video::TagToPrint> tags;
     for (const video::FloorTag& t : video::LoadFloorTags(a.floor_tags)) {
-      char label[160];
-      std::snprintf(label, sizeof(label),
-                    "floor tag: centre at x = %.3f m, y = %.3f m, arrow toward %.0f deg", t.x_m,
-                    t.y_m, t.heading_deg);
-      sheets.emplace_back("floor_tag_" + std::to_string(t.id) + ".svg",
-                          video::TagSheetSvg(t.id, t.side_m, label));
+      char centre[160], heading[64];
+      std::snprintf(centre, sizeof(centre), "floor tag %d: centre at x = %.3f m, y = %.3f m", t.id,
+                    t.x_m, t.y_m);
+      std::snprintf(heading, sizeof(heading), "arrow toward %.0f deg", t.heading_deg);
+      tags.push_back({t.id, t.side_m, {centre, heading}, a.floor_tags, t.line, "side_m"});
     }
+    add_pages("floor_tags", video::TagSheetsSvg(tags, paper));
   }
   if (!a.charuco.empty()) {
     int cols = 0, rows = 0;
@@ -73,7 +73,7 @@ MarkersOutput Markers(const MarkersOptions& a) {
                              "expected 2-50 squares a side, a square of (0, 1] m and a marker "
                              "smaller than the square");
     }
-    sheets.emplace_back("charuco.svg", video::CharucoSheetSvg(cols, rows, square, marker));
+    sheets.emplace_back("charuco.svg", video::CharucoSheetSvg(cols, rows, square, marker, paper));
   }
   core::OutputDir out(a.out);
   MarkersOutput output;

@@ -324,6 +324,8 @@ begin "track: --trk-out without a project"; expect 2 "--trk-out" track "$FOOTAGE
 begin "markers: charuco 99999x99999"; expect 2 "--charuco" markers --charuco 99999x99999:0.03:0.02 --out out
 begin "markers: nothing to print"; expect 2 "--vehicles" markers --out out
 begin "markers: tag side nan"; expect 2 "--tag-side-m" markers --vehicles "$TBONE" --tag-side-m nan --out out
+begin "markers: paper a5"; expect 2 "--paper" markers --vehicles "$TBONE" --paper a5 --out out
+begin "markers: tag too large for Letter"; expect 2 "--tag-side-m" markers --vehicles "$ROOT/datasets/scenarios/classroom.yaml" --tag-side-m 0.16 --paper letter --out out
 
 # The command line.
 begin "cli: unknown command"; expect 2 "" frobnicate
@@ -443,9 +445,10 @@ for name in "/../../escaped" "x/../../../escaped2"; do
   begin "markers: vehicle named '$name'"; mkdir -p "$D/a/b/c"; D=$D/a/b/c; tags_vehicles "$name"
   expect 0 "" markers --vehicles v.yaml --out out
   [ -z "$(escaped)" ] || fail "wrote $(escaped) outside --out"
-  ls "$D/out" | grep -q '^vehicle_.*escaped.*\.svg$' || fail "no sheet in --out"
+  grep -qF "vehicle $name" "$D/out/vehicle_tags_1.svg" || fail "no sheet in --out"
 done
-begin "markers: two names, one file name"; printf 'vehicles:\n  - {name: "a/b", mass_kg: 0.5, marker: {aruco_id: 3}}\n  - {name: "a_b", mass_kg: 0.5, marker: {aruco_id: 4}}\n' >"$D/v.yaml"; expect 2 "v.yaml" markers --vehicles v.yaml --out out
+begin "markers: vehicles a/b and a_b on one sheet"; printf 'vehicles:\n  - {name: "a/b", mass_kg: 0.5, marker: {aruco_id: 3}}\n  - {name: "a_b", mass_kg: 0.5, marker: {aruco_id: 4}}\n' >"$D/v.yaml"; expect 0 "" markers --vehicles v.yaml --out out
+grep -qF "vehicle a/b" "$D/out/vehicle_tags_1.svg" && grep -qF "vehicle a_b" "$D/out/vehicle_tags_1.svg" || fail "not both on the sheet"
 begin "scenario: a NUL in a name"; tbone_with s.yaml 's/name: red/name: "r\\0ed"/'; expect 2 "name" simulate s.yaml --out out
 begin "scenario: an ESC in a name"; tbone_with s.yaml 's/name: red/name: "r\\e[31med"/'; expect 2 "name" simulate s.yaml --out out
 for gain in .nan 1e300; do

@@ -16,6 +16,7 @@ packages=(
   libjpeg-dev   # video/: damaged JPEG frames
   libgtest-dev libgmock-dev libbenchmark-dev
   chromium fonts-dejavu-core   # tests/e2e/report_test.cc opens `crashlab report` pages headless
+  poppler-utils   # tests/e2e/sheets_print_test.cc renders the sheets Chromium printed to PDF
   pybind11-dev python3-dev python3-numpy python3-pytest   # python/: the module and its tests
   slurmctld slurmd munge slurm-client   # tests/cluster/slurm_test.sh starts a one-node Slurm
 )

@@ -46,6 +46,13 @@ crashlab_add_test(report_e2e_tests
   SOURCES e2e/report_test.cc
   LIBS crashlab::core opencv_core opencv_imgcodecs)
 add_dependencies(report_e2e_tests crashlab)
+# The printable sheets printed to PDF by headless Chromium and rendered by
+# poppler's pdftoppm (the `chromium` and `poppler-utils` packages:
+# scripts/setup.sh): the page's size, the scale bar and the tags measured.
+crashlab_add_test(sheets_e2e_tests
+  SOURCES e2e/sheets_print_test.cc
+  LIBS opencv_core opencv_imgcodecs opencv_imgproc opencv_aruco)
+add_dependencies(sheets_e2e_tests crashlab)
 
 # video: Tracker projects, camera model, tracking (the real footage of datasets/real).
 crashlab_add_test(video_tests

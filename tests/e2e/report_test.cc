@@ -12,7 +12,6 @@
 // and writes no report.html.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -41,20 +40,6 @@ fs::path OutputRoot() {
   return fs::path(bin ? bin : "build/crashlab").parent_path() / "test-output" / "report";
 }
 
-// The chromium executable on PATH, or empty.
-std::string FindChromium() {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  std::size_t start = 0;
-  while (start <= dirs.size()) {
-    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-    const fs::path candidate = fs::path(dirs.substr(start, end - start)) / "chromium";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-    start = end + 1;
-  }
-  return "";
-}
-
 struct Browser {
   int exit_code = -1;
   std::string dom;  // --dump-dom
@@ -65,7 +50,7 @@ struct Browser {
 // `png` (when given), every console message logged, and every host name
 // resolving to nothing (a request that got past the CSP would fail, and log).
 Browser OpenInChromium(const fs::path& page, const fs::path& png) {
-  const std::string chromium = FindChromium();
+  const std::string chromium = FindOnPath("chromium");
   Browser b;
   const fs::path log = png.empty() ? page.string() + ".log" : png.string() + ".log";
   const std::string command =
@@ -175,7 +160,7 @@ void Render(const fs::path& dir) {
 class ReportCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_FALSE(FindChromium().empty())
+    ASSERT_FALSE(FindOnPath("chromium").empty())
         << "chromium is not installed (apt-get install chromium; scripts/setup.sh installs it): "
            "the report page cannot be checked in a browser";
   }
