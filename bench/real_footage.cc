@@ -441,7 +441,9 @@ std::vector<std::string> g_answers;
 // the difference itself, "+0.061 m/s".
 std::string Percent(double a, double b) {
   char text[32];
-  if (b < 0.05) {
+  if (std::isnan(b)) {
+    std::snprintf(text, sizeof text, "not compared");
+  } else if (b < 0.05) {
     std::snprintf(text, sizeof text, "%+.3f m/s", a - b);
   } else {
     std::snprintf(text, sizeof text, "%+.1f %%", 100 * (a / b - 1));
@@ -488,6 +490,14 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
   const double t_imp = rec.impact->t_s;
   const bool windows = rec.impact->windows_missing.empty();
   double marks_ke_before = 0.0, marks_ke_after = 0.0;  // by the marks' speeds
+  // Marks in another frame than the images (a bundle resized or cropped
+  // after marking) are not compared: through the project's calibration they
+  // give speeds in that frame's metres (tests/e2e/reconstruct_cli_test.cc
+  // holds the elastic clip's answer to them within 2 sigma).
+  if (clip.marks_in_other_frame) {
+    std::printf("  speeds not compared to the marks: they lie in another frame (above)\n");
+    row += "(the marks lie in another frame) ";
+  }
   for (const auto& v : rec.vehicles) {
     const TrkTrack* track = nullptr;
     for (const TrkTrack& t : project.tracks) {
@@ -515,8 +525,9 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
       const double s = std::hypot(sx, sy);
       return std::pair<double, double>{s, std::hypot(sx * ex, sy * ey) / std::max(s, 1e-12)};
     };
-    const auto [mb, mb_sigma] = speed(tb, xb, yb);
-    const auto [ma, ma_sigma] = speed(ta, xa, ya);
+    const auto no_marks = std::pair<double, double>{NAN, NAN};
+    const auto [mb, mb_sigma] = clip.marks_in_other_frame ? no_marks : speed(tb, xb, yb);
+    const auto [ma, ma_sigma] = clip.marks_in_other_frame ? no_marks : speed(ta, xa, ya);
     marks_ke_before += 0.5 * v.mass_kg * mb * mb;
     marks_ke_after += 0.5 * v.mass_kg * ma * ma;
     const double cb = windows ? v.pre_impact.speed_mps.value : NAN;
@@ -542,8 +553,11 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
       row += v.name + " " + Percent(sb.value, mb) + " / " + Percent(sa.value, ma) + "; ";
     }
   }
-  std::printf("  kinetic energy by the marks' speeds: %.4f J before, %.4f J after (%.1f %% lost)\n",
-              marks_ke_before, marks_ke_after, 100 * (1 - marks_ke_after / marks_ke_before));
+  if (!clip.marks_in_other_frame) {
+    std::printf(
+        "  kinetic energy by the marks' speeds: %.4f J before, %.4f J after (%.1f %% lost)\n",
+        marks_ke_before, marks_ke_after, 100 * (1 - marks_ke_after / marks_ke_before));
+  }
   std::printf("  verdict: %s\n", rec.impact->verdict.c_str());
   if (pulse != nullptr) {
     row += " | ";

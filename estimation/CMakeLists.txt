@@ -4,6 +4,7 @@ add_library(crashlab_estimation
   brief_report.cc
   ceres_setup.cc
   check.cc
+  contact_distance.cc
   contact_point.cc
   experiment.cc
   identify.cc
@@ -30,8 +31,8 @@ add_library(crashlab_estimation
 add_library(crashlab::estimation ALIAS crashlab_estimation)
 # Public headers (installed as include/crashlab/estimation/); the others are internal.
 target_sources(crashlab_estimation PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
-    contact_point.h estimate.h experiment.h identify.h momentum.h momentum_answer.h motion_fit.h
-    reconstruction.h sim_fit.h verdict.h)
+    contact_distance.h contact_point.h estimate.h experiment.h identify.h momentum.h
+    momentum_answer.h motion_fit.h reconstruction.h sim_fit.h verdict.h)
 set_target_properties(crashlab_estimation PROPERTIES EXPORT_NAME estimation)
 target_compile_features(crashlab_estimation PUBLIC cxx_std_20)
 target_link_libraries(crashlab_estimation

@@ -696,6 +696,9 @@ void WithoutWindows(const std::string& why, const std::vector<const core::Vehicl
 
 void AnswerByPulse(const CollisionPulseEstimate& pulse, ImpactEstimate* impact) {
   impact->pulse = pulse;
+  impact->window_verdict = impact->verdict;
+  impact->window_momentum_verdict = impact->momentum_verdict;
+  impact->window_energy_verdict = impact->energy_verdict;
   const std::string momentum =
       impact->windows_missing.empty()
           ? MomentumSentence(impact->momentum_change_relative)
@@ -764,6 +767,9 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   }
   EstimateImpact(tracks, spec, contact, windows, &rec);
   EstimateAngularMomentum(windows, &rec);
+  const VehicleReconstruction &a = rec.vehicles[0], &b = rec.vehicles[1];
+  rec.impact->contact_distance = ContactDistanceOf(
+      a.pre_impact, a.post_impact, b.pre_impact, b.post_impact, TwoSidedZ(a.pre_impact.confidence));
   return rec;
 }
 

@@ -18,6 +18,7 @@
 
 #include "core/scenario.h"
 #include "core/tracks.h"
+#include "estimation/contact_distance.h"
 #include "estimation/contact_point.h"
 #include "estimation/motion_fit.h"
 
@@ -147,6 +148,9 @@ struct ImpactEstimate {
   // conserved" or "cannot tell"; "elastic", "inelastic", "gained" or
   // "cannot tell".
   std::string momentum_verdict, energy_verdict;
+  // The kinematic windows' own verdicts, kept where a pulse answers
+  // (AnswerByPulse), for impact.window_average; empty otherwise.
+  std::string window_verdict, window_momentum_verdict, window_energy_verdict;
   std::string detection;  // how the impact time was found
   // Why the kinematic windows were not fitted (ReconstructionOptions::
   // impact_without_windows: too few points on a side); empty: they were.
@@ -157,6 +161,9 @@ struct ImpactEstimate {
   // (a frictionless contact: the normal along the impulse; contact_point.h).
   std::optional<ContactPointImpact> contact_point;
   std::string contact_point_note;  // why there is none
+  // How far apart the centres were when the tracks' paths bend, the stated
+  // sizes taking no part (contact_distance.h); none without sigmas.
+  std::optional<ContactDistance> contact_distance;
   // With simulation in the loop: the collision pulse of the fitted
   // simulation, which reconstruction.json then reports as the impact (the
   // window quantities above stay beside it, as "window_average").

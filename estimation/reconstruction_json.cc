@@ -70,6 +70,14 @@ Json AccelerationJson(const MotionFit& fit, double z) {
   return j;
 }
 
+// The kinematic windows' verdicts: their own, kept where a pulse answers.
+void WindowVerdicts(const ImpactEstimate& im, Json* ji) {
+  const bool kept = im.pulse.has_value();
+  (*ji)["verdict"] = kept ? im.window_verdict : im.verdict;
+  (*ji)["verdict_momentum"] = kept ? im.window_momentum_verdict : im.momentum_verdict;
+  (*ji)["verdict_energy"] = kept ? im.window_energy_verdict : im.energy_verdict;
+}
+
 // The kinematic windows' impact block (docs/reconstruction.md).
 Json WindowImpactJson(const Reconstruction& rec) {
   const ImpactEstimate& im = *rec.impact;
@@ -106,10 +114,14 @@ Json WindowImpactJson(const Reconstruction& rec) {
   ji["kinetic_energy_before_J"] = im.kinetic_before_j;
   ji["kinetic_energy_after_J"] = im.kinetic_after_j;
   ji["energy_lost_relative"] = core::EstimateJson(im.energy_lost_relative);
-  ji["verdict"] = im.verdict;
-  ji["verdict_momentum"] = im.momentum_verdict;
-  ji["verdict_energy"] = im.energy_verdict;
+  WindowVerdicts(im, &ji);
   ji["detection"] = im.detection;
+  if (im.contact_distance) {
+    ji["contact_distance_m"] = core::EstimateJson(im.contact_distance->distance_m);
+    ji["contact_t_s"] = im.contact_distance->t_s;
+  } else {
+    ji["contact_distance_m"] = nullptr;
+  }
   if (!im.contact_point) {
     ji["contact_point"] = nullptr;
     ji["contact_point_note"] = im.contact_point_note;
@@ -226,9 +238,7 @@ std::string ReconstructionJson(const Reconstruction& rec) {
     ji["t_s"] = im.t_s;
     ji["method"] = "kinematic windows";
     ji["not_fitted"] = im.windows_missing;
-    ji["verdict"] = im.verdict;
-    ji["verdict_momentum"] = im.momentum_verdict;
-    ji["verdict_energy"] = im.energy_verdict;
+    WindowVerdicts(im, &ji);
     ji["detection"] = im.detection;
   }
   if (im.pulse) {

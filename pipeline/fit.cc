@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "core/error.h"
 #include "core/input_file.h"
@@ -50,6 +52,53 @@ estimation::SimFitResult RunSimulationFit(const core::TracksFile& tracks,
     };
   }
   return estimation::FitBySimulation(scenario, tracks.vehicles, tracks.source, options);
+}
+
+// Two discs whose centres met farther apart or closer than their stated
+// diameters say (ImpactEstimate::contact_distance, the windows' paths
+// bending) by more than 3 % and 2 sigma: simulation in the loop takes the
+// measured distance, both diameters scaled by one factor, and the returned
+// warning says so. Beyond 30 % it is more than a size misread (a wrong
+// calibration, a tracker off the pucks): the sizes stay, and it warns.
+std::optional<std::string> DiscsFromContact(const estimation::Reconstruction& rec,
+                                            core::Scenario* scenario) {
+  if (!rec.impact || !rec.impact->contact_distance || scenario->vehicles.size() != 2) {
+    return std::nullopt;
+  }
+  core::VehicleSpec& a = scenario->vehicles[0];
+  core::VehicleSpec& b = scenario->vehicles[1];
+  if (a.body != core::BodyKind::kPuck || b.body != core::BodyKind::kPuck) return std::nullopt;
+  const core::Estimate& d = rec.impact->contact_distance->distance_m;
+  const double stated = 0.5 * (a.length_m + b.length_m);
+  if (!d.sigma || std::abs(d.value - stated) <= std::max(0.03 * stated, 2.0 * *d.sigma)) {
+    return std::nullopt;
+  }
+  const double ratio = d.value / stated;
+  char text[640];
+  const int n = std::snprintf(
+      text, sizeof text,
+      "'%s' and '%s' met with their centres %.4f +- %.4f m apart (where the kinematic windows' "
+      "paths bend, at t=%.3f s), where their stated diameters (%.3f and %.3f m) give %.4f m "
+      "(%+.0f %%): ",
+      a.name.c_str(), b.name.c_str(), d.value, *d.sigma, rec.impact->contact_distance->t_s,
+      a.length_m, b.length_m, stated, 100.0 * (ratio - 1.0));
+  if (ratio < 0.7 || ratio > 1.3) {
+    std::snprintf(text + n, sizeof text - n,
+                  "more than a misread size; simulation in the loop keeps the stated sizes: check "
+                  "diameter_m, the calibration, and whether the tracker follows the pucks "
+                  "(--overlay)");
+    return std::string(text);
+  }
+  for (core::VehicleSpec* v : {&a, &b}) {
+    v->length_m *= ratio;
+    v->width_m *= ratio;
+  }
+  std::snprintf(text + n, sizeof text - n,
+                "simulation in the loop uses discs %.3f and %.3f m across (each diameter x%.3f), "
+                "the distance at which they met; check diameter_m (a puck may look larger than "
+                "the rim it strikes with)",
+                a.length_m, b.length_m, ratio);
+  return std::string(text);
 }
 
 // Why simulation in the loop cannot run on these tracks (empty: it can).
@@ -188,8 +237,11 @@ FitOutput FitTracks(const core::TracksFile& tracks, const core::VehiclesFile& ve
       fitted.fit_friction = fitted.fit_friction || !vehicles.floor_friction;
     }
     if (output.reconstruction.impact) fitted.guess_before_s = output.reconstruction.impact->t_s;
-    output.simulation =
-        RunSimulationFit(tracks, ScenarioForSimulationFit(vehicles), fitted, progress);
+    core::Scenario scenario = ScenarioForSimulationFit(vehicles);
+    if (const auto note = DiscsFromContact(output.reconstruction, &scenario)) {
+      warnings.push_back(*note);
+    }
+    output.simulation = RunSimulationFit(tracks, scenario, fitted, progress);
     // The fitted simulation is the answer, unless it is one the vehicles
     // cannot have been.
     estimation::AdoptSimulationAnswer(*output.simulation, &output.reconstruction);

@@ -83,7 +83,7 @@ crashlab_add_test(estimation_sim_tests
   SOURCES estimation/sim_fit_test.cc estimation/sim_fit_layout_test.cc
           estimation/impact_speed_test.cc estimation/braitenberg_model_test.cc
           estimation/contact_point_test.cc estimation/identify_test.cc
-          estimation/sim_fit_answer_test.cc
+          estimation/sim_fit_answer_test.cc estimation/contact_distance_test.cc
   LIBS crashlab::estimation crashlab::sim)
 
 # Camera calibration on synthetic views of known cameras; printable marker sheets.

@@ -129,7 +129,9 @@ TEST(Classroom, FilmingGuideCommandsRun) {
     }
   }
   for (const auto& [name, speed] : start_speed) {
-    const auto& initial = j["vehicles"][name]["initial"];
+    // The kinematic windows' start, the check beside the answer: the
+    // tracking through the calibrated camera.
+    const auto& initial = j["vehicles"][name]["window_fit"]["initial"];
     const double fitted = initial["speed_mps"]["value"], sigma = initial["speed_mps"]["sigma"];
     const double err = std::abs(fitted - speed) / speed;
     std::printf(
@@ -143,6 +145,12 @@ TEST(Classroom, FilmingGuideCommandsRun) {
     // no sigma here holds it (the fit sees the tracks, not the calibration),
     // so the limit is the 1 % of issue #4, not the sigma.
     EXPECT_LT(err, 0.01) << name;
+    // The answer, simulation in the loop's start, within twice its sigma.
+    const auto& answer = j["vehicles"][name]["initial"]["speed_mps"];
+    const double a = answer["value"], a_sigma = answer["sigma"];
+    std::printf("classroom %s: the answer's start speed %.4f +- %.4f m/s (%.1f sigma)\n",
+                name.c_str(), a, a_sigma, std::abs(a - speed) / a_sigma);
+    EXPECT_LT(std::abs(a - speed), 2.0 * a_sigma) << name;
   }
   // The impact, by simulation in the loop (reconstruct's default with a whole
   // scenario) against the simulator's pulse: Δv within max(3 %, 2 sigma), as

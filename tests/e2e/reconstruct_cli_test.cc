@@ -214,6 +214,44 @@ TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
   }
 }
 
+// A teacher's vehicles file, names of their own and the pucks' size misread
+// by +15 % and -15 %: the kinematic windows measure where the paths bend
+// (the centres 0.090 m apart at contact, where the bundled file's 0.100 m
+// diameters give 0.100), simulation in the loop takes that distance and
+// says so, and its restitution is the same whatever size is stated, within
+// twice the combined sigma of the windows' check (at the stated sizes it
+// was 0.358 +- 0.058 for +15 % and 0.489 +- 0.027 as written).
+TEST(ReconstructCli, RealPucksOfAMisreadSizeMeetWhereTheTracksBend) {
+  for (const double diameter : {0.115, 0.085}) {
+    const fs::path out = TempDir("pucks_size");
+    const fs::path vehicles = out / "my-pucks.yaml";
+    WriteFile(vehicles, "vehicles:\n  - {name: striker, mass_kg: 0.05, body: puck, diameter_m: " +
+                            std::to_string(diameter) +
+                            ", marker: {color: blue}}\n  - {name: target, mass_kg: 0.05, body: "
+                            "puck, diameter_m: " +
+                            std::to_string(diameter) + ", marker: {color: red}}\n");
+    const RunResult r =
+        RunCrashlab("reconstruct " + fs::absolute(kReal / "videos/PucksCollide.mp4").string() +
+                    " --trk " + fs::absolute(kReal / "PucksCollide.trk").string() +
+                    " --trk-unit cm --no-report --vehicles " + vehicles.string() + " --out " +
+                    (out / "run").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("met with their centres 0.0899"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("simulation in the loop uses discs 0.090 and 0.090 m across"),
+              std::string::npos)
+        << r.output;
+    const auto j = nlohmann::json::parse(ReadFile(out / "run" / "reconstruction.json"));
+    const auto& e = j["impact"]["restitution"];
+    const auto& w = j["impact"]["window_average"]["restitution"];
+    const double combined = std::hypot(e["sigma"].get<double>(), w["sigma"].get<double>());
+    std::printf("stated %.3f m: restitution %.4f +- %.4f, the windows' %.4f +- %.4f\n", diameter,
+                e["value"].get<double>(), e["sigma"].get<double>(), w["value"].get<double>(),
+                w["sigma"].get<double>());
+    EXPECT_LT(std::abs(e["value"].get<double>() - w["value"].get<double>()), 2.0 * combined);
+    EXPECT_LT(e["sigma"].get<double>(), 0.02);
+  }
+}
+
 // The worksheet of datasets/real/collision_elastic_inelastic asks "is the
 // collision elastic or inelastic?". At 15 fps one puck is whole in two
 // frames before the contact, too few for a kinematic window, so the fit of
@@ -222,10 +260,12 @@ TEST(ReconstructCli, RealPucksSpeedsAgreeWithTheHandMarks) {
 // hand marks either side of the impact, each of crashlab's pucks matched to
 // the marked track nearest it (the file names the pucks by its own order,
 // not Tracker's; with its masses, 1.35 kg on the left puck, the marks
-// conserve momentum, with Tracker's names they would not). The marks sit
-// off the pucks' centres (5 to 9 cm on the right puck, on its edge), so
-// their speeds are 7-9 % above the centres': each speed must agree within
-// twice the combined sigma, and the kinetic energy lost within twice the
+// conserve momentum, with Tracker's names they would not). The marks lie in
+// another frame than the bundle's images (bench/real_footage maps them on by
+// an affine map scaling u by 0.91, RMS 3.9 px), and the calibration with
+// them, so their speeds differ from the tracks' by about that scale: each
+// speed must agree within twice the combined sigma, and the kinetic energy
+// lost (a ratio, which the scale leaves nearly alone) within twice the
 // answer's sigma. The marks lose 56 %; the answer's 95 % interval reaches
 // down to the 5 % tolerance on this clip (the fit is poor, 16 points), so
 // its verdict is "cannot tell" or "inelastic", never "elastic".
