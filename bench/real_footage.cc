@@ -39,18 +39,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/tracking.hpp>
-#include <opencv2/videoio.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "bench/clip_frames.h"
 #include "bench/real_footage_clips.h"
 #include "core/error.h"
 #include "core/output_dir.h"
 #include "core/scenario.h"
-#include "core/zip_archive.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/track.h"
 #include "video/trk.h"
@@ -345,31 +343,6 @@ Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
     s.rmse_px = std::sqrt(ss / n);
   }
   return s;
-}
-
-// The clip's frames, decoded: a video through FFmpeg, a bundle's images from
-// the archive.
-std::vector<cv::Mat> Frames(const std::string& path) {
-  std::vector<cv::Mat> frames;
-  if (crashlab::video::IsTrzPath(path)) {
-    const crashlab::video::TrzBundle b = crashlab::video::OpenTrz(path);
-    const crashlab::core::ZipArchive zip(path);
-    std::vector<std::string> names;
-    for (const std::string& n : zip.Names()) {
-      if (n.rfind(b.clip.path.substr(0, b.clip.path.size() - 6), 0) == 0) names.push_back(n);
-    }
-    std::sort(names.begin(), names.end());
-    for (const std::string& n : names) {
-      const std::string bytes = zip.Read(*zip.Find(n), 64u << 20);
-      frames.push_back(cv::imdecode(
-          cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
-          cv::IMREAD_COLOR));
-    }
-    return frames;
-  }
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  for (cv::Mat f; cap.read(f);) frames.push_back(f.clone());
-  return frames;
 }
 
 // OpenCV's CSRT tracker (the closest stand-in for Tracker's autotracker),
@@ -711,7 +684,7 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
       }
       sides.push_back(side);
     }
-    const std::vector<cv::Mat> frames = Frames(o.video);
+    const std::vector<cv::Mat> frames = crashlab::bench::ClipFrames(o.video);
     const auto [csrt_rows, csrt_fps] = RunCsrt(frames, all, sides);
     Rows by;
     for (const auto& d : csrt_rows) by[{d.vehicle, d.frame}] = &d;

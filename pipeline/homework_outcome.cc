@@ -1,6 +1,7 @@
 // A collision's outcome from a reconstruction or a student's Tracker marks,
 // the clip block of the key, and the variants' seeds.
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "pipeline/homework_internal.h"
@@ -13,6 +14,22 @@ using homework::ClipInfo;
 using homework::Outcome;
 using homework::Valued;
 namespace {
+
+// A body's velocities just before and just after the impact, with sigmas.
+BodyOutcome BodyOf(const std::string& name, const estimation::MotionState& pre,
+                   const estimation::MotionState& post) {
+  BodyOutcome b;
+  b.name = name;
+  b.vx_before = pre.vx_mps.value;
+  b.vy_before = pre.vy_mps.value;
+  b.vx_after = post.vx_mps.value;
+  b.vy_after = post.vy_mps.value;
+  b.speed_before_sigma = pre.speed_mps.sigma;
+  b.heading_before_sigma = pre.heading_rad.sigma;
+  b.speed_after_sigma = post.speed_mps.sigma;
+  b.heading_after_sigma = post.heading_rad.sigma;
+  return b;
+}
 
 // Each track fitted before and after `t_s` (no contact found in it).
 Outcome SplitAt(const core::TracksFile& tracks, const ClipInfo& clip, double t_s,
@@ -28,19 +45,10 @@ Outcome SplitAt(const core::TracksFile& tracks, const ClipInfo& clip, double t_s
     }
     const auto pre = estimation::StateAt(estimation::FitMotion(before, source).Selected(), t_s);
     const auto post = estimation::StateAt(estimation::FitMotion(after, source).Selected(), t_s);
-    BodyOutcome b;
-    b.name = v.name;
+    BodyOutcome b = BodyOf(v.name, pre, post);
     for (const core::VehicleSpec& s : clip.vehicles) {
       if (s.name == v.name) b.mass_kg = s.mass_kg;
     }
-    b.vx_before = pre.vx_mps.value;
-    b.vy_before = pre.vy_mps.value;
-    b.vx_after = post.vx_mps.value;
-    b.vy_after = post.vy_mps.value;
-    b.speed_before_sigma = pre.speed_mps.sigma;
-    b.heading_before_sigma = pre.heading_rad.sigma;
-    b.speed_after_sigma = post.speed_mps.sigma;
-    b.heading_after_sigma = post.heading_rad.sigma;
     o.bodies.push_back(b);
   }
   return o;
@@ -61,17 +69,8 @@ Outcome OutcomeFromReconstruction(const estimation::Reconstruction& r, const std
     const estimation::VehicleReconstruction& v = r.vehicles[i];
     const estimation::MotionState& pre = v.PreImpact();
     const estimation::MotionState& post = v.PostImpact();
-    BodyOutcome b;
-    b.name = v.name;
+    BodyOutcome b = BodyOf(v.name, pre, post);
     b.mass_kg = v.mass_kg;
-    b.vx_before = pre.vx_mps.value;
-    b.vy_before = pre.vy_mps.value;
-    b.vx_after = post.vx_mps.value;
-    b.vy_after = post.vy_mps.value;
-    b.speed_before_sigma = pre.speed_mps.sigma;
-    b.heading_before_sigma = pre.heading_rad.sigma;
-    b.speed_after_sigma = post.speed_mps.sigma;
-    b.heading_after_sigma = post.heading_rad.sigma;
     const core::Estimate& dv =
         pulse ? pulse->delta_v_mps[pulse->vehicles[0] == v.name ? 0 : 1] : im.delta_v_mps[i];
     b.delta_v = dv.value;
