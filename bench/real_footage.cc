@@ -51,6 +51,7 @@
 #include "core/scenario.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/track.h"
+#include "video/marks_frame.h"
 #include "video/trk.h"
 #include "video/trz.h"
 
@@ -208,69 +209,6 @@ struct Score {
 bool Cut(const Mark& m, double diameter, int w, int h, double margin_px) {
   const double r = 0.5 * diameter + margin_px;
   return m.u < r || m.v < r || m.u > w - 1 - r || m.v > h - 1 - r;
-}
-
-// The affine map (ours = A mark + b, per axis) that brings `marks` nearest
-// to crashlab's rows (each mark paired with the nearest found row of its
-// frame within `reach` px), fitted by least squares; its RMS residual.
-struct Affine {
-  double ax[3] = {1, 0, 0}, ay[3] = {0, 1, 0};
-  double rms_px = 0.0;
-  int pairs = 0;
-  Mark Apply(const Mark& m) const {
-    return {m.frame, ax[0] * m.u + ax[1] * m.v + ax[2], ay[0] * m.u + ay[1] * m.v + ay[2]};
-  }
-};
-
-Affine FitAffine(const std::vector<std::vector<Mark>>& marks, const Rows& rows, int vehicles,
-                 double reach) {
-  std::vector<std::array<double, 4>> pairs;  // mark u, v; ours u, v
-  for (const auto& track : marks) {
-    for (const Mark& m : track) {
-      double best = reach;
-      const crashlab::video::Detection* nearest = nullptr;
-      for (int k = 0; k < vehicles; ++k) {
-        const auto it = rows.find({k, m.frame});
-        if (it == rows.end() || it->second->quality != crashlab::video::TrackQuality::kOk) continue;
-        const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
-        if (d < best) best = d, nearest = it->second;
-      }
-      if (nearest) pairs.push_back({m.u, m.v, nearest->u_px, nearest->v_px});
-    }
-  }
-  Affine a;
-  if (pairs.size() < 6) return a;
-  for (int axis = 0; axis < 2; ++axis) {
-    double n[3][3] = {}, r[3] = {};
-    for (const auto& p : pairs) {
-      const double x[3] = {p[0], p[1], 1.0};
-      for (int i = 0; i < 3; ++i) {
-        r[i] += x[i] * p[2 + axis];
-        for (int j = 0; j < 3; ++j) n[i][j] += x[i] * x[j];
-      }
-    }
-    for (int c = 0; c < 3; ++c) {  // Gaussian elimination
-      for (int i = c + 1; i < 3; ++i) {
-        const double f = n[i][c] / n[c][c];
-        for (int j = c; j < 3; ++j) n[i][j] -= f * n[c][j];
-        r[i] -= f * r[c];
-      }
-    }
-    double* out = axis == 0 ? a.ax : a.ay;
-    for (int i = 2; i >= 0; --i) {
-      double s = r[i];
-      for (int j = i + 1; j < 3; ++j) s -= n[i][j] * out[j];
-      out[i] = s / n[i][i];
-    }
-  }
-  double ss = 0.0;
-  for (const auto& p : pairs) {
-    const Mark m = a.Apply({0, p[0], p[1]});
-    ss += (m.u - p[2]) * (m.u - p[2]) + (m.v - p[3]) * (m.v - p[3]);
-  }
-  a.rms_px = std::sqrt(ss / pairs.size());
-  a.pairs = static_cast<int>(pairs.size());
-  return a;
 }
 
 // One hand-marked track against the rows of `vehicles` vehicles: RMSE over
@@ -554,6 +492,29 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
   g_answers.push_back(row);
 }
 
+// Marks in another frame than the images, mapped onto them by the affine
+// map that fits them to crashlab's `rows` best (printed).
+void MapMarksOntoImages(const std::vector<crashlab::video::Detection>& rows, const Way& way,
+                        std::vector<std::vector<Mark>>* marks) {
+  std::vector<std::vector<crashlab::video::ImageMark>> image_marks;
+  for (const auto& track : *marks) {
+    auto& t = image_marks.emplace_back();
+    for (const Mark& m : track) t.push_back({m.frame, m.u, m.v});
+  }
+  const crashlab::video::MarksMap a =
+      crashlab::video::FitMarksMap(image_marks, rows, 80.0).value_or(crashlab::video::MarksMap{});
+  std::printf(
+      "  %-12s the marks lie in another frame: mapped onto the images by u = %.4f u' %+.4f v' "
+      "%+.1f, v = %.4f u' %+.4f v' %+.1f (%d pairs, RMS %.2f px)\n",
+      way.name.c_str(), a.ax[0], a.ax[1], a.ax[2], a.ay[0], a.ay[1], a.ay[2], a.pairs, a.rms_px);
+  for (auto& track : *marks) {
+    for (Mark& m : track) {
+      const crashlab::video::ImageMark mapped = a.Apply({m.frame, m.u, m.v});
+      m = {m.frame, mapped.u_px, mapped.v_px};
+    }
+  }
+}
+
 // One clip tracked in one way and scored against its hand marks: a row per
 // track, and whether all of them pass (or, in the wrong-colour way, a
 // warning names a vehicle).
@@ -608,16 +569,7 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
   }
   std::vector<std::vector<Mark>> all_marks;
   for (const TrkTrack* t : tracks) all_marks.push_back(MarksOf(*t, project, w, h));
-  if (clip.marks_in_other_frame) {
-    const Affine a = FitAffine(all_marks, rows, static_cast<int>(out.names.size()), 80.0);
-    std::printf(
-        "  %-12s the marks lie in another frame: mapped onto the images by u = %.4f u' %+.4f v' "
-        "%+.1f, v = %.4f u' %+.4f v' %+.1f (%d pairs, RMS %.2f px)\n",
-        way.name.c_str(), a.ax[0], a.ax[1], a.ax[2], a.ay[0], a.ay[1], a.ay[2], a.pairs, a.rms_px);
-    for (auto& track : all_marks) {
-      for (Mark& m : track) m = a.Apply(m);
-    }
-  }
+  if (clip.marks_in_other_frame) MapMarksOntoImages(out.result.points, way, &all_marks);
   const std::vector<double>& diameters = out.result.summary.measured_size_px;
   bool ok = true;
   for (std::size_t ti = 0; ti < tracks.size(); ++ti) {

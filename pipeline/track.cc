@@ -16,6 +16,7 @@
 #include "core/output_dir.h"
 #include "core/units.h"
 #include "video/camera.h"
+#include "video/marks_frame.h"
 #include "video/trk.h"
 #include "video/trk_export.h"
 #include "video/trz.h"
@@ -279,6 +280,29 @@ void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
   }
   if (!sizes.empty()) output.notes.push_back("sizes measured in the picture: " + sizes);
   for (const std::string& w : s.warnings) output.warnings.push_back(w);
+}
+
+// A Tracker project's hand marks far from the tracked centres (a median
+// over 8 px) where an affine map brings them within half that: the images
+// are not the ones it was marked, and calibrated, on (resized or cropped
+// since): a warning with the map's scales.
+void MarksInAnotherFrame(const video::TrkProject& trk, const video::ClipInfo& info,
+                         TrackOutput& output) {
+  const std::optional<video::MarksMap> map = video::FitMarksMap(
+      video::MarksInVideo(trk, info.width_px, info.height_px), output.result.points, 80.0);
+  if (!map || map->median_offset_px < 8.0 || map->rms_px > 0.5 * map->median_offset_px) return;
+  const double across = std::hypot(map->ax[0], map->ay[0]);
+  const double down = std::hypot(map->ax[1], map->ay[1]);
+  char text[600];
+  std::snprintf(text, sizeof text,
+                "the Tracker project's hand marks lie a median %.0f px from the tracked centres "
+                "(%d marks), and an affine map (x%.3f across, x%.3f down) brings them within "
+                "%.1f px RMS: its images were resized or cropped after it was marked, so its "
+                "calibration, set in that frame, may be off by up to %.0f %% in these images; "
+                "check it against a known length",
+                map->median_offset_px, map->pairs, across, down, map->rms_px,
+                100.0 * std::max(std::abs(across - 1.0), std::abs(down - 1.0)));
+  output.warnings.push_back(text);
 }
 
 // A vehicle found mostly cut by the picture's edge (more than half of the
@@ -605,6 +629,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
                           MarkerPlanes(loaded, tracker.mode));
   for (const auto& v : loaded.vehicles) output.names.push_back(v.name);
   EdgeOnly(output);
+  if (trk) MarksInAnotherFrame(*trk, info, output);
   if (tracker.mode == video::TrackMode::kAppearance) {
     MeasuredSizes(file.vehicles, loaded.vehicles, output);
   } else if (tracker.mode == video::TrackMode::kColor) {

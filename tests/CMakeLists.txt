@@ -56,7 +56,8 @@ add_dependencies(sheets_e2e_tests crashlab)
 
 # video: Tracker projects, camera model, tracking (the real footage of datasets/real).
 crashlab_add_test(video_tests
-  SOURCES video/trk_test.cc video/camera_test.cc video/tracker_test.cc video/track_cli_test.cc
+  SOURCES video/trk_test.cc video/marks_frame_test.cc video/camera_test.cc video/tracker_test.cc
+          video/track_cli_test.cc
           video/morphology_test.cc video/tag_alignment_test.cc
           video/render_options_test.cc video/clip_test.cc
   LIBS crashlab::video crashlab::pipeline_video opencv_core opencv_imgproc opencv_imgcodecs

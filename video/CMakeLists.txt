@@ -11,6 +11,7 @@ add_library(crashlab_video
   trk.cc
   trz.cc
   trk_export.cc
+  marks_frame.cc
   # Tracking (video/tracker.h), one stage a file (video/tracker_internal.h).
   tracker.cc
   clip.cc
@@ -33,7 +34,7 @@ add_library(crashlab::video ALIAS crashlab_video)
 target_sources(crashlab_video PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
     calibration.h camera.h clip.h floor_mapping.h geometry.h key_frames.h markers.h render.h
     tracker.h trk.h
-    trk_export.h trz.h)
+    marks_frame.h trk_export.h trz.h)
 set_target_properties(crashlab_video PROPERTIES EXPORT_NAME video)
 target_compile_features(crashlab_video PUBLIC cxx_std_20)
 target_link_libraries(crashlab_video

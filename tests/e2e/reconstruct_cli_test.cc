@@ -280,6 +280,10 @@ TEST(ReconstructCli, RealElasticOrInelasticAnsweredBySimulation) {
   EXPECT_NE(r.output.find("kinetic energy (m v^2 / 2 of the centres) before"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("not fitted: "), std::string::npos) << r.output;
+  // Its marks were made on another rendition of the images: said.
+  EXPECT_NE(r.output.find("hand marks lie a median 35 px from the tracked centres"),
+            std::string::npos)
+      << r.output;
   const auto j = nlohmann::json::parse(ReadFile(out / "reconstruction.json"));
   const auto& im = j["impact"];
   ASSERT_EQ(im["method"], "simulation in the loop") << im;
