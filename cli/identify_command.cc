@@ -1,7 +1,9 @@
 // crashlab identify INPUT --scenario FILE --out DIR: which program is the
 // robot running?
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -13,6 +15,32 @@
 
 namespace crashlab::cli {
 namespace {
+
+// A positive number as a person reads it: 3 significant figures, digits
+// grouped by thousands from 1000 on (no exponent).
+std::string Readable(double x) {
+  if (!std::isfinite(x)) return "unbounded";
+  char text[64];
+  if (std::abs(x) < 1000.0) {
+    std::snprintf(text, sizeof text, "%.3g", x);
+    return text;
+  }
+  const double scale = std::pow(10.0, std::floor(std::log10(std::abs(x))) - 2);
+  std::snprintf(text, sizeof text, "%.0f", std::round(x / scale) * scale);
+  std::string digits = text, out;
+  for (std::size_t k = 0; k < digits.size(); ++k) {
+    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
+    out += digits[k];
+  }
+  return out;
+}
+
+// How many runs a lamp needs for a weight of 0.99 on the truth, in words.
+std::string RunsText(double runs) {
+  if (!std::isfinite(runs)) return "no number of runs tells them apart";
+  if (runs <= 1.0) return "one run already gives a weight of 0.99 on the truth";
+  return "about " + Readable(std::ceil(runs)) + " runs to a weight of 0.99 on the truth";
+}
 
 void PrintIdentification(const estimation::Identification& id) {
   std::fputs(id.BriefReport().c_str(), stdout);
@@ -101,14 +129,17 @@ void AddExperimentCommand(CLI::App& app) {
     const estimation::ExperimentDesign d = pipeline::Experiment(a->options);
     if (a->quiet) return;
     std::printf("%zu lamp positions scored for %s\n", d.candidates.size(), d.vehicle.c_str());
-    std::printf("  the scenario's lamp (%.2f, %.2f) m: discrimination %.3g (closest: %s)\n",
-                d.current.lamp_x_m, d.current.lamp_y_m, d.current.discrimination,
-                d.current.closest_pair.c_str());
-    std::printf(
-        "  best: lamp at (%.2f, %.2f) m: discrimination %.3g (closest: %s); about %.2g "
-        "run(s) to a weight of 0.99 on the truth\n",
-        d.best.lamp_x_m, d.best.lamp_y_m, d.best.discrimination, d.best.closest_pair.c_str(),
-        d.runs_to_099);
+    // Runs scale as 1 / D: the scenario's lamp's from the best one's.
+    const double current_runs =
+        d.current.discrimination > 0.0
+            ? d.runs_to_099 * d.best.discrimination / d.current.discrimination
+            : std::numeric_limits<double>::infinity();
+    std::printf("  the scenario's lamp (%.2f, %.2f) m: discrimination %s (closest: %s); %s\n",
+                d.current.lamp_x_m, d.current.lamp_y_m, Readable(d.current.discrimination).c_str(),
+                d.current.closest_pair.c_str(), RunsText(current_runs).c_str());
+    std::printf("  best: lamp at (%.2f, %.2f) m: discrimination %s (closest: %s); %s\n",
+                d.best.lamp_x_m, d.best.lamp_y_m, Readable(d.best.discrimination).c_str(),
+                d.best.closest_pair.c_str(), RunsText(d.runs_to_099).c_str());
     const std::filesystem::path out(a->options.out);
     std::printf("wrote %s/{scenario.yaml, experiment.json, experiment.svg}\n",
                 out.string().c_str());

@@ -96,13 +96,19 @@ Motion FromVelocity(const JsonNode& v) {
 Bodies WindowBodies(const JsonNode& rec) {
   Bodies b;
   const JsonNode vehicles = rec["vehicles"];
+  bool beside = false;
   for (const std::string& n : vehicles.Keys()) {
+    // With simulation in the loop the windows' states are beside the answer.
     const JsonNode v = vehicles[n];
+    beside = v.Has("window_fit");
+    const JsonNode w = beside ? v["window_fit"] : v;
     b.list.push_back(
-        {n, v["mass_kg"].Number(), FromState(v["pre_impact"]), FromState(v["post_impact"])});
+        {n, v["mass_kg"].Number(), FromState(w["pre_impact"]), FromState(w["post_impact"])});
   }
   b.source = std::string("reconstruction.json") + kArrow +
-             "vehicles.NAME.{pre_impact, post_impact}: speed_mps, vx_mps, vy_mps; mass_kg";
+             (beside ? "vehicles.NAME.window_fit.{pre_impact, post_impact}"
+                     : "vehicles.NAME.{pre_impact, post_impact}") +
+             ": speed_mps, vx_mps, vy_mps; mass_kg";
   return b;
 }
 
