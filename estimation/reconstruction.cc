@@ -754,7 +754,13 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   // 3. Fits before and after, and the initial state; 4. the impact quantities.
   const ReconstructionOptions windows = AdaptWindows(tracks, found.t_s, options, &rec.warnings);
   if (options.impact_without_windows) {
+    // Only where the track itself is that short on a side of the impact:
+    // windows emptied by the options (--exclude-s) stay an error.
     for (const VehicleTrack& track : tracks.vehicles) {
+      const auto before = std::count_if(track.points.begin(), track.points.end(),
+                                        [&](const TrackPoint& p) { return p.t_s < found.t_s; });
+      const auto after = static_cast<long>(track.points.size()) - before;
+      if (std::min<long>(before, after) >= windows.min_points) continue;
       if (const auto short_window = ShortWindow(track, found.t_s, windows, tracks.source)) {
         WithoutWindows(short_window->message(), spec, &rec);
         return rec;

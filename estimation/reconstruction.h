@@ -41,8 +41,9 @@ struct ReconstructionOptions {
   double detect_window_s = 0.1;   // straight-line fits either side of a candidate impact [s]
   int min_points = 4;             // per fit window [-], at least 3
   // Where a fit window cannot hold min_points points however far it widens
-  // (a puck whole in two frames before the contact): false, Reconstruct
-  // throws; true, it returns the impact it found without the window fits,
+  // because the track holds fewer on a side of the impact (a puck whole in
+  // two frames before the contact): false, Reconstruct throws; true, it
+  // returns the impact it found without the window fits,
   // ImpactEstimate::windows_missing saying why, for simulation in the loop
   // to answer from the whole tracks.
   bool impact_without_windows = false;
