@@ -159,6 +159,11 @@ void StartsFromMarks(const TrackOptions& options, const std::vector<core::Vehicl
                      video::TrackerOptions& tracker, std::vector<std::string>& notes) {
   const std::vector<const video::TrkTrack*> tracks = TracksOfVehicles(options, specs, trk);
   const video::Point2 scale = trk.ScaleToVideo(info.width_px, info.height_px);
+  const auto pixel = [&](const video::TrkPoint& p) {
+    return video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
+                         scale.y * p.y_px - video::kTrackerPixelOffsetPx};
+  };
+  tracker.identity_marks_px.assign(specs.size(), {});
   std::string which;
   int unmatched = 0;
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -169,9 +174,15 @@ void StartsFromMarks(const TrackOptions& options, const std::vector<core::Vehicl
       continue;
     }
     const video::TrkPoint& p = track->points.front();
-    if (p.frame != 0 && !options.init_from_trk) continue;  // marked from frame 0 only by default
-    tracker.start_px[k] = video::Point2{scale.x * p.x_px - video::kTrackerPixelOffsetPx,
-                                        scale.y * p.y_px - video::kTrackerPixelOffsetPx};
+    if (p.frame != 0 && !options.init_from_trk) {
+      // Marked from frame 0 only starts it by default; its marks still say
+      // which look-alike it is.
+      for (const video::TrkPoint& q : track->points) {
+        tracker.identity_marks_px[k].push_back({q.frame, pixel(q)});
+      }
+      continue;
+    }
+    tracker.start_px[k] = pixel(p);
     tracker.start_frame[k] = p.frame;
     which += (which.empty() ? "" : ", ") + specs[k].name +
              (track->name == specs[k].name ? "" : " ('" + track->name + "')") + " (frame " +
@@ -280,6 +291,72 @@ void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
   }
   if (!sizes.empty()) output.notes.push_back("sizes measured in the picture: " + sizes);
   for (const std::string& w : s.warnings) output.warnings.push_back(w);
+}
+
+// Appearance mode: how look-alikes found automatically were told apart
+// (TrackNaming), a note; a warning where those named by position differ in
+// mass or size, since then a name on the wrong object changes the answer
+// and nothing in the footage says which is which.
+void LookAlikeNames(const std::vector<core::VehicleSpec>& specs,
+                    const std::vector<video::VehicleToTrack>& vehicles, TrackOutput& output) {
+  const video::TrackSummary& s = output.result.summary;
+  const std::size_t n = vehicles.size();
+  if (s.naming.size() != n || s.start_frames.size() != n) return;
+  using video::TrackNaming;
+  std::string by_marks;
+  std::vector<bool> done(n, false);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (s.naming[k] == TrackNaming::kMarks)
+      by_marks += (by_marks.empty() ? "" : ", ") + specs[k].name;
+    const bool positional =
+        s.naming[k] == TrackNaming::kLeftToRight || s.naming[k] == TrackNaming::kOrderSeen;
+    if (done[k] || !positional) continue;
+    std::vector<std::size_t> group;
+    for (std::size_t j = k; j < n; ++j) {
+      if (vehicles[j].color == vehicles[k].color && s.naming[j] == s.naming[k]) group.push_back(j);
+    }
+    if (group.size() < 2) continue;
+    std::string where, masses;
+    bool differ = false;
+    for (std::size_t j : group) {
+      done[j] = true;
+      const std::size_t row = static_cast<std::size_t>(s.start_frames[j]) * n + j;
+      char buf[200];
+      if (row < output.result.points.size()) {
+        const video::Detection& d = output.result.points[row];
+        std::snprintf(buf, sizeof buf, "%s'%s' at (%.0f, %.0f) px in frame %d",
+                      where.empty() ? "" : ", ", specs[j].name.c_str(), d.u_px, d.v_px, d.frame);
+        where += buf;
+      }
+      std::snprintf(buf, sizeof buf, "%s%g", masses.empty() ? "" : " and ", specs[j].mass_kg);
+      masses += buf;
+      const core::VehicleSpec& a = specs[group.front()];
+      differ = differ || std::fabs(specs[j].mass_kg / a.mass_kg - 1.0) > 0.01 ||
+               std::fabs(specs[j].length_m / a.length_m - 1.0) > 0.05 ||
+               std::fabs(specs[j].width_m / a.width_m - 1.0) > 0.05;
+    }
+    const std::string how =
+        s.naming[k] == TrackNaming::kLeftToRight
+            ? "named in the file's order from left to right (then top to bottom) in the first "
+              "frame where they were all whole"
+            : "named in the file's order as each came whole into the picture (they were never "
+              "all whole together within a second's frames)";
+    if (!differ) {
+      output.notes.push_back("look-alikes " + how + ": " + where);
+      continue;
+    }
+    output.warnings.push_back(
+        "vehicles of one look (" + where + ") differ in mass (" + masses +
+        " kg) or size, but nothing in the footage says which is which: they were " + how +
+        ". A name on the wrong object makes every answer about it wrong: check the overlay, "
+        "then reorder them in the vehicles file or start each where it is with --init "
+        "'NAME:U,V@FRAME'");
+  }
+  if (!by_marks.empty()) {
+    output.notes.push_back("look-alikes " + by_marks +
+                           " found automatically, each told from the others by the project's "
+                           "hand marks of its track");
+  }
 }
 
 // A Tracker project's hand marks far from the tracked centres (a median
@@ -632,6 +709,7 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   if (trk) MarksInAnotherFrame(*trk, info, output);
   if (tracker.mode == video::TrackMode::kAppearance) {
     MeasuredSizes(file.vehicles, loaded.vehicles, output);
+    LookAlikeNames(file.vehicles, loaded.vehicles, output);
   } else if (tracker.mode == video::TrackMode::kColor) {
     MarkerSizes(file, floor, output);
   }

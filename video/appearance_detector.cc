@@ -40,6 +40,13 @@ constexpr double kDriftDiameters = 0.08;
 constexpr double kMaxAsymmetry = 0.3;
 // The checks say so when more than this share of a vehicle's frames fails.
 constexpr double kWarnShare = 0.2;
+// Look-alikes found automatically wait at most this many frames to be whole
+// in the picture together, so that they are named left to right (the tracker
+// then goes back through the frames they waited: kMaxBackFrames covers it).
+constexpr int kMaxWaitFrames = 30;
+// A hand mark tells which look-alike is which only within this many frames
+// of the frame it is looked at in.
+constexpr int kMaxMarkFrames = 15;
 
 cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
   cv::Point2d p(peak.x, peak.y);
@@ -277,7 +284,9 @@ AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicl
       score_(vehicles.size(), 0.0),
       weak_frames_(vehicles.size()),
       drift_frames_(vehicles.size()),
-      worst_drift_px_(vehicles.size(), 0.0) {}
+      worst_drift_px_(vehicles.size(), 0.0),
+      waiting_since_(vehicles.size(), -1),
+      naming_(vehicles.size(), TrackNaming::kGiven) {}
 
 std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const cv::Mat& bgr,
                                                                            std::size_t k) {
@@ -441,31 +450,98 @@ void AppearanceDetector::StartMissing(const cv::Mat& bgr, const std::vector<Pred
       for (std::size_t j : group) done[j] = true;
       std::vector<Candidate> found;
       for (const Candidate& c : FindObjects(bgr, k)) {
-        if (!c.compact) continue;
+        if (!c.compact || !Whole(c.centre, MeasuredExtent(c.extent, vehicles_[k]), bgr.size())) {
+          continue;
+        }
         bool theirs = false;
         for (const auto& [p, d] : taken) theirs = theirs || cv::norm(p - c.centre) < 0.75 * d;
         if (!theirs) found.push_back(c);
       }
-      if (found.size() > group.size()) found.resize(group.size());
-      // Named left to right (then top to bottom): the caller names them
-      // otherwise when it knows better (start pixels, a Tracker project).
-      std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
-        return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
-      });
-      for (std::size_t i = 0; i < found.size(); ++i) {
-        const std::size_t v = group[i];
-        SetUp(v, bgr, found[i].centre, false, MeasuredExtent(found[i].extent, vehicles_[v]),
-              frame_index);
-        if (!Whole(*starts_[v], extent_px_[v], bgr.size())) {
-          start_frame_[v] = -1;  // its centre is not whole in the picture: the next frame
-          templates_[v] = cv::Mat();
-          starts_[v].reset();
-          continue;
-        }
-        taken.push_back({*starts_[v], diameter_px_[v]});
-      }
+      StartGroup(group, std::move(found), bgr, frame_index, taken);
     }
   }
+}
+
+std::optional<cv::Point2d> AppearanceDetector::MarkNear(std::size_t k, int frame_index) const {
+  if (k >= options_.identity_marks_px.size()) return std::nullopt;
+  std::optional<cv::Point2d> mark;
+  int nearest = kMaxMarkFrames + 1;
+  for (const auto& [frame, p] : options_.identity_marks_px[k]) {
+    if (std::abs(frame - frame_index) < nearest) {
+      nearest = std::abs(frame - frame_index);
+      mark = cv::Point2d(p.x, p.y);
+    }
+  }
+  return mark;
+}
+
+void AppearanceDetector::StartGroup(const std::vector<std::size_t>& group,
+                                    std::vector<Candidate> found, const cv::Mat& bgr,
+                                    int frame_index,
+                                    std::vector<std::pair<cv::Point2d, double>>& taken) {
+  const auto start = [&](std::size_t v, const Candidate& c, TrackNaming naming) {
+    SetUp(v, bgr, c.centre, false, MeasuredExtent(c.extent, vehicles_[v]), frame_index);
+    if (!Whole(*starts_[v], extent_px_[v], bgr.size())) {
+      start_frame_[v] = -1;  // its centre is not whole in the picture: the next frame
+      templates_[v] = cv::Mat();
+      starts_[v].reset();
+      return;
+    }
+    naming_[v] = group.size() == 1 && naming != TrackNaming::kMarks ? TrackNaming::kAlone : naming;
+    taken.push_back({*starts_[v], diameter_px_[v]});
+  };
+  // By the marks: an object and a vehicle's mark each other's nearest, the
+  // other marks at least twice as far from it.
+  std::vector<std::optional<cv::Point2d>> marks;
+  for (std::size_t v : group) marks.push_back(MarkNear(v, frame_index));
+  std::vector<bool> started(group.size(), false);
+  for (std::size_t c = 0; c < found.size(); ++c) {
+    double best = std::numeric_limits<double>::infinity(), second = best;
+    std::size_t who = group.size();
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      if (!marks[i]) continue;
+      const double d = cv::norm(*marks[i] - found[c].centre);
+      if (d < best) {
+        second = best;
+        best = d;
+        who = i;
+      } else {
+        second = std::min(second, d);
+      }
+    }
+    if (who == group.size() || started[who] || second < 2.0 * best) continue;
+    bool nearest = true;  // and the object is the mark's nearest
+    for (std::size_t o = 0; o < found.size(); ++o) {
+      nearest = nearest && (o == c || cv::norm(*marks[who] - found[o].centre) > best);
+    }
+    if (!nearest) continue;
+    started[who] = true;
+    start(group[who], found[c], TrackNaming::kMarks);
+    found[c].area = -1.0;  // taken
+  }
+  std::erase_if(found, [](const Candidate& c) { return c.area < 0; });
+  std::vector<std::size_t> rest;
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    if (!started[i]) rest.push_back(group[i]);
+  }
+  if (rest.empty() || found.empty()) return;
+  // The others left to right (then top to bottom) in the first frame where
+  // all of them are whole; once they have waited kMaxWaitFrames for that,
+  // those found, as they come. The caller names them otherwise when it knows
+  // better (start pixels, hand marks).
+  TrackNaming naming = TrackNaming::kLeftToRight;
+  if (found.size() < rest.size()) {
+    for (std::size_t v : rest) {
+      if (waiting_since_[v] < 0) waiting_since_[v] = frame_index;
+    }
+    if (frame_index - waiting_since_[rest.front()] < kMaxWaitFrames) return;
+    naming = TrackNaming::kOrderSeen;
+  }
+  if (found.size() > rest.size()) found.resize(rest.size());  // the largest
+  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+    return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
+  });
+  for (std::size_t i = 0; i < found.size(); ++i) start(rest[i], found[i], naming);
 }
 
 void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
@@ -690,6 +766,7 @@ void AppearanceDetector::Finish(TrackSummary& summary) const {
   const std::size_t n = vehicles_.size();
   summary.measured_size_px = diameter_px_;
   summary.start_frames = start_frame_;
+  summary.naming = naming_;
   for (std::size_t k = 0; k < n; ++k) {
     const int found = k < summary.found_frames.size() ? summary.found_frames[k] : 0;
     if (found == 0) continue;

@@ -161,6 +161,13 @@ struct TrackerOptions {
   // short list): found, in the first frame where it is whole in the picture.
   std::vector<std::optional<Point2>> start_px;
   std::vector<int> start_frame;
+  // Appearance mode: what says which look-alike is which, per vehicle (in
+  // the vehicles' order): hand marks (frame, OpenCV pixel), e.g. of a
+  // Tracker project's track of its name. A vehicle found automatically takes,
+  // of the look-alikes found with it, the one nearest its mark in the nearest
+  // marked frame (when that is unambiguous); empty (or a short list): named by
+  // position (see TrackNaming).
+  std::vector<std::vector<std::pair<int, Point2>>> identity_marks_px;
   // Write the detections drawn on the footage here (empty: none).
   std::string overlay_path;
   // The overlay's floor frame: a floor point [m] to its image pixel (OpenCV),
@@ -214,6 +221,16 @@ struct TrackGap {
   double first_t_s = 0.0, last_t_s = 0.0;
 };
 
+// Appearance mode: how a vehicle got its name among look-alikes (objects
+// of one description).
+enum class TrackNaming {
+  kGiven,        // started at a given pixel (--init, a project's first mark)
+  kMarks,        // found, and named after the nearest of the hand marks
+  kLeftToRight,  // found with all its look-alikes in one frame, named left to right there
+  kOrderSeen,    // found before its look-alikes were all whole together: named as they came
+  kAlone,        // found, the only vehicle of its description
+};
+
 struct TrackSummary {
   int frames_read = 0;
   int frames_in_container = -1;  // as the container claims; -1 unknown
@@ -229,6 +246,7 @@ struct TrackSummary {
   // [px] (0: not measured), and the frame it was started in (-1: never).
   std::vector<double> measured_size_px;
   std::vector<int> start_frames;
+  std::vector<TrackNaming> naming;
   // What the tracker's checks of itself found doubtful, each naming the
   // vehicle, the frames and what is off (match score, drift off the
   // object's centre).

@@ -250,15 +250,15 @@ void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOp
 // found in the first frame where it is whole in the picture (not cut by the
 // edge): a compact region of its description no larger than 1.35 times its
 // stated size in the image (VehicleToTrack::size_px, a hint), which an arm, a
-// shadow or a strip of tape is not; regions found in the same frame are named
-// left to right. Its centre is refined on its point symmetry and its size
-// measured on its outline (the stated size only bounds the search). From
-// then on each object is its template (the first view, slowly taking in new
-// ones), matched in a window around its prediction with a sub-pixel peak,
-// and re-centred on its symmetry every frame (so the template cannot drift
-// off the object); the surest object is placed first and no other may take
-// its place, so look-alikes never swap; touching objects are flagged
-// "merged", objects cut by the picture's edge "border".
+// shadow or a strip of tape is not; look-alikes are named after their hand
+// marks (TrackerOptions::identity_marks_px) where they have them, else left
+// to right in the first frame where they are all whole (TrackNaming). Its centre is refined on its
+// point symmetry and its size measured on its outline (the stated size only bounds the search).
+// From then on each object is its template (the first view, slowly taking in new ones), matched in
+// a window around its prediction with a sub-pixel peak, and re-centred on its symmetry every frame
+// (so the template cannot drift off the object); the surest object is placed first and no other may
+// take its place, so look-alikes never swap; touching objects are flagged "merged", objects cut by
+// the picture's edge "border".
 class AppearanceDetector {
  public:
   AppearanceDetector(const std::vector<VehicleToTrack>& vehicles, const TrackerOptions& options,
@@ -304,6 +304,17 @@ class AppearanceDetector {
                     int frame_index);
   void SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at, bool given, cv::Size2d extent,
              int frame_index);
+  // Look-alikes `group` (none started yet) among the whole objects of their
+  // description `found` in this frame (largest first): a vehicle with a hand
+  // mark near this frame takes the object nearest it, where that is
+  // unambiguous; the others are named left to right once as many objects are
+  // found as they are (see kMaxWaitFrames). Each started one joins `taken`.
+  void StartGroup(const std::vector<std::size_t>& group, std::vector<Candidate> found,
+                  const cv::Mat& bgr, int frame_index,
+                  std::vector<std::pair<cv::Point2d, double>>& taken);
+  // Vehicle k's hand mark in the marked frame nearest `frame_index`
+  // (TrackerOptions::identity_marks_px), if within kMaxMarkFrames.
+  std::optional<cv::Point2d> MarkNear(std::size_t k, int frame_index) const;
 
   const std::vector<VehicleToTrack>& vehicles_;
   const TrackerOptions& options_;
@@ -322,6 +333,8 @@ class AppearanceDetector {
   // peak had drifted off the object's centre, the largest drift.
   std::vector<std::vector<int>> weak_frames_, drift_frames_;
   std::vector<double> worst_drift_px_;
+  std::vector<int> waiting_since_;  // first frame some of its look-alikes were found (-1: not yet)
+  std::vector<TrackNaming> naming_;
 };
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)

@@ -18,6 +18,7 @@
 #include "core/units.h"
 #include "e2e_util.h"
 #include "estimation/motion_fit.h"
+#include "video/marks_frame.h"
 #include "video/trk.h"
 #include "video/trz.h"
 
@@ -257,18 +258,37 @@ TEST(ReconstructCli, RealPucksOfAMisreadSizeMeetWhereTheTracksBend) {
 // frames before the contact, too few for a kinematic window, so the fit of
 // the whole tracks by simulation in the loop answers, and the windows say
 // why they are missing. The reference is straight-line fits to Tracker's
-// hand marks either side of the impact, each of crashlab's pucks matched to
-// the marked track nearest it (the file names the pucks by its own order,
-// not Tracker's; with its masses, 1.35 kg on the left puck, the marks
-// conserve momentum, with Tracker's names they would not). The marks lie in
-// another frame than the bundle's images (bench/real_footage maps them on by
-// an affine map scaling u by 0.91, RMS 3.9 px), and the calibration with
-// them, so their speeds differ from the tracks' by about that scale: each
-// speed must agree within twice the combined sigma, and the kinetic energy
-// lost (a ratio, which the scale leaves nearly alone) within twice the
-// answer's sigma. The marks lose 56 %; the answer's 95 % interval reaches
-// down to the 5 % tolerance on this clip (the fit is poor, 16 points), so
-// its verdict is "cannot tell" or "inelastic", never "elastic".
+// hand marks either side of the impact: the file names the pucks after the
+// project's tracks, whose marks tell the look-alikes apart (with its masses,
+// 1.35 kg on mass A, the marks conserve momentum). The marks lie in another
+// frame than the bundle's images (u = 0.91 u' - 0.15 v' + 47, RMS 3.9 px),
+// and the calibration with them, so they are first mapped onto the images
+// by that affine map (video::FitMarksMap) and then through the calibration,
+// as the tracks are: each speed must agree within twice the combined sigma,
+// and the kinetic energy lost within twice the answer's sigma. The marks
+// lose 56 %; the answer's 95 % interval reaches down to the 5 % tolerance
+// on this clip (the fit is poor, 16 points), so its verdict is "cannot
+// tell" or "inelastic", never "elastic".
+// tracks.csv's image rows (frame, pixel, quality) as the tracker wrote them.
+std::vector<video::Detection> ImageRows(const std::string& csv) {
+  std::vector<video::Detection> rows;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // t_s,frame,vehicle,x_m,y_m,heading_deg,heading_source,u_px,v_px,quality
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    if (f.size() != 10 || f[9] != "ok") continue;
+    video::Detection d;
+    d.frame = std::stoi(f[1]);
+    d.u_px = std::stod(f[7]);
+    d.v_px = std::stod(f[8]);
+    rows.push_back(d);
+  }
+  return rows;
+}
+
 TEST(ReconstructCli, RealElasticOrInelasticAnsweredBySimulation) {
   const fs::path out = TempDir("elastic_inelastic");
   const fs::path trz =
@@ -300,45 +320,30 @@ TEST(ReconstructCli, RealElasticOrInelasticAnsweredBySimulation) {
   const std::string sentence = im["verdict"];
   EXPECT_NE(sentence.find("J before"), std::string::npos) << sentence;
 
-  // The hand marks' straight lines either side of the pulse; each of
-  // crashlab's pucks is matched to the marked track nearest its position at
-  // the impact.
+  // The hand marks' straight lines either side of the pulse, the marks
+  // mapped onto the images first.
   const double t_impact = im["t_s"];
   const video::TrkProject project = video::OpenTrz(trz.string()).project;
-  const core::TracksFile tracked = core::LoadTracksCsv((out / "tracks.csv").string());
+  const std::vector<video::Detection> rows = ImageRows(ReadFile(out / "tracks.csv"));
+  const auto map = video::FitMarksMap(video::MarksInVideo(project, 640, 480), rows, 80.0);
+  ASSERT_TRUE(map.has_value());
+  std::printf("marks mapped onto the images: u = %.3f u' %+.3f v' %+.1f (%d pairs, RMS %.2f px)\n",
+              map->ax[0], map->ax[1], map->ax[2], map->pairs, map->rms_px);
+  const video::Point2 scale = project.ScaleToVideo(640, 480);
   double ke_before = 0.0, ke_after = 0.0;
   for (const std::string name : {"mass A", "mass B"}) {
-    const auto& at = im["before"][name];
-    ASSERT_TRUE(at.is_object()) << name;
-    const core::TrackPoint* near_impact = nullptr;
-    const auto track = std::find_if(tracked.vehicles.begin(), tracked.vehicles.end(),
-                                    [&](const core::VehicleTrack& t) { return t.name == name; });
-    ASSERT_NE(track, tracked.vehicles.end()) << name;
-    for (const core::TrackPoint& p : track->points) {
-      if (near_impact == nullptr ||
-          std::abs(p.t_s - t_impact) < std::abs(near_impact->t_s - t_impact)) {
-        near_impact = &p;
-      }
-    }
-    ASSERT_NE(near_impact, nullptr) << name;
-    const video::TrkTrack* marks = nullptr;
-    double nearest = 1e300;
-    for (const video::TrkTrack& t : project.tracks) {
-      for (const video::TrkPoint& m : t.points) {
-        const double time = project.start_time_s + m.frame * project.delta_t_s;
-        if (std::abs(time - near_impact->t_s) > 1e-6) continue;
-        const video::Point2 f = project.FloorFromImage(m.frame, {m.x_px, m.y_px});
-        const double d = std::hypot(f.x - near_impact->x_m, f.y - near_impact->y_m);
-        if (d < nearest) nearest = d, marks = &t;
-      }
-    }
+    ASSERT_TRUE(im["before"][name].is_object()) << name;
+    const video::TrkTrack* marks = project.FindTrack(name);
     ASSERT_NE(marks, nullptr) << name;
-    std::printf("%s: the marks of '%s', %.3f m away at t=%.3f s\n", name.c_str(),
-                marks->name.c_str(), nearest, near_impact->t_s);
     std::vector<core::TrackPoint> side[2];
     for (const video::TrkPoint& m : marks->points) {
       const double t = project.start_time_s + m.frame * project.delta_t_s;
-      const video::Point2 f = project.FloorFromImage(m.frame, {m.x_px, m.y_px});
+      const video::ImageMark on =
+          map->Apply({m.frame, scale.x * m.x_px - video::kTrackerPixelOffsetPx,
+                      scale.y * m.y_px - video::kTrackerPixelOffsetPx});
+      const video::Point2 f =
+          project.FloorFromImage(m.frame, {(on.u_px + video::kTrackerPixelOffsetPx) / scale.x,
+                                           (on.v_px + video::kTrackerPixelOffsetPx) / scale.y});
       core::TrackPoint p;
       p.t_s = t;
       p.x_m = f.x;

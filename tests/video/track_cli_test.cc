@@ -223,29 +223,66 @@ TEST(TrackCliTest, ColourDescribedWronglyIsWarnedOf) {
 // picture's edge. With names of the teacher's own (no start from the hand
 // marks), each puck is started in the first frame where it is whole: the cut
 // one's earlier rows are gaps, never a guess; rows of a puck reaching past
-// the edge are flagged "border"; both sizes are measured and said.
+// the edge are flagged "border"; both sizes are measured and said. The two
+// look alike, so they are named left to right where both are whole (the
+// whole one waits for the cut one, then is followed back): a note says so,
+// and a warning when their masses differ, for then a swap changes the answer.
 TEST(TrackCliTest, PuckCutByTheEdgeStartsWhereItIsWhole) {
   const auto dir = TempDir("track");
-  WriteFile(dir / "v.yaml",
-            "vehicles:\n"
-            "  - {name: left, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n"
-            "  - {name: right, length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
   const std::string trz =
       Abs(kRealDir / "collision_elastic_inelastic" / "collision_elastic_inelastic.trz");
-  const auto r = RunCrashlab("track " + trz + " --vehicles " + (dir / "v.yaml").string() +
-                             " --out " + (dir / "out").string());
+  for (const std::string right_mass : {"1.0", "1.35"}) {
+    WriteFile(dir / "v.yaml",
+              "vehicles:\n"
+              "  - {name: left, mass_kg: 1.0, length_m: 0.19, width_m: 0.19, "
+              "marker: {color: green}}\n"
+              "  - {name: right, mass_kg: " +
+                  right_mass + ", length_m: 0.19, width_m: 0.19, marker: {color: green}}\n");
+    const auto out = dir / right_mass;
+    const auto r = RunCrashlab("track " + trz + " --vehicles " + (dir / "v.yaml").string() +
+                               " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("across in the picture, 0.190 m stated"), std::string::npos)
+        << r.output;
+    const std::string csv = ReadFile(out / "tracks.csv");
+    // Frame 0: the whole puck (on the right: "right") found, the cut one
+    // ("left") not: it is started in frame 4, where it is whole, and followed
+    // back from there while three quarters of it show (frame 3, "border"
+    // where it reaches past the edge), never onto the padding.
+    EXPECT_NE(csv.find("0.000000,0,right,0.3"), std::string::npos) << csv.substr(0, 400);
+    EXPECT_NE(csv.find("0.000000,0,left,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
+    EXPECT_NE(csv.find(",1,left,,,,,,,gap"), std::string::npos) << csv.substr(0, 600);
+    EXPECT_EQ(csv.find(",3,left,,"), std::string::npos) << csv.substr(0, 600);
+    EXPECT_GE(CountLinesWith(csv, ",border"), 1);
+    const bool differ = right_mass != "1.0";
+    const auto json = nlohmann::json::parse(ReadFile(out / "tracks.json"));
+    std::string warnings;
+    for (const auto& w : json["warnings"]) warnings += w.get<std::string>() + "\n";
+    EXPECT_EQ(warnings.find("differ in mass (1 and 1.35 kg)") != std::string::npos, differ)
+        << warnings;
+    EXPECT_EQ(r.output.find("named in the file's order from left to right") != std::string::npos,
+              true)
+        << r.output;
+  }
+}
+
+// Named like the project's tracks, whose marks begin after the first frame
+// (so the pucks are found, not started at a mark): the marks say which
+// look-alike is which. Tracker's "mass A" is the puck entering from the left.
+TEST(TrackCliTest, HandMarksTellLookAlikesApart) {
+  const auto dir = TempDir("track");
+  const std::string trz =
+      Abs(kRealDir / "collision_elastic_inelastic" / "collision_elastic_inelastic.trz");
+  const auto r =
+      RunCrashlab("track " + trz + " --vehicles " + Abs("datasets/vehicles/elastic-pucks.yaml") +
+                  " --out " + (dir / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("across in the picture, 0.190 m stated"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("told from the others by the project's hand marks"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("differ in mass"), std::string::npos) << r.output;
   const std::string csv = ReadFile(dir / "out" / "tracks.csv");
-  // Frame 0: the whole puck (on the right, started first: "left") found,
-  // the cut one not: it is started in frame 4, where it is whole, and
-  // followed back from there while three quarters of it show (frames 2-3,
-  // "border" where it reaches past the edge), never onto the padding.
-  EXPECT_NE(csv.find("0.000000,0,left,"), std::string::npos);
-  EXPECT_NE(csv.find("0.000000,0,right,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
-  EXPECT_NE(csv.find(",1,right,,,,,,,gap"), std::string::npos) << csv.substr(0, 600);
-  EXPECT_EQ(csv.find(",3,right,,"), std::string::npos) << csv.substr(0, 600);
-  EXPECT_GE(CountLinesWith(csv, ",border"), 1);
+  EXPECT_NE(csv.find("0.000000,0,mass A,,,,,,,gap"), std::string::npos) << csv.substr(0, 400);
+  EXPECT_NE(csv.find("0.000000,0,mass B,0.3"), std::string::npos) << csv.substr(0, 400);
 }
 
 // --init at a frame: the puck is followed from there on and back; a frame outside the
