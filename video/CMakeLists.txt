@@ -23,6 +23,7 @@ add_library(crashlab_video
   aruco_detector.cc
   motion_detector.cc
   appearance_detector.cc
+  appearance_start.cc
   track_overlay.cc
   floor_mapping.cc
   tracks_csv.cc

@@ -27,9 +27,6 @@ constexpr double kTouchDiameters = 1.1;
 constexpr double kExclusionDiameters = 0.75;
 // The prediction's pull: the score loses this much at the window's edge.
 constexpr double kPriorWeight = 0.2;
-// A found region may be this much larger than the stated size (a hint,
-// read off the picture by eye) and still be the object.
-constexpr double kMaxSizeOverStated = 1.35;
 // The symmetry that centres an object is taken over this many diameters.
 constexpr double kSymmetryDiameters = 0.55;
 // A match whose template peak lies farther than this many diameters from the
@@ -40,13 +37,6 @@ constexpr double kDriftDiameters = 0.08;
 constexpr double kMaxAsymmetry = 0.3;
 // The checks say so when more than this share of a vehicle's frames fails.
 constexpr double kWarnShare = 0.2;
-// Look-alikes found automatically wait at most this many frames to be whole
-// in the picture together, so that they are named left to right (the tracker
-// then goes back through the frames they waited: kMaxBackFrames covers it).
-constexpr int kMaxWaitFrames = 30;
-// A hand mark tells which look-alike is which only within this many frames
-// of the frame it is looked at in.
-constexpr int kMaxMarkFrames = 15;
 
 cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
   cv::Point2d p(peak.x, peak.y);
@@ -210,32 +200,6 @@ double Asymmetry(const cv::Mat& features, cv::Point2d c, double radius) {
   return spread > 0.0 ? diff / spread : 1.0;
 }
 
-// The object's box in the picture [px]: its region's (a marker smaller than
-// its vehicle, a cap on a robot, is its own size), no more than 1.35 times
-// the stated size (a hint read off the picture by eye); the stated size and
-// proportions where no region was measured.
-cv::Size2d MeasuredExtent(std::optional<cv::Size2d> region, const VehicleToTrack& v) {
-  const double stated_px = v.size_px;
-  if (!region) {
-    const double s = stated_px > 0 ? stated_px : 20.0;
-    return {s, v.round() ? s : std::max(7.0, v.aspect * s)};
-  }
-  if (stated_px <= 0.0) return *region;
-  const double d = std::max(region->width, region->height);
-  // A round object (a puck: its colour is itself) found smaller than most of
-  // its stated size is seen through uneven light: the stated size is the
-  // better measure.
-  if (v.round() && d < 0.8 * stated_px && d > 0.6 * stated_px) return {stated_px, stated_px};
-  const double cap = kMaxSizeOverStated * stated_px;
-  return {std::min(region->width, cap), std::min(region->height, cap)};
-}
-
-// Whether an object of `extent` about `c` lies wholly in a frame of `size`.
-bool Whole(cv::Point2d c, cv::Size2d extent, cv::Size size) {
-  const double mx = 0.5 * extent.width + 1.0, my = 0.5 * extent.height + 1.0;
-  return c.x >= mx && c.y >= my && c.x <= size.width - 1 - mx && c.y <= size.height - 1 - my;
-}
-
 // A template's size for an object of `extent`: the object and a rim of
 // floor, odd sides.
 cv::Size TemplateSize(cv::Size2d extent) {
@@ -266,6 +230,27 @@ std::string FrameList(const std::vector<int>& frames) {
 }
 
 }  // namespace
+
+cv::Size2d MeasuredExtent(std::optional<cv::Size2d> region, const VehicleToTrack& v) {
+  const double stated_px = v.size_px;
+  if (!region) {
+    const double s = stated_px > 0 ? stated_px : 20.0;
+    return {s, v.round() ? s : std::max(7.0, v.aspect * s)};
+  }
+  if (stated_px <= 0.0) return *region;
+  const double d = std::max(region->width, region->height);
+  // A round object (a puck: its colour is itself) found smaller than most of
+  // its stated size is seen through uneven light: the stated size is the
+  // better measure.
+  if (v.round() && d < 0.8 * stated_px && d > 0.6 * stated_px) return {stated_px, stated_px};
+  const double cap = kMaxSizeOverStated * stated_px;
+  return {std::min(region->width, cap), std::min(region->height, cap)};
+}
+
+bool Whole(cv::Point2d c, cv::Size2d extent, cv::Size size) {
+  const double mx = 0.5 * extent.width + 1.0, my = 0.5 * extent.height + 1.0;
+  return c.x >= mx && c.y >= my && c.x <= size.width - 1 - mx && c.y <= size.height - 1 - my;
+}
 
 AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicles,
                                        const TrackerOptions& options, cv::Mat background)
@@ -398,150 +383,6 @@ void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at
   cv::getRectSubPix(features, tsize, cv::Point2f(*starts_[k] - tl), patch, CV_32F);
   templates_[k] = patch;
   start_templates_[k] = patch.clone();
-}
-
-void AppearanceDetector::StartMissing(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
-                                      double t, int frame_index) {
-  const std::size_t n = vehicles_.size();
-  // Where the started ones are now: a found object there is theirs.
-  std::vector<std::pair<cv::Point2d, double>> taken;
-  for (std::size_t j = 0; j < n; ++j) {
-    if (start_frame_[j] < 0) continue;
-    const cv::Point2d p = predictors[j].seen ? predictors[j].At(t) : *starts_[j];
-    taken.push_back({p, diameter_px_[j]});
-  }
-  // Given starts first.
-  for (std::size_t k = 0; k < n; ++k) {
-    const int given_frame = k < options_.start_frame.size() ? options_.start_frame[k] : 0;
-    if (start_frame_[k] >= 0 || k >= options_.start_px.size() || !options_.start_px[k] ||
-        given_frame != frame_index) {
-      continue;
-    }
-    const cv::Point2d at(options_.start_px[k]->x, options_.start_px[k]->y);
-    // Its size: the region of its description about the start, if any.
-    std::optional<cv::Size2d> region;
-    for (const Candidate& c : FindObjects(bgr, k)) {
-      if (std::fabs(c.centre.x - at.x) < 0.5 * c.extent.width &&
-          std::fabs(c.centre.y - at.y) < 0.5 * c.extent.height) {
-        region = c.extent;
-        break;
-      }
-    }
-    SetUp(k, bgr, at, true, MeasuredExtent(region, vehicles_[k]), frame_index);
-    taken.push_back({at, diameter_px_[k]});
-  }
-  // The others, found: the vehicles of one description (a colour, or none)
-  // share its regions, coloured ones first (a plain vehicle's regions, unlike
-  // the background, hold the coloured ones too).
-  std::vector<bool> done(n, false);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t k = 0; k < n; ++k) {
-      if (done[k] || start_frame_[k] >= 0 || (k < options_.start_px.size() && options_.start_px[k]))
-        continue;
-      if ((pass == 0) != vehicles_[k].color.has_value()) continue;
-      std::vector<std::size_t> group;
-      for (std::size_t j = k; j < n; ++j) {
-        if (!done[j] && start_frame_[j] < 0 &&
-            !(j < options_.start_px.size() && options_.start_px[j]) &&
-            vehicles_[j].color == vehicles_[k].color) {
-          group.push_back(j);
-        }
-      }
-      for (std::size_t j : group) done[j] = true;
-      std::vector<Candidate> found;
-      for (const Candidate& c : FindObjects(bgr, k)) {
-        if (!c.compact || !Whole(c.centre, MeasuredExtent(c.extent, vehicles_[k]), bgr.size())) {
-          continue;
-        }
-        bool theirs = false;
-        for (const auto& [p, d] : taken) theirs = theirs || cv::norm(p - c.centre) < 0.75 * d;
-        if (!theirs) found.push_back(c);
-      }
-      StartGroup(group, std::move(found), bgr, frame_index, taken);
-    }
-  }
-}
-
-std::optional<cv::Point2d> AppearanceDetector::MarkNear(std::size_t k, int frame_index) const {
-  if (k >= options_.identity_marks_px.size()) return std::nullopt;
-  std::optional<cv::Point2d> mark;
-  int nearest = kMaxMarkFrames + 1;
-  for (const auto& [frame, p] : options_.identity_marks_px[k]) {
-    if (std::abs(frame - frame_index) < nearest) {
-      nearest = std::abs(frame - frame_index);
-      mark = cv::Point2d(p.x, p.y);
-    }
-  }
-  return mark;
-}
-
-void AppearanceDetector::StartGroup(const std::vector<std::size_t>& group,
-                                    std::vector<Candidate> found, const cv::Mat& bgr,
-                                    int frame_index,
-                                    std::vector<std::pair<cv::Point2d, double>>& taken) {
-  const auto start = [&](std::size_t v, const Candidate& c, TrackNaming naming) {
-    SetUp(v, bgr, c.centre, false, MeasuredExtent(c.extent, vehicles_[v]), frame_index);
-    if (!Whole(*starts_[v], extent_px_[v], bgr.size())) {
-      start_frame_[v] = -1;  // its centre is not whole in the picture: the next frame
-      templates_[v] = cv::Mat();
-      starts_[v].reset();
-      return;
-    }
-    naming_[v] = group.size() == 1 && naming != TrackNaming::kMarks ? TrackNaming::kAlone : naming;
-    taken.push_back({*starts_[v], diameter_px_[v]});
-  };
-  // By the marks: an object and a vehicle's mark each other's nearest, the
-  // other marks at least twice as far from it.
-  std::vector<std::optional<cv::Point2d>> marks;
-  for (std::size_t v : group) marks.push_back(MarkNear(v, frame_index));
-  std::vector<bool> started(group.size(), false);
-  for (std::size_t c = 0; c < found.size(); ++c) {
-    double best = std::numeric_limits<double>::infinity(), second = best;
-    std::size_t who = group.size();
-    for (std::size_t i = 0; i < group.size(); ++i) {
-      if (!marks[i]) continue;
-      const double d = cv::norm(*marks[i] - found[c].centre);
-      if (d < best) {
-        second = best;
-        best = d;
-        who = i;
-      } else {
-        second = std::min(second, d);
-      }
-    }
-    if (who == group.size() || started[who] || second < 2.0 * best) continue;
-    bool nearest = true;  // and the object is the mark's nearest
-    for (std::size_t o = 0; o < found.size(); ++o) {
-      nearest = nearest && (o == c || cv::norm(*marks[who] - found[o].centre) > best);
-    }
-    if (!nearest) continue;
-    started[who] = true;
-    start(group[who], found[c], TrackNaming::kMarks);
-    found[c].area = -1.0;  // taken
-  }
-  std::erase_if(found, [](const Candidate& c) { return c.area < 0; });
-  std::vector<std::size_t> rest;
-  for (std::size_t i = 0; i < group.size(); ++i) {
-    if (!started[i]) rest.push_back(group[i]);
-  }
-  if (rest.empty() || found.empty()) return;
-  // The others left to right (then top to bottom) in the first frame where
-  // all of them are whole; once they have waited kMaxWaitFrames for that,
-  // those found, as they come. The caller names them otherwise when it knows
-  // better (start pixels, hand marks).
-  TrackNaming naming = TrackNaming::kLeftToRight;
-  if (found.size() < rest.size()) {
-    for (std::size_t v : rest) {
-      if (waiting_since_[v] < 0) waiting_since_[v] = frame_index;
-    }
-    if (frame_index - waiting_since_[rest.front()] < kMaxWaitFrames) return;
-    naming = TrackNaming::kOrderSeen;
-  }
-  if (found.size() > rest.size()) found.resize(rest.size());  // the largest
-  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
-    return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
-  });
-  for (std::size_t i = 0; i < found.size(); ++i) start(rest[i], found[i], naming);
 }
 
 void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors,

@@ -259,6 +259,17 @@ void DetectMotion(const cv::Mat& bgr, const cv::Mat& background, const TrackerOp
 // (so the template cannot drift off the object); the surest object is placed first and no other may
 // take its place, so look-alikes never swap; touching objects are flagged "merged", objects cut by
 // the picture's edge "border".
+// The object's box in the picture [px]: its region's (a marker smaller than
+// its vehicle, a cap on a robot, is its own size), no more than 1.35 times
+// the stated size (a hint read off the picture by eye); the stated size and
+// proportions where no region was measured (appearance_detector.cc).
+cv::Size2d MeasuredExtent(std::optional<cv::Size2d> region, const VehicleToTrack& v);
+// A found region may be this much larger than the stated size (a hint,
+// read off the picture by eye) and still be the object.
+inline constexpr double kMaxSizeOverStated = 1.35;
+// Whether an object of `extent` about `c` lies wholly in a frame of `size`.
+bool Whole(cv::Point2d c, cv::Size2d extent, cv::Size size);
+
 class AppearanceDetector {
  public:
   AppearanceDetector(const std::vector<VehicleToTrack>& vehicles, const TrackerOptions& options,

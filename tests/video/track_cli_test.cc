@@ -285,6 +285,31 @@ TEST(TrackCliTest, HandMarksTellLookAlikesApart) {
   EXPECT_NE(csv.find("0.000000,0,mass B,0.3"), std::string::npos) << csv.substr(0, 400);
 }
 
+// The tethered bundle with names of the teacher's own: the striker turns
+// white in a bright patch, so its colour region is cut short; found together
+// with the target, a look-alike stated alike, it takes the target's measured
+// size rather than the stated one, whatever that is (a hint).
+TEST(TrackCliTest, LookAlikesTakeTheSizeMeasuredOnTheLargest) {
+  const auto dir = TempDir("track");
+  const std::string trz = Abs(kRealDir / "collision_tethered" / "collision_tethered.trz");
+  for (const std::string diameter : {"0.19", "0.2185", "0.1615"}) {
+    WriteFile(dir / "v.yaml",
+              "vehicles:\n"
+              "  - {name: striker, body: puck, diameter_m: " +
+                  diameter +
+                  ", height_m: 0.03, marker: {color: green}}\n"
+                  "  - {name: target, body: puck, diameter_m: " +
+                  diameter + ", height_m: 0.03, marker: {color: green}}\n");
+    const auto r = RunCrashlab("track " + trz + " --vehicles " + (dir / "v.yaml").string() +
+                               " --out " + (dir / "out").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("striker: 0.168 m across in the picture"), std::string::npos)
+        << diameter << ": " << r.output;
+    EXPECT_NE(r.output.find("target: 0.168 m across in the picture"), std::string::npos)
+        << diameter << ": " << r.output;
+  }
+}
+
 // --init at a frame: the puck is followed from there on and back; a frame outside the
 // clip, or a vehicle given twice, is refused naming --init, nothing written.
 TEST(TrackCliTest, InitAtAFrame) {
