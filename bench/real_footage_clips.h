@@ -61,7 +61,7 @@ inline const std::vector<Clip> kClips = {
      true,
      false,
      false,
-     {"as written", "renamed", "size x0.85", "wrong colour"}},
+     {"*"}},
     {"elastic_inelastic",
      "collision_elastic_inelastic/collision_elastic_inelastic.trz",
      "",

@@ -37,6 +37,9 @@ constexpr double kDriftDiameters = 0.08;
 constexpr double kMaxAsymmetry = 0.3;
 // The checks say so when more than this share of a vehicle's frames fails.
 constexpr double kWarnShare = 0.2;
+// A found object not kept on its centre is moved onto it when it shows its
+// centre (ShiftOntoCentres) in at least this many frames.
+constexpr std::size_t kMinCentredFrames = 3;
 
 cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
   cv::Point2d p(peak.x, peak.y);
@@ -271,7 +274,8 @@ AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicl
       drift_frames_(vehicles.size()),
       worst_drift_px_(vehicles.size(), 0.0),
       waiting_since_(vehicles.size(), -1),
-      naming_(vehicles.size(), TrackNaming::kGiven) {}
+      naming_(vehicles.size(), TrackNaming::kGiven),
+      centre_offsets_(vehicles.size()) {}
 
 std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const cv::Mat& bgr,
                                                                            std::size_t k) {
@@ -499,6 +503,17 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
           worst_drift_px_[k] = std::max(worst_drift_px_[k], drift);
           chosen[k] = centre;
         }
+      } else if (naming_[k] != TrackNaming::kGiven && vehicles_[k].round()) {
+        // Found, but not kept on its centre (it started asymmetric: a hand
+        // beside it, light): where its centre lies whenever it shows one.
+        const int range = std::max(2, static_cast<int>(std::lround(0.3 * d)));
+        double asymmetry = 1.0;
+        const cv::Point2d centre = SymmetricCentre(m.features, *chosen[k] - tl,
+                                                   kSymmetryDiameters * d, range, &asymmetry) +
+                                   tl;
+        if (asymmetry < kMaxAsymmetry && cv::norm(centre - *chosen[k]) < 0.25 * d) {
+          centre_offsets_[k].push_back(centre - *chosen[k]);
+        }
       }
       if (score_[k] > kUpdateScore) {
         cv::Mat patch;
@@ -601,6 +616,28 @@ int AppearanceDetector::TrackBack(std::size_t k, const std::vector<cv::Mat>& ear
     ++filled;
   }
   return filled;
+}
+
+void AppearanceDetector::ShiftOntoCentres(std::vector<Detection>& points) const {
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    const std::vector<cv::Point2d>& o = centre_offsets_[k];
+    if (o.size() < kMinCentredFrames) continue;
+    const auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    std::vector<double> xs, ys;
+    for (const cv::Point2d& p : o) xs.push_back(p.x), ys.push_back(p.y);
+    const cv::Point2d shift(median(xs), median(ys));
+    std::vector<double> spread;
+    for (const cv::Point2d& p : o) spread.push_back(cv::norm(p - shift));
+    if (median(spread) > kDriftDiameters * diameter_px_[k]) continue;  // no one offset
+    for (Detection& r : points) {
+      if (r.vehicle != static_cast<int>(k) || !r.found()) continue;
+      r.u_px += shift.x;
+      r.v_px += shift.y;
+    }
+  }
 }
 
 void AppearanceDetector::Finish(TrackSummary& summary) const {

@@ -140,6 +140,11 @@ class FrameTracker {
 
   const std::vector<Predictor>& predictors() const { return predictors_; }
 
+  // Appearance mode, after TrackBack: AppearanceDetector::ShiftOntoCentres.
+  void ShiftOntoCentres(TrackResult& result) const {
+    if (options_.mode == TrackMode::kAppearance) appearance_.ShiftOntoCentres(result.points);
+  }
+
   // Appearance mode, after Finish: each vehicle started after the clip's
   // first frame followed backward from its start through the frames before
   // it (at most kMaxBackFrames, decoded again), its gap rows there filled
@@ -384,6 +389,7 @@ TrackResult TrackOnce(const ClipSource& source, const std::vector<VehicleToTrack
   summary.frames_read = frame_index;
   tracker.Finish();
   tracker.TrackBack(source, result);
+  tracker.ShiftOntoCentres(result);
   std::stable_sort(summary.gaps.begin(), summary.gaps.end(),
                    [](const TrackGap& a, const TrackGap& b) {
                      return a.first_frame < b.first_frame ||

@@ -285,6 +285,14 @@ class AppearanceDetector {
   // failed (size, match score, drift off its centre), into the summary.
   void Finish(TrackSummary& summary) const;
 
+  // After TrackBack: each found round object not kept on its centre of
+  // symmetry (it started asymmetric: a hand beside it, uneven light) is
+  // followed by the point its template started on; where in at least 3
+  // frames it showed a centre of symmetry at one offset from that point
+  // (their median distance from the median offset under 8 % of its size),
+  // its rows in `points` are moved by that offset onto its centre.
+  void ShiftOntoCentres(std::vector<Detection>& points) const;
+
   // Vehicle k's start frame (-1: never started).
   int StartFrame(std::size_t k) const { return start_frame_[k]; }
   // Vehicle k, started after the clip's first frame, followed backward from
@@ -346,6 +354,9 @@ class AppearanceDetector {
   std::vector<double> worst_drift_px_;
   std::vector<int> waiting_since_;  // first frame some of its look-alikes were found (-1: not yet)
   std::vector<TrackNaming> naming_;
+  // Found round objects not kept on their centres: their centre of symmetry
+  // less the followed point, in the frames where it showed one.
+  std::vector<std::vector<cv::Point2d>> centre_offsets_;
 };
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)
