@@ -21,7 +21,8 @@ void PrintSimulationFit(const estimation::SimFitResult& sf, const std::string& o
 
 }  // namespace
 
-void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
+void PrintFit(const pipeline::FitOutput& output, const std::string& out,
+              const std::vector<std::string>& printed) {
   for (const std::string& s : output.removed_stale) {
     std::printf("removed %s: a previous run's simulation fit, not of these tracks\n",
                 (std::filesystem::path(out) / s).string().c_str());
@@ -29,7 +30,11 @@ void PrintFit(const pipeline::FitOutput& output, const std::string& out) {
   const estimation::Reconstruction& rec = output.reconstruction;
   for (const std::string& m : output.masses) std::printf("mass: %s\n", m.c_str());
   std::fputs(rec.BriefReport().c_str(), stdout);
-  for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const auto& w : rec.warnings) {
+    if (std::find(printed.begin(), printed.end(), w) == printed.end()) {
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+  }
   std::printf("wrote %s (and motion.csv, for a spreadsheet)\n",
               (std::filesystem::path(out) / "reconstruction.json").string().c_str());
   if (!output.simulation_skipped.empty()) {

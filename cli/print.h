@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pipeline/fit.h"
 #include "pipeline/simulate.h"
@@ -20,8 +21,10 @@ void PrintSimulation(const pipeline::SimulateOutput& output);
 void PrintStaging(const std::vector<sim::StagingNote>& staging);
 
 // The reconstruction (and the simulation fit): impact, each vehicle, the
-// warnings; `out` is the output folder.
-void PrintFit(const pipeline::FitOutput& output, const std::string& out);
+// warnings but those `printed` already (the tracker's, by PrintTrack); `out`
+// is the output folder.
+void PrintFit(const pipeline::FitOutput& output, const std::string& out,
+              const std::vector<std::string>& printed = {});
 
 // The tracking's summary; notes and gaps go to stderr (printed even when
 // quiet, as warnings).

@@ -31,7 +31,7 @@ void AddReconstructCommand(CLI::App& app) {
     }
     const pipeline::TrackOptions& t = a->options.track;
     PrintTrack(output.tracked, t.video, t.out, t.overlay, t.trk_out, a->quiet);
-    if (!a->quiet) PrintFit(output.fitted, t.out);
+    if (!a->quiet) PrintFit(output.fitted, t.out, output.tracked.warnings);
     if (output.report && !a->quiet) {
       std::printf("page: %s (open it in a browser)\n", output.report->path.c_str());
     }
