@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -201,59 +200,6 @@ std::string ExperimentJson(const ExperimentDesign& d) {
   for (const ExperimentCandidate& c : d.candidates) all.push_back(candidate(c));
   j["candidates"] = all;
   return j.dump(2) + "\n";
-}
-
-std::string ExperimentSvg(const ExperimentDesign& d) {
-  double x0 = d.best.lamp_x_m, x1 = x0, y0 = d.best.lamp_y_m, y1 = y0;
-  for (const auto& path : d.paths) {
-    for (const auto& p : path) {
-      x0 = std::min(x0, p[0]);
-      x1 = std::max(x1, p[0]);
-      y0 = std::min(y0, p[1]);
-      y1 = std::max(y1, p[1]);
-    }
-  }
-  const double margin = 0.1, size = 600.0;
-  const double span = std::max(x1 - x0, y1 - y0) + 2 * margin;
-  auto px = [&](double x) { return (x - x0 + margin) / span * size; };
-  auto py = [&](double y) { return size - (y - y0 + margin) / span * size; };  // y up
-  const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
-  std::string svg;
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-                "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\" font-size=\"13\">\n",
-                size, size + 30, size, size + 30);
-  svg += line;
-  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (std::size_t h = 0; h < d.paths.size(); ++h) {
-    svg += "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" + std::string(colours[h % 6]) +
-           "\" points=\"";
-    for (const auto& p : d.paths[h]) {
-      std::snprintf(line, sizeof line, "%.1f,%.1f ", px(p[0]), py(p[1]));
-      svg += line;
-    }
-    svg += "\"/>\n";
-    std::snprintf(line, sizeof line, "<text x=\"%.0f\" y=\"%.0f\" fill=\"%s\">%s</text>\n",
-                  10.0 + 100.0 * h, size + 20, colours[h % 6], d.hypotheses[h].label.c_str());
-    svg += line;
-  }
-  std::snprintf(line, sizeof line,
-                "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"8\" fill=\"gold\" stroke=\"black\"/>"
-                "<text x=\"%.1f\" y=\"%.1f\">lamp</text>\n",
-                px(d.best.lamp_x_m), py(d.best.lamp_y_m), px(d.best.lamp_x_m) + 10,
-                py(d.best.lamp_y_m) - 10);
-  svg += line;
-  if (!d.paths.empty() && !d.paths.front().empty()) {
-    const auto& s = d.paths.front().front();
-    std::snprintf(line, sizeof line,
-                  "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"black\"/>"
-                  "<text x=\"%.1f\" y=\"%.1f\">start</text>\n",
-                  px(s[0]), py(s[1]), px(s[0]) + 8, py(s[1]) + 16);
-    svg += line;
-  }
-  svg += "</svg>\n";
-  return svg;
 }
 
 }  // namespace crashlab::estimation

@@ -68,9 +68,8 @@ std::vector<std::array<double, 2>> PredictPath(const core::Scenario& world,
                                                const core::ControllerSpec& controller, double scale,
                                                double dt_s, double duration_s);
 
-// experiment.json, and the picture: every hypothesis' path and the lamp, in
-// floor metres (SVG).
+// experiment.json (docs/identify.md). Its figure, experiment.svg, is drawn
+// by pipeline/ (report/hypothesis_paths.h).
 std::string ExperimentJson(const ExperimentDesign& design);
-std::string ExperimentSvg(const ExperimentDesign& design);
 
 }  // namespace crashlab::estimation

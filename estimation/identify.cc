@@ -454,6 +454,11 @@ HypothesisFit Summarise(const Solution& s, const ControllerHypothesis& h, const 
     }
   }
   f.rms_residual_m = std::sqrt(sum2 / static_cast<double>(points.size()));
+  for (std::size_t p = 0; p < points.size() && f.fitted && !s.residuals.empty(); ++p) {
+    f.path_t_s.push_back(points[p].t_s);
+    f.path_x_m.push_back(points[p].x_m + s.residuals[2 * p] / pb.inv_sigma[p]);
+    f.path_y_m.push_back(points[p].y_m + s.residuals[2 * p + 1] / pb.inv_sigma[p]);
+  }
   const std::vector<std::string> names = ParameterNames(h);
   std::vector<double> values = {s.params.pose[0], s.params.pose[1],
                                 std::remainder(s.params.pose[2], 2 * std::numbers::pi)};

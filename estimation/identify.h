@@ -88,6 +88,10 @@ struct HypothesisFit {
   std::vector<std::pair<std::string, Estimate>> values;
   // Where it fails most: the point of the largest residual.
   double worst_t_s = 0.0, worst_x_m = 0.0, worst_y_m = 0.0, worst_residual_m = 0.0;
+  // Its prediction with the fitted parameters at the times of the points
+  // fitted (t0_s to t1_s): where the robot would be [s, m, m]. Empty when
+  // not fitted.
+  std::vector<double> path_t_s, path_x_m, path_y_m;
 };
 
 struct LikelihoodRatioTest {
@@ -134,7 +138,9 @@ Identification IdentifyController(const core::Scenario& world, const core::Vehic
                                   const std::vector<ControllerHypothesis>& hypotheses,
                                   const IdentifyOptions& options = {});
 
-// identify.json (docs/identify.md).
-std::string IdentifyJson(const std::vector<Identification>& identifications);
+// identify.json (docs/identify.md), with the lamps of the world they were
+// identified in (so that the folder's page can draw them).
+std::string IdentifyJson(const std::vector<Identification>& identifications,
+                         const std::vector<core::Light>& lights);
 
 }  // namespace crashlab::estimation

@@ -1,4 +1,5 @@
 // identify.json (docs/identify.md).
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/estimate.h"
@@ -6,7 +7,15 @@
 
 namespace crashlab::estimation {
 
-std::string IdentifyJson(const std::vector<Identification>& identifications) {
+namespace {
+
+// A predicted position to the micrometre: finer than any track resolves.
+double Micrometres(double m) { return std::round(m * 1e6) / 1e6; }
+
+}  // namespace
+
+std::string IdentifyJson(const std::vector<Identification>& identifications,
+                         const std::vector<core::Light>& lights) {
   nlohmann::ordered_json vehicles = nlohmann::ordered_json::array();
   for (const Identification& id : identifications) {
     nlohmann::ordered_json ranking = nlohmann::ordered_json::array();
@@ -32,6 +41,17 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
                     {"x_m", f.worst_x_m},
                     {"y_m", f.worst_y_m},
                     {"residual_m", f.worst_residual_m}};
+      if (!f.path_t_s.empty()) {
+        nlohmann::ordered_json path;
+        path["t_s"] = f.path_t_s;
+        path["x_m"] = nlohmann::ordered_json::array();
+        path["y_m"] = nlohmann::ordered_json::array();
+        for (std::size_t i = 0; i < f.path_t_s.size(); ++i) {
+          path["x_m"].push_back(Micrometres(f.path_x_m[i]));
+          path["y_m"].push_back(Micrometres(f.path_y_m[i]));
+        }
+        h["path"] = path;
+      }
       ranking.push_back(h);
     }
     nlohmann::ordered_json v;
@@ -60,6 +80,11 @@ std::string IdentifyJson(const std::vector<Identification>& identifications) {
     vehicles.push_back(v);
   }
   nlohmann::ordered_json j;
+  j["lights"] = nlohmann::ordered_json::array();
+  for (const core::Light& l : lights) {
+    j["lights"].push_back(
+        {{"x_m", l.x_m}, {"y_m", l.y_m}, {"z_m", l.z_m}, {"intensity", l.intensity}});
+  }
   j["vehicles"] = vehicles;
   return j.dump(2) + "\n";
 }

@@ -11,6 +11,7 @@
 #include "core/output_dir.h"
 #include "core/tracks.h"
 #include "pipeline/fit.h"
+#include "report/hypothesis_paths.h"
 
 namespace crashlab::pipeline {
 namespace {
@@ -80,6 +81,25 @@ std::vector<core::VehicleTrack> BeforeContact(const core::TracksFile& tracks,
                 t_contact);
   notes->push_back(text);
   return out;
+}
+
+// experiment.svg: the floor with the designed lamp, the start and every
+// hypothesis' predicted path (report/hypothesis_paths.h).
+std::string ExperimentSvg(const estimation::ExperimentDesign& d) {
+  report::HypothesisFigure figure;
+  figure.title = "The next run: each hypothesis' predicted path with the lamp placed";
+  figure.standalone = true;
+  for (const core::Light& l : d.scenario.lights) figure.lamps.push_back({l.x_m, l.y_m});
+  if (!d.paths.empty() && !d.paths.front().empty()) {
+    figure.start = report::Point{d.paths.front().front()[0], d.paths.front().front()[1]};
+  }
+  for (std::size_t h = 0; h < d.paths.size(); ++h) {
+    report::HypothesisPath path;
+    path.label = d.hypotheses[h].label;
+    for (const auto& p : d.paths[h]) path.points.push_back({p[0], p[1]});
+    figure.paths.push_back(std::move(path));
+  }
+  return report::HypothesisPathsSvg(figure);
 }
 
 }  // namespace
@@ -160,7 +180,8 @@ IdentifyOutput Identify(const IdentifyOptions& options, const Progress& progress
     ++done;
   }
   if (progress) progress("identify", done, done);
-  out.Write("identify.json", estimation::IdentifyJson(output.identifications));
+  output.lights = scenario.lights;
+  out.Write("identify.json", estimation::IdentifyJson(output.identifications, output.lights));
   out.Commit();
   return output;
 }
@@ -247,7 +268,7 @@ estimation::ExperimentDesign Experiment(const ExperimentOptions& options) {
       options.design);
   out.Write("scenario.yaml", core::ScenarioToYaml(design.scenario));
   out.Write("experiment.json", estimation::ExperimentJson(design));
-  out.Write("experiment.svg", estimation::ExperimentSvg(design));
+  out.Write("experiment.svg", ExperimentSvg(design));
   out.Commit();
   return design;
 }

@@ -32,6 +32,7 @@ struct IdentifyOptions {
 struct IdentifyOutput {
   std::optional<TrackOutput> tracked;                       // from footage
   std::vector<estimation::Identification> identifications;  // per tracked vehicle
+  std::vector<core::Light> lights;                          // the scenario's lamps
 };
 
 // Reads the scenario (it must have lamps) and the hypothesis, tracks the

@@ -289,7 +289,8 @@ py::dict Identify(py::handle input, py::handle scenario, const TrackArgs& track,
   const pipeline::IdentifyOutput output =
       WithoutGil([&] { return pipeline::Identify(options, ProgressOf(progress)); });
   py::dict result;
-  result["identify"] = FromJsonText(estimation::IdentifyJson(output.identifications));
+  result["identify"] =
+      FromJsonText(estimation::IdentifyJson(output.identifications, output.lights));
   if (output.tracked) {
     AddTracked(*output.tracked, folder, &result);
   } else {

@@ -6,6 +6,8 @@ add_library(crashlab_report
   batch.cc
   homework.cc
   html.cc
+  hypothesis_paths.cc
+  identify_figure.cc
   key_frames.cc
   plots.cc
   report.cc
@@ -18,7 +20,7 @@ add_library(crashlab_report
 add_library(crashlab::report ALIAS crashlab_report)
 # Public headers (installed as include/crashlab/report/); the others are internal.
 target_sources(crashlab_report PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES
-    html.h report.h source.h svg.h)
+    html.h hypothesis_paths.h report.h source.h svg.h)
 set_target_properties(crashlab_report PROPERTIES EXPORT_NAME report)
 target_compile_features(crashlab_report PUBLIC cxx_std_20)
 target_link_libraries(crashlab_report

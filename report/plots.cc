@@ -7,6 +7,15 @@
 #include "report/sections.h"
 
 namespace crashlab::report {
+
+std::vector<Point> FloorPoints(const VehiclePath& p) {
+  std::vector<Point> pts;
+  for (std::size_t i = 0; i < p.t_s.size(); ++i) {
+    if (std::isfinite(p.x_m[i]) && std::isfinite(p.y_m[i])) pts.push_back({p.x_m[i], p.y_m[i]});
+  }
+  return pts;
+}
+
 namespace {
 
 // The 95 % region of a 2-D Gaussian is the ellipse at sqrt(chi2_2(0.95)) sigma.
@@ -18,14 +27,6 @@ std::string Joined(const std::vector<std::string>& parts) {
   std::string all;
   for (const std::string& p : parts) all += (all.empty() ? "" : "; ") + p;
   return all;
-}
-
-std::vector<Point> FloorPoints(const VehiclePath& p) {
-  std::vector<Point> pts;
-  for (std::size_t i = 0; i < p.t_s.size(); ++i) {
-    if (std::isfinite(p.x_m[i]) && std::isfinite(p.y_m[i])) pts.push_back({p.x_m[i], p.y_m[i]});
-  }
-  return pts;
 }
 
 // A state's position, its 95 % ellipse from the per-axis sigmas and their

@@ -1,8 +1,8 @@
 // The sections of a report page, internal to report/: the folder's files
 // parsed once (Folder), and one function per section, each adding nothing
 // when the folder lacks what it shows. plots.cc: the floor, speed and impact
-// plots; tables.cc: results, simulation fit, events, hypotheses, tracking,
-// warnings.
+// plots; tables.cc: results, simulation fit, events, hypotheses (with
+// identify_figure.cc), tracking, warnings.
 #pragma once
 
 #include <array>
@@ -77,6 +77,8 @@ std::string WithSigma(double value, const JsonNode& sigma, int decimals = -1);
 void SummarySection(const Folder& f, HtmlPage& page);
 
 // plots.cc
+// A path's positions, the rows where the vehicle was not found left out.
+std::vector<Point> FloorPoints(const VehiclePath& p);
 void FloorSection(const Folder& f, HtmlPage& page);
 void SpeedSection(const Folder& f, HtmlPage& page);
 void ImpactSection(const Folder& f, HtmlPage& page);
@@ -87,6 +89,13 @@ void ResultsSection(const Folder& f, HtmlPage& page);
 void SimulationFitSection(const Folder& f, HtmlPage& page);
 void EventsSection(const Folder& f, HtmlPage& page);
 void IdentifySection(const Folder& f, HtmlPage& page);
+
+// identify_figure.cc, for IdentifySection: a vehicle of identify.json's
+// answer in a sentence (its best hypothesis' rms residual and the nearest
+// rival's, or the ties), and the floor with the lamps, its track and each
+// hypothesis' predicted path (nothing without lamps or paths).
+void IdentifyAnswer(const JsonNode& vehicle, HtmlPage& page);
+void IdentifyFigure(const Folder& f, const JsonNode& vehicle, HtmlPage& page);
 void TrackingSection(const Folder& f, HtmlPage& page);
 
 // batch.cc

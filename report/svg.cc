@@ -193,10 +193,10 @@ void SvgPlot::ErrorBar(double x, double lo, double hi, const Style& style) {
     Add({Kind::kErrorBar, {{x, lo}, {x, hi}}, 0, 0, 0, style, ""});
   }
 }
-void SvgPlot::Label(Point at, const std::string& text, const std::string& color) {
+void SvgPlot::Label(Point at, const std::string& text, const std::string& color, double down_px) {
   Style s;
   s.color = color;
-  Add({Kind::kLabel, {at}, 0, 0, 0, s, text});
+  Add({Kind::kLabel, {at}, down_px, 0, 0, s, text});
 }
 
 SvgPlot::Frame SvgPlot::MakeFrame() const {
@@ -319,8 +319,8 @@ std::string SvgPlot::Items(const Frame& f) const {
       }
       case Kind::kLabel:
         s += "<text x=\"" + Px(f.X(it.points[0].first) + 4) + "\" y=\"" +
-             Px(f.Y(it.points[0].second) - 4) + "\" fill=\"" + EscapeXml(it.style.color) + "\">" +
-             EscapeXml(it.text) + "</text>\n";
+             Px(f.Y(it.points[0].second) - 4 + it.a) + "\" fill=\"" + EscapeXml(it.style.color) +
+             "\">" + EscapeXml(it.text) + "</text>\n";
         break;
     }
   }
@@ -368,11 +368,20 @@ std::string SvgPlot::Legend(const Frame& f) const {
 
 std::string SvgPlot::Render() const {
   const Frame f = MakeFrame();
-  // No xmlns: inline SVG in HTML needs none, and the page names no URL at all.
-  std::string s = "<svg width=\"" + Px(options_.width_px) + "\" height=\"" +
-                  Px(options_.height_px) + "\" viewBox=\"0 0 " + Px(options_.width_px) + " " +
-                  Px(options_.height_px) + "\" class=\"plot\" role=\"img\">\n";
+  // No xmlns on a page: inline SVG in HTML needs none, and the page names no
+  // URL at all. A file of its own needs it to be read as SVG.
+  std::string s = std::string("<svg") +
+                  (options_.standalone ? " xmlns=\"http://www.w3.org/2000/svg\"" : "") +
+                  " width=\"" + Px(options_.width_px) + "\" height=\"" + Px(options_.height_px) +
+                  "\" viewBox=\"0 0 " + Px(options_.width_px) + " " + Px(options_.height_px) +
+                  "\" class=\"plot\" role=\"img\">\n";
   s += "<title>" + EscapeXml(options_.title) + "</title>\n";
+  if (options_.standalone) {
+    // The page's text styles (report/html.cc), for the file read by itself.
+    s += "<style>text{font-family:sans-serif;font-size:12px;fill:#222}"
+         "text.tick{font-size:11px;fill:#555}text.title{font-size:14px;font-weight:bold}</style>\n"
+         "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  }
   s += Axes(f);
   s += "<g>" + Items(f) + "</g>\n";
   s += Legend(f);

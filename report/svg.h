@@ -57,6 +57,9 @@ class SvgPlot {
     bool equal_scale = false;
     // Always include these in the axes' ranges (0 on a speed axis, say).
     std::vector<double> include_y;
+    // A file of its own (an .svg opened by itself) rather than a figure on a
+    // page: with the SVG namespace, a white ground and the page's text styles.
+    bool standalone = false;
   };
 
   explicit SvgPlot(Options options);
@@ -71,7 +74,10 @@ class SvgPlot {
   void Marker(Point at, double radius_px, const Style& style);
   // A vertical bar from (x, lo) to (x, hi) with caps.
   void ErrorBar(double x, double lo, double hi, const Style& style);
-  void Label(Point at, const std::string& text, const std::string& color = "#333333");
+  // Text above and right of `at`; `down_px` lower (labels of nearby points
+  // stacked so that they do not overlap).
+  void Label(Point at, const std::string& text, const std::string& color = "#333333",
+             double down_px = 0);
 
   // The <svg> element, sized width_px x height_px. A plot with nothing in it
   // has axes over [0, 1].
@@ -82,7 +88,7 @@ class SvgPlot {
   struct Item {
     Kind kind;
     std::vector<Point> points;
-    double a = 0, b = 0, c = 0;  // ellipse rx, ry, angle; marker radius
+    double a = 0, b = 0, c = 0;  // ellipse rx, ry, angle; marker radius; label down_px
     Style style;
     std::string text;
   };

@@ -305,6 +305,8 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
   for (std::size_t i = 0; i < vehicles.Size(); ++i) {
     const JsonNode v = vehicles.At(i);
     page.Subheading(v["name"].String() + ": best " + v["best"].String());
+    IdentifyAnswer(v, page);
+    IdentifyFigure(f, v, page);
     page.Paragraph(FormatNumber(v["points"].Number(), 6) + " points from t = " +
                    FormatNumber(v["t0_s"].Number()) + " to " + FormatNumber(v["t1_s"].Number()) +
                    " s, noise " + FormatNumber(1000 * v["noise_sigma_m"].Number(), 3) + " mm.");

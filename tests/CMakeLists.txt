@@ -40,7 +40,7 @@ set_tests_properties(HostileInputs PROPERTIES TIMEOUT 900)
 # simulated folders with the page opened in headless Chromium (needs the
 # `chromium` package: scripts/setup.sh).
 crashlab_add_test(report_tests
-  SOURCES report/svg_test.cc report/summary_test.cc
+  SOURCES report/svg_test.cc report/summary_test.cc report/hypothesis_paths_test.cc
   LIBS crashlab::report)
 crashlab_add_test(report_e2e_tests
   SOURCES e2e/report_test.cc
