@@ -2,7 +2,7 @@
 // experiment that does it fastest. Run from the project root.
 //
 // confusion: each named controller x lamp placements x seeds, the robot of
-//   datasets/scenarios/lamp-robot.yaml rendered (crashlab render's defaults:
+//   datasets/scenarios/lamp-robot-teacher.yaml rendered (crashlab render's defaults:
 //   720p, 30 fps, noise, blur), tracked (colour cap) and identified with
 //   every standard hypothesis. Prints the confusion matrix, the share ranked
 //   right, the largest weight a wrong first place got, and the time of
@@ -82,7 +82,7 @@ RenderedRun RenderTrackIdentify(const Scenario& sc, const fs::path& dir) {
 }
 
 Scenario LampRobot(double duration) {
-  Scenario sc = crashlab::core::LoadScenario("datasets/scenarios/lamp-robot.yaml");
+  Scenario sc = crashlab::core::LoadScenario("datasets/scenarios/lamp-robot-teacher.yaml");
   sc.duration_s = duration;
   return sc;
 }

@@ -671,7 +671,7 @@ Scenario PassiveScenario(const VehiclesFile& file, double duration_s) {
   return sc;
 }
 
-std::string ScenarioToYaml(const Scenario& sc) {
+std::string ScenarioToYaml(const Scenario& sc, Programs programs) {
   std::ostringstream y;
   y << "# crashlab scenario, every default filled in (docs/scenario.md). Units in the field "
        "names.\n";
@@ -726,16 +726,25 @@ std::string ScenarioToYaml(const Scenario& sc) {
     y << "  - name: " << Quote(v.name) << "\n";
     if (v.marker.aruco_id >= 0) y << "    marker: {aruco_id: " << v.marker.aruco_id << "}\n";
     if (!v.marker.color.empty()) y << "    marker: {color: " << Quote(v.marker.color) << "}\n";
-    y << "    controller: " << ControllerName(v.controller.kind) << "\n";
-    if (v.controller.kind == ControllerKind::kNone) {
-      y << "    pwm: "
-        << (v.controller.pwm_auto ? std::string("auto") : std::to_string(v.controller.pwm)) << "\n";
-    }
-    if (v.controller.kind == ControllerKind::kCustom) {
-      const auto& g = v.controller.gains;
-      y << "    gains: [[" << Num(g[0][0]) << ", " << Num(g[0][1]) << "], [" << Num(g[1][0]) << ", "
-        << Num(g[1][1]) << "]]\n";
-      y << "    bias: [" << Num(v.controller.bias[0]) << ", " << Num(v.controller.bias[1]) << "]\n";
+    if (programs == Programs::kLeftOut) {
+      // Its pwm, gains and bias too: they would give the program away.
+      y << "    # controller: left out for the class, whose question it is. To render footage of\n"
+           "    # this run, write the program here: without one the robot runs the default, "
+           "love.\n";
+    } else {
+      y << "    controller: " << ControllerName(v.controller.kind) << "\n";
+      if (v.controller.kind == ControllerKind::kNone) {
+        y << "    pwm: "
+          << (v.controller.pwm_auto ? std::string("auto") : std::to_string(v.controller.pwm))
+          << "\n";
+      }
+      if (v.controller.kind == ControllerKind::kCustom) {
+        const auto& g = v.controller.gains;
+        y << "    gains: [[" << Num(g[0][0]) << ", " << Num(g[0][1]) << "], [" << Num(g[1][0])
+          << ", " << Num(g[1][1]) << "]]\n";
+        y << "    bias: [" << Num(v.controller.bias[0]) << ", " << Num(v.controller.bias[1])
+          << "]\n";
+      }
     }
     y << "    control_rate_hz: " << Num(v.controller.rate_hz) << "\n";
     y << "    mass_kg: " << Num(v.mass_kg) << "\n";

@@ -255,8 +255,13 @@ ControllerHypothesisFile LoadControllerHypothesis(const std::string& path);
 ControllerHypothesisFile ParseControllerHypothesis(const std::string& text,
                                                    const std::string& source);
 
+// How ScenarioToYaml writes the vehicles' programs: as they are, or left out
+// for a class whose question they are (a comment on each vehicle says so;
+// read back, a vehicle without one runs the default, love).
+enum class Programs { kWritten, kLeftOut };
+
 // Every field, defaults filled in, as YAML that ParseScenario reads back to an
-// equal Scenario.
-std::string ScenarioToYaml(const Scenario& scenario);
+// equal Scenario (with the programs written).
+std::string ScenarioToYaml(const Scenario& scenario, Programs programs = Programs::kWritten);
 
 }  // namespace crashlab::core

@@ -266,7 +266,8 @@ estimation::ExperimentDesign Experiment(const ExperimentOptions& options) {
   const estimation::ExperimentDesign design = estimation::DesignExperiment(
       scenario, options.vehicle, ParseHypothesisList(options.hypotheses, "--hypotheses"),
       options.design);
-  out.Write("scenario.yaml", core::ScenarioToYaml(design.scenario));
+  // The program left out: the run is to answer it.
+  out.Write("scenario.yaml", core::ScenarioToYaml(design.scenario, core::Programs::kLeftOut));
   out.Write("experiment.json", estimation::ExperimentJson(design));
   out.Write("experiment.svg", ExperimentSvg(design));
   out.Commit();

@@ -58,7 +58,8 @@ std::vector<estimation::ControllerHypothesis> ParseHypothesisList(const std::str
                                                                   const std::string& flag);
 
 // Designs the run (estimation::DesignExperiment) and stages scenario.yaml (the
-// scenario with its lamp placed: ready to stage and film, or to render),
+// scenario with its lamp placed, the robots' programs left out: ready to
+// stage and film, or, with a program written in, to render),
 // experiment.json and experiment.svg (each hypothesis' predicted path) in
 // options.out, committed together.
 estimation::ExperimentDesign Experiment(const ExperimentOptions& options);

@@ -23,7 +23,7 @@ q track datasets/real/two_carts/videos/two-carts_two-carts.mp4 \
   --trk datasets/real/two_carts/two-carts_two-carts.trk --vehicles datasets/vehicles/carts.yaml \
   --out "$work/track"
 q fit "$work/track/tracks.csv" --vehicles datasets/vehicles/carts.yaml --out "$work/fit"
-q simulate datasets/scenarios/lamp-robot.yaml --out "$work/lamp"
+q simulate datasets/scenarios/lamp-robot-teacher.yaml --out "$work/lamp"  # the class gets lamp-robot.yaml
 q identify "$work/lamp/trajectory.csv" --scenario datasets/scenarios/lamp-robot.yaml \
   --out "$work/identify"
 q experiment --scenario datasets/scenarios/lamp-robot.yaml --out "$work/experiment"

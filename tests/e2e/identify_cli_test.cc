@@ -5,22 +5,28 @@
 // and nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/scenario.h"
+#include "core/tracks.h"
 #include "tests/e2e/e2e_util.h"
 
 namespace crashlab::e2e {
 namespace {
 namespace fs = std::filesystem;
 
+// The class's copy (no program: it is the question) and the teacher's (the
+// program the footage is staged with).
 const std::string kScenario = fs::absolute("datasets/scenarios/lamp-robot.yaml").string();
+const std::string kTeacher = fs::absolute("datasets/scenarios/lamp-robot-teacher.yaml").string();
 
 // The lamp robot simulated under `controller`: its trajectory.csv.
 fs::path Simulated(const fs::path& dir, const std::string& controller) {
-  std::string yaml = ReadFile(kScenario);
+  std::string yaml = ReadFile(kTeacher);
   yaml.replace(yaml.find("controller: love"), 16, "controller: " + controller);
   WriteFile(dir / "staged.yaml", yaml);
   const RunResult r = RunCrashlab("simulate " + (dir / "staged.yaml").string() + " --out " +
@@ -29,7 +35,9 @@ fs::path Simulated(const fs::path& dir, const std::string& controller) {
   return dir / "sim" / "trajectory.csv";
 }
 
+// Identified with the class's copy of the scenario, which names no program.
 TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
+  EXPECT_EQ(ReadFile(kScenario).find("controller:"), std::string::npos);
   const fs::path dir = TempDir("identify_cli");
   const fs::path tracks = Simulated(dir, "explorer");
   WriteFile(dir / "guess.yaml", "name: Ana's guess\ncontroller: love\n");
@@ -48,6 +56,34 @@ TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
   for (const auto& h : v["ranking"]) total += h["weight"].get<double>();
   EXPECT_NEAR(total, 1.0, 1e-9);
   EXPECT_TRUE(v.contains("hypothesis_against_custom"));
+  // The lamps, and each fitted hypothesis' predicted path at the times of
+  // the points fitted: the best one's within a millimetre of the track
+  // (0.3 mm noise-free simulation), the others' not.
+  ASSERT_EQ(j["lights"].size(), 1u);
+  EXPECT_EQ(j["lights"][0]["x_m"], 0.25);
+  EXPECT_EQ(j["lights"][0]["y_m"], 0.35);
+  const auto table = core::ParseTracksCsv(ReadFile(tracks), tracks.string());
+  const auto& observed = table.vehicles.front().points;
+  for (const auto& h : v["ranking"]) {
+    ASSERT_TRUE(h.contains("path")) << h["controller"];
+    const auto& p = h["path"];
+    ASSERT_EQ(p["t_s"].size(), v["points"].get<std::size_t>()) << h["controller"];
+    ASSERT_EQ(p["x_m"].size(), p["t_s"].size());
+    EXPECT_EQ(p["t_s"].front(), v["t0_s"]);
+    EXPECT_EQ(p["t_s"].back(), v["t1_s"]);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p["t_s"].size(); ++i) {
+      ASSERT_EQ(observed[i].t_s, p["t_s"][i].get<double>());
+      worst = std::max(worst, std::hypot(p["x_m"][i].get<double>() - observed[i].x_m,
+                                         p["y_m"][i].get<double>() - observed[i].y_m));
+    }
+    const std::string kind = h["kind"];
+    if (kind == "explorer" || kind == "custom") {
+      EXPECT_LT(worst, 0.001) << kind;
+    } else {
+      EXPECT_GT(worst, 0.01) << kind;
+    }
+  }
   // Each fitted parameter is an estimate {value, sigma, interval_95}
   // (docs/formats.md): sigma and interval both numbers or both null.
   for (const auto& h : v["ranking"]) {
@@ -114,7 +150,23 @@ TEST(ExperimentCli, WritesAScenarioThatRuns) {
   EXPECT_DOUBLE_EQ(designed.lights.front().x_m, j["best"]["lamp_x_m"].get<double>());
   EXPECT_GE(j["best"]["discrimination"].get<double>(),
             j["current"]["discrimination"].get<double>());
-  EXPECT_NE(ReadFile(dir / "out" / "experiment.svg").find("<polyline"), std::string::npos);
+  // The program left out of the scenario written, as of the class's copy.
+  const std::string yaml = ReadFile(dir / "out" / "scenario.yaml");
+  EXPECT_EQ(yaml.find("\n    controller:"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("# controller: left out for the class"), std::string::npos) << yaml;
+  // The figure: a file of its own in metres, each hypothesis in the legend
+  // with how far it moves, its end marked and named.
+  const std::string svg = ReadFile(dir / "out" / "experiment.svg");
+  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
+  EXPECT_NE(svg.find(">x [m]</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">y [m]</text>"), std::string::npos);
+  EXPECT_NE(svg.find("class=\"tick\">0.5</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">lamp</text>"), std::string::npos);
+  for (const std::string h : {"love", "explorer"}) {
+    EXPECT_NE(svg.find(">" + h + " (moves "), std::string::npos) << h;
+    EXPECT_NE(svg.find("<title>" + h + ": its end</title>"), std::string::npos) << h;
+    EXPECT_NE(svg.find("\">" + h + "</text>"), std::string::npos) << h;
+  }
 }
 
 }  // namespace

@@ -42,7 +42,7 @@ core::VehicleTrack Observe(const core::Scenario& sc, double fps, double noise_m,
 }
 
 core::Scenario LampRobot(core::ControllerKind kind) {
-  core::Scenario sc = core::LoadScenario("datasets/scenarios/lamp-robot.yaml");
+  core::Scenario sc = core::LoadScenario("datasets/scenarios/lamp-robot-teacher.yaml");
   sc.vehicles.front().controller.kind = kind;
   return sc;
 }
