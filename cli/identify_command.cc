@@ -12,27 +12,14 @@
 #include "cli/print.h"
 #include "cli/progress.h"
 #include "pipeline/identify.h"
+#include "report/svg.h"
 
 namespace crashlab::cli {
 namespace {
 
-// A positive number as a person reads it: 3 significant figures, digits
-// grouped by thousands from 1000 on (no exponent).
+// A number as a person reads it (no exponent); "unbounded" if infinite.
 std::string Readable(double x) {
-  if (!std::isfinite(x)) return "unbounded";
-  char text[64];
-  if (std::abs(x) < 1000.0) {
-    std::snprintf(text, sizeof text, "%.3g", x);
-    return text;
-  }
-  const double scale = std::pow(10.0, std::floor(std::log10(std::abs(x))) - 2);
-  std::snprintf(text, sizeof text, "%.0f", std::round(x / scale) * scale);
-  std::string digits = text, out;
-  for (std::size_t k = 0; k < digits.size(); ++k) {
-    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
-    out += digits[k];
-  }
-  return out;
+  return std::isfinite(x) ? report::FormatGrouped(x) : std::string("unbounded");
 }
 
 // How many runs a lamp needs for a weight of 0.99 on the truth, in words.

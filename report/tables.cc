@@ -16,6 +16,12 @@ Cell Num(const JsonNode& n, int digits = 4) {
   return {v ? FormatNumber(*v, digits) : "n/a", n.Source(), true};
 }
 
+// A number of any size without an exponent (FormatGrouped).
+Cell Grouped(const JsonNode& n) {
+  const std::optional<double> v = n.NumberOrNull();
+  return {v ? FormatGrouped(*v) : "n/a", n.Source(), true};
+}
+
 // "value ± sigma" with both fields named on hovering.
 Cell NumSigma(const JsonNode& value, const JsonNode& sigma, int decimals = -1) {
   const std::optional<double> v = value.NumberOrNull();
@@ -333,8 +339,8 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
       t.rows.push_back({Text(h["controller"].String(), h["controller"].Source()),
                         Text(h["kind"].String()),
                         WeightCell(h["weight"]),
-                        Num(h["bic"], 6),
-                        Num(h["chi2"], 6),
+                        Grouped(h["bic"]),
+                        Grouped(h["chi2"]),
                         Num(h["parameter_count"], 3),
                         {FormatNumber(1000 * h["rms_residual_m"].Number(), 3),
                          h["rms_residual_m"].Source() + " \xC3\x97 1000", true},
@@ -353,8 +359,7 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
     for (const char* key : {"against_custom", "hypothesis_against_custom"}) {
       if (!v.Has(key)) continue;
       page.Paragraph("Test of " + v[key]["simple"].String() +
-                     " against custom: " + v[key]["verdict"].String() +
-                     " (p = " + FormatNumber(v[key]["p_value"].Number(), 3) + ")");
+                     " against custom: " + v[key]["verdict"].String() + ".");
       page.Source(v[key].Source());
     }
   }

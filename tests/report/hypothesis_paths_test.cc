@@ -138,6 +138,9 @@ TEST(ReportHtml, AnIdentifyPageDrawsTheLampTheTrackAndEachPredictionAndAnswers) 
   }
   EXPECT_EQ(Count(figure, "ranking[3].path"), 0);  // not fitted: no path
   EXPECT_EQ(Count(figure, ": its end</title>"), 3);
+  // The table's BIC of 1e5 reads as a number, with no exponent.
+  EXPECT_NE(html.find(">100,000<"), std::string::npos) << html;
+  EXPECT_EQ(html.find("e+0"), std::string::npos);
 }
 
 }  // namespace

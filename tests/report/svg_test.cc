@@ -128,6 +128,12 @@ TEST(ReportHtml, Base64AndNumbers) {
   EXPECT_EQ(FormatNumber(NAN), "n/a");
   EXPECT_EQ(FormatFixed(-0.00001, 4), "0.0000");
   EXPECT_EQ(FormatFixed(-0.8002, 4), "-0.8002");
+  EXPECT_EQ(FormatGrouped(1.69431e6), "1,690,000");
+  EXPECT_EQ(FormatGrouped(-322836), "-323,000");
+  EXPECT_EQ(FormatGrouped(999.4), "999");
+  EXPECT_EQ(FormatGrouped(13.4182), "13.4");
+  EXPECT_EQ(FormatGrouped(5.9e7, 2), "59,000,000");
+  EXPECT_EQ(FormatGrouped(std::nan("")), "n/a");
 }
 
 TEST(ReportHtml, JsonFieldsNameTheirFileAndPath) {
@@ -212,7 +218,7 @@ TEST(ReportHtml, AnIdentifyPageRanksTheHypothesesWithTheirWeights) {
     "name": "red", "points": 300, "t0_s": 0, "t1_s": 9.97, "noise_sigma_m": 0.0003,
     "best": "love", "ties": ["love", "explorer"], "warnings": ["a <warning>"],
     "against_custom": {"simple": "love", "statistic": 0.14, "dof": 5, "p_value": 0.99,
-                       "verdict": "the simple story is enough"},
+                       "verdict": "love explains the track as well as the general map (p = 0.99): the simple story is enough"},
     "ranking": [
       {"controller": "love", "kind": "love", "fitted": true, "weight": 0.75, "bic": 11.38,
        "chi2": 0.158, "parameter_count": 4, "rms_residual_m": 4.98e-05,
@@ -230,8 +236,9 @@ TEST(ReportHtml, AnIdentifyPageRanksTheHypothesesWithTheirWeights) {
   EXPECT_NE(html.find("not fitted: no light"), std::string::npos);
   EXPECT_NE(html.find("Tied (explain the track equally): love, explorer."), std::string::npos);
   EXPECT_NE(html.find("red: a &lt;warning&gt;"), std::string::npos);
-  EXPECT_NE(html.find("the simple story is enough (p = 0.99)"), std::string::npos);
-  EXPECT_EQ(Count(html, "<svg"), 2);  // the weight bars; no tracks, no plots
+  EXPECT_NE(html.find("general map (p = 0.99): the simple story is enough."), std::string::npos);
+  EXPECT_EQ(Count(html, "(p = "), 1);  // said once
+  EXPECT_EQ(Count(html, "<svg"), 2);   // the weight bars; no tracks, no plots
 }
 
 // A graded class: the per-question table from summary.json, and the answers
