@@ -15,9 +15,10 @@
 namespace crashlab::cli {
 namespace {
 
-// An estimate in a column of the table: "0.4323 +- 0.0013" (core/estimate.h).
-std::string PlusMinus(const estimation::Estimate& e, double scale, int decimals) {
-  return core::FormatEstimate(e, scale, decimals, /*ascii=*/true);
+// An estimate in a column of the table: "0.4323 +- 0.0013", to the digits
+// its sigma supports (core/estimate.h).
+std::string PlusMinus(const estimation::Estimate& e, double scale = 1.0) {
+  return core::FormatEstimate(e, scale, -1, /*ascii=*/true);
 }
 
 // A number without a sigma in a column of the table.
@@ -62,13 +63,12 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
       }
     }
     std::printf("%-26s %12.4f %22s %22s\n", (name + " initial speed [m/s]").c_str(),
-                std::hypot(s0.vx_mps, s0.vy_mps),
-                r ? PlusMinus(r->initial.speed_mps, 1.0, 4).c_str() : "-",
-                f ? PlusMinus(f->speed_mps, 1.0, 4).c_str() : "-");
+                std::hypot(s0.vx_mps, s0.vy_mps), r ? PlusMinus(r->initial.speed_mps).c_str() : "-",
+                f ? PlusMinus(f->speed_mps).c_str() : "-");
     std::printf("%-26s %12.3f %22s %22s\n", (name + " initial heading [deg]").c_str(),
                 s0.heading_rad * core::kDegPerRad,
-                r ? PlusMinus(r->initial.heading_rad, core::kDegPerRad, 3).c_str() : "-",
-                f ? PlusMinus(f->heading_rad, core::kDegPerRad, 3).c_str() : "-");
+                r ? PlusMinus(r->initial.heading_rad, core::kDegPerRad).c_str() : "-",
+                f ? PlusMinus(f->heading_rad, core::kDegPerRad).c_str() : "-");
   }
   if (!output.scene.result.collisions.empty() && rec.impact) {
     const core::ContactEvent& e = output.scene.result.collisions.front();
@@ -88,18 +88,17 @@ void PrintDemo(const pipeline::DemoOutput& output, const pipeline::DemoOptions& 
         if (pulse && pulse->vehicles[i] == name) loop_k = i;
       }
       row(name + " delta-v [m/s]", e.delta_v_mps[k], 4,
-          fit_k >= 0 ? PlusMinus(im.delta_v_mps[fit_k], 1.0, 4) + " w" : "-",
-          loop_k >= 0 ? PlusMinus(pulse->delta_v_mps[loop_k], 1.0, 4) : "-");
+          fit_k >= 0 ? PlusMinus(im.delta_v_mps[fit_k]) + " w" : "-",
+          loop_k >= 0 ? PlusMinus(pulse->delta_v_mps[loop_k]) : "-");
       row(name + " PDOF [deg]", e.pdof_rad[k] * core::kDegPerRad, 1,
           fit_k >= 0 ? Fixed(core::DegFromRad(im.pdof_rad[fit_k]), 1) + " w" : "-",
-          loop_k >= 0 ? PlusMinus(pulse->pdof_rad[loop_k], core::kDegPerRad, 1) : "-");
+          loop_k >= 0 ? PlusMinus(pulse->pdof_rad[loop_k], core::kDegPerRad) : "-");
     }
-    row("impulse [N s]", e.impulse_ns, 4, PlusMinus(im.impulse_ns, 1.0, 4) + " w",
-        pulse ? PlusMinus(pulse->impulse_ns, 1.0, 4) : "-");
+    row("impulse [N s]", e.impulse_ns, 4, PlusMinus(im.impulse_ns) + " w",
+        pulse ? PlusMinus(pulse->impulse_ns) : "-");
     const std::string window = im.restitution_of_window ? " *" : " w";
-    row("restitution", e.restitution, 3, PlusMinus(im.restitution, 1.0, 3) + window,
-        sim_fit && sim_fit->impact_restitution ? PlusMinus(*sim_fit->impact_restitution, 1.0, 3)
-                                               : "-");
+    row("restitution", e.restitution, 3, PlusMinus(im.restitution) + window,
+        sim_fit && sim_fit->impact_restitution ? PlusMinus(*sim_fit->impact_restitution) : "-");
     std::printf(
         "  true: the simulator's collision pulse (events.json); w: over the fit windows either "
         "side, so the drive and floor forces in the post-impact window are in it\n");

@@ -11,15 +11,15 @@
 #include "cli/options.h"
 #include "cli/print.h"
 #include "cli/progress.h"
+#include "core/estimate.h"
 #include "pipeline/identify.h"
-#include "report/svg.h"
 
 namespace crashlab::cli {
 namespace {
 
 // A number as a person reads it (no exponent); "unbounded" if infinite.
 std::string Readable(double x) {
-  return std::isfinite(x) ? report::FormatGrouped(x) : std::string("unbounded");
+  return std::isfinite(x) ? core::FormatGrouped(x) : std::string("unbounded");
 }
 
 // How many runs a lamp needs for a weight of 0.99 on the truth, in words.

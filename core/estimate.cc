@@ -39,6 +39,33 @@ nlohmann::ordered_json EstimateJson(const Estimate& e, double scale) {
   return j;
 }
 
+std::string FormatGrouped(double value, int significant) {
+  if (!std::isfinite(value)) return "n/a";
+  const int figures = std::clamp(significant, 1, 15);
+  if (std::abs(value) < 1000.0) {
+    char small[32];
+    std::snprintf(small, sizeof small, "%.*g", figures, value);
+    return small;
+  }
+  const double scale = std::pow(10.0, std::floor(std::log10(std::abs(value))) - (figures - 1));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f", std::abs(std::round(value / scale) * scale));
+  const std::string digits = buf;
+  std::string out = value < 0 ? "-" : "";
+  for (std::size_t k = 0; k < digits.size(); ++k) {
+    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
+    out += digits[k];
+  }
+  return out;
+}
+
+int SigmaDecimals(double sigma) {
+  int decimals = std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 12);
+  // Rounded up to a power of ten (0.0995 to 0.100), a place fewer.
+  if (decimals > 0 && std::round(sigma * std::pow(10.0, decimals)) >= 100.0) --decimals;
+  return decimals;
+}
+
 std::string FormatEstimate(const Estimate& e, double scale, int decimals, bool ascii) {
   const Estimate s = e.Scaled(scale);
   if (!std::isfinite(s.value)) return "n/a";
@@ -47,7 +74,7 @@ std::string FormatEstimate(const Estimate& e, double scale, int decimals, bool a
   const std::string none = ascii ? " (sigma n/a)" : " (\xCF\x83 n/a)";
   if (decimals < 0 && sigma && *s.sigma > 0) {
     // Two significant figures of sigma, the value to the same place.
-    decimals = std::clamp(1 - static_cast<int>(std::floor(std::log10(*s.sigma))), 0, 12);
+    decimals = SigmaDecimals(*s.sigma);
   }
   if (decimals < 0) {
     char buf[64];

@@ -42,6 +42,15 @@ inline Estimate MakeEstimate(double value, std::optional<double> sigma, double z
 // null.
 nlohmann::ordered_json EstimateJson(const Estimate& e, double scale = 1.0);
 
+// `value` as a person reads it: `significant` figures, without an exponent;
+// from 1000 on rounded to them and grouped by thousands ("1,690,000", "-323,000");
+// "n/a" for NaN or infinity.
+std::string FormatGrouped(double value, int significant = 3);
+
+// The decimal places that two significant figures of `sigma` (> 0, finite)
+// take, 0 to 12: 0.0237 -> 3 (0.024), 0.0995 -> 2 (it rounds to 0.10), 36 -> 0.
+int SigmaDecimals(double sigma);
+
 // The text of every estimate printed for a person: "0.432 ± 0.013", sigma to
 // two significant figures and the value rounded to the same decimal place
 // (what the sigma supports); "0.4323 (σ n/a)" without a sigma (four

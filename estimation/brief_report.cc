@@ -201,8 +201,9 @@ std::string Identification::BriefReport() const {
                   f.not_fitted_reason.c_str());
       continue;
     }
-    s += Format("  %-12s %7.3f %10.1f %9.3f%s\n", f.hypothesis.label.c_str(), f.weight, f.bic,
-                1e3 * f.rms_residual_m, f.hypothesis.student ? "   (your hypothesis)" : "");
+    s += Format("  %-12s %7.3f %10s %9.3f%s\n", f.hypothesis.label.c_str(), f.weight,
+                core::FormatGrouped(f.bic, 4).c_str(), 1e3 * f.rms_residual_m,
+                f.hypothesis.student ? "   (your hypothesis)" : "");
   }
   if (ranking.empty()) return s;
   const HypothesisFit& b = best();

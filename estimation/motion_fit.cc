@@ -644,9 +644,9 @@ MotionState StateAt(const MotionFit& fit, double t_s, const MotionFitOptions& op
     s.heading_defined = false;
     s.heading_rad.sigma.reset();
     s.heading_rad.lower = s.heading_rad.upper = s.heading_rad.value;
-    s.warnings.push_back(Format(
-        "stationary: speed %.4g +- %.2g m/s is not significantly above 0, heading is undefined",
-        speed, speed_sigma));
+    s.warnings.push_back("stationary: speed " +
+                         core::FormatEstimate(s.speed_mps, 1.0, -1, /*ascii=*/true) +
+                         " m/s is not significantly above 0, heading is undefined");
   }
   if (fit.points < 3) {
     s.warnings.push_back("fewer than 3 points: speed and heading are not over-determined");

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "core/input_file.h"
@@ -228,6 +229,10 @@ std::string FormatInUnit(double value_si, const std::string& unit, int digits) {
   const double v = u ? value_si / u->si_per_unit : value_si;
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  if (std::strchr(buffer, 'e') != nullptr && std::abs(v) >= 1.0 && std::abs(v) < 1e15) {
+    const double step = std::pow(10.0, std::floor(std::log10(std::abs(v))) - (digits - 1));
+    std::snprintf(buffer, sizeof buffer, "%.0f", std::round(v / step) * step);
+  }
   std::string out = buffer;
   if (u && !u->name.empty()) out += " " + u->name;
   return out;

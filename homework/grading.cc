@@ -214,12 +214,17 @@ Grade GradeAnswer(std::string_view text, const KeyValue& key, const GradingRule&
   return g;
 }
 
-std::string KeyAnswerText(const KeyValue& key) {
+std::string KeyAnswerText(const KeyValue& key, int digits) {
   if (key.dimension == Dimension::kText) return key.text;
-  std::string s = FormatInUnit(key.value_si, key.unit, 10);
+  std::string s = FormatInUnit(key.value_si, key.unit, digits);
   if (key.heading_rad) {
     char b[40];
-    std::snprintf(b, sizeof b, " at %.10g deg", *key.heading_rad / kRadPerDeg);
+    if (digits >= 10) {
+      std::snprintf(b, sizeof b, " at %.10g deg", *key.heading_rad / kRadPerDeg);
+    } else {
+      std::snprintf(b, sizeof b, " at %.*f deg", std::max(1, digits - 3),
+                    *key.heading_rad / kRadPerDeg);
+    }
     s += b;
   }
   return s;

@@ -142,10 +142,15 @@ Grade GradeAnswer(std::string_view answer, const KeyValue& key, const GradingRul
                   double answer_sigma_si = 0.0);
 
 // The key written as an answer ("0.4245 m/s", "8.46 m/s at -146.4 deg",
-// "love"), to 10 significant figures: grading it gives full credit.
-std::string KeyAnswerText(const KeyValue& key);
+// "love"), to `digits` significant figures (a heading to as many decimal
+// places less three, at least one): at 10, grading it gives full credit; at
+// 4, what a person reads (key.csv's answer column, the graded table).
+std::string KeyAnswerText(const KeyValue& key, int digits = 10);
+// The significant figures of a key where a person reads it.
+inline constexpr int kKeyDigits = 4;
 
-// `value_si` in `unit` (a FindUnit name), as text with `digits` significant figures.
+// `value_si` in `unit` (a FindUnit name), as text with `digits` significant
+// figures, without an exponent from 1 up to 1e15 ("58810 J", not "5.881e+04 J").
 std::string FormatInUnit(double value_si, const std::string& unit, int digits);
 
 }  // namespace crashlab::homework

@@ -102,7 +102,7 @@ Row GradeOne(const KeyStudent& st, const homework::Question& q, const homework::
   Row r;
   r.student = st.id;
   r.question = q.id;
-  r.key = homework::KeyAnswerText(k);
+  r.key = homework::KeyAnswerText(k, homework::kKeyDigits);
   const bool text = q.dimension == homework::Dimension::kText;
   r.tolerance = text ? "exact" : homework::FormatInUnit(homework::Tolerance(k, q.rule), q.unit, 4);
   if (!text) {

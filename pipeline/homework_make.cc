@@ -302,7 +302,7 @@ Json KeyOf(const homework::Spec& spec, const Variant& v, std::string& csv) {
     entry["truth"] = homework::KeyValueJson(k);
     key[q.id] = entry;
     answers[q.id] = homework::KeyAnswerText(k);
-    csv += core::CsvLine({v.student->id, q.id, homework::KeyAnswerText(k),
+    csv += core::CsvLine({v.student->id, q.id, homework::KeyAnswerText(k, homework::kKeyDigits),
                           q.dimension == homework::Dimension::kText ? k.text : Fmt(k.value_si, 10),
                           k.sigma_si ? Fmt(*k.sigma_si, 4) : ""});
   }

@@ -70,7 +70,8 @@ void DrawState(SvgPlot& plot, const Folder& f, const std::string& vehicle, const
               "",
               0,
               "fitted velocity \xC3\x97 0.25 s",
-              s.Source() + ": vx_mps, vy_mps = " + FormatNumber(vx) + ", " + FormatNumber(vy)};
+              s.Source() + ": vx_mps, vy_mps = " + WithSigma(vx, s["vx_mps"]["sigma"]) + ", " +
+                  WithSigma(vy, s["vy_mps"]["sigma"]) + " m/s"};
   plot.Arrow({x, y}, {x + vx * kArrowS, y + vy * kArrowS}, arrow);
 }
 

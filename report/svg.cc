@@ -87,22 +87,6 @@ std::string FormatFixed(double value, int decimals) {
   return s.find_first_not_of("-0.") == std::string::npos && s[0] == '-' ? s.substr(1) : s;
 }
 
-std::string FormatGrouped(double value, int significant) {
-  if (!std::isfinite(value)) return "n/a";
-  const int figures = std::clamp(significant, 1, 15);
-  if (std::abs(value) < 1000.0) return FormatNumber(value, figures);
-  const double scale = std::pow(10.0, std::floor(std::log10(std::abs(value))) - (figures - 1));
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.0f", std::abs(std::round(value / scale) * scale));
-  const std::string digits = buf;
-  std::string out = value < 0 ? "-" : "";
-  for (std::size_t k = 0; k < digits.size(); ++k) {
-    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
-    out += digits[k];
-  }
-  return out;
-}
-
 double NiceStep(double lo, double hi, int target) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return 0;
   if (lo > hi) std::swap(lo, hi);

@@ -24,11 +24,6 @@ std::string FormatNumber(double value, int significant = 4);
 // for NaN or infinity.
 std::string FormatFixed(double value, int decimals);
 
-// `value` as a person reads it: `significant` figures, without an exponent;
-// from 1000 on rounded to them and grouped by thousands ("1,690,000", "-323,000");
-// "n/a" for NaN or infinity.
-std::string FormatGrouped(double value, int significant = 3);
-
 // Ticks covering [lo, hi] at a step of 1, 2 or 5 times a power of ten, about
 // `target` of them, each a multiple of the step, all within [lo, hi] (up to a
 // rounding of 1e-9 steps). lo == hi gives ticks around the value; lo > hi are

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/estimate.h"
 #include "report/sections.h"
 
 namespace crashlab::report {
@@ -19,7 +20,7 @@ Cell Num(const JsonNode& n, int digits = 4) {
 // A number of any size without an exponent (FormatGrouped).
 Cell Grouped(const JsonNode& n) {
   const std::optional<double> v = n.NumberOrNull();
-  return {v ? FormatGrouped(*v) : "n/a", n.Source(), true};
+  return {v ? core::FormatGrouped(*v) : "n/a", n.Source(), true};
 }
 
 // "value ± sigma" with both fields named on hovering.
@@ -29,12 +30,19 @@ Cell NumSigma(const JsonNode& value, const JsonNode& sigma, int decimals = -1) {
           value.Source() + " \xC2\xB1 " + sigma.Source(), true};
 }
 
+// An interval [lo, hi]: to the decimal places of the estimate's sigma where
+// `parent` has one (no more digits than it supports), else four figures.
 Cell Interval(const JsonNode& parent, const std::string& key) {
   if (!parent.Has(key)) return {"", "", false};
   const JsonNode iv = parent[key];
-  return {
-      "[" + FormatNumber(iv.At(0).Number(), 4) + ", " + FormatNumber(iv.At(1).Number(), 4) + "]",
-      iv.Source(), true};
+  const std::optional<double> sigma =
+      parent.Has("sigma") ? parent["sigma"].NumberOrNull() : std::nullopt;
+  const auto text = [&](double x) {
+    return sigma && *sigma > 0 && std::isfinite(*sigma)
+               ? FormatFixed(x, core::SigmaDecimals(*sigma))
+               : FormatNumber(x, 4);
+  };
+  return {"[" + text(iv.At(0).Number()) + ", " + text(iv.At(1).Number()) + "]", iv.Source(), true};
 }
 
 Cell Text(const std::string& text, const std::string& source = "") { return {text, source, false}; }

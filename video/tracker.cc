@@ -313,7 +313,9 @@ std::string TrackSummary::BriefReport() const {
   if (frames_in_container >= 0) s << " of " << frames_in_container;
   s << " (" << width_px << "x" << height_px;
   if (image_sequence) s << ", images";
-  s << ") in " << seconds << " s";
+  char took[32];
+  std::snprintf(took, sizeof took, "%.2g", seconds);  // a wall-clock time: two figures
+  s << ") in " << took << " s";
   if (seconds > 0) s << " (" << static_cast<int>(frames_read / seconds) << " frames/s)";
   s << "; found per vehicle:";
   for (std::size_t i = 0; i < found_frames.size(); ++i) {

@@ -40,6 +40,21 @@ TEST(Estimate, TextRoundsToWhatTheSigmaSupports) {
   EXPECT_EQ(FormatEstimate(MakeEstimate(NAN, 0.1, 1.96)), "n/a");
   EXPECT_EQ(FormatEstimate(MakeEstimate(0.42, 0.0013, 1.96), 1.0, 4, true), "0.4200 +- 0.0013");
   EXPECT_EQ(FormatEstimate(MakeEstimate(M_PI, 0.001, 1.96), kDegPerRad, 1), "180.0 \xC2\xB1 0.1");
+  // A sigma that rounds up to a power of ten keeps two figures: 0.10, not 0.100.
+  EXPECT_EQ(FormatEstimate(MakeEstimate(0.5732, 0.0995, 1.96)), "0.57 \xC2\xB1 0.10");
+  EXPECT_EQ(SigmaDecimals(0.0237), 3);
+  EXPECT_EQ(SigmaDecimals(0.0995), 2);
+  EXPECT_EQ(SigmaDecimals(36.0), 0);
+}
+
+// Numbers without a sigma, as a person reads them: no exponent, digits grouped.
+TEST(Estimate, GroupedNumbersHaveNoExponent) {
+  EXPECT_EQ(FormatGrouped(1.69431e6), "1,690,000");
+  EXPECT_EQ(FormatGrouped(-322836), "-323,000");
+  EXPECT_EQ(FormatGrouped(999.4), "999");
+  EXPECT_EQ(FormatGrouped(13.4182), "13.4");
+  EXPECT_EQ(FormatGrouped(5.9e7, 2), "59,000,000");
+  EXPECT_EQ(FormatGrouped(std::nan("")), "n/a");
 }
 
 }  // namespace

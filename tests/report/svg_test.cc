@@ -128,12 +128,6 @@ TEST(ReportHtml, Base64AndNumbers) {
   EXPECT_EQ(FormatNumber(NAN), "n/a");
   EXPECT_EQ(FormatFixed(-0.00001, 4), "0.0000");
   EXPECT_EQ(FormatFixed(-0.8002, 4), "-0.8002");
-  EXPECT_EQ(FormatGrouped(1.69431e6), "1,690,000");
-  EXPECT_EQ(FormatGrouped(-322836), "-323,000");
-  EXPECT_EQ(FormatGrouped(999.4), "999");
-  EXPECT_EQ(FormatGrouped(13.4182), "13.4");
-  EXPECT_EQ(FormatGrouped(5.9e7, 2), "59,000,000");
-  EXPECT_EQ(FormatGrouped(std::nan("")), "n/a");
 }
 
 TEST(ReportHtml, JsonFieldsNameTheirFileAndPath) {
