@@ -237,7 +237,8 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
     score_sum += score;
     gradebook += core::CsvLine(
         {st.name.empty() ? st.id : st.name, "", st.id, st.email, st.section, Fmt(score, 6)});
-    per_student.push_back({{"student", st.id}, {"score", score}, {"points", total_points}});
+    per_student.push_back(
+        {{"student", st.id}, {"name", st.name}, {"score", score}, {"points", total_points}});
   }
   std::string summary_csv =
       "question,students,answered,mean_credit,full_credit,common_wrong_answers,slips\n";

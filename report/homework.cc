@@ -103,6 +103,51 @@ std::string AnswerHistogram(const CsvTable& g, const std::string& question, int*
   return plot.Render();
 }
 
+// Each student's score and every answer short of full credit, with the slip
+// grades.csv names for it ("no answer" for a blank): the row a teacher reads
+// to a student. The name is the roster's (summary.json's scores[].name, absent
+// from a summary written before it was added: "-").
+void StudentsTable(const JsonNode& scores, const CsvTable* grades, HtmlPage& page) {
+  std::map<std::string, std::string> missed;
+  if (grades != nullptr) {
+    const int student = grades->RequireColumn("student");
+    const int question = grades->RequireColumn("question");
+    const int credit = grades->RequireColumn("credit"), slip = grades->RequireColumn("slip");
+    const int feedback = grades->RequireColumn("feedback");
+    for (std::size_t r = 0; r < grades->Rows(); ++r) {
+      const double c = grades->Number(r, credit);
+      if (!(c < 1.0)) continue;
+      const std::string& named = grades->Text(r, slip);
+      const std::string why = !named.empty()                             ? named
+                              : grades->Text(r, feedback) == "no answer" ? "no answer"
+                                                                         : "no slip named";
+      std::string& text = missed[grades->Text(r, student)];
+      text += (text.empty() ? "" : "; ") + grades->Text(r, question) + " (credit " +
+              FormatNumber(c, 3) + "): " + why;
+    }
+  }
+  Table t;
+  t.header = {"student", "name", "score", "of points", "answers short of full credit: the slip"};
+  for (std::size_t i = 0; i < scores.Size(); ++i) {
+    const JsonNode e = scores.At(i);
+    const std::string id = e["student"].String();
+    const std::string name = e.Has("name") ? e["name"].String() : "";
+    const auto m = missed.find(id);
+    Cell score{FormatNumber(e["score"].Number(), 6), e["score"].Source(), true};
+    if (e["points"].Number() > 0.0) {
+      score.bar = std::clamp(e["score"].Number() / e["points"].Number(), 0.0, 1.0);
+    }
+    t.rows.push_back({Plain(id, e["student"].Source()),
+                      Plain(name.empty() ? "-" : name, e.Has("name") ? e["name"].Source() : ""),
+                      score,
+                      {FormatNumber(e["points"].Number(), 6), e["points"].Source(), true},
+                      Plain(m == missed.end() ? "-" : m->second,
+                            "grades.csv: student, question, credit, slip, feedback")});
+  }
+  t.source = scores.Source() + "; grades.csv: credit, slip";
+  page.AddTable(t);
+}
+
 }  // namespace
 
 void HomeworkClassSection(const Folder& f, HtmlPage& page) {
@@ -134,6 +179,10 @@ void HomeworkClassSection(const Folder& f, HtmlPage& page) {
   }
   t.source = questions.Source();
   page.AddTable(t);
+  if (s.Has("scores")) {
+    page.Subheading("Each student");
+    StudentsTable(s["scores"], f.grades ? &*f.grades : nullptr, page);
+  }
   if (f.grades && f.grades->Column("answer_si") >= 0) {
     page.Paragraph(
         "Each student's answer against their own key (every student has their own variant): "
