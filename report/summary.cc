@@ -566,6 +566,23 @@ void ReconstructionSummary(const Folder& f, HtmlPage& page) {
               "for both sides.");
 }
 
+// Each vehicle's speed at its first row of trajectory.csv: the start the
+// scenario stages (a `speed_mps`, or cruising), which the table's speeds at
+// the impact are read against. Empty where the trajectory has no velocities.
+std::string StartSpeedsLine(const Folder& f) {
+  std::string speeds;
+  double t0_s = NAN;
+  for (const VehiclePath& p : f.simulated) {
+    if (p.t_s.empty() || !std::isfinite(p.vx_mps[0]) || !std::isfinite(p.vy_mps[0])) return "";
+    t0_s = p.t_s[0];
+    speeds += (speeds.empty() ? "" : ", ") + p.name + " " +
+              Shown({std::hypot(p.vx_mps[0], p.vy_mps[0]), std::nullopt}) + " m/s";
+  }
+  if (speeds.empty()) return "";
+  return "At the start (t = " + Fixed(t0_s, 3) + " s): " + speeds +
+         "; the table gives the speeds just before and just after the impact.";
+}
+
 void SimulationSummary(const Folder& f, HtmlPage& page) {
   const JsonNode c = (*f.events)["collisions"].At(0);
   const std::optional<Bodies> b = SimulatedBodies(f, c);
@@ -590,6 +607,11 @@ void SimulationSummary(const Folder& f, HtmlPage& page) {
             " (the simulator's numbers are exact: no \xCF\x83).");
   page.Source(b->source + "; the kinetic energy of translation (events.json" + kArrow +
               "energy_lost_J counts rotation too)");
+  const std::string start = StartSpeedsLine(f);
+  if (!start.empty()) {
+    page.Paragraph(start);
+    page.Source("trajectory.csv: vx_mps, vy_mps of each vehicle's first row");
+  }
   page.AddTable(BodyTable(*b));
   page.Source(FrameNote(f, true));
   const std::string force = ForceLine(c, *b);

@@ -7,9 +7,10 @@
 //  - the real clip: the Summary's answer holds reconstruction.json's verdict
 //    (impact.verdict_momentum, verdict_energy) with the numbers of
 //    impact.verdict, which agree with the relative changes they round;
-//  - the crash staged by speed: the Summary's table shows events.json's
-//    speeds before and after the impact, blue's before within a millimetre
-//    a second of the speed the doc's copy of the scenario stages;
+//  - the crash staged by speed: the Summary's start line shows
+//    trajectory.csv's first speeds, blue's the one the doc's copy of the
+//    scenario stages, and its table events.json's speeds before and after the
+//    impact, blue's before within a millimetre a second of the staged one;
 //  - the homework: every student of the roster on the page with the name,
 //    the score of summary.json, and each answer short of full credit with
 //    the slip grades.csv names for it, which is the one the doc says the
@@ -87,9 +88,9 @@ std::string WithSpacesCollapsed(const std::string& text) {
   return std::regex_replace(text, std::regex(R"(\s+)"), " ");
 }
 
-// Text quoted in the prose as ("..."), the line breaks of the doc taken out.
+// Text quoted in the prose as ("...", the line breaks of the doc taken out.
 std::string Quoted(const std::string& prose) {
-  const std::size_t start = prose.find("(\""), end = prose.find("\")", start);
+  const std::size_t start = prose.find("(\""), end = prose.find('"', start + 2);
   if (start == std::string::npos || end == std::string::npos) return "";
   return WithSpacesCollapsed(prose.substr(start + 2, end - start - 2));
 }
@@ -193,6 +194,28 @@ TEST(FirstHour, ACrashStagedBySpeed) {
   ASSERT_TRUE(std::regex_search(yaml, staged, std::regex(R"(speed_mps: ([0-9.]+))")));
   const Json collision = Json::parse(ReadFile(out / "events.json"))["collisions"].at(0);
   const std::string html = ReadFile(out / "report.html");
+  // The start, as trajectory.csv's first rows have it: blue's is the speed
+  // staged (exact: the simulation starts at it).
+  core::CsvReadOptions plain;
+  const std::vector<core::CsvRow> rows =
+      core::ParseCsv(ReadFile(out / "trajectory.csv"), "trajectory.csv", plain);
+  ASSERT_GT(rows.size(), 2u);
+  const int vehicle = core::CsvColumn(rows[0], "vehicle");
+  const int vx = core::CsvColumn(rows[0], "vx_mps"), vy = core::CsvColumn(rows[0], "vy_mps");
+  std::string start = "At the start (t = 0.000 s): ";
+  for (std::size_t r = 1; r <= 2; ++r) {
+    const std::string& name = rows[r].fields[vehicle];
+    const double speed = std::hypot(std::stod(rows[r].fields[vx]), std::stod(rows[r].fields[vy]));
+    start += (r == 1 ? "" : ", ") + name + " " + Significant(speed, 3) + " m/s";
+    if (name == "blue") {
+      EXPECT_NEAR(speed, std::stod(staged.str(1)), 1e-6);
+    }
+  }
+  const std::string start_line = Paragraph(html, "At the start ");
+  std::printf("the page: %s\n", start_line.c_str());
+  EXPECT_EQ(start_line.rfind(start + "; ", 0), 0u) << start_line;
+  EXPECT_EQ(start_line.rfind(Quoted(block.after), 0), 0u)
+      << "the doc quotes: " << Quoted(block.after);
   for (const char* side : {"before", "after"}) {
     for (const auto& [name, v] : collision[side].items()) {
       const double speed = std::hypot(v["vx_mps"].get<double>(), v["vy_mps"].get<double>());
