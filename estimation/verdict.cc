@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/estimate.h"
+
 namespace crashlab::estimation {
 namespace {
 
-// Decimals that show two significant digits of `sigma` (at least none).
+// Decimals that show two significant digits of `sigma` (core::SigmaDecimals),
+// at most `most`.
 int Decimals(double sigma, int most) {
-  return sigma > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, most) : 1;
+  return sigma > 0 && std::isfinite(sigma) ? std::min(core::SigmaDecimals(sigma), most) : 1;
 }
 
 // "11.1 +- 9.7 %" (a fraction as a percentage, rounded to its sigma).

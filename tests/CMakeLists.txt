@@ -27,6 +27,7 @@ crashlab_add_test(sim_tests
 crashlab_add_test(e2e_tests
   SOURCES e2e/simulate_cli_test.cc e2e/reconstruct_cli_test.cc e2e/robustness_cli_test.cc
           e2e/identify_cli_test.cc e2e/first_hour_test.cc
+          e2e/digits_test.cc
   LIBS crashlab::core crashlab::video crashlab::estimation)
 add_dependencies(e2e_tests crashlab)
 
