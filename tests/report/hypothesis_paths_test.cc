@@ -10,15 +10,12 @@
 #include <string>
 
 #include "report/report.h"
+#include "report_test_util.h"
 
 namespace crashlab::report {
 namespace {
 
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
+using testing::Count;
 
 int Matches(const std::string& text, const std::string& pattern) {
   const std::regex re(pattern);

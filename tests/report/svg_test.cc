@@ -15,15 +15,12 @@
 #include "report/html.h"
 #include "report/report.h"
 #include "report/source.h"
+#include "report_test_util.h"
 
 namespace crashlab::report {
 namespace {
 
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
+using testing::Count;
 
 TEST(SvgPlot, NiceTicksAreRoundMultiplesCoveringTheRange) {
   EXPECT_EQ(NiceTicks(0, 1, 5), (std::vector<double>{0, 0.2, 0.4, 0.6, 0.8, 1.0}));
