@@ -65,8 +65,10 @@ void AddCheck(CLI::App* homework) {
       for (std::size_t i = 0; i < r.errors.size() && i < 10; ++i)
         std::printf("  %s\n", r.errors[i].c_str());
     }
-    std::printf("wrote %s/{grades.csv, summary.json, summary.csv, gradebook.csv, errors.csv}\n",
-                o->out.c_str());
+    std::printf(
+        "wrote %s/{grades.csv, summary.json, summary.csv, gradebook.csv, errors.csv, "
+        "feedback/STUDENT.md}\n",
+        o->out.c_str());
   });
 }
 

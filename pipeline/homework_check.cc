@@ -1,5 +1,6 @@
 // crashlab homework check: a class's submissions graded against the key.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -188,6 +189,45 @@ void HomeworkCheckOptions::Check() const {
   core::CheckOutputFolder(out);
 }
 
+// A student's id as a file name: characters other than letters, digits,
+// '.', '-' and '_' become '_'.
+std::string FileNameOf(const std::string& id) {
+  std::string name = id;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '_';
+  }
+  return name.empty() || name[0] == '.' ? "_" + name : name;
+}
+
+// A Markdown table cell: '|' escaped, line breaks as spaces.
+std::string Cell(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else {
+      out += c == '\n' || c == '\r' ? ' ' : c;
+    }
+  }
+  return out.empty() ? "-" : out;
+}
+
+// The feedback to hand back to one student (feedback/<student>.md): their
+// score and, per question, their answer, the key, the credit and why.
+std::string FeedbackOf(const std::string& homework, const KeyStudent& st, double score,
+                       double points, const std::vector<Row>& rows) {
+  std::string md = "# " + homework + ": " +
+                   (st.name.empty() ? st.id : st.name + " (" + st.id + ")") +
+                   "\n\nScore: " + Fmt(score, 4) + " of " + Fmt(points, 4) + " points.\n\n" +
+                   "| question | your answer | key | credit | feedback |\n|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    if (r.student != st.id) continue;
+    md += "| " + Cell(r.question) + " | " + Cell(r.answer) + " | " + Cell(r.key) + " | " +
+          Fmt(r.credit, 3) + " | " + Cell(r.feedback) + " |\n";
+  }
+  return md;
+}
+
 HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
   options.Check();
   const Key key = LoadKey(options.key);
@@ -223,6 +263,7 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
       core::CsvLine({"Student", "ID", "SIS User ID", "SIS Login ID", "Section", gradebook_header});
   gradebook += core::CsvLine({"Points Possible", "", "", "", "", Fmt(total_points)});
   Json per_student = Json::array();
+  std::map<std::string, std::string> feedback;  // file -> text
   double score_sum = 0.0;
   for (const KeyStudent& st : key.students) {
     double score = 0.0;
@@ -239,6 +280,11 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
         {st.name.empty() ? st.id : st.name, "", st.id, st.email, st.section, Fmt(score, 6)});
     per_student.push_back(
         {{"student", st.id}, {"name", st.name}, {"score", score}, {"points", total_points}});
+    std::string file = "feedback/" + FileNameOf(st.id) + ".md";
+    for (int k = 2; feedback.count(file) > 0; ++k) {  // two ids alike as file names
+      file = "feedback/" + FileNameOf(st.id) + "-" + std::to_string(k) + ".md";
+    }
+    feedback[file] = FeedbackOf(key.homework, st, score, total_points, rows);
   }
   std::string summary_csv =
       "question,students,answered,mean_credit,full_credit,common_wrong_answers,slips\n";
@@ -270,6 +316,8 @@ HomeworkCheckOutput HomeworkCheck(const HomeworkCheckOptions& options) {
   out.Write("summary.csv", summary_csv);
   out.Write("gradebook.csv", gradebook);
   out.Write("errors.csv", errors);
+  out.Folder("feedback");
+  for (const auto& [file, text] : feedback) out.Write(file, text);
   out.Commit();
   return o;
 }

@@ -264,6 +264,26 @@ TEST(HomeworkClass, ThirtySeededStudentsAreGradedAsExpected) {
           0),
       0u);
   EXPECT_NE(book.find("Student st00,,st00,,,5\n"), std::string::npos);
+  // A feedback file per student to hand back: their score, and each question
+  // with their answer, the key, the credit and the feedback (the slip named).
+  for (int i = 0; i < 30; ++i) {
+    const std::string id = key["students"][i]["student"];
+    const std::string md = ReadText(dir / ("graded/feedback/" + id + ".md"));
+    const Json& score = summary["scores"][i];
+    ASSERT_EQ(score["student"], id);
+    char line[80];
+    std::snprintf(line, sizeof line, "Score: %.4g of 5 points.", score["score"].get<double>());
+    EXPECT_NE(md.find(line), std::string::npos) << id << "\n" << md;
+    for (const char* q : {"velocity", "heading", "p_total", "ke1", "lost"}) {
+      const auto& r = grades.at(id + "/" + q);
+      const std::string answer = r.at("answer").empty() ? "-" : r.at("answer");  // left blank
+      EXPECT_NE(md.find("| " + std::string(q) + " | " + answer + " | " + r.at("key") + " | "),
+                std::string::npos)
+          << id << " " << q << "\n"
+          << md;
+      EXPECT_NE(md.find(r.at("feedback")), std::string::npos) << id << " " << q;
+    }
+  }
 }
 
 TEST(HomeworkClass, KeyIsFullCreditAndPacksAreDeterministic) {
