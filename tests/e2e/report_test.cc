@@ -1,8 +1,11 @@
 // crashlab report, end to end, the page opened in headless Chromium (Debian's
 // `chromium`, installed by scripts/setup.sh): on a reconstruct folder (small
 // rendered T-bone footage, tracked and fitted without simulation in the loop:
-// a few seconds) and on a simulate folder (trajectory.csv, events.json,
-// scenario.resolved.yaml). Each page is screenshotted and the screenshot checked
+// a few seconds), on a simulate folder (trajectory.csv, events.json,
+// scenario.resolved.yaml), on the demo's and a graded homework's, and on
+// every other kind (track, fit, identify, experiment's figure, homework
+// make's key), what a teacher reads on each checked against the file it is
+// from. Each page is screenshotted and the screenshot checked
 // (decoded, not blank, the vehicles' colours drawn), its DOM checked for the
 // plots, Chromium's log for console errors (a Content-Security-Policy
 // violation is one), and the page for any URL that could leave it. The
@@ -14,6 +17,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
@@ -21,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "core/estimate.h"
 #include "e2e_util.h"
 
 namespace crashlab::e2e {
@@ -308,6 +313,94 @@ TEST_F(ReportCli, HomeworkFolderInChromium) {
   // The assignment's own folder has a page too: its key.
   ASSERT_EQ(RunCrashlab("report -q " + made.string()).exit_code, 0);
   EXPECT_NE(ReadFile(made / "report.html").find("The key"), std::string::npos);
+}
+
+// The other kinds of folder, each as the docs make it, in the browser: its
+// page (or experiment's figure) opens without an error, and what a teacher
+// reads on it is the file's: the track page names both carts and draws
+// their paths; the fit page shows cart 2's start speed and cart 1's
+// acceleration as reconstruction.json has them; the identify page answers
+// with identify.json's best; the experiment figure shows every hypothesis of
+// experiment.json and the lamp; the homework's own page, its key, every
+// student's answers as key.csv has them.
+TEST_F(ReportCli, TrackFitIdentifyExperimentAndKeyInChromium) {
+  const fs::path root = Fresh("other_kinds");
+  const std::string r = root.string();
+  for (const std::string& c :
+       {"track datasets/real/two_carts/videos/two-carts_two-carts.mp4 --trk "
+        "datasets/real/two_carts/two-carts_two-carts.trk --vehicles "
+        "datasets/vehicles/carts.yaml -q --out " +
+            r + "/track",
+        "fit " + r + "/track/tracks.csv --vehicles datasets/vehicles/carts.yaml -q --out " + r +
+            "/fit",
+        "simulate datasets/scenarios/lamp-robot-teacher.yaml -q --out " + r + "/lamp",
+        "identify " + r + "/lamp/trajectory.csv --scenario datasets/scenarios/lamp-robot.yaml " +
+            "-q --out " + r + "/identify",
+        "experiment --scenario datasets/scenarios/lamp-robot.yaml -q --out " + r + "/experiment",
+        std::string("homework make datasets/homework/momentum.yaml --roster ") +
+            "datasets/homework/roster.csv --out " + r + "/key"}) {
+    const RunResult run = RunCrashlab(c);
+    ASSERT_EQ(run.exit_code, 0) << c << "\n" << run.output;
+  }
+  for (const char* kind : {"track", "fit", "identify", "key"}) {
+    const RunResult run = RunCrashlab("report -q " + (root / kind).string());
+    ASSERT_EQ(run.exit_code, 0) << kind << "\n" << run.output;
+  }
+  const auto open = [&](const fs::path& page) {
+    if (page.extension() == ".html") {
+      ExpectNothingLeaves(ReadFile(page));
+    } else {  // a figure: no reference to anything outside it
+      EXPECT_EQ(ReadFile(page).find("href"), std::string::npos);
+    }
+    const Browser b =
+        OpenInChromium(page, root / (page.parent_path().filename().string() + ".png"));
+    EXPECT_EQ(b.exit_code, 0) << b.log;
+    const std::vector<std::string> errors = PageErrors(b.log);
+    EXPECT_TRUE(errors.empty()) << page << ": " << errors.front();
+    return b.dom;
+  };
+  const std::string track = open(root / "track/report.html");
+  EXPECT_NE(track.find("cart 1"), std::string::npos);
+  EXPECT_NE(track.find("cart 2"), std::string::npos);
+  EXPECT_GE(Count(track, "<polyline"), 2);
+  const std::string fit = open(root / "fit/report.html");
+  const nlohmann::json rec = nlohmann::json::parse(ReadFile(root / "fit/reconstruction.json"));
+  const auto shown = [](const nlohmann::json& e) {
+    return core::FormatEstimate(
+        core::MakeEstimate(e["value"].get<double>(), e["sigma"].get<double>(), 0.0));
+  };
+  const std::string speed = shown(rec["vehicles"]["cart 2"]["start"]["speed_mps"]);
+  const std::string accel =
+      shown(rec["vehicles"]["cart 1"]["acceleration_mps2"]["along_track_mps2"]);
+  EXPECT_NE(fit.find(speed), std::string::npos) << speed;
+  EXPECT_NE(fit.find(accel), std::string::npos) << accel;
+  const std::string identify = open(root / "identify/report.html");
+  const nlohmann::json id = nlohmann::json::parse(ReadFile(root / "identify/identify.json"));
+  const std::string best = id["vehicles"][0]["best"];
+  EXPECT_EQ(best, "love");  // the teacher's copy's program
+  EXPECT_NE(identify.find(" runs " + best + ": its track matches"), std::string::npos);
+  EXPECT_NE(identify.find(">lamp</text>"), std::string::npos);
+  const std::string figure = open(root / "experiment/experiment.svg");
+  const nlohmann::json ex = nlohmann::json::parse(ReadFile(root / "experiment/experiment.json"));
+  ASSERT_FALSE(ex["hypotheses"].empty());
+  for (const auto& h : ex["hypotheses"]) {
+    const std::string label = h.is_string() ? h.get<std::string>() : h["label"].get<std::string>();
+    EXPECT_NE(figure.find(">" + label + "</text>"), std::string::npos) << label;
+  }
+  EXPECT_NE(figure.find(">lamp</text>"), std::string::npos);
+  EXPECT_NE(figure.find("x [m]"), std::string::npos);
+  const std::string key_page = open(root / "key/report.html");
+  std::istringstream key_csv(ReadFile(root / "key/key.csv"));
+  std::string line;
+  std::getline(key_csv, line);  // student,question,answer,value_si,sigma_si
+  int rows = 0;
+  while (std::getline(key_csv, line)) {
+    const std::size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    const std::string answer = line.substr(b + 1, c - b - 1);
+    EXPECT_NE(key_page.find(answer), std::string::npos) << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 5);
 }
 
 // The checks above can fail: a page that breaks its own CSP is caught by them.
