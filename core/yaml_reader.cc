@@ -185,12 +185,14 @@ void RequireWellFormedYaml(const std::string& text, const std::string& source) {
   if (!problem.empty()) throw InputError(source, line, "", "not valid YAML: " + problem);
 }
 
-}  // namespace
-
+// The checks made before yaml-cpp reads the text (UTF-8 without control
+// characters, no shape known to hang yaml-cpp, well-formed for libyaml).
 void CheckYamlText(const std::string& text, const std::string& source) {
   RejectParserHangs(text, source);
   RequireWellFormedYaml(text, source);
 }
+
+}  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   CheckYamlText(text, source);

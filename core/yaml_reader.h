@@ -61,12 +61,6 @@ class MapReader {
 // not YAML, a second document, a duplicate key or a non-text key.
 YAML::Node ParseYaml(const std::string& text, const std::string& source);
 
-// The checks ParseYaml makes before its parser reads the text (UTF-8 without
-// control characters, no shape known to hang yaml-cpp, well-formed for
-// libyaml), for YAML that another parser reads (OpenCV's FileStorage).
-// Throws InputError naming `source` and the line.
-void CheckYamlText(const std::string& text, const std::string& source);
-
 // Line (1-based) of a node, 0 if it has none.
 int NodeLine(const YAML::Node& node);
 

@@ -1,4 +1,4 @@
-// libFuzzer: camera.yaml (OpenCV FileStorage; video::ParseCamera).
+// libFuzzer: camera.yaml (OpenCV FileStorage format, read by yaml-cpp; video::ParseCamera).
 #include "fuzz/fuzz_util.h"
 #include "video/camera.h"
 

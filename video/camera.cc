@@ -1,5 +1,6 @@
 #include "video/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <opencv2/calib3d.hpp>
@@ -211,145 +212,108 @@ Camera LoadCamera(const std::filesystem::path& path) {
 
 namespace {
 
-// The shape of an OpenCV camera file, as crashlab and OpenCV's calibration
-// samples write it: a map of plain scalars (unquoted: FileStorage's parser
-// loops forever on some quoted ones) and opencv-matrix maps (rows, cols, dt,
-// data: a sequence of plain scalars).
-void CheckCameraShape(const YAML::Node& root, const std::string& source_name) {
-  auto plain = [](const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; };
-  if (!root.IsMap()) Bad(source_name, "", "expected a map of camera fields");
-  for (const auto& entry : root) {
-    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
-    if (!plain(entry.first)) Bad(source_name, "", "expected plain (unquoted) field names");
-    const YAML::Node& value = entry.second;
-    if (plain(value)) continue;
-    bool matrix = value.IsMap();
-    if (matrix) {
-      for (const auto& m : value) {
-        const YAML::Node& v = m.second;
-        const std::string name = m.first.IsScalar() ? m.first.Scalar() : std::string();
-        if (!plain(m.first))
-          matrix = false;
-        else if (name == "data") {
-          if (!v.IsSequence()) matrix = false;
-          for (const auto& e : v) matrix = matrix && plain(e);
-        } else if (name == "rows" || name == "cols" || name == "dt") {
-          matrix = matrix && plain(v);
-        } else {
-          matrix = false;
-        }
-      }
-    }
-    if (!matrix) {
-      Bad(source_name, key,
-          "expected a plain number or text, or an opencv-matrix (rows, cols, dt, data)");
-    }
+// A plain (unquoted, untagged-as-text) scalar: what OpenCV reads as a number.
+bool Plain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
+
+// An opencv-matrix map (rows, cols, dt, data) of at most 16x16 numbers, read
+// row by row; `rows` < 0 takes any size.
+std::vector<double> ReadMatrix(const YAML::Node& root, const std::string& source, const char* key,
+                               int rows, int cols, int* file_rows, int* file_cols) {
+  const YAML::Node node = root[key];
+  if (!node.IsDefined() || node.IsNull()) throw core::InputError(source, 0, key, "missing");
+  if (!node.IsMap()) {
+    throw core::InputError(source, core::NodeLine(node), key,
+                           "expected an opencv-matrix (rows, cols, dt, data)");
   }
+  core::MapReader m(node, source, key);
+  const auto r = static_cast<int>(m.Integer("rows", std::nullopt, 0, 16));
+  const auto c = static_cast<int>(m.Integer("cols", std::nullopt, 0, 16));
+  m.Has("dt");  // OpenCV's element type; the numbers are read as they are
+  const YAML::Node data = m.Child("data");
+  m.Finish();
+  if (!data.IsSequence() || static_cast<int>(data.size()) != r * c) {
+    m.Fail("data", "expected a list of rows x cols = " + std::to_string(r * c) + " numbers");
+  }
+  if (rows >= 0 && (r != rows || c != cols)) {
+    throw core::InputError(source, core::NodeLine(node), key,
+                           "expected a " + std::to_string(rows) + "x" + std::to_string(cols) +
+                               " matrix, got " + std::to_string(r) + "x" + std::to_string(c));
+  }
+  std::vector<double> values;
+  for (const YAML::Node& e : data) {
+    double v = 0.0;
+    bool ok = Plain(e);
+    try {
+      if (ok) v = e.as<double>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+    if (!ok || !std::isfinite(v) || std::fabs(v) > core::kMaxNumberMagnitude) {
+      throw core::InputError(source, core::NodeLine(e), std::string(key) + ".data",
+                             "expected finite numbers of magnitude at most 1e6, got '" +
+                                 (e.IsScalar() ? e.Scalar() : "a list or map") + "'");
+    }
+    values.push_back(v);
+  }
+  if (file_rows) *file_rows = r;
+  if (file_cols) *file_cols = c;
+  return values;
 }
 
-Camera ParseCameraFileStorage(const std::string& yaml_text, const std::string& source_name) {
-  cv::FileStorage fs;
-  try {
-    if (yaml_text.find_first_not_of(" \t\r\n") == std::string::npos) {
-      Bad(source_name, "", "empty file; expected an OpenCV FileStorage YAML camera");
-    }
-    if (!fs.open(yaml_text,
-                 cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML)) {
-      Bad(source_name, "", "not an OpenCV FileStorage YAML file");
-    }
-  } catch (const cv::Exception& e) {
-    Bad(source_name, "", "not an OpenCV FileStorage YAML file (" + e.msg + ")");
-  }
-  auto matrix = [&](const char* key, int rows, int cols) {
-    const cv::FileNode n = fs[key];
-    if (n.empty()) Bad(source_name, key, "missing");
-    // The declared size first: OpenCV allocates what a file declares.
-    if (!n.isMap() || static_cast<int>(n["rows"]) < 0 || static_cast<int>(n["rows"]) > 16 ||
-        static_cast<int>(n["cols"]) < 0 || static_cast<int>(n["cols"]) > 16) {
-      Bad(source_name, key, "expected an opencv-matrix of at most 16x16");
-    }
-    // Read element by element: OpenCV's own matrix reader aborts the process
-    // on some malformed matrices (found by fuzz/camera_fuzzer).
-    const int file_rows = static_cast<int>(n["rows"]), file_cols = static_cast<int>(n["cols"]);
-    const cv::FileNode data = n["data"];
-    if (!data.isSeq() || static_cast<int>(data.size()) != file_rows * file_cols) {
-      Bad(source_name, key, "expected an opencv-matrix whose data holds rows x cols numbers");
-    }
-    if (rows >= 0 && (file_rows != rows || file_cols != cols)) {
-      Bad(source_name, key,
-          "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " +
-              std::to_string(file_rows) + "x" + std::to_string(file_cols));
-    }
-    cv::Mat d(file_rows, file_cols, CV_64F);
-    int k = 0;
-    for (const cv::FileNode& e : data) {
-      if (!e.isReal() && !e.isInt()) Bad(source_name, key, "expected numbers in data");
-      d.at<double>(k / file_cols, k % file_cols) = static_cast<double>(e);
-      ++k;
-    }
-    return d;
-  };
-  auto integer = [&](const char* key) {
-    const cv::FileNode n = fs[key];
-    if (n.empty()) Bad(source_name, key, "missing");
-    if (!n.isInt()) Bad(source_name, key, "expected an integer");
-    return static_cast<int>(n);
-  };
-  Camera c;
-  c.width_px = integer("image_width");
-  c.height_px = integer("image_height");
-  const cv::Mat k = matrix("camera_matrix", 3, 3);
-  if (k.at<double>(0, 1) != 0.0 || k.at<double>(1, 0) != 0.0 || k.at<double>(2, 0) != 0.0 ||
-      k.at<double>(2, 1) != 0.0 || k.at<double>(2, 2) != 1.0) {
-    Bad(source_name, "camera_matrix", "expected [fx 0 cx; 0 fy cy; 0 0 1] (no skew)");
-  }
-  c.fx_px = k.at<double>(0, 0);
-  c.fy_px = k.at<double>(1, 1);
-  c.cx_px = k.at<double>(0, 2);
-  c.cy_px = k.at<double>(1, 2);
-  c.distortion.clear();
-  if (!fs["distortion_coefficients"].empty()) {
-    const cv::Mat d = matrix("distortion_coefficients", -1, -1);
-    if (!d.empty() && d.rows != 1 && d.cols != 1) {
-      Bad(source_name, "distortion_coefficients", "expected a row or column vector");
-    }
-    for (int i = 0; i < static_cast<int>(d.total()); ++i) c.distortion.push_back(d.at<double>(i));
-    // All-zero coefficients are the same camera as none.
-    bool all_zero = true;
-    for (double v : c.distortion) all_zero = all_zero && v == 0.0;
-    if (all_zero && ValidDistortionSize(c.distortion.size())) c.distortion.clear();
-  }
-  const cv::Mat r = matrix("camera_from_world_rotation", 3, 3);
-  for (int i = 0; i < 9; ++i) c.rotation_camera_from_world[i] = r.at<double>(i / 3, i % 3);
-  const cv::Mat t = matrix("camera_from_world_translation_m", 3, 1);
-  for (int i = 0; i < 3; ++i) c.translation_camera_from_world_m[i] = t.at<double>(i);
-  CheckAs(c, source_name);
-  return c;
+int ReadSize(core::MapReader& m, const char* key) {
+  if (m.Has(key) && !Plain(m.Child(key))) m.Fail(key, "expected a whole number, not text");
+  return static_cast<int>(m.Integer(key, std::nullopt, 1, 16384));
 }
 
 }  // namespace
 
 Camera ParseCamera(const std::string& yaml_text, const std::string& source_name) {
-  // OpenCV's FileStorage aborts the process on some malformed text, and never
-  // returns on some other (both found by fuzz/camera_fuzzer): the text is
-  // parsed as YAML first, its OpenCV version line ("%YAML:1.0", which no
-  // other parser reads) as a comment, and must have the shape of a camera
-  // file before FileStorage reads it.
-  std::string vetted = yaml_text;
-  if (vetted.rfind("%YAML:", 0) == 0) vetted[0] = '#';
-  CheckCameraShape(core::ParseYaml(vetted, source_name), source_name);
-  // FileStorage throws from any read of a malformed file, not only from open().
-  try {
-    return ParseCameraFileStorage(yaml_text, source_name);
-  } catch (const cv::Exception& e) {
-    Bad(source_name, "", "not an OpenCV FileStorage YAML camera (" + e.msg + ")");
-  } catch (const core::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    // FileStorage's parser also fails with standard exceptions on malformed
-    // numbers (std::length_error; found by fuzz/camera_fuzzer).
-    Bad(source_name, "", std::string("not an OpenCV FileStorage YAML camera (") + e.what() + ")");
+  // Read by yaml-cpp, as every crashlab file is, not by OpenCV's FileStorage:
+  // FileStorage aborts the process on some malformed text and never returns
+  // on some other (found by fuzz/camera_fuzzer, over several sessions). Its
+  // version line ("%YAML:1.0", which no other parser reads) is a comment here.
+  if (yaml_text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    Bad(source_name, "", "empty file; expected an OpenCV FileStorage YAML camera");
   }
+  std::string text = yaml_text;
+  if (text.rfind("%YAML:", 0) == 0) text[0] = '#';
+  const YAML::Node root = core::ParseYaml(text, source_name);
+  if (!root.IsMap()) Bad(source_name, "", "expected a map of camera fields");
+  // Other fields (OpenCV's calibration sample writes nframes, flags, ...) are
+  // left alone: no Finish().
+  core::MapReader fields(root, source_name, "");
+  Camera c;
+  c.width_px = ReadSize(fields, "image_width");
+  c.height_px = ReadSize(fields, "image_height");
+  const std::vector<double> k =
+      ReadMatrix(root, source_name, "camera_matrix", 3, 3, nullptr, nullptr);
+  if (k[1] != 0.0 || k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
+    Bad(source_name, "camera_matrix", "expected [fx 0 cx; 0 fy cy; 0 0 1] (no skew)");
+  }
+  c.fx_px = k[0];
+  c.fy_px = k[4];
+  c.cx_px = k[2];
+  c.cy_px = k[5];
+  c.distortion.clear();
+  if (fields.Has("distortion_coefficients")) {
+    int rows = 0, cols = 0;
+    c.distortion = ReadMatrix(root, source_name, "distortion_coefficients", -1, -1, &rows, &cols);
+    if (!c.distortion.empty() && rows != 1 && cols != 1) {
+      Bad(source_name, "distortion_coefficients", "expected a row or column vector");
+    }
+    // All-zero coefficients are the same camera as none.
+    bool all_zero = true;
+    for (double v : c.distortion) all_zero = all_zero && v == 0.0;
+    if (all_zero && ValidDistortionSize(c.distortion.size())) c.distortion.clear();
+  }
+  const std::vector<double> r =
+      ReadMatrix(root, source_name, "camera_from_world_rotation", 3, 3, nullptr, nullptr);
+  std::copy(r.begin(), r.end(), c.rotation_camera_from_world.begin());
+  const std::vector<double> t =
+      ReadMatrix(root, source_name, "camera_from_world_translation_m", 3, 1, nullptr, nullptr);
+  std::copy(t.begin(), t.end(), c.translation_camera_from_world_m.begin());
+  CheckAs(c, source_name);
+  return c;
 }
 
 }  // namespace crashlab::video

@@ -195,8 +195,8 @@ TEST(InputFile, TextIsUtf8WithoutControlCharacters) {
 
 TEST(Yaml, RefusesWhatHangsTheParser) {
   // yaml-cpp 0.7 never returns on these (found by fuzz/scenario_fuzzer).
-  for (const std::string text : {std::string(" ,"), std::string("[a] ,"), std::string("\"a\"\n,"),
-                                 std::string("\0,", 2), std::string("a: 1\n...\n,")}) {
+  for (const std::string& text : {std::string(" ,"), std::string("[a] ,"), std::string("\"a\"\n,"),
+                                  std::string("\0,", 2), std::string("a: 1\n...\n,")}) {
     EXPECT_THROW(ParseYaml(text, "f.yaml"), InputError) << text;
   }
   // Bare carriage returns (fuzz/camera_fuzzer) are refused; CRLF line ends are fine.

@@ -243,13 +243,33 @@ TEST(CameraTest, BadFilesAreInputErrors) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.field(), "camera_from_world_translation_m");
   }
-  // OpenCV's FileStorage never returns on some quoted scalars (found by
-  // fuzz/camera_fuzzer, in fuzz/corpus/camera): refused by shape first.
+  // OpenCV's FileStorage never returned on these quoted scalars (found by
+  // fuzz/camera_fuzzer, in fuzz/corpus/camera); yaml-cpp reads the file now.
   EXPECT_THROW(ParseCamera("%YAML:1.0\n---%Yn;      :0\n-'0\n-''''13630102, 0.,\n"
                            " %     2.2\n# crashlab cam85 e3",
                            "c.yaml"),
                core::InputError);
   EXPECT_THROW(ParseCamera("%YAML:1.0\n---\nimage_width: '640'\n", "c.yaml"), core::InputError);
+}
+
+// A camera file as OpenCV's calibration sample writes it, with fields of its
+// own beside the camera's: those are left alone; a bad number is named with
+// its line.
+TEST(CameraTest, OpenCvSampleFieldsAreLeftAloneAndABadNumberIsNamed) {
+  std::string yaml = CameraToYaml(TiltedCamera());
+  const auto at = yaml.find("image_width");
+  yaml.insert(at,
+              "calibration_time: \"Fri Dec 25 2026\"\nnframes: 12\navg_reprojection_error: 0.31\n");
+  EXPECT_EQ(ParseCamera(yaml, "camera.yaml"), TiltedCamera());
+  const auto k = yaml.find("data: [ ", yaml.find("camera_matrix")) + 8;
+  const auto comma = yaml.find(',', k);
+  try {
+    ParseCamera(yaml.substr(0, k) + "fx" + yaml.substr(comma), "camera.yaml");
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "camera_matrix.data") << e.what();
+    EXPECT_GT(e.line(), 5);
+  }
 }
 
 // A Tracker calibration is a similarity: the camera built from it must map
