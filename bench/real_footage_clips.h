@@ -81,12 +81,14 @@ struct Way {
   bool rename = false;
   double size_factor = 1.0;
   bool wrong_colour = false;
+  bool no_colour = false;
 };
 
 inline const std::vector<Way> kWays = {{"as written"},
                                        {"renamed", true},
                                        {"size x0.85", true, 0.85},
                                        {"size x1.15", true, 1.15},
-                                       {"wrong colour", true, 1.0, true}};
+                                       {"wrong colour", true, 1.0, true},
+                                       {"no colour", true, 1.0, false, true}};
 
 }  // namespace crashlab::bench

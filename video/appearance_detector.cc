@@ -60,6 +60,14 @@ cv::Point2d SubPixelPeak(const cv::Mat& response, cv::Point peak) {
 
 // The pixels that may be vehicle `v`: of its colour, else unlike the
 // background.
+// A plain round object's region holds a disc at least this share of its
+// stated size across.
+constexpr double kMinDiscOfStated = 0.6;
+// The disc is the object in a region at most this many times its stated
+// size across (a puck and its shadow, blur or the finger that pushed it; not
+// a banner of text, a wall, a person).
+constexpr double kMaxRegionOfDisc = 2.0;
+
 cv::Mat CandidateMask(const cv::Mat& bgr, const VehicleToTrack& v, const cv::Mat& background,
                       double foreground_threshold) {
   cv::Mat mask;
@@ -284,7 +292,11 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
   cv::Mat mask = CandidateMask(bgr, vehicles_[k], background_, options_.foreground_threshold);
   // A marker with an uncoloured middle (a ring, a logo) is closed, and its
   // holes filled (outer contours), so that its region is the whole object.
-  const int r = std::max(1, static_cast<int>(std::lround(scale / 10)));
+  // A plain round object's region, unlike the background, is whole already:
+  // closed as widely it would join its shadow, a hand beside it or a ghost
+  // of the background, and be dropped as too large or cut by the edge.
+  const bool plain_round = !vehicles_[k].color && vehicles_[k].round();
+  const int r = std::max(1, static_cast<int>(std::lround(scale / (plain_round ? 40 : 10))));
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
   std::vector<std::vector<cv::Point>> contours;
@@ -294,12 +306,30 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
     double area = 0.0;
     cv::Point2d moment;  // area-weighted centre
     std::vector<cv::Point> outline;
+    double disc_r = 0.0;  // the largest disc inside it (plain round objects)
+    cv::Point2d disc_centre;
   };
   std::vector<Blob> blobs;
   for (const auto& c : contours) {
     const cv::Moments m = cv::moments(c);
     if (m.m00 < options_.min_area_px2) continue;
-    blobs.push_back({cv::boundingRect(c), m.m00, {m.m10, m.m01}, c});
+    Blob b{cv::boundingRect(c), m.m00, {m.m10, m.m01}, c};
+    if (plain_round) {
+      // The largest disc inside the region, holes filled: the object itself
+      // where its region holds more (its shadow, motion blur, the finger
+      // that pushed it), and nothing round in a hand or a smear.
+      cv::Mat inside = cv::Mat::zeros(b.box.height + 2, b.box.width + 2, CV_8U);
+      cv::drawContours(inside, std::vector<std::vector<cv::Point>>{c}, 0, 255, cv::FILLED,
+                       cv::LINE_8, cv::noArray(), 0, {1 - b.box.x, 1 - b.box.y});
+      cv::Mat dist;
+      cv::distanceTransform(inside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      double r = 0.0;
+      cv::Point at;
+      cv::minMaxLoc(dist, nullptr, &r, nullptr, &at);
+      b.disc_r = r;
+      b.disc_centre = cv::Point2d(at.x - 1 + b.box.x, at.y - 1 + b.box.y);
+    }
+    blobs.push_back(std::move(b));
   }
   // A logo that reaches the object's rim splits its colour into pieces: the
   // pieces close together whose union is no larger than the object are one.
@@ -319,6 +349,10 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
         blobs[a].moment += blobs[b].moment;
         blobs[a].outline.insert(blobs[a].outline.end(), blobs[b].outline.begin(),
                                 blobs[b].outline.end());
+        if (blobs[b].disc_r > blobs[a].disc_r) {
+          blobs[a].disc_r = blobs[b].disc_r;
+          blobs[a].disc_centre = blobs[b].disc_centre;
+        }
         blobs.erase(blobs.begin() + static_cast<long>(b));
         merged = true;
       }
@@ -334,6 +368,18 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
       continue;
     }
     const double w = box.width, h = box.height, d = std::max(w, h);
+    // A plain round object holds a disc of most of its stated size (stated
+    // 25 % too large, 0.8 of it) and no larger than the largest it may be.
+    const bool disc = !plain_round || expected <= 0 ||
+                      (2.0 * b.disc_r >= kMinDiscOfStated * expected &&
+                       2.0 * b.disc_r <= kMaxSizeOverStated * expected);
+    if (plain_round && disc && expected > 0 && d > kMaxSizeOverStated * expected &&
+        d <= kMaxRegionOfDisc * expected) {
+      // Larger than the object, not much: the disc inside it is the object.
+      const double across = 2.0 * b.disc_r;
+      found.push_back({b.disc_centre, {across, across}, CV_PI * b.disc_r * b.disc_r, true});
+      continue;
+    }
     if (expected > 0 && (d < 0.2 * expected || d > kMaxSizeOverStated * expected)) continue;
     // Compact (its convex hull, which a logo's notch in a ring of colour
     // does not change, fills most of its box; as long as wide as the vehicle
@@ -344,13 +390,80 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
     std::vector<cv::Point> hull;
     cv::convexHull(b.outline, hull);
     const double min_aspect = vehicles_[k].round() ? 0.5 : 0.2;
-    const bool compact = std::min(w, h) >= min_aspect * d && cv::contourArea(hull) >= 0.5 * w * h;
+    const bool compact =
+        disc && std::min(w, h) >= min_aspect * d && cv::contourArea(hull) >= 0.5 * w * h;
     found.push_back({b.moment / b.area, {w, h}, b.area, compact});
   }
   // The largest regions are the objects.
   std::sort(found.begin(), found.end(),
             [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
   return found;
+}
+
+namespace {
+
+// The mean of `features` on each ring of 1 px about `c`, out to `radius`;
+// empty where the rings leave the picture.
+std::vector<double> RadialProfile(const cv::Mat& features, cv::Point c, int radius) {
+  if (c.x - radius < 0 || c.y - radius < 0 || c.x + radius >= features.cols ||
+      c.y + radius >= features.rows) {
+    return {};
+  }
+  std::vector<double> sum(radius + 1, 0.0), count(radius + 1, 0.0);
+  for (int y = -radius; y <= radius; ++y) {
+    const float* row = features.ptr<float>(c.y + y);
+    for (int x = -radius; x <= radius; ++x) {
+      const int ring = static_cast<int>(std::sqrt(static_cast<double>(x * x + y * y)));
+      if (ring > radius) continue;
+      sum[ring] += row[c.x + x];
+      count[ring] += 1.0;
+    }
+  }
+  for (int i = 0; i <= radius; ++i) sum[i] /= count[i];
+  return sum;
+}
+
+double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.empty() || a.size() != b.size()) return 0.0;
+  const double n = static_cast<double>(a.size());
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / n;
+    mb += b[i] / n;
+  }
+  double ab = 0.0, aa = 0.0, bb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) * (a[i] - ma);
+    bb += (b[i] - mb) * (b[i] - mb);
+  }
+  // A featureless patch (a sleeve, bare floor) is like nothing.
+  return aa > 1e-9 && bb > 1.0 * n ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
+}  // namespace
+
+double AppearanceDetector::RadialLikeness(const cv::Mat& bgr, cv::Point2d a, cv::Point2d b,
+                                          double d) {
+  const int radius = std::max(3, static_cast<int>(std::lround(0.6 * d)));
+  const int reach = std::max(2, static_cast<int>(std::lround(0.2 * d)));
+  const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
+  const auto window = [&](cv::Point2d p, int r) {
+    return cv::Rect(cvRound(p.x) - r, cvRound(p.y) - r, 2 * r + 1, 2 * r + 1) & frame;
+  };
+  const cv::Rect wa = window(a, radius), wb = window(b, radius + reach);
+  const std::vector<double> ref =
+      RadialProfile(FeaturesOf(bgr, wa), cv::Point(cvRound(a.x), cvRound(a.y)) - wa.tl(), radius);
+  const cv::Mat fb = FeaturesOf(bgr, wb);
+  const int step = d > 40.0 ? 2 : 1;
+  double best = 0.0;
+  for (int dy = -reach; dy <= reach; dy += step) {
+    for (int dx = -reach; dx <= reach; dx += step) {
+      const cv::Point at = cv::Point(cvRound(b.x) + dx, cvRound(b.y) + dy) - wb.tl();
+      best = std::max(best, Correlation(ref, RadialProfile(fb, at, radius)));
+    }
+  }
+  return best;
 }
 
 void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at, bool given,

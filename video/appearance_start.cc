@@ -182,7 +182,23 @@ void AppearanceDetector::StartGroup(const std::vector<std::size_t>& group,
     if (frame_index - waiting_since_[rest.front()] < kMaxWaitFrames) return;
     naming = TrackNaming::kOrderSeen;
   }
-  if (found.size() > rest.size()) found.resize(rest.size());  // the largest
+  if (found.size() > rest.size()) {
+    // Plain round look-alikes: those that look most like the largest found,
+    // ring by ring (a puck, not the hand beside it); others, the largest.
+    if (!first.color && first.round() && first.size_px > 0) {
+      std::vector<std::pair<double, std::size_t>> likeness;
+      for (std::size_t i = 0; i < found.size(); ++i) {
+        const double l =
+            i == 0 ? 1.0 : RadialLikeness(bgr, found[0].centre, found[i].centre, first.size_px);
+        likeness.push_back({-l, i});
+      }
+      std::stable_sort(likeness.begin(), likeness.end());
+      std::vector<Candidate> kept;
+      for (const auto& [l, i] : likeness) kept.push_back(found[i]);
+      found = std::move(kept);
+    }
+    found.resize(rest.size());
+  }
   std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
     return a.centre.x < b.centre.x || (a.centre.x == b.centre.x && a.centre.y < b.centre.y);
   });

@@ -331,6 +331,11 @@ class AppearanceDetector {
   void StartGroup(const std::vector<std::size_t>& group, std::vector<Candidate> found,
                   const cv::Mat& bgr, int frame_index,
                   std::vector<std::pair<cv::Point2d, double>>& taken);
+  // How alike the objects of about `d` px across at `a` and near `b` look,
+  // ring by ring from their centres (rotation does not change it): the
+  // correlation of their grey radial profiles, the best within a fifth of
+  // `d` of `b` (1 the same, about 0 unalike or featureless).
+  static double RadialLikeness(const cv::Mat& bgr, cv::Point2d a, cv::Point2d b, double d);
   // Vehicle k's hand mark in the marked frame nearest `frame_index`
   // (TrackerOptions::identity_marks_px), if within kMaxMarkFrames.
   std::optional<cv::Point2d> MarkNear(std::size_t k, int frame_index) const;
