@@ -132,6 +132,19 @@ struct Problem {
   const IdentifyOptions* options;
 };
 
+// The bounds of a hypothesis' parameters after the pose: the supply scale,
+// or the program's (PWM counts; else PWM per reading count, then biases).
+std::vector<std::pair<double, double>> ProgramBounds(int program_size) {
+  if (program_size == 0) return {{0.05, 10.0}};
+  std::vector<std::pair<double, double>> b;
+  for (int i = 0; i < program_size; ++i) {
+    const bool bias = program_size == 1 || i >= 4;
+    b.push_back({program_size == 1 ? 0.0 : (bias ? -1024.0 : -2.0),
+                 bias ? (program_size == 1 ? 255.0 : 1024.0) : 2.0});
+  }
+  return b;
+}
+
 // Levenberg-Marquardt over the first `count` points from `start`; with
 // `covariance`, also the free parameters' covariance at the solution.
 Solution Solve(const Problem& pb, const RobotDynamics& robot, const ControllerHypothesis& h,
@@ -147,8 +160,8 @@ Solution Solve(const Problem& pb, const RobotDynamics& robot, const ControllerHy
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FixedProgram, ceres::DYNAMIC, 3, 1>(
                                  new FixedProgram{base}, m),
                              nullptr, p.pose, &p.scale);
-    problem.SetParameterLowerBound(&p.scale, 0, 0.05);
-    problem.SetParameterUpperBound(&p.scale, 0, 10.0);
+    problem.SetParameterLowerBound(&p.scale, 0, ProgramBounds(0)[0].first);
+    problem.SetParameterUpperBound(&p.scale, 0, ProgramBounds(0)[0].second);
   } else {
     ceres::CostFunction* cost =
         k == 1 ? static_cast<ceres::CostFunction*>(
@@ -158,10 +171,10 @@ Solution Solve(const Problem& pb, const RobotDynamics& robot, const ControllerHy
                      new FreeProgram{base}, m);
     problem.AddResidualBlock(cost, nullptr, p.pose, &p.scale, p.program.data());
     problem.SetParameterBlockConstant(&p.scale);
+    const std::vector<std::pair<double, double>> bounds = ProgramBounds(k);
     for (int i = 0; i < k; ++i) {
-      const bool bias = k == 1 || i >= 4;  // PWM counts; else PWM per reading count
-      problem.SetParameterLowerBound(p.program.data(), i, k == 1 ? 0.0 : (bias ? -1024.0 : -2.0));
-      problem.SetParameterUpperBound(p.program.data(), i, bias ? (k == 1 ? 255.0 : 1024.0) : 2.0);
+      problem.SetParameterLowerBound(p.program.data(), i, bounds[i].first);
+      problem.SetParameterUpperBound(p.program.data(), i, bounds[i].second);
     }
   }
   ceres::Solver::Options so = internal::SolverOptions(pb.options->max_iterations);
@@ -474,6 +487,14 @@ HypothesisFit Summarise(const Solution& s, const ControllerHypothesis& h, const 
     const double unit = j == 2 ? core::kDegPerRad : 1.0;
     if (sigma) *sigma *= unit;
     f.values.emplace_back(names[j], MakeEstimate(values[j] * unit, sigma, z));
+  }
+  const std::vector<std::pair<double, double>> bounds = ProgramBounds(ProgramSize(h));
+  for (std::size_t j = 3; j < dim && f.fitted; ++j) {
+    const auto [lo, hi] = bounds[j - 3];
+    if (std::fabs(values[j] - lo) <= 1e-6 * (hi - lo) ||
+        std::fabs(values[j] - hi) <= 1e-6 * (hi - lo)) {
+      f.at_bound.push_back(names[j]);
+    }
   }
   return f;
 }

@@ -86,6 +86,9 @@ struct HypothesisFit {
   // g_right_from_left, g_right_from_right, bias_left, bias_right. Without a
   // covariance (a parameter the track does not determine) no sigma.
   std::vector<std::pair<std::string, Estimate>> values;
+  // The parameters of `values` the fit left at a bound of their range (the
+  // supply scale at 10): the track asks for more than the hypothesis allows.
+  std::vector<std::string> at_bound;
   // Where it fails most: the point of the largest residual.
   double worst_t_s = 0.0, worst_x_m = 0.0, worst_y_m = 0.0, worst_residual_m = 0.0;
   // Its prediction with the fitted parameters at the times of the points

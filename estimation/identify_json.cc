@@ -37,6 +37,7 @@ std::string IdentifyJson(const std::vector<Identification>& identifications,
         params[name] = core::EstimateJson(e);
       }
       h["parameters"] = params;
+      h["parameters_at_bound"] = f.at_bound;
       h["worst"] = {{"t_s", f.worst_t_s},
                     {"x_m", f.worst_x_m},
                     {"y_m", f.worst_y_m},

@@ -35,12 +35,10 @@ Cell NumSigma(const JsonNode& value, const JsonNode& sigma, int decimals = -1) {
 Cell Interval(const JsonNode& parent, const std::string& key) {
   if (!parent.Has(key)) return {"", "", false};
   const JsonNode iv = parent[key];
-  const std::optional<double> sigma =
-      parent.Has("sigma") ? parent["sigma"].NumberOrNull() : std::nullopt;
+  const double sigma = parent.Has("sigma") ? parent["sigma"].NumberOrNull().value_or(0.0) : 0.0;
   const auto text = [&](double x) {
-    return sigma && *sigma > 0 && std::isfinite(*sigma)
-               ? FormatFixed(x, core::SigmaDecimals(*sigma))
-               : FormatNumber(x, 4);
+    return sigma > 0 && std::isfinite(sigma) ? FormatFixed(x, core::SigmaDecimals(sigma))
+                                             : FormatNumber(x, 4);
   };
   return {"[" + text(iv.At(0).Number()) + ", " + text(iv.At(1).Number()) + "]", iv.Source(), true};
 }
@@ -339,9 +337,20 @@ void IdentifySection(const Folder& f, HtmlPage& page) {
       const JsonNode h = ranking.At(k);
       std::string values;
       const JsonNode params = h["parameters"];
+      std::vector<std::string> at_bound;
+      if (h.Has("parameters_at_bound")) {
+        for (std::size_t b = 0; b < h["parameters_at_bound"].Size(); ++b)
+          at_bound.push_back(h["parameters_at_bound"].At(b).String());
+      }
       for (const std::string& p : params.Keys()) {
-        values += (values.empty() ? "" : "; ") + p + " " +
-                  WithSigma(params[p]["value"].Number(), params[p]["sigma"]);
+        const double value = params[p]["value"].Number();
+        values +=
+            (values.empty() ? "" : "; ") + p + " " +
+            (params[p]["sigma"].IsNull() ? FormatNumber(value, 4) + " (not determined by the track)"
+                                         : WithSigma(value, params[p]["sigma"]));
+        if (std::find(at_bound.begin(), at_bound.end(), p) != at_bound.end()) {
+          values += " (at the end of its range: the track asks for more than this program allows)";
+        }
       }
       if (!h["fitted"].Bool()) values = "not fitted: " + h["not_fitted_reason"].String();
       t.rows.push_back({Text(h["controller"].String(), h["controller"].Source()),

@@ -85,9 +85,21 @@ TEST(IdentifyCli, NamesTheProgramOfASimulatedRobot) {
     }
   }
   // Each fitted parameter is an estimate {value, sigma, interval_95}
-  // (docs/formats.md): sigma and interval both numbers or both null.
+  // (docs/formats.md): sigma and interval both numbers or both null; those
+  // left at an end of their range are named (the supply scale's: 0.05, 10).
   for (const auto& h : v["ranking"]) {
     if (!h["fitted"].get<bool>()) continue;
+    ASSERT_TRUE(h["parameters_at_bound"].is_array()) << h["controller"];
+    for (const auto& name : h["parameters_at_bound"]) {
+      ASSERT_TRUE(h["parameters"].contains(name)) << name;
+      if (name == "supply_scale") {
+        const double s = h["parameters"][name.get<std::string>()]["value"];
+        EXPECT_TRUE(s == 10.0 || s == 0.05) << h["controller"] << " " << s;
+      }
+    }
+    if (h["kind"] == "fear") {
+      EXPECT_EQ(h["parameters_at_bound"].size(), 1u) << h.dump();
+    }
     for (const auto& [name, e] : h["parameters"].items()) {
       EXPECT_TRUE(e["value"].is_number()) << name;
       ASSERT_TRUE(e.contains("sigma") && e.contains("interval_95")) << name;
