@@ -2,7 +2,7 @@
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE crashlab::sim PkgConfig::BULLET benchmark::benchmark crashlab_build_flags)
 add_executable(track_bench track_bench.cc)
-target_link_libraries(track_bench PRIVATE crashlab::video crashlab::sim opencv_core opencv_videoio benchmark::benchmark crashlab_build_flags)
+target_link_libraries(track_bench PRIVATE crashlab::pipeline_video crashlab::sim opencv_core opencv_videoio benchmark::benchmark crashlab_build_flags)
 # Whole-process start-up of both executables (run from the project root).
 add_executable(startup_bench startup_bench.cc)
 target_link_libraries(startup_bench PRIVATE benchmark::benchmark crashlab_build_flags)

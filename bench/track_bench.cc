@@ -1,9 +1,11 @@
-// Tracking speed: `crashlab track`'s work (TrackVideo, then MapTracksToFloor
-// through the camera) against decoding alone (cv::VideoCapture reading every
-// frame of the same file, nothing else), on 1280x720 footage the benchmark
-// renders itself: the T-bone filmed straight down, once with colour caps and
-// once with ArUco tags, once with two caps of one colour (appearance mode). Prints frames per
-// second of each and the ratios tracking / decoding (target >= 0.8).
+// Tracking speed: `crashlab track`'s work (pipeline::Track, as the command
+// runs it: the vehicles file and camera.yaml read, the clip tracked, the
+// tracks mapped to the floor and written) against decoding alone
+// (cv::VideoCapture reading every frame of the same file, nothing else), on
+// 1280x720 footage the benchmark renders itself: the T-bone filmed straight
+// down, once with colour caps and once with ArUco tags, once with two caps of
+// one colour (appearance mode). Prints frames per second of each and the
+// ratios tracking / decoding (target >= 0.8).
 //
 //   build/bench/track_bench [SCENARIO]   (default datasets/scenarios/t-bone.yaml)
 //
@@ -24,11 +26,12 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "core/output_dir.h"
 #include "core/scenario.h"
+#include "pipeline/track.h"
 #include "sim/simulation.h"
 #include "video/camera.h"
 #include "video/render.h"
-#include "video/tracker.h"
 
 namespace {
 
@@ -36,12 +39,12 @@ namespace video = crashlab::video;
 
 struct Clip {
   std::string path;
-  std::vector<video::VehicleToTrack> vehicles;
-  video::TrackMode mode;
+  std::string vehicles;  // the scenario file it was rendered from
+  std::string mode;
 };
 std::map<std::string, Clip> g_clips;  // "color", "aruco", "alike"
-video::Camera g_camera;
-std::vector<double> g_heights_m;
+std::string g_camera;                 // camera.yaml
+std::filesystem::path g_dir;
 
 void BM_DecodeOnly(benchmark::State& state, const std::string& clip) {
   double frames = 0;
@@ -58,14 +61,17 @@ void BM_DecodeOnly(benchmark::State& state, const std::string& clip) {
 
 void BM_Track(benchmark::State& state, const std::string& clip) {
   const Clip& c = g_clips[clip];
-  video::TrackerOptions options;
+  crashlab::pipeline::TrackOptions options;
+  options.video = c.path;
+  options.camera = g_camera;
+  options.vehicles = c.vehicles;
   options.mode = c.mode;
+  options.out = (g_dir / ("out_" + clip)).string();
   double frames = 0;
   for (auto _ : state) {
-    video::TrackResult r = video::TrackVideo(c.path, c.vehicles, options);
-    video::MapTracksToFloor(g_camera, options.min_speed_for_heading_mps, r, g_heights_m);
-    benchmark::DoNotOptimize(r.points.data());
-    frames += r.summary.frames_read;
+    const crashlab::pipeline::TrackOutput r = crashlab::pipeline::Track(options, {});
+    benchmark::DoNotOptimize(r.result.points.data());
+    frames += r.result.summary.frames_read;
   }
   state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }
@@ -87,30 +93,25 @@ int main(int argc, char** argv) {
   fine.output_rate_hz = fine.physics_rate_hz;
   const auto sim = crashlab::sim::Simulate(fine);
   crashlab::core::CameraSpec spec;  // 1280x720, 30 fps, straight down
-  g_camera = video::CameraForScene(spec, colour.vehicles, sim.trajectory);
-  for (const auto& v : colour.vehicles) g_heights_m.push_back(v.height_m);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("crashlab_track_bench_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const video::Camera camera = video::CameraForScene(spec, colour.vehicles, sim.trajectory);
+  g_dir = std::filesystem::temp_directory_path() /
+          ("crashlab_track_bench_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(g_dir);
+  g_camera = (g_dir / "camera.yaml").string();
+  video::SaveCamera(g_camera, camera);
   video::RenderOptions render;
   render.seed = colour.seed;
   for (const auto& [name, scenario, mode] :
-       {std::tuple{"color", &colour, video::TrackMode::kColor},
-        std::tuple{"aruco", static_cast<const crashlab::core::Scenario*>(&tagged),
-                   video::TrackMode::kAruco},
-        std::tuple{"alike", static_cast<const crashlab::core::Scenario*>(&alike),
-                   video::TrackMode::kAppearance}}) {
+       {std::tuple{"color", &colour, "color"},
+        std::tuple{"aruco", static_cast<const crashlab::core::Scenario*>(&tagged), "aruco"},
+        std::tuple{"alike", static_cast<const crashlab::core::Scenario*>(&alike), "appearance"}}) {
     Clip c;
-    c.path = (dir / (std::string(name) + ".mp4")).string();
+    c.path = (g_dir / (std::string(name) + ".mp4")).string();
+    c.vehicles = (g_dir / (std::string(name) + ".yaml")).string();
     c.mode = mode;
-    video::RenderFootage(*scenario, sim.trajectory, g_camera, render, c.path);
-    for (const auto& v : scenario->vehicles) {
-      video::VehicleToTrack t;
-      t.name = v.name;
-      t.aruco_id = v.marker.aruco_id;
-      if (!v.marker.color.empty()) t.color = video::ParseMarkerColor(v.marker.color);
-      c.vehicles.push_back(t);
-    }
+    video::RenderFootage(*scenario, sim.trajectory, camera, render, c.path);
+    crashlab::core::WriteOutputFile(c.vehicles, crashlab::core::ScenarioToYaml(*scenario),
+                                    c.vehicles);
     g_clips[name] = c;
   }
   for (const std::string clip : {"color", "aruco", "alike"}) {
@@ -139,6 +140,6 @@ int main(int argc, char** argv) {
         "(target >= 0.8)\n",
         clip.c_str(), decode, track, track / decode);
   }
-  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(g_dir);
   return 0;
 }

@@ -275,11 +275,16 @@ void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
     const double stated_m = std::max(specs[k].length_m, specs[k].width_m);
     if (!(s.measured_size_px[k] > 0.0) || !(vehicles[k].size_px > 0.0)) continue;
     const double measured_m = stated_m * s.measured_size_px[k] / vehicles[k].size_px;
+    // A robot's colour is its cap, smaller than the robot: only a region
+    // larger than the robot is doubtful.
+    const bool cap = specs[k].body == core::BodyKind::kRobot && vehicles[k].color.has_value();
     char buf[300];
-    std::snprintf(buf, sizeof buf, "%s%s: %.3f m across in the picture, %.3f m stated",
-                  sizes.empty() ? "" : "; ", specs[k].name.c_str(), measured_m, stated_m);
+    std::snprintf(buf, sizeof buf, "%s%s: %s%.3f m across in the picture, %.3f m stated",
+                  sizes.empty() ? "" : "; ", specs[k].name.c_str(), cap ? "its cap " : "",
+                  measured_m, stated_m);
     sizes += buf;
-    if (std::fabs(measured_m / stated_m - 1.0) > kSizeWarnShare) {
+    if (cap ? measured_m > (1.0 + kSizeWarnShare) * stated_m
+            : std::fabs(measured_m / stated_m - 1.0) > kSizeWarnShare) {
       std::snprintf(buf, sizeof buf,
                     "vehicle '%s' measures %.3f m across in the picture but %.3f m is stated "
                     "(%+.0f %%): check its size in the vehicles file, or whether the tracker "

@@ -27,6 +27,9 @@ constexpr double kTouchDiameters = 1.1;
 constexpr double kExclusionDiameters = 0.75;
 // The prediction's pull: the score loses this much at the window's edge.
 constexpr double kPriorWeight = 0.2;
+// A found object is searched for first within this many diameters (plus
+// three times its last miss) of its prediction.
+constexpr double kNarrowDiameters = 0.1;
 // The symmetry that centres an object is taken over this many diameters.
 constexpr double kSymmetryDiameters = 0.55;
 // A match whose template peak lies farther than this many diameters from the
@@ -233,7 +236,10 @@ std::string FrameList(const std::vector<int>& frames) {
       break;
     }
     out += std::to_string(frames[i]);
-    if (j > i) out += "-" + std::to_string(frames[j]);
+    if (j > i) {
+      out += '-';
+      out += std::to_string(frames[j]);
+    }
     ++runs;
     i = j + 1;
   }
@@ -283,7 +289,8 @@ AppearanceDetector::AppearanceDetector(const std::vector<VehicleToTrack>& vehicl
       worst_drift_px_(vehicles.size(), 0.0),
       waiting_since_(vehicles.size(), -1),
       naming_(vehicles.size(), TrackNaming::kGiven),
-      centre_offsets_(vehicles.size()) {}
+      centre_offsets_(vehicles.size()),
+      miss_px_(vehicles.size(), -1.0) {}
 
 std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const cv::Mat& bgr,
                                                                            std::size_t k) {
@@ -313,7 +320,7 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
   for (const auto& c : contours) {
     const cv::Moments m = cv::moments(c);
     if (m.m00 < options_.min_area_px2) continue;
-    Blob b{cv::boundingRect(c), m.m00, {m.m10, m.m01}, c};
+    Blob b{cv::boundingRect(c), m.m00, {m.m10, m.m01}, c, 0.0, {}};
     if (plain_round) {
       // The largest disc inside the region, holes filled: the object itself
       // where its region holds more (its shadow, motion blur, the finger
@@ -323,10 +330,8 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
                        cv::LINE_8, cv::noArray(), 0, {1 - b.box.x, 1 - b.box.y});
       cv::Mat dist;
       cv::distanceTransform(inside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-      double r = 0.0;
       cv::Point at;
-      cv::minMaxLoc(dist, nullptr, &r, nullptr, &at);
-      b.disc_r = r;
+      cv::minMaxLoc(dist, nullptr, &b.disc_r, nullptr, &at);
       b.disc_centre = cv::Point2d(at.x - 1 + b.box.x, at.y - 1 + b.box.y);
     }
     blobs.push_back(std::move(b));
@@ -533,29 +538,54 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     m.reach = error * diameter_px_[k] * since + moved;
     const cv::Size ts = tsize_[k];
     const int hw = ts.width / 2, hh = ts.height / 2;
-    // The window may reach past the picture's edge (padded by replicating
-    // it), so that an object near the edge is still matched where it is.
-    const cv::Rect window(static_cast<int>(std::floor(m.predicted.x - m.reach)) - hw,
-                          static_cast<int>(std::floor(m.predicted.y - m.reach)) - hh,
-                          static_cast<int>(std::ceil(2 * m.reach)) + ts.width + 1,
-                          static_cast<int>(std::ceil(2 * m.reach)) + ts.height + 1);
-    const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
-    if (inside.width <= ts.width / 2 || inside.height <= ts.height / 2) continue;
-    m.window = window;
-    cv::copyMakeBorder(FeaturesOf(bgr, inside), m.features, inside.y - window.y,
-                       window.br().y - inside.br().y, inside.x - window.x,
-                       window.br().x - inside.br().x, cv::BORDER_REPLICATE);
-    cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
-    m.origin = {window.x + hw, window.y + hh};
-    // The prediction pulls: a look-alike farther off must match better.
-    const double pull = kPriorWeight / (m.reach * m.reach);
-    for (int y = 0; y < m.response.rows; ++y) {
-      float* row = m.response.ptr<float>(y);
-      const double dy = m.origin.y + y - m.predicted.y;
-      for (int x = 0; x < m.response.cols; ++x) {
-        const double dx = m.origin.x + x - m.predicted.x;
-        row[x] -= static_cast<float>(pull * (dx * dx + dy * dy));
+    // The response over a window `reach` about the prediction; the pull of
+    // the prediction is the whole reach's either way.
+    const auto match = [&](double reach) {
+      // The window may reach past the picture's edge (padded by replicating
+      // it), so that an object near the edge is still matched where it is.
+      const cv::Rect window(static_cast<int>(std::floor(m.predicted.x - reach)) - hw,
+                            static_cast<int>(std::floor(m.predicted.y - reach)) - hh,
+                            static_cast<int>(std::ceil(2 * reach)) + ts.width + 1,
+                            static_cast<int>(std::ceil(2 * reach)) + ts.height + 1);
+      const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
+      if (inside.width <= ts.width / 2 || inside.height <= ts.height / 2) return false;
+      m.window = window;
+      m.features = FeaturesOf(bgr, inside);
+      if (inside != window) {
+        cv::copyMakeBorder(m.features, m.features, inside.y - window.y,
+                           window.br().y - inside.br().y, inside.x - window.x,
+                           window.br().x - inside.br().x, cv::BORDER_REPLICATE);
       }
+      cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
+      m.origin = {window.x + hw, window.y + hh};
+      // The prediction pulls: a look-alike farther off must match better.
+      const double pull = kPriorWeight / (m.reach * m.reach);
+      for (int y = 0; y < m.response.rows; ++y) {
+        float* row = m.response.ptr<float>(y);
+        const double dy = m.origin.y + y - m.predicted.y;
+        for (int x = 0; x < m.response.cols; ++x) {
+          const double dx = m.origin.x + x - m.predicted.x;
+          row[x] -= static_cast<float>(pull * (dx * dx + dy * dy));
+        }
+      }
+      return true;
+    };
+    // Searched first near the prediction, as far as it has lately missed
+    // (most of the work of a frame is this match): the whole reach again
+    // where the best match there lies at that window's edge or is weak.
+    const double narrow = since == 1 && p.updates >= 2 && miss_px_[k] >= 0.0
+                              ? kNarrowDiameters * diameter_px_[k] + 3.0 * miss_px_[k] + 2.0
+                              : m.reach;
+    if (narrow < m.reach) {
+      if (!match(narrow)) continue;
+      double score = 0.0;
+      cv::Point peak;
+      cv::minMaxLoc(m.response, nullptr, &score, nullptr, &peak);
+      const bool edge = peak.x <= 1 || peak.y <= 1 || peak.x >= m.response.cols - 2 ||
+                        peak.y >= m.response.rows - 2;
+      if ((edge || score < kUpdateScore) && !match(m.reach)) continue;
+    } else if (!match(m.reach)) {
+      continue;
     }
     order.push_back(k);
   }
@@ -631,10 +661,12 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
       if (score_[k] > kUpdateScore) {
         cv::Mat patch;
         cv::getRectSubPix(m.features, tsize_[k], cv::Point2f(*chosen[k] - tl), patch, CV_32F);
-        templates_[k] = (1.0 - kTemplateRate) * templates_[k] + kTemplateRate * patch;
+        cv::addWeighted(templates_[k], 1.0 - kTemplateRate, patch, kTemplateRate, 0.0,
+                        templates_[k]);
       }
     }
     if (score_[k] < kUpdateScore) weak_frames_[k].push_back(frame_index);
+    miss_px_[k] = cv::norm(*chosen[k] - matches[k].predicted);
     r.u_px = chosen[k]->x;
     r.v_px = chosen[k]->y;
     r.area_px2 = 0.25 * M_PI * d * d;

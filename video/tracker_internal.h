@@ -362,6 +362,8 @@ class AppearanceDetector {
   // Found round objects not kept on their centres: their centre of symmetry
   // less the followed point, in the frames where it showed one.
   std::vector<std::vector<cv::Point2d>> centre_offsets_;
+  // How far each was from its prediction when last found [px]; -1 unknown.
+  std::vector<double> miss_px_;
 };
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)
