@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flags.h"
 #include "core/output_dir.h"
 #include "core/random.h"
 #include "estimation/experiment.h"
@@ -273,16 +274,31 @@ std::array<int, 2> RunDesign(int trials) {
 int main(int argc, char** argv) {
   int seeds = 5, lamps = 3, trials = 20, custom = 1;
   double duration = 10.0, min_correct = 0.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    const double v = std::atof(argv[i + 1]);
-    if (flag == "--seeds") seeds = static_cast<int>(v);
-    if (flag == "--lamps") lamps = static_cast<int>(v);
-    if (flag == "--duration") duration = v;
-    if (flag == "--trials") trials = static_cast<int>(v);
-    if (flag == "--custom") custom = static_cast<int>(v);
-    if (flag == "--min-correct") min_correct = v;
-  }
+  crashlab::bench::ParseFlags(
+      argc, argv,
+      "Usage: identify_bench [--seeds N] [--lamps N] [--duration S] [--custom 0|1]\n"
+      "                      [--trials N] [--min-correct F]\n"
+      "The identification confusion matrix over rendered runs, the custom map's test, and\n"
+      "the designed experiment against a random lamp; with F > 0, exit 1 when fewer than F\n"
+      "of the runs are ranked right.\n",
+      [&](const std::string& flag, const std::string& value) {
+        const double v = std::atof(value.c_str());
+        if (flag == "--seeds")
+          seeds = static_cast<int>(v);
+        else if (flag == "--lamps")
+          lamps = static_cast<int>(v);
+        else if (flag == "--duration")
+          duration = v;
+        else if (flag == "--trials")
+          trials = static_cast<int>(v);
+        else if (flag == "--custom")
+          custom = static_cast<int>(v);
+        else if (flag == "--min-correct")
+          min_correct = v;
+        else
+          return false;
+        return true;
+      });
   const fs::path tmp =
       fs::temp_directory_path() / ("crashlab_identify_bench_" + std::to_string(std::rand()));
   int status = 0;

@@ -38,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/flags.h"
 #include "core/random.h"
 #include "core/scenario.h"
 #include "core/units.h"
@@ -101,7 +102,7 @@ Crash MakeCrash(std::uint64_t seed, int index, int attempt) {
   c.description = text;
   for (int k = 0; k < 2; ++k) {
     VehicleSpec v;
-    v.name = k == 0 ? "a" : "b";
+    v.name = std::string(1, static_cast<char>('a' + k));
     v.mass_kg = Uniform(rng, 0.3, 0.9);
     v.controller.kind = crashlab::core::ControllerKind::kNone;
     double speed = 0.0;
@@ -274,27 +275,33 @@ int main(int argc, char** argv) {
   int crashes = 200, first = 0, jobs = 2;
   std::uint64_t seed = 1;
   double min_coverage = -1.0, max_coverage = 2.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    if (flag == "--crashes")
-      crashes = std::atoi(argv[i + 1]);
-    else if (flag == "--first")
-      first = std::atoi(argv[i + 1]);
-    else if (flag == "--seed")
-      seed = std::strtoull(argv[i + 1], nullptr, 10);
-    else if (flag == "--jobs")
-      jobs = std::max(1, std::atoi(argv[i + 1]));
-    else if (flag == "--min-coverage")
-      min_coverage = std::atof(argv[i + 1]);
-    else if (flag == "--max-coverage")
-      max_coverage = std::atof(argv[i + 1]);
-    else if (flag == "--sigma-scale")
-      g_sigma_scale = std::atof(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "impact_coverage: unknown flag %s\n", flag.c_str());
-      return 2;
-    }
-  }
+  crashlab::bench::ParseFlags(
+      argc, argv,
+      "Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]\n"
+      "                       [--min-coverage F] [--max-coverage F] [--sigma-scale S]\n"
+      "A Monte Carlo of random passive and driven crashes, each fitted by simulation in\n"
+      "the loop: the fraction of 95 % intervals that cover the simulator's truth (delta-v,\n"
+      "PDOF, restitution, start speeds). Defaults: 200 crashes, seed 1, 2 jobs. Exit 1\n"
+      "when the pooled coverage is outside [--min-coverage, --max-coverage].\n",
+      [&](const std::string& flag, const std::string& value) {
+        if (flag == "--crashes")
+          crashes = std::atoi(value.c_str());
+        else if (flag == "--first")
+          first = std::atoi(value.c_str());
+        else if (flag == "--seed")
+          seed = std::strtoull(value.c_str(), nullptr, 10);
+        else if (flag == "--jobs")
+          jobs = std::max(1, std::atoi(value.c_str()));
+        else if (flag == "--min-coverage")
+          min_coverage = std::atof(value.c_str());
+        else if (flag == "--max-coverage")
+          max_coverage = std::atof(value.c_str());
+        else if (flag == "--sigma-scale")
+          g_sigma_scale = std::atof(value.c_str());
+        else
+          return false;
+        return true;
+      });
   if (!(g_sigma_scale > 0.0)) {
     std::fprintf(stderr, "impact_coverage: --sigma-scale must be positive\n");
     return 2;

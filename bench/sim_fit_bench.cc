@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flags.h"
 #include "core/tracks.h"
 #include "estimation/sim_fit.h"
 #include "pipeline/demo.h"
@@ -42,9 +43,17 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   int repeats = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--repeats") repeats = std::max(1, std::atoi(argv[i + 1]));
-  }
+  crashlab::bench::ParseFlags(
+      argc, argv,
+      "Usage: sim_fit_bench [--repeats N]   (default 3; run from the project root)\n"
+      "Simulation in the loop on the demo clip: wall time and simulations per second of\n"
+      "three set-ups, interleaved (before: line search, one thread; serial: none, one\n"
+      "thread; after: none, every core). Target: after <= 5 s.\n",
+      [&](const std::string& flag, const std::string& value) {
+        if (flag != "--repeats") return false;
+        repeats = std::max(1, std::atoi(value.c_str()));
+        return true;
+      });
   namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() / ("crashlab_sim_fit_bench_" + std::to_string(std::rand()));

@@ -190,13 +190,20 @@ SimFitVehicle SimulationFit::VehicleEstimate(std::size_t v, const double* cov, d
   fv.first_seen_s = track_of_[v]->points.front().t_s;
   fv.x_m = MakeEstimate(best.x_m, sigma(ParameterLayout::kX), z_);
   fv.y_m = MakeEstimate(best.y_m, sigma(ParameterLayout::kY), z_);
-  fv.heading_rad = MakeEstimate(std::remainder(best.heading_rad, 2 * M_PI),
-                                sigma(ParameterLayout::kHeading), z_);
   const std::optional<double> drive_sigma = sigma(ParameterLayout::kDrive);
   if (!layout_.cruising()) {
-    fv.speed_mps = MakeEstimate(best.drive, drive_sigma, z_);
+    // The start velocity is fitted as a signed speed along the heading; a
+    // speed is reported as a speed (>= 0), its heading turned half round
+    // where the fit's is negative: the same velocity.
+    const bool backward = best.drive < 0.0;
+    fv.heading_rad =
+        MakeEstimate(std::remainder(best.heading_rad + (backward ? M_PI : 0.0), 2 * M_PI),
+                     sigma(ParameterLayout::kHeading), z_);
+    fv.speed_mps = MakeEstimate(std::abs(best.drive), drive_sigma, z_);
     return fv;
   }
+  fv.heading_rad = MakeEstimate(std::remainder(best.heading_rad, 2 * M_PI),
+                                sigma(ParameterLayout::kHeading), z_);
   // The start speed the fitted voltage gives, and its sigma through
   // d(speed)/d(voltage), both from the simulator.
   fv.supply_v = MakeEstimate(best.drive, drive_sigma, z_);

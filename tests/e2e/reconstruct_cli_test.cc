@@ -432,6 +432,14 @@ TEST(ReconstructCli, TrackerProjectMassesNeedAUnit) {
       << plain.output;
   EXPECT_NE(plain.output.find("mass: mass B 2 kg (the vehicles file; it wins"), std::string::npos)
       << plain.output;
+  // The simulation fit's start speeds are speeds (>= 0): the puck nearly at
+  // rest, fitted as a small signed speed backward along its heading, has its
+  // heading turned half round instead.
+  const auto sim = nlohmann::json::parse(ReadFile(dir / "plain" / "simulation_fit.json"));
+  for (const auto& [name, v] : sim["vehicles"].items()) {
+    EXPECT_GE(v["speed_mps"]["value"].get<double>(), 0.0) << name;
+    EXPECT_LE(std::abs(v["heading_deg"]["value"].get<double>()), 180.0) << name;
+  }
   const RunResult kg = RunCrashlab("reconstruct " + clip + vehicles + " --trk-mass-unit kg --out " +
                                    (dir / "kg").string());
   ASSERT_EQ(kg.exit_code, 0) << kg.output;
