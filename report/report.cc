@@ -277,6 +277,9 @@ Folder ParseFolder(const FolderContents& c, const std::string& kind) {
     if (it == c.files.end() || !f.masses_kg.empty()) continue;
     for (const auto& v : core::ParseScenario(it->second, name).vehicles) {
       f.masses_kg.emplace_back(v.name, v.mass_kg);
+      if (v.body == core::BodyKind::kRobot && v.controller.kind == core::ControllerKind::kNone) {
+        f.fixed_pwm.emplace_back(v.name, v.controller.pwm);
+      }
     }
   }
   AddNames(f.names, f.tracked);

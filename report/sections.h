@@ -47,7 +47,10 @@ struct Folder {
   std::optional<CsvTable> sweep;                          // sweep: sweep.csv
   std::optional<JsonNode> sweep_manifest;                 // sweep: sweep.json
   std::vector<std::pair<std::string, double>> masses_kg;  // scenario.resolved.yaml
-  std::vector<std::string> names;                         // every vehicle, in the order first seen
+  // Robots driven at a constant PWM (controller none; `pwm: auto` resolved
+  // to the PWM it solved): scenario.resolved.yaml.
+  std::vector<std::pair<std::string, int>> fixed_pwm;
+  std::vector<std::string> names;  // every vehicle, in the order first seen
 
   // A vehicle's colour: its name's where it names one (red, blue...), else
   // one of a fixed palette by its place in `names`.

@@ -582,8 +582,13 @@ std::string StartSpeedsLine(const Folder& f) {
               Shown({std::hypot(p.vx_mps[0], p.vy_mps[0]), std::nullopt}) + " m/s";
   }
   if (speeds.empty()) return "";
+  std::string drives;
+  for (const auto& [name, pwm] : f.fixed_pwm) {
+    drives += (drives.empty() ? "" : ", ") + name + " at PWM " + std::to_string(pwm) + " of 255";
+  }
+  if (!drives.empty()) drives = " Driven at a constant PWM: " + drives + ".";
   return "At the start (t = " + Fixed(t0_s, 3) + " s): " + speeds +
-         "; the table gives the speeds just before and just after the impact.";
+         "; the table gives the speeds just before and just after the impact." + drives;
 }
 
 void SimulationSummary(const Folder& f, HtmlPage& page) {
@@ -613,7 +618,10 @@ void SimulationSummary(const Folder& f, HtmlPage& page) {
   const std::string start = StartSpeedsLine(f);
   if (!start.empty()) {
     page.Paragraph(start);
-    page.Source("trajectory.csv: vx_mps, vy_mps of each vehicle's first row");
+    page.Source("trajectory.csv: vx_mps, vy_mps of each vehicle's first row" +
+                std::string(f.fixed_pwm.empty() ? ""
+                                                : "; scenario.resolved.yaml: controller pwm "
+                                                  "(pwm: auto written as the PWM it solved)"));
   }
   page.AddTable(BodyTable(*b));
   page.Source(FrameNote(f, true));

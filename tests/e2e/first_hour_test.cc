@@ -214,6 +214,12 @@ TEST(FirstHour, ACrashStagedBySpeed) {
   const std::string start_line = Paragraph(html, "At the start ");
   std::printf("the page: %s\n", start_line.c_str());
   EXPECT_EQ(start_line.rfind(start + "; ", 0), 0u) << start_line;
+  // blue's `pwm: auto`, as the PWM the simulator solved for it.
+  std::smatch pwm;
+  const std::string resolved = ReadFile(out / "scenario.resolved.yaml");
+  ASSERT_TRUE(std::regex_search(resolved, pwm, std::regex(R"(pwm: ([0-9]+))"))) << resolved;
+  EXPECT_NE(start_line.find("blue at PWM " + pwm.str(1) + " of 255"), std::string::npos)
+      << start_line;
   EXPECT_EQ(start_line.rfind(Quoted(block.after), 0), 0u)
       << "the doc quotes: " << Quoted(block.after);
   for (const char* side : {"before", "after"}) {
