@@ -1,6 +1,6 @@
 // Tracking real footage against Tracker's hand marks (datasets/real), the
 // way a teacher would use it: each clip tracked with crashlab's defaults plus
-// only its calibration (the .trk, or the .trz's own), in six ways:
+// only its calibration (the .trk, or the .trz's own), in seven ways:
 //   as written   the bundled vehicles file;
 //   renamed      the vehicles named otherwise (V1, V2), so none starts from
 //                the project's hand marks: the automatic start;
@@ -8,7 +8,9 @@
 //   size x1.15   renamed, 15 % large;
 //   wrong colour renamed, one vehicle's colour described wrongly (the named
 //                colour 60 degrees of hue away; a colour for an unmarked one);
-//   no colour    renamed, no colour for any: told by their looks alone.
+//   no colour    renamed, no colour for any: told by their looks alone;
+//   one plain    renamed, the first vehicle's colour left out (a mix: one
+//                puck by its colour, one by its looks).
 // Then per hand-marked track: RMSE to the marks, the limit hypot(1.5 px, the
 // marks' own scatter), identity swaps, and marked frames not tracked (a
 // "merged" or "border" row counts as tracked when within 3 px). The wrong
@@ -85,10 +87,10 @@ std::vector<std::string> WriteVehicles(const Clip& clip, const Way& way, const f
   std::vector<std::string> names;
   for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
     const auto& v = file.vehicles[k];
-    const std::string name = way.rename ? "V" + std::to_string(k + 1) : v.name;
+    const std::string name = way.rename ? std::string(1, 'V') + std::to_string(k + 1) : v.name;
     std::string colour = v.marker.color;
     if (way.wrong_colour && k == 0) colour = WrongColour(colour);
-    if (way.no_colour) colour.clear();
+    if (way.no_colour || (way.first_plain && k == 0)) colour.clear();
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   "  - {name: \"%s\", mass_kg: %.17g, length_m: %.17g, width_m: %.17g, "

@@ -82,6 +82,7 @@ struct Way {
   double size_factor = 1.0;
   bool wrong_colour = false;
   bool no_colour = false;
+  bool first_plain = false;
 };
 
 inline const std::vector<Way> kWays = {{"as written"},
@@ -89,6 +90,7 @@ inline const std::vector<Way> kWays = {{"as written"},
                                        {"size x0.85", true, 0.85},
                                        {"size x1.15", true, 1.15},
                                        {"wrong colour", true, 1.0, true},
-                                       {"no colour", true, 1.0, false, true}};
+                                       {"no colour", true, 1.0, false, true},
+                                       {"one plain", true, 1.0, false, false, true}};
 
 }  // namespace crashlab::bench

@@ -116,6 +116,22 @@ void AppearanceDetector::StartGroup(const std::vector<std::size_t>& group,
     }
   }
   if (found.size() < 2) largest.reset();
+  // A plain round one beside a puck already followed of about its stated
+  // size (one described by a colour: the hidden clip's green and grey
+  // pucks) takes that puck's measured size, as look-alikes found together
+  // take the largest's, and looks like it.
+  std::optional<std::pair<cv::Point2d, double>> like;
+  if (!first.color && first.round() && first.size_px > 0) {
+    double closest = 0.3;
+    for (const auto& [p, d] : taken) {
+      const double off = std::fabs(d / first.size_px - 1.0);
+      if (off < closest) {
+        closest = off;
+        like = {p, d};
+      }
+    }
+  }
+  if (like) largest = cv::Size2d(like->second, like->second);
   const auto start = [&](std::size_t v, const Candidate& c, TrackNaming naming) {
     const double stated = vehicles_[v].size_px;
     cv::Size2d extent = MeasuredExtent(c.extent, vehicles_[v]);
@@ -183,13 +199,16 @@ void AppearanceDetector::StartGroup(const std::vector<std::size_t>& group,
     naming = TrackNaming::kOrderSeen;
   }
   if (found.size() > rest.size()) {
-    // Plain round look-alikes: those that look most like the largest found,
-    // ring by ring (a puck, not the hand beside it); others, the largest.
+    // Plain round look-alikes: those that look most like a puck already
+    // followed of about their size (one described by a colour), else like
+    // the largest found, ring by ring (a puck, not the hand beside it);
+    // others, the largest.
     if (!first.color && first.round() && first.size_px > 0) {
       std::vector<std::pair<double, std::size_t>> likeness;
       for (std::size_t i = 0; i < found.size(); ++i) {
-        const double l =
-            i == 0 ? 1.0 : RadialLikeness(bgr, found[0].centre, found[i].centre, first.size_px);
+        const double l = !like && i == 0 ? 1.0
+                                         : RadialLikeness(bgr, like ? like->first : found[0].centre,
+                                                          found[i].centre, first.size_px);
         likeness.push_back({-l, i});
       }
       std::stable_sort(likeness.begin(), likeness.end());
