@@ -108,28 +108,6 @@ cv::Mat CandidateMask(const cv::Mat& bgr, const VehicleToTrack& v, const cv::Mat
   return mask;
 }
 
-// What the templates are made of: the grey image, smoothed a little (the
-// normalised correlation discounts a change of brightness and contrast: a
-// puck that turns from green to white in a bright patch of floor keeps its
-// pattern in grey, where a colour template loses it).
-cv::Mat Features(const cv::Mat& bgr) {
-  cv::Mat grey, out;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  grey.convertTo(out, CV_32F);
-  cv::GaussianBlur(out, out, {0, 0}, 1.0);
-  return out;
-}
-
-// The features of `rect` of the frame: computed over it and a margin (then
-// equal to the whole frame's there), since a window is all a frame needs.
-cv::Mat FeaturesOf(const cv::Mat& bgr, cv::Rect rect) {
-  constexpr int kMargin = 4;  // the smoothing's reach
-  const cv::Rect grown = cv::Rect(rect.x - kMargin, rect.y - kMargin, rect.width + 2 * kMargin,
-                                  rect.height + 2 * kMargin) &
-                         cv::Rect(0, 0, bgr.cols, bgr.rows);
-  return Features(bgr(grown))(rect - grown.tl());
-}
-
 // The point within +-range px of `guess` about which the features within
 // `radius` are most nearly point-symmetric (a disc, a box, a cap on a box):
 // the object's centre, which a colour region's centroid is not when light
@@ -247,6 +225,28 @@ std::string FrameList(const std::vector<int>& frames) {
 }
 
 }  // namespace
+
+// What the templates are made of: the grey image, smoothed a little (the
+// normalised correlation discounts a change of brightness and contrast: a
+// puck that turns from green to white in a bright patch of floor keeps its
+// pattern in grey, where a colour template loses it).
+cv::Mat Features(const cv::Mat& bgr) {
+  cv::Mat grey, out;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  grey.convertTo(out, CV_32F);
+  cv::GaussianBlur(out, out, {0, 0}, 1.0);
+  return out;
+}
+
+// The features of `rect` of the frame: computed over it and a margin (then
+// equal to the whole frame's there), since a window is all a frame needs.
+cv::Mat FeaturesOf(const cv::Mat& bgr, cv::Rect rect) {
+  constexpr int kMargin = 4;  // the smoothing's reach
+  const cv::Rect grown = cv::Rect(rect.x - kMargin, rect.y - kMargin, rect.width + 2 * kMargin,
+                                  rect.height + 2 * kMargin) &
+                         cv::Rect(0, 0, bgr.cols, bgr.rows);
+  return Features(bgr(grown))(rect - grown.tl());
+}
 
 cv::Size2d MeasuredExtent(std::optional<cv::Size2d> region, const VehicleToTrack& v) {
   const double stated_px = v.size_px;
@@ -405,72 +405,6 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
   return found;
 }
 
-namespace {
-
-// The mean of `features` on each ring of 1 px about `c`, out to `radius`;
-// empty where the rings leave the picture.
-std::vector<double> RadialProfile(const cv::Mat& features, cv::Point c, int radius) {
-  if (c.x - radius < 0 || c.y - radius < 0 || c.x + radius >= features.cols ||
-      c.y + radius >= features.rows) {
-    return {};
-  }
-  std::vector<double> sum(radius + 1, 0.0), count(radius + 1, 0.0);
-  for (int y = -radius; y <= radius; ++y) {
-    const float* row = features.ptr<float>(c.y + y);
-    for (int x = -radius; x <= radius; ++x) {
-      const int ring = static_cast<int>(std::sqrt(static_cast<double>(x * x + y * y)));
-      if (ring > radius) continue;
-      sum[ring] += row[c.x + x];
-      count[ring] += 1.0;
-    }
-  }
-  for (int i = 0; i <= radius; ++i) sum[i] /= count[i];
-  return sum;
-}
-
-double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.empty() || a.size() != b.size()) return 0.0;
-  const double n = static_cast<double>(a.size());
-  double ma = 0.0, mb = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ma += a[i] / n;
-    mb += b[i] / n;
-  }
-  double ab = 0.0, aa = 0.0, bb = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ab += (a[i] - ma) * (b[i] - mb);
-    aa += (a[i] - ma) * (a[i] - ma);
-    bb += (b[i] - mb) * (b[i] - mb);
-  }
-  // A featureless patch (a sleeve, bare floor) is like nothing.
-  return aa > 1e-9 && bb > 1.0 * n ? ab / std::sqrt(aa * bb) : 0.0;
-}
-
-}  // namespace
-
-double AppearanceDetector::RadialLikeness(const cv::Mat& bgr, cv::Point2d a, cv::Point2d b,
-                                          double d) {
-  const int radius = std::max(3, static_cast<int>(std::lround(0.6 * d)));
-  const int reach = std::max(2, static_cast<int>(std::lround(0.2 * d)));
-  const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
-  const auto window = [&](cv::Point2d p, int r) {
-    return cv::Rect(cvRound(p.x) - r, cvRound(p.y) - r, 2 * r + 1, 2 * r + 1) & frame;
-  };
-  const cv::Rect wa = window(a, radius), wb = window(b, radius + reach);
-  const std::vector<double> ref =
-      RadialProfile(FeaturesOf(bgr, wa), cv::Point(cvRound(a.x), cvRound(a.y)) - wa.tl(), radius);
-  const cv::Mat fb = FeaturesOf(bgr, wb);
-  const int step = d > 40.0 ? 2 : 1;
-  double best = 0.0;
-  for (int dy = -reach; dy <= reach; dy += step) {
-    for (int dx = -reach; dx <= reach; dx += step) {
-      const cv::Point at = cv::Point(cvRound(b.x) + dx, cvRound(b.y) + dy) - wb.tl();
-      best = std::max(best, Correlation(ref, RadialProfile(fb, at, radius)));
-    }
-  }
-  return best;
-}
-
 void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at, bool given,
                                cv::Size2d extent, int frame_index) {
   const double d = std::max(extent.width, extent.height);
@@ -507,6 +441,39 @@ void AppearanceDetector::SetUp(std::size_t k, const cv::Mat& bgr, cv::Point2d at
   start_templates_[k] = patch.clone();
 }
 
+bool AppearanceDetector::MatchWindow(std::size_t k, const cv::Mat& bgr, double reach,
+                                     Match& m) const {
+  const cv::Size ts = tsize_[k];
+  const int hw = ts.width / 2, hh = ts.height / 2;
+  // The window may reach past the picture's edge (padded by replicating it),
+  // so that an object near the edge is still matched where it is.
+  const cv::Rect window(static_cast<int>(std::floor(m.predicted.x - reach)) - hw,
+                        static_cast<int>(std::floor(m.predicted.y - reach)) - hh,
+                        static_cast<int>(std::ceil(2 * reach)) + ts.width + 1,
+                        static_cast<int>(std::ceil(2 * reach)) + ts.height + 1);
+  const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (inside.width <= ts.width / 2 || inside.height <= ts.height / 2) return false;
+  m.window = window;
+  m.features = FeaturesOf(bgr, inside);
+  if (inside != window) {
+    cv::copyMakeBorder(m.features, m.features, inside.y - window.y, window.br().y - inside.br().y,
+                       inside.x - window.x, window.br().x - inside.br().x, cv::BORDER_REPLICATE);
+  }
+  cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
+  m.origin = {window.x + hw, window.y + hh};
+  // The prediction pulls: a look-alike farther off must match better.
+  const double pull = kPriorWeight / (m.reach * m.reach);
+  for (int y = 0; y < m.response.rows; ++y) {
+    float* row = m.response.ptr<float>(y);
+    const double dy = m.origin.y + y - m.predicted.y;
+    for (int x = 0; x < m.response.cols; ++x) {
+      const double dx = m.origin.x + x - m.predicted.x;
+      row[x] -= static_cast<float>(pull * (dx * dx + dy * dy));
+    }
+  }
+  return true;
+}
+
 void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
                                 double t, int frame_index, std::vector<Detection>& rows,
                                 TrackSummary& summary) {
@@ -514,14 +481,6 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
   if (std::find(start_frame_.begin(), start_frame_.end(), -1) != start_frame_.end()) {
     StartMissing(bgr, predictors, t, frame_index);
   }
-  struct Match {
-    cv::Mat features;  // of the window
-    cv::Rect window;
-    cv::Mat response;
-    cv::Point origin;  // the response's (0, 0) as a template centre in the frame
-    cv::Point2d predicted;
-    double reach = 0.0;
-  };
   std::vector<Match> matches(n);
   std::vector<std::size_t> order;
   for (std::size_t k = 0; k < n; ++k) {
@@ -536,40 +495,6 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
     // clip that starts with the objects moving).
     const double error = p.updates == 0 ? 1.5 : 0.4;
     m.reach = error * diameter_px_[k] * since + moved;
-    const cv::Size ts = tsize_[k];
-    const int hw = ts.width / 2, hh = ts.height / 2;
-    // The response over a window `reach` about the prediction; the pull of
-    // the prediction is the whole reach's either way.
-    const auto match = [&](double reach) {
-      // The window may reach past the picture's edge (padded by replicating
-      // it), so that an object near the edge is still matched where it is.
-      const cv::Rect window(static_cast<int>(std::floor(m.predicted.x - reach)) - hw,
-                            static_cast<int>(std::floor(m.predicted.y - reach)) - hh,
-                            static_cast<int>(std::ceil(2 * reach)) + ts.width + 1,
-                            static_cast<int>(std::ceil(2 * reach)) + ts.height + 1);
-      const cv::Rect inside = window & cv::Rect(0, 0, bgr.cols, bgr.rows);
-      if (inside.width <= ts.width / 2 || inside.height <= ts.height / 2) return false;
-      m.window = window;
-      m.features = FeaturesOf(bgr, inside);
-      if (inside != window) {
-        cv::copyMakeBorder(m.features, m.features, inside.y - window.y,
-                           window.br().y - inside.br().y, inside.x - window.x,
-                           window.br().x - inside.br().x, cv::BORDER_REPLICATE);
-      }
-      cv::matchTemplate(m.features, templates_[k], m.response, cv::TM_CCOEFF_NORMED);
-      m.origin = {window.x + hw, window.y + hh};
-      // The prediction pulls: a look-alike farther off must match better.
-      const double pull = kPriorWeight / (m.reach * m.reach);
-      for (int y = 0; y < m.response.rows; ++y) {
-        float* row = m.response.ptr<float>(y);
-        const double dy = m.origin.y + y - m.predicted.y;
-        for (int x = 0; x < m.response.cols; ++x) {
-          const double dx = m.origin.x + x - m.predicted.x;
-          row[x] -= static_cast<float>(pull * (dx * dx + dy * dy));
-        }
-      }
-      return true;
-    };
     // Searched first near the prediction, as far as it has lately missed
     // (most of the work of a frame is this match): the whole reach again
     // where the best match there lies at that window's edge or is weak.
@@ -577,14 +502,14 @@ void AppearanceDetector::Detect(const cv::Mat& bgr, const std::vector<Predictor>
                               ? kNarrowDiameters * diameter_px_[k] + 3.0 * miss_px_[k] + 2.0
                               : m.reach;
     if (narrow < m.reach) {
-      if (!match(narrow)) continue;
+      if (!MatchWindow(k, bgr, narrow, m)) continue;
       double score = 0.0;
       cv::Point peak;
       cv::minMaxLoc(m.response, nullptr, &score, nullptr, &peak);
       const bool edge = peak.x <= 1 || peak.y <= 1 || peak.x >= m.response.cols - 2 ||
                         peak.y >= m.response.rows - 2;
-      if ((edge || score < kUpdateScore) && !match(m.reach)) continue;
-    } else if (!match(m.reach)) {
+      if ((edge || score < kUpdateScore) && !MatchWindow(k, bgr, m.reach, m)) continue;
+    } else if (!MatchWindow(k, bgr, m.reach, m)) {
       continue;
     }
     order.push_back(k);

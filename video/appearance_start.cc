@@ -23,6 +23,72 @@ constexpr double kAlikeShare = 0.8;
 
 }  // namespace
 
+namespace {
+
+// The mean of `features` on each ring of 1 px about `c`, out to `radius`;
+// empty where the rings leave the picture.
+std::vector<double> RadialProfile(const cv::Mat& features, cv::Point c, int radius) {
+  if (c.x - radius < 0 || c.y - radius < 0 || c.x + radius >= features.cols ||
+      c.y + radius >= features.rows) {
+    return {};
+  }
+  std::vector<double> sum(radius + 1, 0.0), count(radius + 1, 0.0);
+  for (int y = -radius; y <= radius; ++y) {
+    const float* row = features.ptr<float>(c.y + y);
+    for (int x = -radius; x <= radius; ++x) {
+      const int ring = static_cast<int>(std::sqrt(static_cast<double>(x * x + y * y)));
+      if (ring > radius) continue;
+      sum[ring] += row[c.x + x];
+      count[ring] += 1.0;
+    }
+  }
+  for (int i = 0; i <= radius; ++i) sum[i] /= count[i];
+  return sum;
+}
+
+double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.empty() || a.size() != b.size()) return 0.0;
+  const double n = static_cast<double>(a.size());
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / n;
+    mb += b[i] / n;
+  }
+  double ab = 0.0, aa = 0.0, bb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) * (a[i] - ma);
+    bb += (b[i] - mb) * (b[i] - mb);
+  }
+  // A featureless patch (a sleeve, bare floor) is like nothing.
+  return aa > 1e-9 && bb > 1.0 * n ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
+}  // namespace
+
+double AppearanceDetector::RadialLikeness(const cv::Mat& bgr, cv::Point2d a, cv::Point2d b,
+                                          double d) {
+  const int radius = std::max(3, static_cast<int>(std::lround(0.6 * d)));
+  const int reach = std::max(2, static_cast<int>(std::lround(0.2 * d)));
+  const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
+  const auto window = [&](cv::Point2d p, int r) {
+    return cv::Rect(cvRound(p.x) - r, cvRound(p.y) - r, 2 * r + 1, 2 * r + 1) & frame;
+  };
+  const cv::Rect wa = window(a, radius), wb = window(b, radius + reach);
+  const std::vector<double> ref =
+      RadialProfile(FeaturesOf(bgr, wa), cv::Point(cvRound(a.x), cvRound(a.y)) - wa.tl(), radius);
+  const cv::Mat fb = FeaturesOf(bgr, wb);
+  const int step = d > 40.0 ? 2 : 1;
+  double best = 0.0;
+  for (int dy = -reach; dy <= reach; dy += step) {
+    for (int dx = -reach; dx <= reach; dx += step) {
+      const cv::Point at = cv::Point(cvRound(b.x) + dx, cvRound(b.y) + dy) - wb.tl();
+      best = std::max(best, Correlation(ref, RadialProfile(fb, at, radius)));
+    }
+  }
+  return best;
+}
+
 void AppearanceDetector::StartMissing(const cv::Mat& bgr, const std::vector<Predictor>& predictors,
                                       double t, int frame_index) {
   const std::size_t n = vehicles_.size();

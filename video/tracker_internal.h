@@ -331,6 +331,19 @@ class AppearanceDetector {
   void StartGroup(const std::vector<std::size_t>& group, std::vector<Candidate> found,
                   const cv::Mat& bgr, int frame_index,
                   std::vector<std::pair<cv::Point2d, double>>& taken);
+  // One vehicle's template matched about its prediction this frame.
+  struct Match {
+    cv::Mat features;  // of the window
+    cv::Rect window;
+    cv::Mat response;
+    cv::Point origin;  // the response's (0, 0) as a template centre in the frame
+    cv::Point2d predicted;
+    double reach = 0.0;  // how far it may be from the prediction [px]
+  };
+  // Vehicle k's template matched over a window `reach` about m.predicted
+  // (the response pulled towards the prediction as over m.reach); false
+  // where the window lies outside the picture.
+  bool MatchWindow(std::size_t k, const cv::Mat& bgr, double reach, Match& m) const;
   // How alike the objects of about `d` px across at `a` and near `b` look,
   // ring by ring from their centres (rotation does not change it): the
   // correlation of their grey radial profiles, the best within a fifth of
@@ -365,6 +378,12 @@ class AppearanceDetector {
   // How far each was from its prediction when last found [px]; -1 unknown.
   std::vector<double> miss_px_;
 };
+
+// What appearance mode's templates are made of: the grey image, smoothed a
+// little (appearance_detector.cc); FeaturesOf: of `rect` of the frame only
+// (equal to the whole frame's there).
+cv::Mat Features(const cv::Mat& bgr);
+cv::Mat FeaturesOf(const cv::Mat& bgr, cv::Rect rect);
 
 // ---------------------------------------------------------------- overlay (track_overlay.cc)
 
