@@ -654,13 +654,11 @@ int AppearanceDetector::TrackBack(std::size_t k, const std::vector<cv::Mat>& ear
     cv::minMaxLoc(response, nullptr, &score, nullptr, &peak);
     if (score < kMinScore) break;
     cv::Point2d found = SubPixelPeak(response, peak) + cv::Point2d(origin);
-    // Followed out of the picture only while three quarters of it show: a
-    // match on the padding past the edge is not a measurement.
-    const double margin = 0.25 * d;
-    if (found.x < margin || found.y < margin || found.x > bgr.cols - 1 - margin ||
-        found.y > bgr.rows - 1 - margin) {
-      break;
-    }
+    // Followed out of the picture while its centre is in it (at least half
+    // of it shows, as where Tracker's hand marks begin on a puck entering
+    // the picture): a match whose centre lies on the padding past the edge is
+    // not a measurement. Such rows are `border`, left out of every fit.
+    if (found.x < 0.0 || found.y < 0.0 || found.x > bgr.cols - 1 || found.y > bgr.rows - 1) break;
     for (std::size_t j = 0; j < n; ++j) {
       const Detection& other = row(f, j);
       touching = touching || (j != k && other.found() &&
