@@ -1,6 +1,6 @@
 // Are the impact answer's error bars honest? A Monte Carlo of random crashes,
-// half passive (motors off, a frictionless floor: free bodies) and half
-// driven (robots at a random PWM on a gripping floor): random speeds,
+// half passive (air-table pucks, discs on a frictionless floor: free bodies)
+// and half driven (robots at a random PWM on a gripping floor): random speeds,
 // approach angles, offsets, masses and restitutions. Each is simulated, its
 // tracks sampled at 30 fps with 2 mm of Gaussian noise, and fitted by
 // simulation in the loop (restitution free, starts guessed from the tracks,
@@ -15,9 +15,13 @@
 // counted as a miss; one whose collision comes too early or too late to fit
 // either side is counted and printed, not silently dropped.
 //
+// Beside each simulation fit, the kinematic windows on the same tracks (as
+// `crashlab fit` without simulation in the loop): their delta-v and
+// restitution intervals' coverage, and each fit's worst delta-v error.
+//
 // Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]
-//                        [--min-coverage F] [--max-coverage F]
-//                        [--sigma-scale S]
+//                        [--kinds both|passive] [--min-coverage F]
+//                        [--max-coverage F] [--sigma-scale S]
 // Deterministic for the same arguments (each crash has its own random
 // stream). --min-coverage / --max-coverage: exit 1 when the pooled coverage
 // is outside [min, max] (the small version in ctest: too narrow intervals
@@ -39,9 +43,11 @@
 #include <vector>
 
 #include "bench/flags.h"
+#include "core/error.h"
 #include "core/random.h"
 #include "core/scenario.h"
 #include "core/units.h"
+#include "estimation/reconstruction.h"
 #include "estimation/sim_fit.h"
 #include "sim/simulation.h"
 
@@ -56,6 +62,10 @@ using crashlab::estimation::Estimate;
 constexpr double kCollisionAtS = 1.0;  // both would reach the meeting point then
 constexpr double kNoiseM = 0.002;
 constexpr double kFps = 30.0;
+
+// --kinds passive: every crash drawn passive (the clean impacts of free
+// bodies); both (the default): every other one driven.
+bool g_all_passive = false;
 
 struct Crash {
   bool driven = false;
@@ -81,7 +91,7 @@ Crash MakeCrash(std::uint64_t seed, int index, int attempt) {
   Rng rng(seed, RandomStream::kMonteCarlo,
           1000 + static_cast<std::uint64_t>(index) + 100000 * static_cast<std::uint64_t>(attempt));
   Crash c;
-  c.driven = index % 2 == 1;
+  c.driven = !g_all_passive && index % 2 == 1;
   Scenario& sc = c.scenario;
   sc.name = "crash-" + std::to_string(index);
   sc.seed = seed + static_cast<std::uint64_t>(index);
@@ -111,6 +121,11 @@ Crash MakeCrash(std::uint64_t seed, int index, int attempt) {
       v.start.cruising = true;
       speed = CruiseSpeed(sc, v);
     } else {
+      // An air-table puck: a disc, so the line of centres is the contact's
+      // normal and the kinematic windows' restitution is the contact's.
+      v.body = crashlab::core::BodyKind::kPuck;
+      v.length_m = v.width_m = Uniform(rng, 0.06, 0.12);
+      v.height_m = 0.02;
       v.controller.pwm = 0;
       speed = Uniform(rng, 0.1, 0.45);
       v.start.speed_mps = speed;
@@ -147,6 +162,18 @@ struct Outcome {
   // covered / tried per quantity: dv (2), pdof (2), restitution, start speed (2)
   int covered[4] = {0, 0, 0, 0};
   int tried[4] = {0, 0, 0, 0};
+  // The kinematic windows beside it (crashlab fit without --simulation-fit):
+  // the same counts for the quantities they give with an interval: delta-v
+  // and restitution (their PDOF has no sigma; their start speed is the
+  // first window's, not the simulation's start).
+  int kinematic_covered[4] = {0, 0, 0, 0};
+  int kinematic_tried[4] = {0, 0, 0, 0};
+  std::string kinematic_note;    // why the windows gave no impact, if they did not
+  std::string kinematic_values;  // their first delta-v and restitution, for the line
+  // The worst delta-v error of each fit over the crash's two vehicles, as a
+  // fraction of the true delta-v or of 0.05 m/s, whichever is larger (NaN:
+  // no impact fitted).
+  double worst_dv_error = NAN, kinematic_worst_dv_error = NAN;
   bool false_detection = false;  // an impact fitted where the simulation has none
   double seconds = 0.0;
   std::string line;
@@ -162,6 +189,60 @@ bool Covers(const Estimate& e, double truth) {
   const double lower = e.value - g_sigma_scale * (e.value - e.lower);
   const double upper = e.value + g_sigma_scale * (e.upper - e.value);
   return truth >= lower && truth <= upper;
+}
+
+// |fit - truth| over max(truth, 0.05 m/s): the delta-v error the bench
+// reports (a glancing crash's few cm/s judged against 5 cm/s, not itself).
+double DeltaVError(double fitted, double truth) {
+  return std::fabs(fitted - truth) / std::max(std::fabs(truth), 0.05);
+}
+
+// The kinematic windows' answer on the same tracks, as `crashlab fit` gives
+// it without simulation in the loop (the robots' scenario as its world where
+// they are driven), scored into `out` against the collision `event`.
+void ScoreKinematic(const Crash& crash, const std::vector<crashlab::core::VehicleTrack>& tracks,
+                    const crashlab::core::ContactEvent& event, Outcome* out) {
+  crashlab::core::TracksFile file;
+  file.source = crash.scenario.name;
+  file.vehicles = tracks;
+  out->kinematic_tried[0] += 2;
+  out->kinematic_tried[2] += 1;
+  std::optional<crashlab::estimation::Reconstruction> r;
+  try {
+    r = crashlab::estimation::Reconstruct(file, crash.scenario.vehicles, crash.scenario.name, {},
+                                          crash.driven ? &crash.scenario : nullptr);
+  } catch (const crashlab::core::InputError& e) {
+    out->kinematic_note = std::string("refused: ") + e.what();
+    return;
+  }
+  if (!r->impact) {
+    out->kinematic_note = "no impact found: " + r->no_impact_reason;
+    return;
+  }
+  const auto& impact = *r->impact;
+  out->kinematic_worst_dv_error = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const auto& dv = impact.delta_v_mps[static_cast<std::size_t>(event.vehicles[k])];
+    out->kinematic_covered[0] += Covers(dv, event.delta_v_mps[k]);
+    out->kinematic_worst_dv_error =
+        std::max(out->kinematic_worst_dv_error, DeltaVError(dv.value, event.delta_v_mps[k]));
+  }
+  out->kinematic_covered[2] += Covers(impact.restitution, event.restitution);
+  const auto& dv = impact.delta_v_mps[static_cast<std::size_t>(event.vehicles[0])];
+  char text[160];
+  std::snprintf(text, sizeof text, "dv %.3f [%.3f, %.3f], e %.2f [%.2f, %.2f]", dv.value, dv.lower,
+                dv.upper, impact.restitution.value, impact.restitution.lower,
+                impact.restitution.upper);
+  out->kinematic_values = text;
+}
+
+// The kinematic windows' part of a crash's line.
+std::string KinematicText(const Outcome& out) {
+  if (!out.kinematic_note.empty()) return "; kinematic: " + out.kinematic_note;
+  char text[100];
+  std::snprintf(text, sizeof text, ", covered %d/2 %d/1", out.kinematic_covered[0],
+                out.kinematic_covered[2]);
+  return "; kinematic " + out.kinematic_values + text;
 }
 
 // What became of a crash drawn: fitted against its collision, fitted
@@ -227,21 +308,25 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index, Kind* kind) {
     return out;
   }
   const auto& event = truth.collisions.front();
+  ScoreKinematic(crash, tracks, event, &out);
   if (!fit.impact) {
     std::snprintf(text, sizeof text,
                   "%3d %-55s no impact in the fitted simulation (true at %.3f s)", index,
                   crash.description.c_str(), event.t_s);
-    out.line = text;
+    out.line = text + KinematicText(out);
     for (const auto& w : fit.warnings) out.line += "\n      warning: " + w;
     for (int q = 0; q < 4; ++q) out.tried[q] += q == 2 ? 1 : 2;
     return out;
   }
   out.fitted = true;
   const auto& p = *fit.impact;
+  out.worst_dv_error = 0.0;
   for (int k = 0; k < 2; ++k) {
     const int j = p.vehicles[0] == crash.scenario.vehicles[event.vehicles[k]].name ? 0 : 1;
     out.tried[0]++;
     out.covered[0] += Covers(p.delta_v_mps[j], event.delta_v_mps[k]);
+    out.worst_dv_error =
+        std::max(out.worst_dv_error, DeltaVError(p.delta_v_mps[j].value, event.delta_v_mps[k]));
     Estimate pdof = p.pdof_rad[j];
     const double shift =
         std::remainder(event.pdof_rad[k] - pdof.value, 2 * M_PI) - (event.pdof_rad[k] - pdof.value);
@@ -265,7 +350,7 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index, Kind* kind) {
       event.delta_v_mps[p.vehicles[0] == crash.scenario.vehicles[event.vehicles[0]].name ? 0 : 1],
       p.restitution.value, p.restitution.lower, p.restitution.upper, event.restitution,
       out.covered[0], out.covered[1], out.covered[2], out.covered[3], out.seconds);
-  out.line = text;
+  out.line = text + KinematicText(out);
   return out;
 }
 
@@ -278,11 +363,13 @@ int main(int argc, char** argv) {
   crashlab::bench::ParseFlags(
       argc, argv,
       "Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]\n"
-      "                       [--min-coverage F] [--max-coverage F] [--sigma-scale S]\n"
-      "A Monte Carlo of random passive and driven crashes, each fitted by simulation in\n"
-      "the loop: the fraction of 95 % intervals that cover the simulator's truth (delta-v,\n"
-      "PDOF, restitution, start speeds). Defaults: 200 crashes, seed 1, 2 jobs. Exit 1\n"
-      "when the pooled coverage is outside [--min-coverage, --max-coverage].\n",
+      "                       [--kinds both|passive] [--min-coverage F] [--max-coverage F]\n"
+      "                       [--sigma-scale S]\n"
+      "A Monte Carlo of random passive and driven crashes (--kinds passive: passive only),\n"
+      "each fitted by simulation in the loop and by the kinematic windows: the fraction of\n"
+      "95 % intervals that cover the simulator's truth (delta-v, PDOF, restitution, start\n"
+      "speeds), and the worst delta-v error. Defaults: 200 crashes, seed 1, 2 jobs. Exit 1\n"
+      "when the simulation fit's pooled coverage is outside [--min-coverage, --max-coverage].\n",
       [&](const std::string& flag, const std::string& value) {
         if (flag == "--crashes")
           crashes = std::atoi(value.c_str());
@@ -298,6 +385,8 @@ int main(int argc, char** argv) {
           max_coverage = std::atof(value.c_str());
         else if (flag == "--sigma-scale")
           g_sigma_scale = std::atof(value.c_str());
+        else if (flag == "--kinds" && (value == "passive" || value == "both"))
+          g_all_passive = value == "passive";
         else
           return false;
         return true;
@@ -328,6 +417,10 @@ int main(int argc, char** argv) {
   for (auto& t : threads) t.join();
 
   int covered[2][4] = {}, tried[2][4] = {}, runs[2] = {}, no_impact[2] = {};
+  int kinematic_covered[2][4] = {}, kinematic_tried[2][4] = {}, kinematic_none[2] = {};
+  // The worst delta-v error per kind, simulation fit [0] and kinematic [1],
+  // and the crash it is in.
+  double worst[2][2] = {}, worst_at[2][2] = {{-1, -1}, {-1, -1}};
   int no_collision = 0, false_detections = 0, not_fitted = 0;
   double seconds[2] = {};
   // Misses per crash (of its intervals): their scatter against a binomial's
@@ -346,10 +439,20 @@ int main(int argc, char** argv) {
       no_impact[kind] += o->fitted ? 0 : 1;
     }
     seconds[kind] += o->seconds;
+    kinematic_none[kind] += o->kinematic_note.empty() ? 0 : 1;
+    const double errors[2] = {o->worst_dv_error, o->kinematic_worst_dv_error};
+    for (int f = 0; f < 2; ++f) {
+      if (errors[f] > worst[kind][f]) {
+        worst[kind][f] = errors[f];
+        worst_at[kind][f] = first + static_cast<int>(u);
+      }
+    }
     int misses = o->false_detection ? 1 : 0, intervals = misses;
     for (int q = 0; q < 4; ++q) {
       covered[kind][q] += o->covered[q];
       tried[kind][q] += o->tried[q];
+      kinematic_covered[kind][q] += o->kinematic_covered[q];
+      kinematic_tried[kind][q] += o->kinematic_tried[q];
       misses += o->tried[q] - o->covered[q];
       intervals += o->tried[q];
     }
@@ -361,13 +464,22 @@ int main(int argc, char** argv) {
   if (g_sigma_scale != 1.0) {
     std::printf("every interval's half-widths scaled by %.3g (--sigma-scale)\n", g_sigma_scale);
   }
-  std::printf("| quantity | passive | driven |\n|---|---|---|\n");
+  std::printf(
+      "| quantity | passive, simulation fit | passive, kinematic windows | driven, simulation "
+      "fit | driven, kinematic windows |\n|---|---|---|---|---|\n");
+  const auto cell = [](int c, int t) {
+    if (t == 0) return std::string("n/a");
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3f (%d/%d)", double(c) / t, c, t);
+    return std::string(text);
+  };
   int pooled_covered = 0, pooled_tried = 0;
   for (int q = 0; q < 4; ++q) {
-    std::printf("| %s | %.3f (%d/%d) | %.3f (%d/%d) |\n", kQuantity[q],
-                tried[0][q] ? double(covered[0][q]) / tried[0][q] : NAN, covered[0][q], tried[0][q],
-                tried[1][q] ? double(covered[1][q]) / tried[1][q] : NAN, covered[1][q],
-                tried[1][q]);
+    std::printf("| %s | %s | %s | %s | %s |\n", kQuantity[q],
+                cell(covered[0][q], tried[0][q]).c_str(),
+                cell(kinematic_covered[0][q], kinematic_tried[0][q]).c_str(),
+                cell(covered[1][q], tried[1][q]).c_str(),
+                cell(kinematic_covered[1][q], kinematic_tried[1][q]).c_str());
     pooled_covered += covered[0][q] + covered[1][q];
     pooled_tried += tried[0][q] + tried[1][q];
   }
@@ -377,6 +489,15 @@ int main(int argc, char** argv) {
     std::printf("%s: %d crashes fitted (%d without an impact in the fit), %.1f s per fit\n",
                 kind ? "driven" : "passive", runs[kind], no_impact[kind],
                 runs[kind] ? seconds[kind] / runs[kind] : 0.0);
+  }
+  for (int kind = 0; kind < 2; ++kind) {
+    if (runs[kind] == 0) continue;
+    std::printf(
+        "%s: worst delta-v error (of the true delta-v or 0.05 m/s, whichever is larger): "
+        "simulation fit %.1f %% (crash %.0f), kinematic windows %.1f %% (crash %.0f; %d crashes "
+        "without their impact)\n",
+        kind ? "driven" : "passive", 100 * worst[kind][0], worst_at[kind][0], 100 * worst[kind][1],
+        worst_at[kind][1], kinematic_none[kind]);
   }
   std::printf(
       "no collision in the simulation: %d crashes (start speeds counted; %d false detections, "

@@ -448,21 +448,32 @@ void CompareSpeeds(const Clip& clip, const fs::path& real, const TrkProject& pro
     const double cb = windows ? v.pre_impact.speed_mps.value : NAN;
     const double ca = windows ? v.post_impact.speed_mps.value : NAN;
     const bool swings = Contains(clip.swinging, v.name);
-    std::printf(
-        "  %-10s before: crashlab %.4f +- %.4f m/s, marks %.4f +- %.4f (%+.1f %%); after: crashlab "
-        "%.4f +- %.4f, marks %.4f +- %.4f (%+.1f %%)%s\n",
-        v.name.c_str(), cb, v.pre_impact.speed_mps.sigma.value_or(NAN), mb, mb_sigma,
-        100 * (cb / mb - 1), ca, v.post_impact.speed_mps.sigma.value_or(NAN), ma, ma_sigma,
-        100 * (ca / ma - 1),
-        swings ? " (swings on its tether after the impact: speed at the impact)" : "");
+    // The kinematic windows' speed, and the marks' beside it where they are
+    // in the images' frame.
+    const auto side = [&](double c, const std::optional<double>& c_sigma, double m,
+                          double m_sigma) {
+      char text[160];
+      if (std::isnan(c)) return std::string("no window");
+      int n =
+          std::snprintf(text, sizeof text, "crashlab %.4f +- %.4f m/s", c, c_sigma.value_or(NAN));
+      if (!std::isnan(m)) {
+        std::snprintf(text + n, sizeof text - n, ", marks %.4f +- %.4f (%+.1f %%)", m, m_sigma,
+                      100 * (c / m - 1));
+      }
+      return std::string(text);
+    };
+    std::printf("  %-10s before: %s; after: %s%s\n", v.name.c_str(),
+                side(cb, v.pre_impact.speed_mps.sigma, mb, mb_sigma).c_str(),
+                side(ca, v.post_impact.speed_mps.sigma, ma, ma_sigma).c_str(),
+                swings ? " (swings on its tether after the impact: speed at the impact)" : "");
     if (pulse == nullptr) continue;
     for (int k = 0; k < 2; ++k) {
       if (pulse->vehicles[k] != v.name) continue;
       const auto& sb = pulse->speed_before_mps[k];
       const auto& sa = pulse->speed_after_mps[k];
       std::printf(
-          "  %-10s simulation fit: before %.4f +- %.4f m/s (%s of the marks'), after %.4f +- "
-          "%.4f (%s)\n",
+          "  %-10s simulation fit: before %.4f +- %.4f m/s (against the marks: %s), after "
+          "%.4f +- %.4f (%s)\n",
           "", sb.value, sb.sigma.value_or(NAN), Percent(sb.value, mb).c_str(), sa.value,
           sa.sigma.value_or(NAN), Percent(sa.value, ma).c_str());
       row += v.name + " " + Percent(sb.value, mb) + " / " + Percent(sa.value, ma) + "; ";

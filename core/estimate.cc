@@ -59,12 +59,14 @@ std::string FormatGrouped(double value, int significant) {
   return out;
 }
 
-int SigmaDecimals(double sigma) {
-  int decimals = std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), 0, 12);
+int SigmaPlaces(double sigma) {
+  int places = std::clamp(1 - static_cast<int>(std::floor(std::log10(sigma))), -15, 15);
   // Rounded up to a power of ten (0.0995 to 0.100), a place fewer.
-  if (decimals > 0 && std::round(sigma * std::pow(10.0, decimals)) >= 100.0) --decimals;
-  return decimals;
+  if (places > -15 && std::round(sigma * std::pow(10.0, places)) >= 100.0) --places;
+  return places;
 }
+
+int SigmaDecimals(double sigma) { return std::clamp(SigmaPlaces(sigma), 0, 12); }
 
 std::string FormatEstimate(const Estimate& e, double scale, int decimals, bool ascii) {
   const Estimate s = e.Scaled(scale);

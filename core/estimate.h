@@ -50,6 +50,10 @@ std::string FormatGrouped(double value, int significant = 3);
 // The decimal places that two significant figures of `sigma` (> 0, finite)
 // take, 0 to 12: 0.0237 -> 3 (0.024), 0.0995 -> 2 (it rounds to 0.10), 36 -> 0.
 int SigmaDecimals(double sigma);
+// The same rule without the clamp to 0-12: the decimal place of two
+// significant figures of `sigma`, negative from 100 on (236 -> -1: tens),
+// -15 to 15.
+int SigmaPlaces(double sigma);
 
 // The text of every estimate printed for a person: "0.432 ± 0.013", sigma to
 // two significant figures and the value rounded to the same decimal place

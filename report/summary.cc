@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/estimate.h"
 #include "core/units.h"
 #include "report/sections.h"
 
@@ -198,12 +199,7 @@ Totals TotalsOf(const std::vector<Body>& bodies, bool after) {
 // of its σ, or three significant figures of the value without one
 // (negative: rounded to tens, hundreds...).
 int Places(const Est& e) {
-  if (e.sigma && *e.sigma > 0 && std::isfinite(*e.sigma)) {
-    int p = std::clamp(1 - static_cast<int>(std::floor(std::log10(*e.sigma))), -15, 15);
-    // Rounded up to a power of ten (9.97 to 10.0), a place fewer: two figures.
-    if (p > -15 && std::round(*e.sigma * std::pow(10.0, p)) >= 100.0) --p;
-    return p;
-  }
+  if (e.sigma && *e.sigma > 0 && std::isfinite(*e.sigma)) return core::SigmaPlaces(*e.sigma);
   if (!std::isfinite(e.value) || e.value == 0) return 3;
   return std::clamp(2 - static_cast<int>(std::floor(std::log10(std::abs(e.value)))), -15, 15);
 }

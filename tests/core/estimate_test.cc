@@ -45,6 +45,11 @@ TEST(Estimate, TextRoundsToWhatTheSigmaSupports) {
   EXPECT_EQ(SigmaDecimals(0.0237), 3);
   EXPECT_EQ(SigmaDecimals(0.0995), 2);
   EXPECT_EQ(SigmaDecimals(36.0), 0);
+  // Unclamped, as the summary rounds: 236 -> tens, 99.7 -> hundreds (100).
+  EXPECT_EQ(SigmaPlaces(0.0237), 3);
+  EXPECT_EQ(SigmaPlaces(236.0), -1);
+  EXPECT_EQ(SigmaPlaces(99.7), -1);
+  EXPECT_EQ(SigmaDecimals(99.7), 0);
 }
 
 // Numbers without a sigma, as a person reads them: no exponent, digits grouped.

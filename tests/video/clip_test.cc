@@ -282,7 +282,9 @@ TEST(TrzTest, RealTetheredPucksKeepTheirIdentity) {
       }
       ASSERT_NE(mine, nullptr) << out.names[k] << " frame " << p.frame;
       const double e = std::hypot(mine->u_px - mark.x, mine->v_px - mark.y);
-      if (other) EXPECT_LT(e, std::hypot(other->u_px - mark.x, other->v_px - mark.y));
+      if (other) {
+        EXPECT_LT(e, std::hypot(other->u_px - mark.x, other->v_px - mark.y));
+      }
       ss += e * e;
       ++n;
     }
