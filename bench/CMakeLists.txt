@@ -33,7 +33,7 @@ if(CRASHLAB_BUILD_TESTS)
 endif()
 # Real footage against Tracker's hand marks (datasets/real): RMSE,
 # swaps and untracked marks per clip, printed; exit 1 past a limit.
-add_executable(real_footage real_footage.cc clip_frames.cc)
+add_executable(real_footage real_footage.cc footage_score.cc clip_frames.cc)
 target_link_libraries(real_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_videoio opencv_tracking crashlab_build_flags)
 if(CRASHLAB_BUILD_TESTS)
   # In the suite on the four bundled clips, every way (as written, renamed,

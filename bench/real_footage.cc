@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "bench/clip_frames.h"
+#include "bench/footage_score.h"
 #include "bench/real_footage_clips.h"
 #include "core/error.h"
 #include "core/output_dir.h"
@@ -61,13 +62,16 @@
 namespace {
 namespace fs = std::filesystem;
 using crashlab::bench::Clip;
+using crashlab::bench::Format;
 using crashlab::bench::kClips;
 using crashlab::bench::kWays;
+using crashlab::bench::Mark;
+using crashlab::bench::Rows;
+using crashlab::bench::Score;
+using crashlab::bench::Scratch;
 using crashlab::bench::Way;
 using crashlab::video::TrkProject;
 using crashlab::video::TrkTrack;
-
-bool g_verbose = false;
 
 // A named colour 60 degrees of hue from `colour` (an unmarked vehicle: green).
 std::string WrongColour(const std::string& colour) {
@@ -83,26 +87,16 @@ std::string WrongColour(const std::string& colour) {
 // names used, in the file's order.
 std::vector<std::string> WriteVehicles(const Clip& clip, const Way& way, const fs::path& path) {
   const crashlab::core::VehiclesFile file = crashlab::core::LoadVehiclesFile(clip.vehicles);
-  std::string yaml = "vehicles:\n";
-  std::vector<std::string> names;
+  std::vector<std::string> names, colours;
   for (std::size_t k = 0; k < file.vehicles.size(); ++k) {
     const auto& v = file.vehicles[k];
-    const std::string name = way.rename ? std::string(1, 'V') + std::to_string(k + 1) : v.name;
+    names.push_back(way.rename ? std::string(1, 'V') + std::to_string(k + 1) : v.name);
     std::string colour = v.marker.color;
     if (way.wrong_colour && k == 0) colour = WrongColour(colour);
     if (way.no_colour || (way.first_plain && k == 0)) colour.clear();
-    char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "  - {name: \"%s\", mass_kg: %.17g, length_m: %.17g, width_m: %.17g, "
-                  "height_m: %.17g%s%s%s}\n",
-                  name.c_str(), v.mass_kg, v.length_m * way.size_factor,
-                  v.width_m * way.size_factor, v.height_m,
-                  colour.empty() ? "" : ", marker: {color: ", colour.c_str(),
-                  colour.empty() ? "" : "}");
-    yaml += buf;
-    names.push_back(name);
+    colours.push_back(colour);
   }
-  crashlab::core::WriteOutputFile(path, yaml, path.string());
+  crashlab::bench::WriteVehicles(file, names, colours, way.size_factor, path);
   return names;
 }
 
@@ -114,177 +108,8 @@ bool RoundVehicles(const Clip& clip) {
   return true;
 }
 
-std::string Format(const char* format, double value) {
-  char buf[100];
-  std::snprintf(buf, sizeof buf, format, value);
-  return buf;
-}
-
-// This run's own scratch folder (two runs side by side, a suite's and a
-// person's, must not share one).
-const fs::path& Scratch() {
-  static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / ("crashlab_real_footage_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-struct Mark {
-  int frame;
-  double u, v;  // OpenCV pixels of the tracked video
-};
-
-// RMS 2-D residual of a polynomial fit of degree `degree` in the frame.
-std::optional<double> FitScatter(const std::vector<Mark>& marks, int degree) {
-  const int n = static_cast<int>(marks.size()), p = degree + 1;
-  if (n <= p) return std::nullopt;
-  double ss = 0.0;
-  for (int axis = 0; axis < 2; ++axis) {
-    // Normal equations, small and well scaled (frames centred).
-    double mean_f = 0.0;
-    for (const Mark& m : marks) mean_f += m.frame;
-    mean_f /= n;
-    std::vector<double> a(p * p, 0.0), b(p, 0.0);
-    for (const Mark& m : marks) {
-      const double f = m.frame - mean_f, y = axis == 0 ? m.u : m.v;
-      std::vector<double> pw(p, 1.0);
-      for (int i = 1; i < p; ++i) pw[i] = pw[i - 1] * f;
-      for (int i = 0; i < p; ++i) {
-        b[i] += pw[i] * y;
-        for (int j = 0; j < p; ++j) a[i * p + j] += pw[i] * pw[j];
-      }
-    }
-    for (int c = 0; c < p; ++c) {  // Gaussian elimination
-      for (int r = c + 1; r < p; ++r) {
-        const double k = a[r * p + c] / a[c * p + c];
-        for (int j = c; j < p; ++j) a[r * p + j] -= k * a[c * p + j];
-        b[r] -= k * b[c];
-      }
-    }
-    std::vector<double> x(p);
-    for (int r = p - 1; r >= 0; --r) {
-      double s = b[r];
-      for (int j = r + 1; j < p; ++j) s -= a[r * p + j] * x[j];
-      x[r] = s / a[r * p + r];
-    }
-    for (const Mark& m : marks) {
-      const double f = m.frame - mean_f, y = axis == 0 ? m.u : m.v;
-      double fit = 0.0, pw = 1.0;
-      for (int i = 0; i < p; ++i, pw *= f) fit += x[i] * pw;
-      ss += (y - fit) * (y - fit);
-    }
-  }
-  // Per point, 2-D: both axes' residuals over the points' degrees of freedom.
-  return std::sqrt(ss / (n - p));
-}
-
-std::vector<Mark> MarksOf(const TrkTrack& track, const TrkProject& project, int w, int h) {
-  const crashlab::video::Point2 s = project.ScaleToVideo(w, h);
-  std::vector<Mark> marks;
-  for (const auto& p : track.points) {
-    marks.push_back({p.frame, s.x * p.x_px - crashlab::video::kTrackerPixelOffsetPx,
-                     s.y * p.y_px - crashlab::video::kTrackerPixelOffsetPx});
-  }
-  return marks;
-}
-
 bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
-}
-
-using Rows = std::map<std::pair<int, int>, const crashlab::video::Detection*>;
-
-struct Score {
-  int vehicle = -1;  // the vehicle nearest the track's marks
-  double rmse_px = 0.0;
-  int compared = 0, merged = 0, swaps = 0, missing = 0;
-  int cut = 0;   // marks of the object cut by the picture's edge (not compared)
-  int lost = 0;  // marks of a whole object with no row found
-  // With a free offset (an object that is not round): the mean of ours -
-  // mark over the compared marks, taken out of rmse_px.
-  double offset_px = 0.0;
-};
-
-// Whether a mark's object, `diameter` px across, is cut by the edge of a
-// `w` x `h` picture, or within `margin_px` of it.
-bool Cut(const Mark& m, double diameter, int w, int h, double margin_px) {
-  const double r = 0.5 * diameter + margin_px;
-  return m.u < r || m.v < r || m.u > w - 1 - r || m.v > h - 1 - r;
-}
-
-// One hand-marked track against the rows of `vehicles` vehicles: RMSE over
-// the marked frames, swaps (another vehicle nearer the mark), marks not
-// tracked (a "merged" or "border" row farther than 3 px counts as not
-// tracked). The track is crashlab's vehicle nearest its marks (median over
-// the marked frames where that vehicle is found: names need not match).
-Score ScoreTrack(const std::vector<Mark>& marks, const Rows& rows, int vehicles,
-                 const std::vector<double>& diameters = {}, int w = 0, int h = 0,
-                 double cut_margin_px = 0.0, bool free_offset = false) {
-  Score s;
-  double nearest = 1e300;
-  for (int k = 0; k < vehicles; ++k) {
-    std::vector<double> d;
-    for (const Mark& m : marks) {
-      const auto it = rows.find({k, m.frame});
-      if (it == rows.end() || !it->second->found()) continue;
-      d.push_back(std::hypot(it->second->u_px - m.u, it->second->v_px - m.v));
-    }
-    if (d.empty()) continue;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    if (d[d.size() / 2] < nearest) nearest = d[d.size() / 2], s.vehicle = k;
-  }
-  double ss = 0.0, su = 0.0, sv = 0.0;
-  for (const Mark& m : marks) {
-    const auto it = rows.find({s.vehicle, m.frame});
-    // An object cut by the picture's edge: a gap or a "border" row within
-    // 3 px is right (crashlab does not guess where it is not whole).
-    if (s.vehicle >= 0 && static_cast<std::size_t>(s.vehicle) < diameters.size() &&
-        Cut(m, diameters[static_cast<std::size_t>(s.vehicle)], w, h, cut_margin_px)) {
-      ++s.cut;
-      if (it != rows.end() && it->second->found() &&
-          std::hypot(it->second->u_px - m.u, it->second->v_px - m.v) > 3.0) {
-        ++s.missing;
-      }
-      continue;
-    }
-    if (s.vehicle < 0 || it == rows.end() || !it->second->found()) {
-      ++s.missing;
-      ++s.lost;
-      continue;
-    }
-    const double d = std::hypot(it->second->u_px - m.u, it->second->v_px - m.v);
-    if (g_verbose) {
-      std::printf("    frame %3d mark %7.2f %7.2f ours %7.2f %7.2f %s off %.2f px\n", m.frame, m.u,
-                  m.v, it->second->u_px, it->second->v_px,
-                  crashlab::video::TrackQualityName(it->second->quality), d);
-    }
-    for (int k = 0; k < vehicles; ++k) {
-      const auto other = rows.find({k, m.frame});
-      if (k == s.vehicle || other == rows.end() || !other->second->found()) continue;
-      if (std::hypot(other->second->u_px - m.u, other->second->v_px - m.v) < d) ++s.swaps;
-    }
-    if (it->second->quality == crashlab::video::TrackQuality::kMerged ||
-        it->second->quality == crashlab::video::TrackQuality::kBorder) {
-      ++s.merged;
-      if (d > 3.0) ++s.missing;
-      continue;
-    }
-    ss += d * d;
-    su += it->second->u_px - m.u;
-    sv += it->second->v_px - m.v;
-    ++s.compared;
-  }
-  const double n = std::max(1, s.compared);
-  if (free_offset) {
-    s.offset_px = std::hypot(su / n, sv / n);
-    s.rmse_px = std::sqrt(std::max(0.0, ss / n - s.offset_px * s.offset_px));
-  } else {
-    s.rmse_px = std::sqrt(ss / n);
-  }
-  return s;
 }
 
 // OpenCV's CSRT tracker (the closest stand-in for Tracker's autotracker),
@@ -557,22 +382,12 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
   // crashlab's rows by (vehicle, frame).
   Rows rows;
   for (const auto& d : out.result.points) rows[{d.vehicle, d.frame}] = &d;
-  // The impact frame: where the two tracks' marks come closest.
-  int impact = 1 << 30;
-  if (clip.has_impact && tracks.size() >= 2) {
-    double closest = 1e300;
-    for (const auto& a : MarksOf(*tracks[0], project, w, h)) {
-      for (const auto& b : MarksOf(*tracks[1], project, w, h)) {
-        const double d = std::hypot(a.u - b.u, a.v - b.v);
-        if (a.frame == b.frame && d < closest) {
-          closest = d;
-          impact = a.frame;
-        }
-      }
-    }
-  }
   std::vector<std::vector<Mark>> all_marks;
-  for (const TrkTrack* t : tracks) all_marks.push_back(MarksOf(*t, project, w, h));
+  for (const TrkTrack* t : tracks) all_marks.push_back(crashlab::bench::MarksOf(*t, project, w, h));
+  // The impact frame: where the two tracks' marks come closest.
+  const int impact = clip.has_impact && tracks.size() >= 2
+                         ? crashlab::bench::ClosestFrame(all_marks[0], all_marks[1])
+                         : 1 << 30;
   if (clip.marks_in_other_frame) MapMarksOntoImages(out.result.points, way, &all_marks);
   const std::vector<double>& diameters = out.result.summary.measured_size_px;
   bool ok = true;
@@ -584,21 +399,12 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
     // Where on a cart seen from the side a hand marks (a dot, a corner) is
     // the marker's choice; crashlab follows the region's centroid. So an
     // object that is not round is held about a constant offset, printed.
-    const Score sc = ScoreTrack(marks, rows, static_cast<int>(out.names.size()), diameters, w, h,
-                                clip.identity_only ? 25.0 : 0.0, !RoundVehicles(clip));
+    const Score sc =
+        crashlab::bench::ScoreTrack(marks, rows, static_cast<int>(out.names.size()), diameters, w,
+                                    h, clip.identity_only ? 25.0 : 0.0, !RoundVehicles(clip));
     const int degree = Contains(clip.accelerating, t->name) ? 2 : 1;
-    std::vector<Mark> before, after;
-    for (const Mark& m : marks) (m.frame <= impact ? before : after).push_back(m);
-    double scatter_ss = 0.0;
-    int phases = 0;
-    for (const auto* phase : {&before, &after}) {
-      if (phase == &after && Contains(clip.swinging, t->name)) continue;
-      if (const auto s = FitScatter(*phase, degree)) {
-        scatter_ss += *s * *s;
-        ++phases;
-      }
-    }
-    const double scatter = phases > 0 ? std::sqrt(scatter_ss / phases) : 0.0;
+    const double scatter =
+        crashlab::bench::MarksScatter(marks, impact, degree, Contains(clip.swinging, t->name));
     const double limit = std::hypot(1.5, scatter);
     const bool pass = clip.identity_only ? sc.swaps == 0 && sc.lost == 0 && sc.vehicle >= 0
                                          : sc.rmse_px <= limit && sc.swaps == 0 &&
@@ -629,7 +435,7 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
   if (csrt) {  // Side by side: CSRT from the first hand marks.
     std::vector<std::vector<Mark>> all;
     std::vector<double> sides;
-    for (const TrkTrack* t : tracks) all.push_back(MarksOf(*t, project, w, h));
+    for (const TrkTrack* t : tracks) all.push_back(crashlab::bench::MarksOf(*t, project, w, h));
     for (std::size_t k = 0; k < all.size(); ++k) {
       // The object's size: crashlab's row area nearest the first mark.
       double side = 20.0;
@@ -648,7 +454,7 @@ bool RunWay(const Clip& clip, const fs::path& real, const Way& way, const TrkPro
                                     ? out.result.summary.frames_read / out.result.summary.seconds
                                     : 0.0;
     for (std::size_t k = 0; k < all.size(); ++k) {
-      const Score c = ScoreTrack(all[k], by, static_cast<int>(all.size()));
+      const Score c = crashlab::bench::ScoreTrack(all[k], by, static_cast<int>(all.size()));
       std::printf(
           "  %-12s %-8s CSRT (from the first mark): RMSE %.2f px, %d swaps, %d not tracked\n", "",
           tracks[k]->name.c_str(), c.rmse_px, c.swaps, c.missing);
@@ -702,7 +508,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--verbose") {
-      g_verbose = true;
+      crashlab::bench::g_print_marks = true;
       continue;
     }
     if (flag == "--csrt") {
