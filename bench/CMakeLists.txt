@@ -79,3 +79,12 @@ if(CRASHLAB_BUILD_TESTS)
   set_tests_properties(NoCollisionCramerRaoSmallFailsBicAlone PROPERTIES TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "FAIL: speed ratio [0-9.]+ above 1.100")
 endif()
+# Stress clips made from a real one (an edge cut, 240x180 JPEG at 15 fps, a
+# hand over a puck, a puck of another look) against its hand marks; exit 1
+# past a limit.
+add_executable(stress_footage stress_footage.cc footage_score.cc clip_frames.cc)
+target_link_libraries(stress_footage PRIVATE crashlab::pipeline_video opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio crashlab_build_flags)
+if(CRASHLAB_BUILD_TESTS)
+  add_test(NAME StressFootage COMMAND stress_footage WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(StressFootage PROPERTIES TIMEOUT 600)
+endif()
