@@ -265,7 +265,7 @@ void StartPixels(const TrackOptions& options, const std::vector<core::VehicleSpe
 
 // Appearance mode: each vehicle's size as measured in the picture beside
 // the one stated (a note), and a warning where they differ by more than
-// kSizeWarnShare; then the tracker's own warnings.
+// kSizeWarnShare.
 constexpr double kSizeWarnShare = 0.25;
 void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
                    const std::vector<video::VehicleToTrack>& vehicles, TrackOutput& output) {
@@ -295,7 +295,6 @@ void MeasuredSizes(const std::vector<core::VehicleSpec>& specs,
     }
   }
   if (!sizes.empty()) output.notes.push_back("sizes measured in the picture: " + sizes);
-  for (const std::string& w : s.warnings) output.warnings.push_back(w);
 }
 
 // Appearance mode: how look-alikes found automatically were told apart
@@ -714,9 +713,15 @@ TrackOutput TrackClip(const TrackOptions& options, const core::VehiclesFile& fil
   if (trk) MarksInAnotherFrame(*trk, info, output);
   if (tracker.mode == video::TrackMode::kAppearance) {
     MeasuredSizes(file.vehicles, loaded.vehicles, output);
-    LookAlikeNames(file.vehicles, loaded.vehicles, output);
   } else if (tracker.mode == video::TrackMode::kColor) {
     MarkerSizes(file, floor, output);
+  }
+  // The tracker's own warnings, in every mode (a colour mode's vehicle
+  // found by its looks instead, or seldom found), after the sizes'.
+  const std::vector<std::string>& tracker_warnings = output.result.summary.warnings;
+  output.warnings.insert(output.warnings.end(), tracker_warnings.begin(), tracker_warnings.end());
+  if (tracker.mode == video::TrackMode::kAppearance) {
+    LookAlikeNames(file.vehicles, loaded.vehicles, output);
   }
   const std::string csv = video::TracksCsv(output.names, output.result);
   out.Write("tracks.csv", csv);

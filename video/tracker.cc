@@ -285,6 +285,25 @@ void CheckAllFound(const std::string& video_path, const std::vector<VehicleToTra
   }
 }
 
+// A vehicle found by its marker colour in fewer than half the frames read:
+// most likely its colour is described wrongly and a few frames' stray pixels
+// of that colour stood in for it (a puck described as blue that is grey,
+// found in 1 of 33 frames); said, naming it, beside the gaps.
+void WarnSeldomFound(const std::vector<VehicleToTrack>& vehicles, const TrackerOptions& options,
+                     TrackSummary& summary) {
+  if (options.mode != TrackMode::kColor) return;
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    const int found = summary.found_frames[k];
+    if (!vehicles[k].color || found == 0 || 2 * found >= summary.frames_read) continue;
+    summary.warnings.push_back("vehicle '" + vehicles[k].name +
+                               "' was found by its marker colour " + ColorText(*vehicles[k].color) +
+                               " in only " + std::to_string(found) + " of " +
+                               std::to_string(summary.frames_read) +
+                               " frames: its colour in the vehicles file may be wrong, check the "
+                               "track on the overlay");
+  }
+}
+
 }  // namespace
 
 void TrackerOptions::Check() const {
@@ -450,6 +469,7 @@ TrackResult TrackVideo(const ClipSource& source, const std::vector<VehicleToTrac
     return result;
   }
   CheckAllFound(source.Name(), vehicles, options, result.summary.frames_read, result.summary);
+  WarnSeldomFound(vehicles, options, result.summary);
   return result;
 }
 
