@@ -519,14 +519,14 @@ int main(int argc, char** argv) {
   const std::vector<Row> rows = {
       {"edge cut", "colours", colours},
       {"edge cut", "no colour", none},
-      // The colour mode loses the blue puck in the last frame (JPEG's halved
-      // chroma), a gap with no warning.
+      // The colour mode loses the blue puck in the last frame, a gap with no
+      // warning.
       {"jpeg 15 fps", "colours", colours, false, false},
       {"jpeg 15 fps", "no colour", none},
       // The colour mode takes the skin for the red puck, unwarned.
       {"hand", "colours", colours, true, false},
       {"hand", "no colour", none, true},
-      // The plain vehicle's start by its looks locks onto the background.
+      // The plain vehicle's start by its looks takes a spot that never moves.
       {"grey puck", "it plain", {"", "red"}, false, false},
       {"grey puck", "no colour", none},
       {"grey puck", "it as blue", colours, true},
