@@ -354,68 +354,12 @@ std::optional<Outcome> RunCrash(std::uint64_t seed, int index, Kind* kind) {
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int crashes = 200, first = 0, jobs = 2;
-  std::uint64_t seed = 1;
-  double min_coverage = -1.0, max_coverage = 2.0;
-  crashlab::bench::ParseFlags(
-      argc, argv,
-      "Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]\n"
-      "                       [--kinds both|passive] [--min-coverage F] [--max-coverage F]\n"
-      "                       [--sigma-scale S]\n"
-      "A Monte Carlo of random passive and driven crashes (--kinds passive: passive only),\n"
-      "each fitted by simulation in the loop and by the kinematic windows: the fraction of\n"
-      "95 % intervals that cover the simulator's truth (delta-v, PDOF, restitution, start\n"
-      "speeds), and the worst delta-v error. Defaults: 200 crashes, seed 1, 2 jobs. Exit 1\n"
-      "when the simulation fit's pooled coverage is outside [--min-coverage, --max-coverage].\n",
-      [&](const std::string& flag, const std::string& value) {
-        if (flag == "--crashes")
-          crashes = std::atoi(value.c_str());
-        else if (flag == "--first")
-          first = std::atoi(value.c_str());
-        else if (flag == "--seed")
-          seed = std::strtoull(value.c_str(), nullptr, 10);
-        else if (flag == "--jobs")
-          jobs = std::max(1, std::atoi(value.c_str()));
-        else if (flag == "--min-coverage")
-          min_coverage = std::atof(value.c_str());
-        else if (flag == "--max-coverage")
-          max_coverage = std::atof(value.c_str());
-        else if (flag == "--sigma-scale")
-          g_sigma_scale = std::atof(value.c_str());
-        else if (flag == "--kinds" && (value == "passive" || value == "both"))
-          g_all_passive = value == "passive";
-        else
-          return false;
-        return true;
-      });
-  if (!(g_sigma_scale > 0.0)) {
-    std::fprintf(stderr, "impact_coverage: --sigma-scale must be positive\n");
-    return 2;
-  }
-  std::vector<std::optional<Outcome>> outcomes(static_cast<std::size_t>(crashes));
-  std::vector<Kind> kinds(static_cast<std::size_t>(crashes), Kind::kCollision);
-  std::atomic<int> next{0};
-  std::mutex print;
-  auto worker = [&] {
-    for (int i; (i = next++) < crashes;) {
-      const auto u = static_cast<std::size_t>(i);
-      outcomes[u] = RunCrash(seed, first + i, &kinds[u]);
-      std::lock_guard<std::mutex> lock(print);
-      if (outcomes[u]) {
-        std::fprintf(stderr, "%s\n", outcomes[u]->line.c_str());
-      } else {
-        std::fprintf(stderr, "%3d collision too early or too late in the clip to fit: not fitted\n",
-                     first + i);
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-
+// The coverage table of `outcomes` (crash `first` on), each fit's worst
+// delta-v error and what became of every crash drawn, printed; the pooled
+// coverage of the simulation fit's intervals (a false detection a miss).
+double PrintCoverage(const std::vector<std::optional<Outcome>>& outcomes,
+                     const std::vector<Kind>& kinds, std::uint64_t seed, int first) {
+  const int crashes = static_cast<int>(outcomes.size());
   int covered[2][4] = {}, tried[2][4] = {}, runs[2] = {}, no_impact[2] = {};
   int kinematic_covered[2][4] = {}, kinematic_tried[2][4] = {}, kinematic_none[2] = {};
   // The worst delta-v error per kind, simulation fit [0] and kinematic [1],
@@ -519,6 +463,72 @@ int main(int argc, char** argv) {
         var / binomial, pooled_tried / std::max(1.0, var / binomial), pooled_tried);
   }
   std::printf("pooled coverage %.3f (%d/%d)\n", pooled, pooled_covered, pooled_tried);
+  return pooled;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int crashes = 200, first = 0, jobs = 2;
+  std::uint64_t seed = 1;
+  double min_coverage = -1.0, max_coverage = 2.0;
+  crashlab::bench::ParseFlags(
+      argc, argv,
+      "Usage: impact_coverage [--crashes N] [--first K] [--seed S] [--jobs J]\n"
+      "                       [--kinds both|passive] [--min-coverage F] [--max-coverage F]\n"
+      "                       [--sigma-scale S]\n"
+      "A Monte Carlo of random passive and driven crashes (--kinds passive: passive only),\n"
+      "each fitted by simulation in the loop and by the kinematic windows: the fraction of\n"
+      "95 % intervals that cover the simulator's truth (delta-v, PDOF, restitution, start\n"
+      "speeds), and the worst delta-v error. Defaults: 200 crashes, seed 1, 2 jobs. Exit 1\n"
+      "when the simulation fit's pooled coverage is outside [--min-coverage, --max-coverage].\n",
+      [&](const std::string& flag, const std::string& value) {
+        if (flag == "--crashes")
+          crashes = std::atoi(value.c_str());
+        else if (flag == "--first")
+          first = std::atoi(value.c_str());
+        else if (flag == "--seed")
+          seed = std::strtoull(value.c_str(), nullptr, 10);
+        else if (flag == "--jobs")
+          jobs = std::max(1, std::atoi(value.c_str()));
+        else if (flag == "--min-coverage")
+          min_coverage = std::atof(value.c_str());
+        else if (flag == "--max-coverage")
+          max_coverage = std::atof(value.c_str());
+        else if (flag == "--sigma-scale")
+          g_sigma_scale = std::atof(value.c_str());
+        else if (flag == "--kinds" && (value == "passive" || value == "both"))
+          g_all_passive = value == "passive";
+        else
+          return false;
+        return true;
+      });
+  if (!(g_sigma_scale > 0.0)) {
+    std::fprintf(stderr, "impact_coverage: --sigma-scale must be positive\n");
+    return 2;
+  }
+  std::vector<std::optional<Outcome>> outcomes(static_cast<std::size_t>(crashes));
+  std::vector<Kind> kinds(static_cast<std::size_t>(crashes), Kind::kCollision);
+  std::atomic<int> next{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (int i; (i = next++) < crashes;) {
+      const auto u = static_cast<std::size_t>(i);
+      outcomes[u] = RunCrash(seed, first + i, &kinds[u]);
+      std::lock_guard<std::mutex> lock(print);
+      if (outcomes[u]) {
+        std::fprintf(stderr, "%s\n", outcomes[u]->line.c_str());
+      } else {
+        std::fprintf(stderr, "%3d collision too early or too late in the clip to fit: not fitted\n",
+                     first + i);
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+
+  const double pooled = PrintCoverage(outcomes, kinds, seed, first);
   if (min_coverage >= 0.0 && !(pooled >= min_coverage)) {
     std::printf("FAIL: pooled coverage %.3f below %.3f: intervals too narrow\n", pooled,
                 min_coverage);
