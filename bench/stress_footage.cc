@@ -523,8 +523,7 @@ int main(int argc, char** argv) {
       // warning.
       {"jpeg 15 fps", "colours", colours, false, false},
       {"jpeg 15 fps", "no colour", none},
-      // The colour mode takes the skin for the red puck, unwarned.
-      {"hand", "colours", colours, true, false},
+      {"hand", "colours", colours, true},
       {"hand", "no colour", none, true},
       // The plain vehicle's start by its looks takes a spot that never moves.
       {"grey puck", "it plain", {"", "red"}, false, false},

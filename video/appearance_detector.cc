@@ -200,30 +200,6 @@ cv::Size TemplateSize(cv::Size2d extent) {
   };
   return {odd(extent.width), odd(extent.height)};
 }
-
-// "frames 3, 5-9 and 12" of a sorted list.
-std::string FrameList(const std::vector<int>& frames) {
-  std::string out;
-  std::size_t runs = 0;
-  for (std::size_t i = 0; i < frames.size();) {
-    std::size_t j = i;
-    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
-    if (runs > 0) out += ", ";
-    if (runs == 6) {
-      out += "...";
-      break;
-    }
-    out += std::to_string(frames[i]);
-    if (j > i) {
-      out += '-';
-      out += std::to_string(frames[j]);
-    }
-    ++runs;
-    i = j + 1;
-  }
-  return (frames.size() > 1 ? "frames " : "frame ") + out;
-}
-
 }  // namespace
 
 // What the templates are made of: the grey image, smoothed a little (the

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "video/morphology.h"
@@ -106,6 +107,10 @@ struct MarkerRegion {
   cv::Mat filled;  // the region, holes filled, over `box`
   cv::Rect box;    // in the frame
   bool whole = false;
+  // A region refused as far larger than the vehicle (see DetectColor) that
+  // held more core pixels than the one chosen, so would have been taken: its
+  // area [px^2]; 0 none.
+  double oversized_px2 = 0.0;
 };
 
 // Groups of core pixels that may end up in one region: a region's pixels lie
@@ -195,7 +200,7 @@ CoreClusters ClusterCore(const cv::Mat& core, int g) {
 bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<VehicleToTrack>& vehicles,
                       std::size_t k, const TrackerOptions& options, const FloorLook& floor,
                       const DiscMorphology& disc, bool recent, cv::Point2d predicted,
-                      MarkerRegion& out) {
+                      double max_area_px2, MarkerRegion& out) {
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
   cv::Mat hsv, band_win, core_win;
   cv::cvtColor(bgr(win), hsv, cv::COLOR_BGR2HSV);
@@ -208,8 +213,9 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
   // The chosen region: most core pixels (at least min_marker_area_px2),
   // within the gate of a recent prediction.
   double best = options.min_marker_area_px2 - 0.5;
-  cv::Mat region;       // the chosen region's pixels, over region_box
-  cv::Rect region_box;  // in the window
+  double refused_core = 0.0;  // of the best region refused for its size
+  cv::Mat region;             // the chosen region's pixels, over region_box
+  cv::Rect region_box;        // in the window
   // Each cluster of core pixels (see CoreCluster) on its own, over its box
   // grown by 3 g (everything a region depends on): the rest of the window,
   // stray pixels of the colour in particular, is left out, with identical
@@ -240,7 +246,8 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
     const std::size_t nl = static_cast<std::size_t>(count);
     std::vector<double> core_count(nl, 0.0);
     std::vector<cv::Point2d> core_sum(nl, cv::Point2d(0, 0));
-    std::vector<int> lx0(nl, INT32_MAX), ly0(nl, INT32_MAX), lx1(nl, -1), ly1(nl, -1);
+    std::vector<int> lx0(nl, INT32_MAX), ly0(nl, INT32_MAX), lx1(nl, -1), ly1(nl, -1),
+        pixels(nl, 0);
     for (int y = 0; y < core.rows; ++y) {
       const uchar* c = core.ptr<uchar>(y);
       const int* l = labels.ptr<int>(y);
@@ -251,6 +258,7 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
         lx1[li] = std::max(lx1[li], x);
         ly0[li] = std::min(ly0[li], y);
         ly1[li] = std::max(ly1[li], y);
+        ++pixels[li];
         if (c[x] == 0 || clusters.OwnerOf(x + sub.x, y + sub.y) != static_cast<int>(a)) continue;
         core_count[li] += 1.0;
         core_sum[li] += cv::Point2d(x, y);
@@ -263,6 +271,14 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
       const cv::Point2d centre =
           core_sum[static_cast<std::size_t>(l)] / c + cv::Point2d(origin.x, origin.y);
       if (recent && cv::norm(centre - predicted) > options.gate_px) continue;
+      const double area = pixels[static_cast<std::size_t>(l)];
+      if (area > max_area_px2) {
+        if (c > refused_core) {
+          refused_core = c;
+          out.oversized_px2 = area;
+        }
+        continue;
+      }
       best = c;
       chosen = l;
     }
@@ -272,6 +288,7 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
     region = labels(box) == chosen;
     region_box = box + sub.tl();
   }
+  if (refused_core <= best) out.oversized_px2 = 0.0;
   if (region.empty()) return false;
   // The chosen region, holes (a pattern, a dot) filled.
   std::vector<std::vector<cv::Point>> contours;
@@ -342,8 +359,9 @@ FloorLook LookAtFloor(const cv::Mat& bgr) {
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
                  int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
-                 TrackSummary& summary) {
+                 std::vector<double>& oversized_px2, TrackSummary& summary) {
   const std::size_t n = vehicles.size();
+  oversized_px2.assign(n, 0.0);
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
   const DiscMorphology disc(g);
   std::vector<cv::Mat> regions(n);  // filled marker regions, in region_boxes
@@ -351,16 +369,25 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
   for (std::size_t k = 0; k < n; ++k) {
     const bool recent = Recent(predictors[k], frame_index);
     const cv::Point2d predicted = predictors[k].At(t);
+    // Far larger than the vehicle's own marker, a region of its hue is
+    // something else that joined or covered it (a hand: skin's hue is near
+    // red's), not the vehicle; a marker cut by the edge is only smaller.
+    const double whole = predictors[k].whole_area_px2;
+    const double max_area_px2 =
+        whole > 0 ? options.max_area_ratio * whole : std::numeric_limits<double>::infinity();
     MarkerRegion found;
     bool any = false;
     for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
                                              options.search_radius_px, 3 * g, bgr.size())) {
       MarkerRegion m;
-      if (!FindMarkerRegion(bgr, win, vehicles, k, options, floor, disc, recent, predicted, m)) {
-        continue;
-      }
+      const bool ok = FindMarkerRegion(bgr, win, vehicles, k, options, floor, disc, recent,
+                                       predicted, max_area_px2, m);
+      oversized_px2[k] = m.oversized_px2;
+      // A smaller window's region, cut by its edge, is part of one this
+      // window refused (too far from the prediction, or too large): none.
+      any = ok;
+      if (!ok) continue;
       found = std::move(m);
-      any = true;
       if (found.whole) break;
     }
     if (!any) continue;

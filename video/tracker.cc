@@ -95,6 +95,7 @@ class FrameTracker {
         background_(std::move(background)),
         predictors_(vehicles.size()),
         open_gaps_(vehicles.size()),
+        oversized_(vehicles.size()),
         appearance_(vehicles, options, background_) {}
 
   // Frame `frame_index` at time `t`: `rows`, one per vehicle (a gap row where
@@ -111,8 +112,15 @@ class FrameTracker {
       rows[k].quality = TrackQuality::kGap;
     }
     if (options_.mode == TrackMode::kColor) {
+      std::vector<double> oversized;
       if (frame_index % kFloorLookFrames == 0) floor_ = LookAtFloor(bgr);
-      DetectColor(bgr, vehicles_, options_, predictors_, t, frame_index, floor_, rows, summary_);
+      DetectColor(bgr, vehicles_, options_, predictors_, t, frame_index, floor_, rows, oversized,
+                  summary_);
+      for (std::size_t k = 0; k < n; ++k) {
+        if (oversized[k] > 0) {
+          oversized_[k].push_back({frame_index, oversized[k] / predictors_[k].whole_area_px2});
+        }
+      }
     } else if (options_.mode == TrackMode::kAruco) {
       aruco_.Detect(bgr, vehicles_, options_, predictors_, t, frame_index, rows);
     } else if (options_.mode == TrackMode::kAppearance) {
@@ -136,6 +144,7 @@ class FrameTracker {
       if (open_gaps_[k]) summary_.gaps.push_back(*open_gaps_[k]);
     }
     if (options_.mode == TrackMode::kAppearance) appearance_.Finish(summary_);
+    WarnOversized();
   }
 
   const std::vector<Predictor>& predictors() const { return predictors_; }
@@ -199,6 +208,10 @@ class FrameTracker {
           double& a = predictors_[k].area_px2;
           a = a > 0 ? 0.8 * a + 0.2 * r.area_px2 : r.area_px2;
         }
+        if (r.quality == TrackQuality::kOk) {
+          double& a = predictors_[k].whole_area_px2;
+          a = a > 0 ? 0.8 * a + 0.2 * r.area_px2 : r.area_px2;
+        }
         ++summary_.found_frames[k];
         if (open_gaps_[k]) {
           summary_.gaps.push_back(*open_gaps_[k]);
@@ -216,6 +229,30 @@ class FrameTracker {
     }
   }
 
+  // Colour mode: the frames where a region of a vehicle's colour was refused
+  // as far larger than its own marker (DetectColor) said, naming it: its rows
+  // there are gaps, or another region of the colour.
+  void WarnOversized() {
+    for (std::size_t k = 0; k < oversized_.size(); ++k) {
+      const auto& refused = oversized_[k];
+      if (refused.empty()) continue;
+      std::vector<int> frames;
+      double largest = 0.0;
+      for (const auto& [frame, ratio] : refused) {
+        frames.push_back(frame);
+        largest = std::max(largest, ratio);
+      }
+      char buf[100];
+      std::snprintf(buf, sizeof buf, "up to %.1f times its marker's area", largest);
+      summary_.warnings.push_back(
+          "vehicle '" + vehicles_[k].name + "': in " + FrameList(frames) +
+          " a region of its marker colour " + buf +
+          " lay where it was looked for and was refused (a gap there, unless another region "
+          "of the colour was taken): something of a like hue (a hand, skin, a coloured object) "
+          "touched or covered it; check the overlay there");
+    }
+  }
+
   const std::vector<VehicleToTrack>& vehicles_;
   const TrackerOptions& options_;
   TrackSummary& summary_;
@@ -224,6 +261,9 @@ class FrameTracker {
   std::vector<std::optional<TrackGap>> open_gaps_;
   ArucoDetector aruco_;  // ArUco mode
   FloorLook floor_;      // colour mode
+  // Colour mode, per vehicle: (frame, its area over the marker's) of each
+  // region refused as far larger than its marker.
+  std::vector<std::vector<std::pair<int, double>>> oversized_;
   AppearanceDetector appearance_;
 };
 
@@ -305,6 +345,29 @@ void WarnSeldomFound(const std::vector<VehicleToTrack>& vehicles, const TrackerO
 }
 
 }  // namespace
+
+// "frames 3, 5-9 and 12" of a sorted list.
+std::string FrameList(const std::vector<int>& frames) {
+  std::string out;
+  std::size_t runs = 0;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (runs > 0) out += ", ";
+    if (runs == 6) {
+      out += "...";
+      break;
+    }
+    out += std::to_string(frames[i]);
+    if (j > i) {
+      out += '-';
+      out += std::to_string(frames[j]);
+    }
+    ++runs;
+    i = j + 1;
+  }
+  return (frames.size() > 1 ? "frames " : "frame ") + out;
+}
 
 void TrackerOptions::Check() const {
   auto bad = [](const char* field, const std::string& what) {

@@ -142,7 +142,9 @@ struct TrackerOptions {
   double gate_px = 80.0;
   // Motion mode: a silhouette more than this many times larger or smaller
   // than the vehicle's running size is not the vehicle (two touching vehicles
-  // make one of twice the size, so keep it above 2) [-].
+  // make one of twice the size, so keep it above 2). Colour mode: a marker
+  // region more than this many times larger than the vehicle's own (its
+  // whole detections) is not the vehicle (a hand of a near hue over it) [-].
   double max_area_ratio = 2.6;
   // Colour and ArUco modes: a vehicle whose prediction is recent (seen in the
   // last 5 frames) is looked for within this distance of it only, and only

@@ -114,6 +114,9 @@ struct Predictor {
   int frame = -1;
   int updates = 0;
   double area_px2 = 0.0;  // running silhouette area (unmerged detections)
+  // Colour mode: running area of the whole ("ok") detections only, the
+  // vehicle's own size (a marker cut by the edge is smaller) [px^2]; 0 none.
+  double whole_area_px2 = 0.0;
 
   cv::Point2d At(double t) const { return position + velocity_px_per_s * (t - t_s); }
 
@@ -164,6 +167,9 @@ inline constexpr double kValMin = 0.15;
 // "hsv(200-250, 0.2-1, 0.15-1)".
 std::string ColorText(const ColorRange& r);
 
+// "frames 3, 5-9 and 12" of a sorted list, for a warning (tracker.cc).
+std::string FrameList(const std::vector<int>& frames);
+
 // ---------------------------------------------------------------- colour mode (color_detector.cc)
 
 // What the floor looks like, from every 8th pixel of the frame (the floor
@@ -190,11 +196,14 @@ FloorLook LookAtFloor(const cv::Mat& bgr);
 // Colour mode, one frame: each vehicle's marker region, in the first of its
 // search windows that holds it whole; its row (rows[k], a gap row on entry)
 // filled where found; touching markers flagged "merged" (counted in
-// summary.merged_frames).
+// summary.merged_frames). A region more than max_area_ratio times the
+// vehicle's own (Predictor::whole_area_px2) is refused: per vehicle, the
+// area of one refused where it would have been taken, else 0, in
+// `oversized_px2`.
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
                  int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
-                 TrackSummary& summary);
+                 std::vector<double>& oversized_px2, TrackSummary& summary);
 
 // ---------------------------------------------------------------- ArUco mode (aruco_detector.cc)
 
