@@ -525,8 +525,7 @@ int main(int argc, char** argv) {
       {"jpeg 15 fps", "no colour", none},
       {"hand", "colours", colours, true},
       {"hand", "no colour", none, true},
-      // The plain vehicle's start by its looks takes a spot that never moves.
-      {"grey puck", "it plain", {"", "red"}, false, false},
+      {"grey puck", "it plain", {"", "red"}},
       {"grey puck", "no colour", none},
       {"grey puck", "it as blue", colours, true},
   };

@@ -70,6 +70,9 @@ constexpr double kMinDiscOfStated = 0.6;
 // size across (a puck and its shadow, blur or the finger that pushed it; not
 // a banner of text, a wall, a person).
 constexpr double kMaxRegionOfDisc = 2.0;
+// A round object's region is round: its box's sides within this ratio (the
+// aspect VehicleToTrack::round() takes for round).
+constexpr double kRoundAspect = 0.8;
 
 cv::Mat CandidateMask(const cv::Mat& bgr, const VehicleToTrack& v, const cv::Mat& background,
                       double foreground_threshold) {
@@ -354,9 +357,12 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
     const bool disc = !plain_round || expected <= 0 ||
                       (2.0 * b.disc_r >= kMinDiscOfStated * expected &&
                        2.0 * b.disc_r <= kMaxSizeOverStated * expected);
-    if (plain_round && disc && expected > 0 && d > kMaxSizeOverStated * expected &&
+    if (plain_round && disc && expected > 0 &&
+        (d > kMaxSizeOverStated * expected || std::min(w, h) < kRoundAspect * d) &&
         d <= kMaxRegionOfDisc * expected) {
-      // Larger than the object, not much: the disc inside it is the object.
+      // Larger than the object, not much, or not round as the object is:
+      // the disc inside it is the object (the rest is its shadow, or a dark
+      // patch it joins).
       const double across = 2.0 * b.disc_r;
       found.push_back({b.disc_centre, {across, across}, CV_PI * b.disc_r * b.disc_r, true});
       continue;
