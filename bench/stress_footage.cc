@@ -520,7 +520,7 @@ int main(int argc, char** argv) {
       {"edge cut", "colours", colours},
       {"edge cut", "no colour", none},
       // The colour mode loses the blue puck in the last frame, a gap with no
-      // warning.
+      // warning: its hue there, 180-194 deg, lies outside blue's core.
       {"jpeg 15 fps", "colours", colours, false, false},
       {"jpeg 15 fps", "no colour", none},
       {"hand", "colours", colours, true},
