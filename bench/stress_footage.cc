@@ -520,14 +520,12 @@ int main(int argc, char** argv) {
       {"edge cut", "colours", colours},
       {"edge cut", "no colour", none},
       // The colour mode loses the blue puck in the last frame, a gap with no
-      // warning.
+      // warning: its hue there, 180-194 deg, lies outside blue's core.
       {"jpeg 15 fps", "colours", colours, false, false},
       {"jpeg 15 fps", "no colour", none},
-      // The colour mode takes the skin for the red puck, unwarned.
-      {"hand", "colours", colours, true, false},
+      {"hand", "colours", colours, true},
       {"hand", "no colour", none, true},
-      // The plain vehicle's start by its looks takes a spot that never moves.
-      {"grey puck", "it plain", {"", "red"}, false, false},
+      {"grey puck", "it plain", {"", "red"}},
       {"grey puck", "no colour", none},
       {"grey puck", "it as blue", colours, true},
   };

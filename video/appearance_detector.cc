@@ -70,6 +70,9 @@ constexpr double kMinDiscOfStated = 0.6;
 // size across (a puck and its shadow, blur or the finger that pushed it; not
 // a banner of text, a wall, a person).
 constexpr double kMaxRegionOfDisc = 2.0;
+// A round object's region is round: its box's sides within this ratio (the
+// aspect VehicleToTrack::round() takes for round).
+constexpr double kRoundAspect = 0.8;
 
 cv::Mat CandidateMask(const cv::Mat& bgr, const VehicleToTrack& v, const cv::Mat& background,
                       double foreground_threshold) {
@@ -200,30 +203,6 @@ cv::Size TemplateSize(cv::Size2d extent) {
   };
   return {odd(extent.width), odd(extent.height)};
 }
-
-// "frames 3, 5-9 and 12" of a sorted list.
-std::string FrameList(const std::vector<int>& frames) {
-  std::string out;
-  std::size_t runs = 0;
-  for (std::size_t i = 0; i < frames.size();) {
-    std::size_t j = i;
-    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
-    if (runs > 0) out += ", ";
-    if (runs == 6) {
-      out += "...";
-      break;
-    }
-    out += std::to_string(frames[i]);
-    if (j > i) {
-      out += '-';
-      out += std::to_string(frames[j]);
-    }
-    ++runs;
-    i = j + 1;
-  }
-  return (frames.size() > 1 ? "frames " : "frame ") + out;
-}
-
 }  // namespace
 
 // What the templates are made of: the grey image, smoothed a little (the
@@ -378,9 +357,12 @@ std::vector<AppearanceDetector::Candidate> AppearanceDetector::FindObjects(const
     const bool disc = !plain_round || expected <= 0 ||
                       (2.0 * b.disc_r >= kMinDiscOfStated * expected &&
                        2.0 * b.disc_r <= kMaxSizeOverStated * expected);
-    if (plain_round && disc && expected > 0 && d > kMaxSizeOverStated * expected &&
+    if (plain_round && disc && expected > 0 &&
+        (d > kMaxSizeOverStated * expected || std::min(w, h) < kRoundAspect * d) &&
         d <= kMaxRegionOfDisc * expected) {
-      // Larger than the object, not much: the disc inside it is the object.
+      // Larger than the object, not much, or not round as the object is:
+      // the disc inside it is the object (the rest is its shadow, or a dark
+      // patch it joins).
       const double across = 2.0 * b.disc_r;
       found.push_back({b.disc_centre, {across, across}, CV_PI * b.disc_r * b.disc_r, true});
       continue;
