@@ -218,15 +218,31 @@ ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::Ve
   const double spacing =
       std::max(MedianSpacing(tracks.vehicles[0]), MedianSpacing(tracks.vehicles[1]));
   impact.window_s = std::max(options.detect_window_s, 3.0 * spacing);
+  const auto split = [&](std::size_t k) { return 0.5 * (a.points[k].t_s + a.points[k + 1].t_s); };
+  const auto gap = [&](double s) { return CentreDistanceAt(a, tracks.vehicles[1], s); };
+  // Two discs touch only at the closest they come (the tracks' closest, not
+  // the stated sizes', which may be 30 % off): a split farther apart by more
+  // than a frame's travel, 4 sigmas of the gap's noise and 5 mm is no contact
+  // (slow pucks stay within reach for a second, and noise can outscore them).
+  double closest = std::numeric_limits<double>::infinity(), noise_m = 0.0;
+  if (spec[0]->body == core::BodyKind::kPuck && spec[1]->body == core::BodyKind::kPuck) {
+    for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
+      const double s = split(k);
+      if (s >= impact.from_s && s <= impact.to_s) closest = std::min(closest, gap(s));
+      noise_m = std::max(noise_m, a.points[k].sigma_m);
+    }
+    for (const TrackPoint& p : tracks.vehicles[1].points) noise_m = std::max(noise_m, p.sigma_m);
+  }
   for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
-    const double s = 0.5 * (a.points[k].t_s + a.points[k + 1].t_s);
+    const double s = split(k);
     if (s < impact.from_s || s > impact.to_s) continue;
     // A collision happens where the vehicles can touch: centres within the
     // contact distance (and a frame's travel for the timing).
-    const double gap = CentreDistanceAt(tracks.vehicles[0], tracks.vehicles[1], s);
     const double slack =
         std::hypot(a.points[k + 1].x_m - a.points[k].x_m, a.points[k + 1].y_m - a.points[k].y_m);
-    if (!(gap <= contact.distance_m + slack)) continue;
+    const double g = gap(s);
+    if (!(g <= contact.distance_m + slack)) continue;
+    if (g > closest + slack + 4.0 * std::sqrt(2.0) * noise_m + 0.005) continue;
     double score = 0.0;
     bool feasible = true;
     for (std::size_t i = 0; i < 2 && feasible; ++i) {
