@@ -96,9 +96,6 @@ struct Row {
   std::string clip, way;
   std::vector<std::string> colours;  // V1's, V2's ("": none)
   bool trips = false;                // made to trip a check: a warning may pass it
-  // Not held by the exit code, printed only (docs/tracking.md, "Stress
-  // clips", says why each is not held yet).
-  bool asserted = true;
 };
 
 Source LoadSource(const fs::path& real) {
@@ -444,7 +441,7 @@ TrackRow ScoreRow(const Stress& s, const Row& row, std::size_t k, const std::str
             (correct  ? "pass"
              : r.pass ? "pass (warned)"
                       : "FAIL") +
-            (row.asserted ? "" : " (printed only)") + " |";
+            " |";
   return r;
 }
 
@@ -470,8 +467,7 @@ bool RunRow(const Stress& s, const Source& src, const std::string& images, const
     std::printf("  %-13s refused: %s  %s\n", row.way.c_str(), e.what(),
                 named ? "ok (named)" : "FAIL");
     table->push_back("| " + s.name + " | " + row.way + " | (refused) | | | | | | | | | | yes | " +
-                     (named ? "pass (refused, naming it)" : "FAIL") +
-                     (row.asserted ? "" : " (printed only)") + " |");
+                     (named ? "pass (refused, naming it)" : "FAIL") + " |");
     return named;
   }
   const TrkProject project = crashlab::video::LoadTrk(o.trk);
@@ -517,17 +513,18 @@ int main(int argc, char** argv) {
   crashlab::bench::ParseFlags(argc, argv, kUsage, set);
   const std::vector<std::string> colours = {"blue", "red"}, none = {"", ""};
   const std::vector<Row> rows = {
+      // One a line (clang-format would pack them), as the table prints them.
+      // clang-format off
       {"edge cut", "colours", colours},
       {"edge cut", "no colour", none},
-      // The colour mode loses the blue puck in the last frame, a gap with no
-      // warning: its hue there, 180-194 deg, lies outside blue's core.
-      {"jpeg 15 fps", "colours", colours, false, false},
+      {"jpeg 15 fps", "colours", colours},
       {"jpeg 15 fps", "no colour", none},
       {"hand", "colours", colours, true},
       {"hand", "no colour", none, true},
       {"grey puck", "it plain", {"", "red"}},
       {"grey puck", "no colour", none},
       {"grey puck", "it as blue", colours, true},
+      // clang-format on
   };
   const fs::path base = keep.empty() ? crashlab::bench::Scratch() : keep;
   bool ok = true;
@@ -541,11 +538,7 @@ int main(int argc, char** argv) {
                   s.frames[0].rows);
       for (const Row& row : rows) {
         if (row.clip != s.name) continue;
-        const bool passed = RunRow(s, src, images, dir, row, &table);
-        if (!passed && !row.asserted) {
-          std::printf("  %-13s (not held to its limits yet: printed only)\n", row.way.c_str());
-        }
-        ok = (passed || !row.asserted) && ok;
+        ok = RunRow(s, src, images, dir, row, &table) && ok;
       }
     }
   } catch (const std::exception& e) {

@@ -37,14 +37,36 @@ double HueDistance(double a, double b) {
   return std::min(d, 360.0 - d);
 }
 
+// The vehicle whose hue (per vehicle, `centres_deg`) lies nearest to `hue_deg`
+// within `limit`, among those of a named colour; vehicles.size() for none,
+// or where a coloured floor's hue is as near.
+std::size_t HueOwner(double hue_deg, const std::vector<VehicleToTrack>& vehicles,
+                     const std::vector<double>& centres_deg, double limit,
+                     std::optional<double> floor_hue_deg) {
+  double best = limit;
+  std::size_t owner = vehicles.size();
+  for (std::size_t j = 0; j < vehicles.size(); ++j) {
+    if (!vehicles[j].color->hue_center_deg) continue;
+    const double d = HueDistance(hue_deg, centres_deg[j]);
+    if (d <= best) {
+      best = d;
+      owner = j;
+    }
+  }
+  if (floor_hue_deg && HueDistance(hue_deg, *floor_hue_deg) <= best) owner = vehicles.size();
+  return owner;
+}
+
 // Vehicle k's marker pixels in an HSV image, in one pass: `band`, hue within
-// max_hue_distance_deg of its named hue, and `core`, within half of it; both
-// saturated and bright enough. Each hue goes to the nearest named hue among
-// the vehicles (a coloured floor competes like one more and wins a tie).
-// An explicit hsv() range: band and core are the range.
+// max_hue_distance_deg of its named hue, and `core`, within half of it of
+// its core's hue (per vehicle, `core_hues_deg`: the marker's own, measured,
+// or its named hue) and in the band; both saturated and bright enough. Each
+// hue goes to the nearest hue among the vehicles' (a coloured floor competes
+// like one more and wins a tie). An explicit hsv() range: band and core are
+// the range.
 void MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles, std::size_t k,
-                 double max_hue_distance_deg, const FloorLook& floor, cv::Mat& band,
-                 cv::Mat& core) {
+                 const std::vector<double>& core_hues_deg, double max_hue_distance_deg,
+                 const FloorLook& floor, cv::Mat& band, cv::Mat& core) {
   const std::optional<double> floor_hue_deg = floor.hue_deg;
   const ColorRange& c = *vehicles[k].color;
   if (!c.hue_center_deg) {
@@ -52,24 +74,17 @@ void MarkerMasks(const cv::Mat& hsv, const std::vector<VehicleToTrack>& vehicles
     core = band;
     return;
   }
+  std::vector<double> named_deg(vehicles.size(), 0.0);
+  for (std::size_t j = 0; j < vehicles.size(); ++j) {
+    named_deg[j] = vehicles[j].color->hue_center_deg.value_or(0.0);
+  }
   // Per OpenCV hue (0-179): 1 in the band, 2 also in the core.
   std::array<uchar, 256> lut{};
   for (int h = 0; h < 180; ++h) {
-    for (const double limit : {max_hue_distance_deg, max_hue_distance_deg / 2}) {
-      double best = limit;
-      std::size_t owner = vehicles.size();
-      for (std::size_t j = 0; j < vehicles.size(); ++j) {
-        const auto& cj = *vehicles[j].color;
-        if (!cj.hue_center_deg) continue;
-        const double d = HueDistance(2.0 * h, *cj.hue_center_deg);
-        if (d <= best) {
-          best = d;
-          owner = j;
-        }
-      }
-      if (floor_hue_deg && HueDistance(2.0 * h, *floor_hue_deg) <= best) owner = vehicles.size();
-      if (owner == k) ++lut[static_cast<std::size_t>(h)];
-    }
+    if (HueOwner(2.0 * h, vehicles, named_deg, max_hue_distance_deg, floor_hue_deg) != k) continue;
+    const bool in_core =
+        HueOwner(2.0 * h, vehicles, core_hues_deg, max_hue_distance_deg / 2, floor_hue_deg) == k;
+    lut[static_cast<std::size_t>(h)] = in_core ? 2 : 1;
   }
   int s0 = cv::saturate_cast<uchar>(c.saturation_min * 255.0);
   // A coloured floor of a hue near the marker's (an orange cap on beige
@@ -111,7 +126,25 @@ struct MarkerRegion {
   // held more core pixels than the one chosen, so would have been taken: its
   // area [px^2]; 0 none.
   double oversized_px2 = 0.0;
+  // A named colour: the median hue of the region's band pixels [deg].
+  std::optional<double> hue_deg;
 };
+
+// The median hue [deg] of the pixels of `mask` in `hsv` (OpenCV's), taken
+// about `about_deg` so that hues either side of 0 deg are near each other.
+double MedianHue(const cv::Mat& hsv, const cv::Mat& mask, double about_deg) {
+  std::vector<double> offsets;
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* m = mask.ptr<uchar>(y);
+    const uchar* p = hsv.ptr<uchar>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (m[x] != 0) offsets.push_back(std::remainder(2.0 * p[3 * x] - about_deg, 360.0));
+    }
+  }
+  const auto mid = offsets.begin() + static_cast<std::ptrdiff_t>(offsets.size() / 2);
+  std::nth_element(offsets.begin(), mid, offsets.end());
+  return about_deg + *mid;
+}
 
 // Groups of core pixels that may end up in one region: a region's pixels lie
 // within g of core pixels (band near core) and closing bridges gaps of up to
@@ -198,7 +231,8 @@ CoreClusters ClusterCore(const cv::Mat& core, int g) {
 }
 
 bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<VehicleToTrack>& vehicles,
-                      std::size_t k, const TrackerOptions& options, const FloorLook& floor,
+                      std::size_t k, const std::vector<double>& core_hues_deg,
+                      const TrackerOptions& options, const FloorLook& floor,
                       const DiscMorphology& disc, bool recent, cv::Point2d predicted,
                       double max_area_px2, MarkerRegion& out) {
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
@@ -209,7 +243,8 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
   // scale bar beside a red marker, a beige floor) must not win on pixel
   // count. The region then takes in the whole band, but only near core
   // pixels, so a floor of a neighbouring hue never joins it.
-  MarkerMasks(hsv, vehicles, k, options.max_hue_distance_deg, floor, band_win, core_win);
+  MarkerMasks(hsv, vehicles, k, core_hues_deg, options.max_hue_distance_deg, floor, band_win,
+              core_win);
   // The chosen region: most core pixels (at least min_marker_area_px2),
   // within the gate of a recent prediction.
   double best = options.min_marker_area_px2 - 0.5;
@@ -290,6 +325,9 @@ bool FindMarkerRegion(const cv::Mat& bgr, cv::Rect win, const std::vector<Vehicl
   }
   if (refused_core <= best) out.oversized_px2 = 0.0;
   if (region.empty()) return false;
+  if (const auto named = vehicles[k].color->hue_center_deg) {
+    out.hue_deg = MedianHue(hsv(region_box), region & band_win(region_box), *named);
+  }
   // The chosen region, holes (a pattern, a dot) filled.
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -359,9 +397,24 @@ FloorLook LookAtFloor(const cv::Mat& bgr) {
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
                  int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
-                 std::vector<double>& oversized_px2, TrackSummary& summary) {
+                 std::vector<double>& oversized_px2, std::vector<std::optional<double>>& hues_deg,
+                 TrackSummary& summary) {
   const std::size_t n = vehicles.size();
   oversized_px2.assign(n, 0.0);
+  hues_deg.assign(n, std::nullopt);
+  // Each named colour's core about its marker's own hue where it has been
+  // found (lighting and compression move a marker's hue along the picture),
+  // kept within its named band: the core no farther from the named hue than
+  // half the band, the band itself the named one.
+  std::vector<double> core_hues_deg(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::optional<double> named = vehicles[k].color->hue_center_deg;
+    if (!named) continue;
+    const double half = options.max_hue_distance_deg / 2;
+    const double drift =
+        predictors[k].hue_deg ? std::remainder(*predictors[k].hue_deg - *named, 360.0) : 0.0;
+    core_hues_deg[k] = *named + std::clamp(drift, -half, half);
+  }
   const int g = static_cast<int>(std::ceil(options.marker_grow_px));
   const DiscMorphology disc(g);
   std::vector<cv::Mat> regions(n);  // filled marker regions, in region_boxes
@@ -380,8 +433,8 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
     for (const cv::Rect& win : SearchWindows(predictors[k], t, frame_index,
                                              options.search_radius_px, 3 * g, bgr.size())) {
       MarkerRegion m;
-      const bool ok = FindMarkerRegion(bgr, win, vehicles, k, options, floor, disc, recent,
-                                       predicted, max_area_px2, m);
+      const bool ok = FindMarkerRegion(bgr, win, vehicles, k, core_hues_deg, options, floor, disc,
+                                       recent, predicted, max_area_px2, m);
       oversized_px2[k] = m.oversized_px2;
       // A smaller window's region, cut by its edge, is part of one this
       // window refused (too far from the prediction, or too large): none.
@@ -395,6 +448,7 @@ void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles
     r.u_px = found.centre_px.x;
     r.v_px = found.centre_px.y;
     r.area_px2 = found.area_px2;
+    hues_deg[k] = found.hue_deg;
     regions[k] = found.filled;
     region_boxes[k] = found.box;
     const cv::Rect& in_frame = found.box;

@@ -113,13 +113,17 @@ class FrameTracker {
     }
     if (options_.mode == TrackMode::kColor) {
       std::vector<double> oversized;
+      std::vector<std::optional<double>> hues;
       if (frame_index % kFloorLookFrames == 0) floor_ = LookAtFloor(bgr);
       DetectColor(bgr, vehicles_, options_, predictors_, t, frame_index, floor_, rows, oversized,
-                  summary_);
+                  hues, summary_);
       for (std::size_t k = 0; k < n; ++k) {
         if (oversized[k] > 0) {
           oversized_[k].push_back({frame_index, oversized[k] / predictors_[k].whole_area_px2});
         }
+        // Smoothed as the running areas are, about the circle of hues.
+        std::optional<double>& hue = predictors_[k].hue_deg;
+        if (hues[k]) hue = hue ? *hue + 0.2 * std::remainder(*hues[k] - *hue, 360.0) : *hues[k];
       }
     } else if (options_.mode == TrackMode::kAruco) {
       aruco_.Detect(bgr, vehicles_, options_, predictors_, t, frame_index, rows);

@@ -12,11 +12,15 @@
 // Colour mode: a vehicle is its marker's own pixels, whatever surrounds them.
 // One design serves a compact cap on a bigger grey robot and a puck that is
 // its colour (with an uncoloured rim, spokes or dot):
-//  - its core pixels: hue within half of max_hue_distance_deg of its named hue
-//    (saturated and bright enough); they decide which region is the vehicle's
-//    (most core pixels, within gate_px of the prediction), so a structure or a
-//    floor of a neighbouring hue (a yellowish scale bar, beige linoleum) never
-//    wins on pixel count;
+//  - its core pixels: hue within half of max_hue_distance_deg of its core's
+//    hue (saturated and bright enough, and in its band); they decide which
+//    region is the vehicle's (most core pixels, within gate_px of the
+//    prediction), so a structure or a floor of a neighbouring hue (a yellowish
+//    scale bar, beige linoleum) never wins on pixel count. The core's hue is
+//    the named one until the vehicle is found, then the marker's own (the
+//    running median hue of its regions), at most half of max_hue_distance_deg
+//    off the named one: lighting and compression move a marker's hue along
+//    the picture, and its core follows it within the named band;
 //  - its region: pixels of the whole hue band within marker_grow_px of core
 //    pixels (so a floor of a neighbouring hue, farther away, stays out),
 //    closed by marker_grow_px (bridging a puck's uncoloured spokes) and holes
@@ -131,7 +135,7 @@ struct TrackerOptions {
   double min_marker_area_px2 = 20.0;
   // Colour mode, named colours: the farthest a pixel's hue may be from its
   // vehicle's named hue [deg]. Which region is the vehicle's is decided on
-  // the pixels within half of it.
+  // the pixels within half of it of the marker's own hue (see above).
   double max_hue_distance_deg = 60.0;
   // Colour mode: a vehicle's region takes in band pixels this close to its
   // core pixels, and is closed by this radius (bridging an uncoloured pattern

@@ -117,6 +117,10 @@ struct Predictor {
   // Colour mode: running area of the whole ("ok") detections only, the
   // vehicle's own size (a marker cut by the edge is smaller) [px^2]; 0 none.
   double whole_area_px2 = 0.0;
+  // Colour mode, a named colour: running hue of the marker's found regions
+  // (the median of each) [deg], which its core is taken about; none before
+  // it is first found.
+  std::optional<double> hue_deg;
 
   cv::Point2d At(double t) const { return position + velocity_px_per_s * (t - t_s); }
 
@@ -199,11 +203,14 @@ FloorLook LookAtFloor(const cv::Mat& bgr);
 // summary.merged_frames). A region more than max_area_ratio times the
 // vehicle's own (Predictor::whole_area_px2) is refused: per vehicle, the
 // area of one refused where it would have been taken, else 0, in
-// `oversized_px2`.
+// `oversized_px2`. A named colour's core is taken about the vehicle's own
+// hue (Predictor::hue_deg), at most half of max_hue_distance_deg off its
+// named hue; per vehicle, the hue of the region found, in `hues_deg`.
 void DetectColor(const cv::Mat& bgr, const std::vector<VehicleToTrack>& vehicles,
                  const TrackerOptions& options, const std::vector<Predictor>& predictors, double t,
                  int frame_index, const FloorLook& floor, std::vector<Detection>& rows,
-                 std::vector<double>& oversized_px2, TrackSummary& summary);
+                 std::vector<double>& oversized_px2, std::vector<std::optional<double>>& hues_deg,
+                 TrackSummary& summary);
 
 // ---------------------------------------------------------------- ArUco mode (aruco_detector.cc)
 

@@ -237,7 +237,10 @@ TEST(ReconstructCli, RealPucksOfAMisreadSizeMeetWhereTheTracksBend) {
                     " --trk-unit cm --no-report --vehicles " + vehicles.string() + " --out " +
                     (out / "run").string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find("met with their centres 0.0899"), std::string::npos) << r.output;
+    const std::string met = "met with their centres ";
+    const std::size_t at = r.output.find(met);
+    ASSERT_NE(at, std::string::npos) << r.output;
+    EXPECT_NEAR(std::stod(r.output.substr(at + met.size())), 0.090, 0.001) << r.output;
     EXPECT_NE(r.output.find("simulation in the loop uses discs 0.090 and 0.090 m across"),
               std::string::npos)
         << r.output;
