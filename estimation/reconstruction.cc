@@ -177,11 +177,9 @@ Contact FirstPossibleContact(const VehicleTrack& a, const VehicleTrack& b,
   return contact;
 }
 
-// The impact: the split time at which short straight-line fits before and
-// after it show the largest momentum change, summed over both vehicles (sum
-// of m |v_after - v_before|). Away from the impact both windows see smooth
-// motion and the change is small; straddling it, a window is contaminated
-// and the change is less than the full jump.
+// The impact: the split with the largest momentum change, sum of m |dv|,
+// between short straight-line fits either side (away from the impact both see
+// smooth motion; straddling it, a window sees less than the full jump).
 struct ImpactTime {
   double t_s = kNaN;
   double score = -1.0;              // sum of m |dv| there [N s]
@@ -220,10 +218,10 @@ ImpactTime FindImpact(const TracksFile& tracks, const std::vector<const core::Ve
   impact.window_s = std::max(options.detect_window_s, 3.0 * spacing);
   const auto split = [&](std::size_t k) { return 0.5 * (a.points[k].t_s + a.points[k + 1].t_s); };
   const auto gap = [&](double s) { return CentreDistanceAt(a, tracks.vehicles[1], s); };
-  // Two discs touch only at the closest they come (the tracks' closest, not
-  // the stated sizes', which may be 30 % off): a split farther apart by more
-  // than a frame's travel, 4 sigmas of the gap's noise and 5 mm is no contact
-  // (slow pucks stay within reach for a second, and noise can outscore them).
+  // Two discs touch only at the closest they come (the tracks', not the stated
+  // sizes', which may be 30 % off): a split farther by a frame's travel, 4
+  // sigmas of the gap's noise and 5 mm is no contact (slow pucks stay within
+  // reach for a second, and noise can outscore their impact).
   double closest = std::numeric_limits<double>::infinity(), noise_m = 0.0;
   if (spec[0]->body == core::BodyKind::kPuck && spec[1]->body == core::BodyKind::kPuck) {
     for (std::size_t k = 0; k + 1 < a.points.size(); ++k) {
@@ -748,6 +746,10 @@ Reconstruction Reconstruct(const TracksFile& tracks, const std::vector<core::Veh
   } else {
     contact.never = "the tracks have " + std::to_string(tracks.vehicles.size()) +
                     " vehicle(s); a collision is reconstructed between two";
+    for (const core::VehicleSpec& v : vehicles) {  // none found, or each merged or at the edge
+      if (std::find(spec.begin(), spec.end(), &v) != spec.end()) continue;
+      contact.never += "; '" + v.name + "' has no row to fit: check it on the overlay";
+    }
   }
   if (std::isnan(contact.t_s)) {
     rec.no_impact_reason = contact.never;
